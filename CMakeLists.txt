@@ -1,0 +1,39 @@
+cmake_minimum_required(VERSION 3.22)
+project(swarm_dds VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SWARM_WERROR "Treat warnings in our own code as errors" ON)
+option(SWARM_BUILD_TESTS "Build the Catch2 test suite" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+
+# Our own targets get strict warnings; third-party headers are included as SYSTEM.
+# -ffp-contract=off keeps floating-point results identical whichever code path
+# (scalar or vectorised, in-process or over DDS) computes them.
+add_library(swarm_warnings INTERFACE)
+target_compile_options(swarm_warnings INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+  -ffp-contract=off
+  $<$<BOOL:${SWARM_WERROR}>:-Werror>)
+
+add_subdirectory(core)
+add_subdirectory(ground_station)
+add_subdirectory(agents)
+add_subdirectory(sim)
+add_subdirectory(policies)
+add_subdirectory(cli)
+
+if(SWARM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,41 @@
+#pragma once
+// The on-board buffer of evidence recorded without a link (MODEL.md §4): a ring
+// that keeps records in the order they were recorded and, when a limit is set
+// and reached, drops the oldest.
+#include <cstddef>
+#include <vector>
+
+#include "ground_station/evidence.hpp"
+
+namespace swarm::agents {
+
+class EvidenceBuffer {
+ public:
+  // limit 0 means unlimited. expected_peak sizes the storage up front so that a
+  // run never allocates; an unlimited buffer still grows past it if it must.
+  void configure(std::size_t limit, std::size_t expected_peak);
+
+  // Returns true when the oldest record was dropped to make room.
+  bool push(const gs::EvidenceRecord& record);
+
+  template <class Visit>
+  void for_each(Visit&& visit) const {
+    for (std::size_t i = 0; i < count_; ++i) visit(ring_[(head_ + i) % ring_.size()]);
+  }
+  const gs::EvidenceRecord& operator[](std::size_t i) const { return ring_[(head_ + i) % ring_.size()]; }
+
+  void clear() noexcept { head_ = count_ = 0; }
+  std::size_t size() const noexcept { return count_; }
+  bool empty() const noexcept { return count_ == 0; }
+  std::size_t limit() const noexcept { return limit_; }
+
+ private:
+  void grow();
+
+  std::vector<gs::EvidenceRecord> ring_;
+  std::size_t head_ = 0;
+  std::size_t count_ = 0;
+  std::size_t limit_ = 0;
+};
+
+}  // namespace swarm::agents

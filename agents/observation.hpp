@@ -1,0 +1,54 @@
+#pragma once
+// The observation of one UAV (MODEL.md §6): L×L float planes, channel-major.
+// Order: m_T, m_N, m_U (feature belief_obs), blockage B, own-cell one-hot,
+// freshness min(Δ/Δmax, 1) (feature freshness_obs).
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "core/scenario.hpp"
+
+namespace swarm::agents {
+
+struct ObservationLayout {
+  int size = 0;       // L
+  int channels = 0;   // C
+  int belief = -1;    // first of the three belief planes, or −1 when absent
+  int blockage = -1;
+  int position = -1;
+  int freshness = -1;  // −1 when absent
+
+  static ObservationLayout make(int size, const core::Features& features);
+  std::size_t plane() const { return static_cast<std::size_t>(size) * size; }
+  std::size_t floats() const { return plane() * channels; }
+};
+
+// A read-only view handed to policies.
+struct ObservationView {
+  const float* data = nullptr;
+  const ObservationLayout* layout = nullptr;
+  const float* channel(int c) const { return data + layout->plane() * c; }
+  // The UAV's own cell, read off the one-hot plane.
+  int own_cell() const;
+};
+
+// One UAV's observation buffer, updated in place: the static and slowly
+// changing planes are rewritten only when they change.
+class Observation {
+ public:
+  void configure(const ObservationLayout& layout);
+  void set_blockage(const std::vector<std::uint8_t>& blocked);
+  void set_position(int cell);
+  void set_freshness(float value);
+  float* belief_planes() { return data_.data() + layout_.plane() * layout_.belief; }
+  ObservationView view() const { return {data_.data(), &layout_}; }
+  const std::vector<float>& data() const { return data_; }
+
+ private:
+  ObservationLayout layout_;
+  std::vector<float> data_;
+  int position_ = -1;
+  float freshness_ = -1.0f;
+};
+
+}  // namespace swarm::agents

@@ -1,0 +1,13 @@
+# The `swarm` command-line tool.
+add_library(swarm_cli STATIC
+  args.cpp
+  bench_command.cpp
+  episode_command.cpp
+  progress.cpp
+  render.cpp
+  summary.cpp)
+target_include_directories(swarm_cli PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(swarm_cli PUBLIC swarm_policies PRIVATE swarm_warnings PkgConfig::CAIRO)
+
+add_executable(swarm main.cpp)
+target_link_libraries(swarm PRIVATE swarm_cli swarm_warnings)

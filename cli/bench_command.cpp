@@ -1,0 +1,104 @@
+// `swarm bench`: throughput of the in-process environment and of DS fusion on
+// one core. Figures go to BENCHMARKS.md; tests never time anything.
+#include <chrono>
+#include <cstdio>
+
+#include "cli/args.hpp"
+#include "cli/commands.hpp"
+#include "core/rng.hpp"
+#include "ground_station/belief_map.hpp"
+#include "policies/random_policy.hpp"
+#include "sim/env.hpp"
+
+namespace swarm::cli {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Env steps per second under the random policy, resetting as episodes end.
+double env_steps_per_second(const core::Scenario& scenario, bool observations, double budget) {
+  sim::Env env(scenario, sim::EnvOptions{observations});
+  std::vector<policies::RandomPolicy> team(static_cast<std::size_t>(scenario.uav_count));
+  std::vector<int> actions(team.size());
+  std::uint64_t seed = 0;
+  env.reset(seed);
+  for (std::size_t k = 0; k < team.size(); ++k) team[k].reset(core::derive_seed(seed, core::Stream::kPolicy, k));
+  long long steps = 0;
+  const auto start = Clock::now();
+  double elapsed = 0;
+  while (elapsed < budget) {
+    for (int batch = 0; batch < 1000; ++batch) {
+      if (env.done()) env.reset(++seed);
+      for (std::size_t k = 0; k < team.size(); ++k) actions[k] = team[k].act(env.observation(static_cast<int>(k)));
+      env.step(actions);
+    }
+    steps += 1000;
+    elapsed = seconds_since(start);
+  }
+  return static_cast<double>(steps) / elapsed;
+}
+
+// Dempster fusions per second into a map, with the entropy gain or without.
+double fusions_per_second(int cells, bool with_gain, double budget) {
+  gs::BeliefMap map(cells);
+  core::Rng rng(7);
+  std::vector<gs::Mass> evidence(4096);
+  for (auto& e : evidence) {
+    const double t = rng.uniform() * 0.5, n = rng.uniform() * 0.5;
+    e = {t, n, 1.0 - t - n};
+  }
+  gs::GainLedger ledger;
+  long long fusions = 0;
+  double sink = 0;
+  const auto start = Clock::now();
+  double elapsed = 0;
+  while (elapsed < budget) {
+    for (int i = 0; i < 100000; ++i) {
+      const auto cell = static_cast<int>(static_cast<unsigned>(i * 7919) % static_cast<unsigned>(cells));
+      map.fuse(cell, evidence[static_cast<std::size_t>(i) & 4095], with_gain ? &ledger : nullptr);
+      if ((i & 1023) == 0) {
+        map.decay(0.995);
+        sink += ledger.gain();
+        ledger.clear();
+      }
+    }
+    fusions += 100000;
+    elapsed = seconds_since(start);
+  }
+  if (sink == 42.0) std::puts("");  // keep the work observable
+  return static_cast<double>(fusions) / elapsed;
+}
+
+}  // namespace
+
+int bench_command(const std::vector<std::string>& args) {
+  std::string scenario_path = "scenarios/default.yaml", seconds_text = "3";
+  std::vector<std::string> overrides;
+  ArgParser parser("swarm bench [options]",
+                   "Measures, on the calling thread (one core): env steps/s with the random policy with and\n"
+                   "without observations, and Dempster fusions/s.");
+  parser.option("--scenario", "FILE", "scenario to step (default scenarios/default.yaml)", &scenario_path);
+  parser.option("--seconds", "S", "time spent on each measurement (default 3)", &seconds_text);
+  parser.repeated("--set", "KEY=VALUE", "override a scenario key (repeatable)", &overrides);
+  if (!parser.parse(args)) return 0;
+  const double seconds = to_real("--seconds", seconds_text, 0.1, 3600);
+  const core::Scenario scenario = core::load_scenario_file(scenario_path, overrides);
+
+  std::printf("scenario %s (L=%d, K=%d), %.1f s per figure, one thread\n\n", scenario_path.c_str(),
+              scenario.grid_size, scenario.uav_count, seconds);
+  std::printf("%-44s %14s\n", "measurement", "per second");
+  std::printf("%-44s %14.0f\n", "env steps, random policy, observations built",
+              env_steps_per_second(scenario, true, seconds));
+  std::printf("%-44s %14.0f\n", "env steps, random policy, no observations", env_steps_per_second(scenario, false, seconds));
+  const int cells = scenario.grid_size * scenario.grid_size;
+  std::printf("%-44s %14.0f\n", "Dempster fusions into the map, with gain", fusions_per_second(cells, true, seconds));
+  std::printf("%-44s %14.0f\n", "Dempster fusions into the map, no gain", fusions_per_second(cells, false, seconds));
+  return 0;
+}
+
+}  // namespace swarm::cli

@@ -1,0 +1,12 @@
+#pragma once
+#include <string>
+#include <vector>
+
+namespace swarm::cli {
+
+// Each returns the process exit code; usage errors throw UsageError.
+int episode_command(const std::vector<std::string>& args);
+int bench_command(const std::vector<std::string>& args);
+int keys_command(const std::vector<std::string>& args);
+
+}  // namespace swarm::cli

@@ -1,0 +1,56 @@
+// swarm: the command-line front end. Every error ends here as one line on
+// stderr and a non-zero exit code: 2 for bad usage or input, 1 for failures.
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "cli/args.hpp"
+#include "cli/commands.hpp"
+#include "core/scenario.hpp"
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: swarm <command> [options]\n"
+    "\n"
+    "UAV swarm search under signal-blocked zones (MODEL.md), in process.\n"
+    "\n"
+    "commands:\n"
+    "  episode   run episodes of a scenario under a policy and summarise them\n"
+    "  bench     measure env steps/s and Dempster fusions/s on one core\n"
+    "  keys      list every scenario key, what it allows and its default\n"
+    "\n"
+    "Run 'swarm <command> --help' for a command's options.\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
+    std::fputs(kUsage, argc < 2 ? stderr : stdout);
+    return argc < 2 ? 2 : 0;
+  }
+  const std::string command = argv[1];
+  const std::vector<std::string> args(argv + 2, argv + argc);
+  try {
+    if (command == "episode") return swarm::cli::episode_command(args);
+    if (command == "bench") return swarm::cli::bench_command(args);
+    if (command == "keys") return swarm::cli::keys_command(args);
+    std::fprintf(stderr, "swarm: unknown command '%s'; allowed: episode, bench, keys (see swarm --help)\n",
+                 command.c_str());
+    return 2;
+  } catch (const swarm::cli::UsageError& e) {
+    std::fprintf(stderr, "swarm %s: %s\n", command.c_str(), e.what());
+    return 2;
+  } catch (const swarm::core::ScenarioError& e) {
+    std::fprintf(stderr, "swarm %s: bad scenario: %s\n", command.c_str(), e.what());
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "swarm %s: %s\n", command.c_str(), e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "swarm %s: error: %s\n", command.c_str(), e.what());
+    return 1;
+  }
+}

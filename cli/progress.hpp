@@ -1,0 +1,25 @@
+#pragma once
+// A one-line progress bar on stderr, drawn only when stderr is a terminal.
+#include <chrono>
+#include <string>
+
+namespace swarm::cli {
+
+class ProgressBar {
+ public:
+  ProgressBar(std::string unit, long long total, bool enabled);
+  ~ProgressBar();
+  void update(long long done, const std::string& note = "");
+  void finish();
+
+ private:
+  void draw(long long done, const std::string& note);
+
+  std::string unit_;
+  long long total_;
+  bool enabled_;
+  bool finished_ = false;
+  std::chrono::steady_clock::time_point start_, last_draw_;
+};
+
+}  // namespace swarm::cli

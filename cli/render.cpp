@@ -1,0 +1,200 @@
+#include "cli/render.hpp"
+
+#include <cairo.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+namespace swarm::cli {
+
+namespace {
+
+struct Rgb {
+  double r, g, b;
+};
+
+// Viridis, sampled at five points and interpolated linearly.
+Rgb viridis(double v) {
+  static const Rgb kStops[] = {{0.267, 0.005, 0.329}, {0.231, 0.322, 0.545}, {0.129, 0.569, 0.549},
+                               {0.369, 0.788, 0.384}, {0.992, 0.906, 0.145}};
+  v = std::clamp(v, 0.0, 1.0) * 4.0;
+  const int i = std::min(3, static_cast<int>(v));
+  const double f = v - i;
+  const Rgb a = kStops[i], b = kStops[i + 1];
+  return {a.r + f * (b.r - a.r), a.g + f * (b.g - a.g), a.b + f * (b.b - a.b)};
+}
+
+constexpr double kPanel = 420;   // side of a map panel, pixels
+constexpr double kMargin = 40;
+constexpr double kTitle = 56;
+constexpr double kBar = 18;      // colour bar width
+constexpr double kLegend = 120;  // room under the panels
+
+using Surface = std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)>;
+using Context = std::unique_ptr<cairo_t, decltype(&cairo_destroy)>;
+
+void text(cairo_t* cr, double x, double y, const std::string& s, double size, bool bold = false) {
+  cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
+                         bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, size);
+  cairo_move_to(cr, x, y);
+  cairo_show_text(cr, s.c_str());
+}
+
+void set(cairo_t* cr, Rgb c) { cairo_set_source_rgb(cr, c.r, c.g, c.b); }
+
+void frame(cairo_t* cr, double x, double y) {
+  cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
+  cairo_set_line_width(cr, 1.0);
+  cairo_rectangle(cr, x, y, kPanel, kPanel);
+  cairo_stroke(cr);
+}
+
+void draw_scene(cairo_t* cr, const sim::Env& env, double x0, double y0) {
+  const auto& world = env.world();
+  const int size = world.grid.size();
+  const double cell = kPanel / size;
+  cairo_set_source_rgb(cr, 0.96, 0.96, 0.93);
+  cairo_rectangle(cr, x0, y0, kPanel, kPanel);
+  cairo_fill(cr);
+  cairo_set_source_rgb(cr, 0.62, 0.62, 0.66);
+  for (int i = 0; i < world.grid.cells(); ++i)
+    if (world.blocked[i]) {
+      const auto c = world.grid.cell(i);
+      cairo_rectangle(cr, x0 + c.x * cell, y0 + c.y * cell, cell, cell);
+    }
+  cairo_fill(cr);
+  // Coverage zones as diamonds.
+  const int r = env.scenario().sensor.radius;
+  for (int k = 0; k < env.uav_count(); ++k) {
+    const auto p = env.position(k);
+    const double cx = x0 + (p.x + 0.5) * cell, cy = y0 + (p.y + 0.5) * cell, reach = (r + 0.5) * cell;
+    cairo_move_to(cr, cx, cy - reach);
+    cairo_line_to(cr, cx + reach, cy);
+    cairo_line_to(cr, cx, cy + reach);
+    cairo_line_to(cr, cx - reach, cy);
+    cairo_close_path(cr);
+    cairo_set_source_rgba(cr, 0.15, 0.35, 0.85, 0.12);
+    cairo_fill_preserve(cr);
+    cairo_set_source_rgba(cr, 0.15, 0.35, 0.85, 0.6);
+    cairo_set_line_width(cr, 1.0);
+    cairo_stroke(cr);
+  }
+  const double mark = std::max(3.0, cell * 0.45);
+  for (std::size_t h = 0; h < world.target_cells.size(); ++h) {
+    const auto c = world.grid.cell(world.target_cells[h]);
+    const double cx = x0 + (c.x + 0.5) * cell, cy = y0 + (c.y + 0.5) * cell;
+    cairo_arc(cr, cx, cy, mark, 0, 2 * M_PI);
+    if (world.target_active[h]) cairo_set_source_rgb(cr, 0.85, 0.1, 0.1);
+    else cairo_set_source_rgb(cr, 0.1, 0.65, 0.2);
+    cairo_fill(cr);
+  }
+  for (int k = 0; k < env.uav_count(); ++k) {
+    const auto p = env.position(k);
+    const double cx = x0 + (p.x + 0.5) * cell, cy = y0 + (p.y + 0.5) * cell, s = mark * 1.6;
+    cairo_move_to(cr, cx, cy - s);
+    cairo_line_to(cr, cx + s, cy + s);
+    cairo_line_to(cr, cx - s, cy + s);
+    cairo_close_path(cr);
+    if (env.linked(k)) cairo_set_source_rgb(cr, 0.1, 0.25, 0.8);
+    else cairo_set_source_rgb(cr, 0.95, 0.55, 0.0);
+    cairo_fill_preserve(cr);
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_set_line_width(cr, 0.8);
+    cairo_stroke(cr);
+  }
+  frame(cr, x0, y0);
+}
+
+void draw_heatmap(cairo_t* cr, const sim::Env& env, double x0, double y0, bool target_mass) {
+  const auto& belief = env.belief();
+  const int size = env.world().grid.size();
+  const double cell = kPanel / size;
+  for (int i = 0; i < belief.cells(); ++i) {
+    const auto m = belief.at(i);
+    set(cr, viridis(target_mass ? m.t : m.u));
+    cairo_rectangle(cr, x0 + (i % size) * cell, y0 + (i / size) * cell, cell + 0.5, cell + 0.5);
+    cairo_fill(cr);
+  }
+  frame(cr, x0, y0);
+  // Colour bar with ticks.
+  const double bx = x0 + kPanel + 10;
+  for (int j = 0; j < 200; ++j) {
+    set(cr, viridis(1.0 - j / 199.0));
+    cairo_rectangle(cr, bx, y0 + j * kPanel / 200.0, kBar, kPanel / 200.0 + 0.5);
+    cairo_fill(cr);
+  }
+  cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+  for (int tick = 0; tick <= 4; ++tick) {
+    const double v = tick / 4.0, y = y0 + (1.0 - v) * kPanel;
+    cairo_move_to(cr, bx + kBar, y);
+    cairo_line_to(cr, bx + kBar + 4, y);
+    cairo_stroke(cr);
+    char label[8];
+    std::snprintf(label, sizeof label, "%.2f", v);
+    text(cr, bx + kBar + 6, y + 4, label, 11);
+  }
+}
+
+void legend_item(cairo_t* cr, double x, double y, Rgb colour, const std::string& label, int shape) {
+  set(cr, colour);
+  if (shape == 0) cairo_rectangle(cr, x, y - 10, 14, 14);
+  if (shape == 1) cairo_arc(cr, x + 7, y - 3, 6, 0, 2 * M_PI);
+  if (shape == 2) {
+    cairo_move_to(cr, x + 7, y - 11);
+    cairo_line_to(cr, x + 14, y + 3);
+    cairo_line_to(cr, x, y + 3);
+    cairo_close_path(cr);
+  }
+  cairo_fill(cr);
+  cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+  text(cr, x + 22, y + 2, label, 13);
+}
+
+}  // namespace
+
+void render_step(const sim::Env& env, const std::string& path) {
+  const double panel_stride = kPanel + kMargin + kBar + 40;
+  const int width = static_cast<int>(kMargin + 3 * panel_stride);
+  const int height = static_cast<int>(kTitle + kPanel + kLegend);
+  Surface surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height), cairo_surface_destroy);
+  Context context(cairo_create(surface.get()), cairo_destroy);
+  cairo_t* cr = context.get();
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+
+  const auto& m = env.metrics();
+  cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+  text(cr, kMargin, 24,
+       "t = " + std::to_string(env.time()) + "    verified " + std::to_string(m.verified) + "/" +
+           std::to_string(env.scenario().mission) + " (of " + std::to_string(env.scenario().target_count) +
+           " targets)    return " + std::to_string(static_cast<long long>(std::lround(m.episode_return))),
+       16, true);
+  const double y0 = kTitle;
+  const char* titles[] = {"Scene", "Target mass m_T (ground station)", "Undetermined mass m_U (ground station)"};
+  for (int p = 0; p < 3; ++p) {
+    cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+    text(cr, kMargin + p * panel_stride, y0 - 8, titles[p], 14);
+  }
+  draw_scene(cr, env, kMargin, y0);
+  draw_heatmap(cr, env, kMargin + panel_stride, y0, true);
+  draw_heatmap(cr, env, kMargin + 2 * panel_stride, y0, false);
+
+  const double ly = y0 + kPanel + 30;
+  legend_item(cr, kMargin, ly, {0.62, 0.62, 0.66}, "signal-blocked zone", 0);
+  legend_item(cr, kMargin, ly + 24, {0.85, 0.1, 0.1}, "active target", 1);
+  legend_item(cr, kMargin, ly + 48, {0.1, 0.65, 0.2}, "verified target", 1);
+  legend_item(cr, kMargin + 220, ly, {0.1, 0.25, 0.8}, "UAV with link", 2);
+  legend_item(cr, kMargin + 220, ly + 24, {0.95, 0.55, 0.0}, "UAV without link", 2);
+  legend_item(cr, kMargin + 220, ly + 48, {0.55, 0.65, 0.92}, "sensor coverage", 0);
+
+  cairo_surface_flush(surface.get());
+  const cairo_status_t status = cairo_surface_write_to_png(surface.get(), path.c_str());
+  if (status != CAIRO_STATUS_SUCCESS)
+    throw std::runtime_error("cannot write image '" + path + "': " + cairo_status_to_string(status));
+}
+
+}  // namespace swarm::cli

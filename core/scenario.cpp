@@ -1,0 +1,396 @@
+#include "core/scenario.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <map>
+#include <sstream>
+
+namespace swarm::core {
+
+const char* const kFeaturePresets = "aoi_ds, no_aoi, no_belief, vanilla";
+
+const char* to_string(Downlink downlink) {
+  return downlink == Downlink::kGated ? "gated" : "ideal";
+}
+
+Features features_preset(const std::string& name) {
+  // Columns of MODEL.md §7.
+  if (name == "aoi_ds") return Features{true, true, true, true, true};
+  if (name == "no_aoi") return Features{false, false, false, true, true};
+  if (name == "no_belief") return Features{true, true, true, false, false};
+  if (name == "vanilla") return Features{false, false, false, false, false};
+  throw std::invalid_argument("unknown feature preset '" + name + "'; allowed: " + kFeaturePresets);
+}
+
+namespace {
+
+// One scalar from the YAML tree (or from a --set override).
+struct Leaf {
+  std::string key;
+  std::string text;
+  std::string where;  // "file:line" or "--set"
+};
+
+[[noreturn]] void fail(const Leaf& leaf, const std::string& problem, const std::string& allowed) {
+  throw ScenarioError(leaf.where + ": key '" + leaf.key + "': " + problem + "; allowed: " + allowed);
+}
+
+std::string format_number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", value);
+  // Prefer the shortest text that reads back exactly.
+  for (int precision = 1; precision < 17; ++precision) {
+    char shorter[32];
+    std::snprintf(shorter, sizeof shorter, "%.*g", precision, value);
+    if (std::strtod(shorter, nullptr) == value) return shorter;
+  }
+  return text;
+}
+
+bool parse_integer(const std::string& text, long long& out) {
+  if (text.empty()) return false;
+  std::size_t start = (text[0] == '-' || text[0] == '+') ? 1 : 0;
+  if (start == text.size()) return false;
+  for (std::size_t i = start; i < text.size(); ++i)
+    if (text[i] < '0' || text[i] > '9') return false;
+  errno = 0;
+  out = std::strtoll(text.c_str(), nullptr, 10);
+  return errno == 0;
+}
+
+bool parse_unsigned(const std::string& text, unsigned long long& out) {
+  if (text.empty()) return false;
+  for (char c : text)
+    if (c < '0' || c > '9') return false;
+  errno = 0;
+  out = std::strtoull(text.c_str(), nullptr, 10);
+  return errno == 0;
+}
+
+bool parse_real(const std::string& text, double& out) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  errno = 0;
+  out = std::strtod(text.c_str(), &end);
+  return end == text.c_str() + text.size() && errno == 0 && std::isfinite(out);
+}
+
+bool parse_bool(const std::string& text, bool& out) {
+  if (text == "true" || text == "True" || text == "TRUE") return out = true, true;
+  if (text == "false" || text == "False" || text == "FALSE") return out = false, true;
+  return false;
+}
+
+struct FieldSpec {
+  std::string key;
+  std::string allowed;
+  std::function<void(Scenario&, const Leaf&)> apply;
+  std::function<std::string(const Scenario&)> show;
+};
+
+template <class Get>
+FieldSpec integer_field(std::string key, Get get, long long lo, long long hi) {
+  std::string allowed = "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  return {key, allowed,
+          [get, lo, hi, allowed](Scenario& s, const Leaf& leaf) {
+            long long value = 0;
+            if (!parse_integer(leaf.text, value)) fail(leaf, "'" + leaf.text + "' is not an integer", allowed);
+            if (value < lo || value > hi) fail(leaf, "value " + leaf.text + " is out of range", allowed);
+            get(s) = static_cast<std::remove_reference_t<decltype(get(s))>>(value);
+          },
+          [get](const Scenario& s) { return std::to_string(get(const_cast<Scenario&>(s))); }};
+}
+
+FieldSpec seed_field() {
+  const std::string allowed = "an integer in [0, 18446744073709551615]";
+  return {"seed", allowed,
+          [allowed](Scenario& s, const Leaf& leaf) {
+            unsigned long long value = 0;
+            if (!parse_unsigned(leaf.text, value)) fail(leaf, "'" + leaf.text + "' is not a non-negative integer", allowed);
+            s.seed = value;
+          },
+          [](const Scenario& s) { return std::to_string(s.seed); }};
+}
+
+// A finite real in [lo, hi]; lo_open excludes lo itself.
+template <class Get>
+FieldSpec real_field(std::string key, Get get, double lo, double hi, bool lo_open = false) {
+  std::string allowed = "a number in " + std::string(lo_open ? "(" : "[") + format_number(lo) + ", " +
+                        (std::isinf(hi) ? std::string("inf)") : format_number(hi) + "]");
+  return {key, allowed,
+          [get, lo, hi, lo_open, allowed](Scenario& s, const Leaf& leaf) {
+            double value = 0;
+            if (!parse_real(leaf.text, value)) fail(leaf, "'" + leaf.text + "' is not a finite number", allowed);
+            if (value < lo || (lo_open && value == lo) || value > hi)
+              fail(leaf, "value " + leaf.text + " is out of range", allowed);
+            get(s) = value;
+          },
+          [get](const Scenario& s) { return format_number(get(const_cast<Scenario&>(s))); }};
+}
+
+template <class Get>
+FieldSpec bool_field(std::string key, Get get) {
+  const std::string allowed = "true or false";
+  return {key, allowed,
+          [get, allowed](Scenario& s, const Leaf& leaf) {
+            bool value = false;
+            if (!parse_bool(leaf.text, value)) fail(leaf, "'" + leaf.text + "' is not a boolean", allowed);
+            get(s) = value;
+          },
+          [get](const Scenario& s) { return get(const_cast<Scenario&>(s)) ? "true" : "false"; }};
+}
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+const std::vector<FieldSpec>& schema() {
+  static const std::vector<FieldSpec> fields = {
+      integer_field("grid.size", [](Scenario& s) -> int& { return s.grid_size; }, 1, 4096),
+      integer_field("uavs.count", [](Scenario& s) -> int& { return s.uav_count; }, 1, 4096),
+      integer_field("targets.count", [](Scenario& s) -> int& { return s.target_count; }, 1, 1 << 24),
+      integer_field("targets.mission", [](Scenario& s) -> int& { return s.mission; }, 1, 1 << 24),
+      integer_field("horizon", [](Scenario& s) -> int& { return s.horizon; }, 1, 100000000),
+      integer_field("zones.count", [](Scenario& s) -> int& { return s.zone_count; }, 0, 100000),
+      integer_field("zones.radius", [](Scenario& s) -> int& { return s.zone_radius; }, 0, 8192),
+      seed_field(),
+      integer_field("sensor.radius", [](Scenario& s) -> int& { return s.sensor.radius; }, 0, 512),
+      real_field("sensor.p_hit", [](Scenario& s) -> double& { return s.sensor.p_hit; }, 0, 1),
+      real_field("sensor.p_false", [](Scenario& s) -> double& { return s.sensor.p_false; }, 0, 1),
+      real_field("sensor.falloff", [](Scenario& s) -> double& { return s.sensor.falloff; }, 0, 1),
+      real_field("belief.decay", [](Scenario& s) -> double& { return s.belief_decay; }, 0, 1),
+      real_field("verify.belief", [](Scenario& s) -> double& { return s.verify_belief; }, 0, 1),
+      real_field("verify.undetermined", [](Scenario& s) -> double& { return s.verify_undetermined; }, 0, 1),
+      real_field("aoi.rate", [](Scenario& s) -> double& { return s.aoi_rate; }, 0, kInf),
+      real_field("aoi.max", [](Scenario& s) -> double& { return s.aoi_max; }, 0, kInf, true),
+      {"comms.downlink", "gated or ideal",
+       [](Scenario& s, const Leaf& leaf) {
+         if (leaf.text == "gated") s.downlink = Downlink::kGated;
+         else if (leaf.text == "ideal") s.downlink = Downlink::kIdeal;
+         else fail(leaf, "'" + leaf.text + "' is not a downlink mode", "gated or ideal");
+       },
+       [](const Scenario& s) { return std::string(to_string(s.downlink)); }},
+      integer_field("comms.buffer_limit", [](Scenario& s) -> int& { return s.buffer_limit; }, 0, 1000000000),
+      real_field("reward.verify", [](Scenario& s) -> double& { return s.reward.verify; }, 0, kInf),
+      real_field("reward.evidence", [](Scenario& s) -> double& { return s.reward.evidence; }, 0, kInf),
+      real_field("reward.freshness", [](Scenario& s) -> double& { return s.reward.freshness; }, 0, kInf),
+      real_field("reward.step", [](Scenario& s) -> double& { return s.reward.step; }, 0, kInf),
+      // A preset name; the five switches below refine it.
+      {"features", std::string("a preset name (") + kFeaturePresets + ") or a map of the switches",
+       [](Scenario& s, const Leaf& leaf) {
+         try {
+           s.features = features_preset(leaf.text);
+         } catch (const std::invalid_argument&) {
+           fail(leaf, "'" + leaf.text + "' is not a feature preset", kFeaturePresets);
+         }
+       },
+       nullptr},
+      bool_field("features.aoi_weighting", [](Scenario& s) -> bool& { return s.features.aoi_weighting; }),
+      bool_field("features.freshness_obs", [](Scenario& s) -> bool& { return s.features.freshness_obs; }),
+      bool_field("features.freshness_penalty", [](Scenario& s) -> bool& { return s.features.freshness_penalty; }),
+      bool_field("features.belief_obs", [](Scenario& s) -> bool& { return s.features.belief_obs; }),
+      bool_field("features.evidence_reward", [](Scenario& s) -> bool& { return s.features.evidence_reward; }),
+  };
+  return fields;
+}
+
+const FieldSpec* find_field(const std::string& key) {
+  for (const auto& field : schema())
+    if (field.key == key) return &field;
+  return nullptr;
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+std::vector<std::string> keys_under(const std::string& prefix) {
+  std::vector<std::string> keys;
+  for (const auto& field : schema())
+    if (field.key.rfind(prefix + ".", 0) == 0) keys.push_back(field.key);
+  return keys;
+}
+
+std::string join(const std::vector<std::string>& items) {
+  std::string out;
+  for (const auto& item : items) out += (out.empty() ? "" : ", ") + item;
+  return out;
+}
+
+[[noreturn]] void fail_unknown(const std::string& where, const std::string& key) {
+  std::string best;
+  std::size_t best_distance = 4;  // suggest only close matches
+  for (const auto& field : schema()) {
+    const std::size_t d = edit_distance(key, field.key);
+    if (d < best_distance) best_distance = d, best = field.key;
+  }
+  std::string message = where + ": unknown key '" + key + "'";
+  if (!best.empty()) message += "; did you mean '" + best + "'?";
+  else {
+    std::vector<std::string> all;
+    for (const auto& field : schema()) all.push_back(field.key);
+    message += "; allowed keys: " + join(all);
+  }
+  throw ScenarioError(message);
+}
+
+std::string where_of(const std::string& source, const YAML::Node& node) {
+  const auto mark = node.Mark();
+  return mark.line >= 0 ? source + ":" + std::to_string(mark.line + 1) : source;
+}
+
+using LeafMap = std::map<std::string, Leaf>;
+
+void flatten(const YAML::Node& node, const std::string& prefix, const std::string& source, LeafMap& leaves) {
+  for (const auto& entry : node) {
+    const std::string where = where_of(source, entry.first);
+    if (!entry.first.IsScalar()) throw ScenarioError(where + ": a key must be a plain name");
+    const std::string key = prefix.empty() ? entry.first.Scalar() : prefix + "." + entry.first.Scalar();
+    const YAML::Node& value = entry.second;
+    const bool is_section = !keys_under(key).empty();
+    if (value.IsMap()) {
+      if (!is_section) {
+        if (find_field(key)) fail({key, "", where}, "a map was given", find_field(key)->allowed);
+        fail_unknown(where, key);
+      }
+      flatten(value, key, source, leaves);
+      continue;
+    }
+    const FieldSpec* field = find_field(key);
+    if (!field) {
+      if (is_section) throw ScenarioError(where + ": key '" + key + "' must be a map of: " + join(keys_under(key)));
+      fail_unknown(where, key);
+    }
+    if (value.IsSequence()) fail({key, "", where}, "a list was given", field->allowed);
+    if (value.IsNull() || !value.IsDefined()) fail({key, "", where}, "no value was given", field->allowed);
+    if (leaves.count(key)) throw ScenarioError(where + ": key '" + key + "' is given twice");
+    leaves[key] = Leaf{key, value.Scalar(), where};
+  }
+}
+
+void apply_override(const std::string& text, LeafMap& leaves) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ScenarioError("--set '" + text + "': expected key=value, for example sensor.p_hit=0.8");
+  auto trim = [](std::string s) {
+    const auto b = s.find_first_not_of(" \t");
+    const auto e = s.find_last_not_of(" \t");
+    return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
+  };
+  const std::string key = trim(text.substr(0, eq));
+  const std::string value = trim(text.substr(eq + 1));
+  const FieldSpec* field = find_field(key);
+  if (!field) {
+    if (!keys_under(key).empty())
+      throw ScenarioError("--set: key '" + key + "' is a section; set one of: " + join(keys_under(key)));
+    fail_unknown("--set", key);
+  }
+  if (value.empty()) fail({key, "", "--set"}, "no value was given", field->allowed);
+  // A preset replaces any switches the file set one by one.
+  if (key == "features")
+    for (const auto& sub : keys_under("features")) leaves.erase(sub);
+  leaves[key] = Leaf{key, value, "--set"};
+}
+
+Scenario build(const LeafMap& leaves, const std::string& source) {
+  Scenario scenario;
+  scenario.source = source;
+  // Schema order puts the preset before the individual switches.
+  for (const auto& field : schema()) {
+    const auto it = leaves.find(field.key);
+    if (it != leaves.end()) field.apply(scenario, it->second);
+  }
+  validate(scenario);
+  return scenario;
+}
+
+}  // namespace
+
+void validate(const Scenario& s) {
+  auto fail_relation = [&](const std::string& message) { throw ScenarioError(s.source + ": " + message); };
+  const long long cells = static_cast<long long>(s.grid_size) * s.grid_size;
+  if (s.target_count > cells)
+    fail_relation("targets.count = " + std::to_string(s.target_count) + " is more than the " +
+                  std::to_string(cells) + " cells of the grid; allowed: 1 <= targets.count <= grid.size^2");
+  if (s.mission > s.target_count)
+    fail_relation("targets.mission = " + std::to_string(s.mission) + " is more than targets.count = " +
+                  std::to_string(s.target_count) + "; allowed: 1 <= targets.mission <= targets.count");
+  for (int d = 0; d <= s.sensor.radius; ++d) {
+    const double hit = s.sensor.hit_rate(d), false_alarm = s.sensor.false_rate(d);
+    if (!(hit > false_alarm))
+      fail_relation("the sensor's hit rate " + format_number(hit) + " is not above its false-alarm rate " +
+                    format_number(false_alarm) + " at distance " + std::to_string(d) +
+                    " (sensor.p_hit = " + format_number(s.sensor.p_hit) + ", sensor.p_false = " +
+                    format_number(s.sensor.p_false) + ", sensor.falloff = " + format_number(s.sensor.falloff) +
+                    "); allowed: p_hit > p_false, and falloff < 1 when sensor.radius > 0");
+  }
+}
+
+Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
+                        const std::vector<std::string>& overrides) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(source + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
+  }
+  LeafMap leaves;
+  if (root.IsMap()) flatten(root, "", source, leaves);
+  else if (!root.IsNull())
+    throw ScenarioError(source + ": the scenario must be a map of keys (for example 'grid: {size: 50}')");
+  for (const auto& text : overrides) apply_override(text, leaves);
+  return build(leaves, source);
+}
+
+Scenario load_scenario_file(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path);
+  if (!in) throw ScenarioError("cannot read scenario file '" + path + "': " + std::strerror(errno));
+  std::stringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw ScenarioError("cannot read scenario file '" + path + "': read error");
+  return parse_scenario(text.str(), path, overrides);
+}
+
+std::string to_yaml(const Scenario& scenario) {
+  std::string out;
+  std::string section;
+  for (const auto& field : schema()) {
+    if (!field.show) continue;
+    const auto dot = field.key.find('.');
+    if (dot == std::string::npos) {
+      section.clear();
+      out += field.key + ": " + field.show(scenario) + "\n";
+      continue;
+    }
+    const std::string head = field.key.substr(0, dot);
+    if (head != section) out += head + ":\n", section = head;
+    out += "  " + field.key.substr(dot + 1) + ": " + field.show(scenario) + "\n";
+  }
+  return out;
+}
+
+std::vector<std::pair<std::string, std::string>> scenario_keys() {
+  std::vector<std::pair<std::string, std::string>> keys;
+  for (const auto& field : schema()) keys.emplace_back(field.key, field.allowed);
+  return keys;
+}
+
+}  // namespace swarm::core

@@ -1,0 +1,95 @@
+#pragma once
+// The scenario: every parameter of MODEL.md as a plain struct with MODEL.md's
+// defaults. One loader (scenario.cpp) fills it from YAML and validates it.
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace swarm::core {
+
+enum class Downlink { kGated, kIdeal };
+const char* to_string(Downlink downlink);
+
+// The ablation switches of MODEL.md §7.
+struct Features {
+  bool aoi_weighting = true;
+  bool freshness_obs = true;
+  bool freshness_penalty = true;
+  bool belief_obs = true;
+  bool evidence_reward = true;
+  friend bool operator==(const Features& a, const Features& b) {
+    return a.aoi_weighting == b.aoi_weighting && a.freshness_obs == b.freshness_obs &&
+           a.freshness_penalty == b.freshness_penalty && a.belief_obs == b.belief_obs &&
+           a.evidence_reward == b.evidence_reward;
+  }
+};
+
+// The paper's ablation columns: aoi_ds (full), no_aoi, no_belief, vanilla.
+// Throws std::invalid_argument naming the allowed presets.
+Features features_preset(const std::string& name);
+extern const char* const kFeaturePresets;  // "aoi_ds, no_aoi, no_belief, vanilla"
+
+struct SensorConfig {
+  int radius = 4;
+  double p_hit = 0.9;
+  double p_false = 0.1;
+  double falloff = 0.5;
+  double range_factor(int distance) const {
+    return radius == 0 ? 1.0 : 1.0 - falloff * distance / radius;
+  }
+  double hit_rate(int distance) const { return p_hit * range_factor(distance); }
+  double false_rate(int distance) const { return p_false * range_factor(distance); }
+};
+
+struct RewardConfig {
+  double verify = 250.0;
+  double evidence = 0.25;
+  double freshness = 1.0;
+  double step = 1.0;
+};
+
+struct Scenario {
+  std::string source = "<defaults>";  // where it was loaded from, for messages
+  int grid_size = 50;
+  int uav_count = 3;
+  int target_count = 15;
+  int mission = 12;
+  int horizon = 300;
+  int zone_count = 2;
+  int zone_radius = 4;
+  std::uint64_t seed = 0;
+  SensorConfig sensor;
+  double belief_decay = 0.995;
+  double verify_belief = 0.8;
+  double verify_undetermined = 0.1;
+  double aoi_rate = 0.05;
+  double aoi_max = 20.0;
+  Downlink downlink = Downlink::kGated;
+  int buffer_limit = 0;  // 0: unlimited
+  RewardConfig reward;
+  Features features;
+};
+
+class ScenarioError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Loads a YAML scenario file. Each override is "key=value" with a dotted key
+// (e.g. "sensor.p_hit=0.8"), applied on top of the file. Throws ScenarioError
+// naming the file, the key, the bad value and what is allowed.
+Scenario load_scenario_file(const std::string& path, const std::vector<std::string>& overrides = {});
+Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
+                        const std::vector<std::string>& overrides = {});
+
+// Checks the relations between keys; throws ScenarioError.
+void validate(const Scenario& scenario);
+
+// The fully resolved scenario as YAML: every key, defaults included.
+std::string to_yaml(const Scenario& scenario);
+
+// Every accepted key with what it allows, for --help and the docs.
+std::vector<std::pair<std::string, std::string>> scenario_keys();
+
+}  // namespace swarm::core

@@ -1,0 +1,9 @@
+# The ground station's fusion logic: DS algebra, the belief map, claims, decay.
+add_library(swarm_ground_station STATIC
+  belief_map.cpp
+  entropy.cpp)
+target_include_directories(swarm_ground_station PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(swarm_ground_station PUBLIC swarm_core Eigen3::Eigen PRIVATE swarm_warnings)
+# The 4-lane vector helpers are always inlined, so the ABI note GCC gives for
+# 32-byte vectors passed without AVX does not apply.
+set_source_files_properties(entropy.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)

@@ -1,0 +1,67 @@
+#include "ground_station/belief_map.hpp"
+
+#include "core/digest.hpp"
+
+namespace swarm::gs {
+
+namespace {
+// Below this the stored values would grow towards overflow; fold the scale in.
+constexpr double kSmallestScale = 1e-200;
+}  // namespace
+
+BeliefMap::BeliefMap(int cells) : t_(Eigen::ArrayXd::Zero(cells)), n_(Eigen::ArrayXd::Zero(cells)) {}
+
+void BeliefMap::reset() {
+  t_.setZero();
+  n_.setZero();
+  scale_ = inverse_scale_ = 1.0;
+}
+
+bool BeliefMap::fuse(int cell, const Mass& evidence, GainLedger* ledger) noexcept {
+  const Mass before = at(cell);
+  const Combination combined = combine(before, evidence);
+  if (combined.total_conflict) return false;
+  set(cell, combined.mass);
+  if (ledger) ledger->record(before, combined.mass);
+  return true;
+}
+
+void BeliefMap::decay(double w) noexcept {
+  scale_ *= w;
+  if (scale_ < kSmallestScale) fold_scale();
+  inverse_scale_ = 1.0 / scale_;
+}
+
+void BeliefMap::fold_scale() noexcept {
+  t_ *= scale_;
+  n_ *= scale_;
+  scale_ = inverse_scale_ = 1.0;
+}
+
+void BeliefMap::copy_from(const BeliefMap& other) {
+  t_ = other.t_;
+  n_ = other.n_;
+  scale_ = other.scale_;
+  inverse_scale_ = other.inverse_scale_;
+}
+
+void BeliefMap::write_planes(float* t, float* n, float* u) const noexcept {
+  const Eigen::Index count = t_.size();
+  Eigen::Map<Eigen::ArrayXf> t_plane(t, count), n_plane(n, count), u_plane(u, count);
+  t_plane = (t_ * scale_).cast<float>();
+  n_plane = (n_ * scale_).cast<float>();
+  u_plane = (1.0 - (t_ * scale_) - (n_ * scale_)).max(0.0).cast<float>();
+}
+
+std::uint64_t BeliefMap::digest() const noexcept {
+  core::Digest digest;
+  for (int cell = 0; cell < cells(); ++cell) {
+    const Mass m = at(cell);
+    digest.add(m.t);
+    digest.add(m.n);
+    digest.add(m.u);
+  }
+  return digest.value();
+}
+
+}  // namespace swarm::gs

@@ -1,0 +1,26 @@
+#pragma once
+// A policy maps one UAV's observation to an action. Each instance belongs to one
+// UAV and owns its random stream, reseeded per episode.
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "agents/observation.hpp"
+#include "core/scenario.hpp"
+
+namespace swarm::policies {
+
+class Policy {
+ public:
+  virtual ~Policy() = default;
+  virtual std::string name() const = 0;
+  virtual void reset(std::uint64_t seed) = 0;
+  virtual int act(const agents::ObservationView& observation) = 0;
+};
+
+// "random" or "greedy". Throws std::invalid_argument naming what is allowed, or
+// when the scenario lacks what the policy needs (greedy needs belief_obs).
+std::unique_ptr<Policy> make_policy(const std::string& spec, const core::Scenario& scenario);
+extern const char* const kPolicyNames;
+
+}  // namespace swarm::policies

@@ -1,0 +1,29 @@
+#pragma once
+// Runs whole episodes of the in-process environment under per-UAV policies.
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "policies/policy.hpp"
+#include "sim/env.hpp"
+
+namespace swarm::policies {
+
+struct EpisodeResult {
+  std::uint64_t seed = 0;
+  sim::EpisodeMetrics metrics;
+  std::uint64_t digest = 0;
+};
+
+// One policy per UAV, built from the same spec.
+std::vector<std::unique_ptr<Policy>> make_team(const std::string& spec, const core::Scenario& scenario);
+
+// Called after reset (step 0) and after every step.
+using StepObserver = std::function<void(const sim::Env&)>;
+
+// Resets `env` with `seed`, seeds every policy from it, and steps to the end.
+EpisodeResult run_episode(sim::Env& env, std::vector<std::unique_ptr<Policy>>& team, std::uint64_t seed,
+                          const StepObserver& observer = {});
+
+}  // namespace swarm::policies

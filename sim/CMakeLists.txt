@@ -1,0 +1,7 @@
+# Ground truth, sensing, the link rule and the in-process environment.
+add_library(swarm_sim STATIC
+  env.cpp
+  sensor.cpp
+  world.cpp)
+target_include_directories(swarm_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(swarm_sim PUBLIC swarm_agents swarm_ground_station swarm_core PRIVATE swarm_warnings)

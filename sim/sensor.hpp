@@ -1,0 +1,36 @@
+#pragma once
+// The range-dependent binary sensor and its likelihood-based evidence (MODEL.md §2).
+#include <vector>
+
+#include "core/grid.hpp"
+#include "core/rng.hpp"
+#include "core/scenario.hpp"
+#include "ground_station/mass.hpp"
+
+namespace swarm::sim {
+
+class Sensor {
+ public:
+  explicit Sensor(const core::SensorConfig& config);
+
+  // The coverage zone's offsets, in ascending flat-index order for any centre.
+  const std::vector<core::BallOffset>& coverage() const { return coverage_; }
+
+  // Draws a reading z for a cell at `distance`; `target` is whether the cell
+  // holds an active target.
+  bool read(core::Rng& rng, int distance, bool target) const {
+    return rng.bernoulli(target ? hit_rate_[distance] : false_rate_[distance]);
+  }
+
+  // The consonant mass of reading z at `distance`.
+  const gs::Mass& evidence(int distance, bool reading) const {
+    return reading ? on_hit_[distance] : on_miss_[distance];
+  }
+
+ private:
+  std::vector<core::BallOffset> coverage_;
+  std::vector<double> hit_rate_, false_rate_;
+  std::vector<gs::Mass> on_hit_, on_miss_;
+};
+
+}  // namespace swarm::sim

@@ -53,7 +53,16 @@ void frame(cairo_t* cr, double x, double y) {
   cairo_stroke(cr);
 }
 
+// Limits drawing to a panel; cells are filled without antialiasing so that
+// neighbouring cells meet without seams.
+void clip_to_panel(cairo_t* cr, double x0, double y0) {
+  cairo_save(cr);
+  cairo_rectangle(cr, x0, y0, kPanel, kPanel);
+  cairo_clip(cr);
+}
+
 void draw_scene(cairo_t* cr, const sim::Env& env, double x0, double y0) {
+  clip_to_panel(cr, x0, y0);
   const auto& world = env.world();
   const int size = world.grid.size();
   const double cell = kPanel / size;
@@ -61,12 +70,14 @@ void draw_scene(cairo_t* cr, const sim::Env& env, double x0, double y0) {
   cairo_rectangle(cr, x0, y0, kPanel, kPanel);
   cairo_fill(cr);
   cairo_set_source_rgb(cr, 0.62, 0.62, 0.66);
+  cairo_set_antialias(cr, CAIRO_ANTIALIAS_NONE);
   for (int i = 0; i < world.grid.cells(); ++i)
     if (world.blocked[i]) {
       const auto c = world.grid.cell(i);
       cairo_rectangle(cr, x0 + c.x * cell, y0 + c.y * cell, cell, cell);
     }
   cairo_fill(cr);
+  cairo_set_antialias(cr, CAIRO_ANTIALIAS_DEFAULT);
   // Coverage zones as diamonds.
   const int r = env.scenario().sensor.radius;
   for (int k = 0; k < env.uav_count(); ++k) {
@@ -106,6 +117,7 @@ void draw_scene(cairo_t* cr, const sim::Env& env, double x0, double y0) {
     cairo_set_line_width(cr, 0.8);
     cairo_stroke(cr);
   }
+  cairo_restore(cr);
   frame(cr, x0, y0);
 }
 
@@ -113,12 +125,15 @@ void draw_heatmap(cairo_t* cr, const sim::Env& env, double x0, double y0, bool t
   const auto& belief = env.belief();
   const int size = env.world().grid.size();
   const double cell = kPanel / size;
+  clip_to_panel(cr, x0, y0);
+  cairo_set_antialias(cr, CAIRO_ANTIALIAS_NONE);
   for (int i = 0; i < belief.cells(); ++i) {
     const auto m = belief.at(i);
     set(cr, viridis(target_mass ? m.t : m.u));
     cairo_rectangle(cr, x0 + (i % size) * cell, y0 + (i / size) * cell, cell + 0.5, cell + 0.5);
     cairo_fill(cr);
   }
+  cairo_restore(cr);
   frame(cr, x0, y0);
   // Colour bar with ticks.
   const double bx = x0 + kPanel + 10;

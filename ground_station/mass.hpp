@@ -40,7 +40,8 @@ inline Mass discount(const Mass& m, double w) noexcept {
 inline double xlogx(double x) noexcept { return x > 0.0 ? x * std::log(x) : 0.0; }
 
 // Deng entropy in nats; for two singletons and the frame it is
-// −m_T ln m_T − m_N ln m_N − m_U ln(m_U / 3), maximal (ln 3) at ignorance.
+// −m_T ln m_T − m_N ln m_N − m_U ln(m_U / 3): ln 3 at ignorance, 0 at
+// certainty, and at most ln 5, reached at (1/5, 1/5, 3/5).
 inline double deng_entropy(const Mass& m) noexcept {
   return -xlogx(m.t) - xlogx(m.n) - (m.u > 0.0 ? m.u * std::log(m.u / 3.0) : 0.0);
 }

@@ -1,0 +1,37 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+# One binary, one file per component; every TEST_CASE becomes its own ctest
+# entry so that ctest --parallel spreads them over the cores.
+add_executable(swarm_tests
+  test_main.cpp
+  test_mass.cpp
+  test_belief_map.cpp
+  test_sensor.cpp
+  test_scenario.cpp
+  test_world.cpp
+  test_env.cpp
+  test_ablation.cpp
+  test_allocation.cpp
+  test_policies.cpp
+  test_summary.cpp)
+target_link_libraries(swarm_tests PRIVATE swarm_cli swarm_policies Catch2::Catch2 swarm_warnings)
+target_compile_definitions(swarm_tests PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+catch_discover_tests(swarm_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+
+# The command line as a user meets it.
+set(SWARM $<TARGET_FILE:swarm>)
+add_test(NAME cli.help COMMAND ${SWARM} --help)
+set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "episode.*bench.*keys")
+foreach(cmd episode bench keys)
+  add_test(NAME cli.${cmd}_help COMMAND ${SWARM} ${cmd} --help)
+  set_tests_properties(cli.${cmd}_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: swarm ${cmd}")
+endforeach()
+add_test(NAME cli.bad_scenario_key
+  COMMAND ${SWARM} episode scenarios/default.yaml --set sensor.p_hti=0.5
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.bad_scenario_key PROPERTIES WILL_FAIL FALSE
+  PASS_REGULAR_EXPRESSION "unknown key 'sensor.p_hti'; did you mean 'sensor.p_hit'")
+add_test(NAME cli.episode_runs
+  COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSOURCE=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_out
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_episode.cmake)

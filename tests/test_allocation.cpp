@@ -1,0 +1,45 @@
+// Env::step must not allocate once the first reset is done.
+#include <catch2/catch.hpp>
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "core/rng.hpp"
+#include "sim/env.hpp"
+
+namespace {
+std::atomic<bool> counting{false};
+std::atomic<long> allocations{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  if (counting) ++allocations;
+  if (void* p = std::malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+TEST_CASE("Env::step allocates nothing after the first reset", "[env][allocation]") {
+  for (const char* downlink : {"gated", "ideal"}) {
+    auto s = swarm::core::parse_scenario("zones: {count: 6, radius: 6}\n", "alloc.yaml", {std::string("comms.downlink=") + downlink});
+    swarm::sim::Env env(s);
+    swarm::core::Rng rng(1);
+    std::vector<int> actions(3);
+    long steps = 0;
+    for (std::uint64_t seed = 0; seed < 5; ++seed) {
+      env.reset(seed);
+      while (!env.done()) {
+        for (auto& a : actions) a = static_cast<int>(rng.below(5));
+        counting = true;
+        env.step(actions);
+        counting = false;
+        ++steps;
+      }
+    }
+    INFO("downlink " << downlink);
+    REQUIRE(steps > 1000);
+    REQUIRE(env.metrics().records_synced >= 0);
+    REQUIRE(allocations == 0);
+  }
+}

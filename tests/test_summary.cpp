@@ -1,0 +1,47 @@
+#include <catch2/catch.hpp>
+
+#include "cli/args.hpp"
+#include "cli/summary.hpp"
+
+TEST_CASE("Summary statistics use the sample standard deviation", "[cli]") {
+  const auto s = swarm::cli::summarise({1.0, 2.0, 3.0, 6.0});
+  CHECK(s.mean == 3.0);
+  CHECK(s.std == Approx(std::sqrt(14.0 / 3.0)));
+  CHECK(s.min == 1.0);
+  CHECK(s.max == 6.0);
+  CHECK(swarm::cli::summarise({4.0}).std == 0.0);
+}
+
+TEST_CASE("Episode JSON lines carry the required fields", "[cli]") {
+  swarm::policies::EpisodeResult r;
+  r.seed = 12;
+  r.digest = 0xabcdef;
+  r.metrics.episode_return = -2.5;
+  r.metrics.success = true;
+  r.metrics.verified = 12;
+  r.metrics.length = 140;
+  r.metrics.false_claims = 3;
+  const std::string line = swarm::cli::episode_json(r);
+  CHECK_THAT(line, Catch::Contains("\"seed\":12,\"return\":-2.5,\"success\":true,\"verified\":12,\"length\":140,"
+                                   "\"false_claims\":3"));
+  CHECK_THAT(line, Catch::Contains("\"digest\":\"0000000000abcdef\""));
+}
+
+TEST_CASE("Command-line options are checked", "[cli][errors]") {
+  using swarm::cli::UsageError;
+  CHECK(swarm::cli::to_unsigned("--episodes", "12", 1, 100) == 12);
+  CHECK_THROWS_WITH(swarm::cli::to_unsigned("--episodes", "0", 1, 100), Catch::Contains("expected an integer in [1, 100]"));
+  CHECK_THROWS_AS(swarm::cli::to_unsigned("--episodes", "-3", 1, 100), UsageError);
+  CHECK(swarm::cli::to_int_list("--render-steps", "10,100,200", 0, 300) == std::vector<int>{10, 100, 200});
+  CHECK_THROWS_WITH(swarm::cli::to_int_list("--render-steps", "10,x", 0, 300), Catch::Contains("'x'"));
+  std::string value;
+  bool flag = false;
+  swarm::cli::ArgParser parser("t", "test");
+  parser.option("--a", "A", "a", &value);
+  parser.flag("--quiet", "q", &flag);
+  CHECK_THROWS_WITH(parser.parse({"--b"}), Catch::Contains("unknown option '--b'"));
+  CHECK_THROWS_WITH(parser.parse({"--a"}), Catch::Contains("needs a value"));
+  CHECK(parser.parse({"--a=5", "--quiet"}));
+  CHECK(value == "5");
+  CHECK(flag);
+}

@@ -58,6 +58,17 @@ class Rng {
 
   bool bernoulli(double p) noexcept { return uniform() < p; }
 
+  // The same draw as bernoulli(p) against a threshold from bernoulli_threshold(p):
+  // u·2^-53 < p exactly when the 53-bit integer u is below ceil(p·2^53).
+  static std::uint64_t bernoulli_threshold(double p) noexcept {
+    if (!(p > 0.0)) return 0;
+    if (p >= 1.0) return std::uint64_t{1} << 53;
+    const double scaled = p * 0x1.0p53;  // exact: a power-of-two scaling
+    const auto floor = static_cast<std::uint64_t>(scaled);
+    return static_cast<double>(floor) == scaled ? floor : floor + 1;
+  }
+  bool bernoulli_below(std::uint64_t threshold) noexcept { return (next() >> 11) < threshold; }
+
   // Uniform integer in [0, n), n > 0, without modulo bias (Lemire's method).
   std::uint64_t below(std::uint64_t n) noexcept {
     Uint128 product = static_cast<Uint128>(next()) * n;

@@ -17,15 +17,6 @@ void BeliefMap::reset() {
   scale_ = inverse_scale_ = 1.0;
 }
 
-bool BeliefMap::fuse(int cell, const Mass& evidence, GainLedger* ledger) noexcept {
-  const Mass before = at(cell);
-  const Combination combined = combine(before, evidence);
-  if (combined.total_conflict) return false;
-  set(cell, combined.mass);
-  if (ledger) ledger->record(before, combined.mass);
-  return true;
-}
-
 void BeliefMap::decay(double w) noexcept {
   scale_ *= w;
   if (scale_ < kSmallestScale) fold_scale();

@@ -34,7 +34,14 @@ class BeliefMap {
   // Dempster-combines evidence into a cell; returns false on total conflict
   // (the cell is left unchanged). A ledger, when given, records the change for
   // the entropy gain.
-  bool fuse(int cell, const Mass& evidence, GainLedger* ledger = nullptr) noexcept;
+  bool fuse(int cell, const Mass& evidence, GainLedger* ledger = nullptr) noexcept {
+    const Mass before = at(cell);
+    const Combination combined = combine(before, evidence);
+    if (combined.total_conflict) return false;
+    set(cell, combined.mass);
+    if (ledger) ledger->record(before, combined.mass);
+    return true;
+  }
 
   // Discounts every cell by w (MODEL.md §3, global decay).
   void decay(double w) noexcept;

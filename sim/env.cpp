@@ -151,7 +151,7 @@ void Env::sense() {
   }
 }
 
-void Env::fuse_into_global(int cell, const gs::Mass& evidence) {
+inline void Env::fuse_into_global(int cell, const gs::Mass& evidence) {
   if (!global_.fuse(cell, evidence, &gain_ledger_)) ++metrics_.conflicts;
 }
 

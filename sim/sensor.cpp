@@ -5,8 +5,8 @@ namespace swarm::sim {
 Sensor::Sensor(const core::SensorConfig& config) : coverage_(core::manhattan_ball(config.radius)) {
   for (int d = 0; d <= config.radius; ++d) {
     const double p_h = config.hit_rate(d), p_f = config.false_rate(d);
-    hit_rate_.push_back(p_h);
-    false_rate_.push_back(p_f);
+    hit_threshold_.push_back(core::Rng::bernoulli_threshold(p_h));
+    false_threshold_.push_back(core::Rng::bernoulli_threshold(p_f));
     // z = 1 supports T by the likelihood ratio; z = 0 supports N (MODEL.md §2).
     on_hit_.push_back({1.0 - p_f / p_h, 0.0, p_f / p_h});
     const double miss_ratio = (1.0 - p_h) / (1.0 - p_f);

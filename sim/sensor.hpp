@@ -1,5 +1,6 @@
 #pragma once
 // The range-dependent binary sensor and its likelihood-based evidence (MODEL.md §2).
+#include <cstdint>
 #include <vector>
 
 #include "core/grid.hpp"
@@ -19,7 +20,7 @@ class Sensor {
   // Draws a reading z for a cell at `distance`; `target` is whether the cell
   // holds an active target.
   bool read(core::Rng& rng, int distance, bool target) const {
-    return rng.bernoulli(target ? hit_rate_[distance] : false_rate_[distance]);
+    return rng.bernoulli_below(target ? hit_threshold_[distance] : false_threshold_[distance]);
   }
 
   // The consonant mass of reading z at `distance`.
@@ -29,7 +30,7 @@ class Sensor {
 
  private:
   std::vector<core::BallOffset> coverage_;
-  std::vector<double> hit_rate_, false_rate_;
+  std::vector<std::uint64_t> hit_threshold_, false_threshold_;  // see Rng::bernoulli_threshold
   std::vector<gs::Mass> on_hit_, on_miss_;
 };
 

@@ -5,6 +5,7 @@ include(Catch)
 # entry so that ctest --parallel spreads them over the cores.
 add_executable(swarm_tests
   test_main.cpp
+  test_rng.cpp
   test_mass.cpp
   test_belief_map.cpp
   test_sensor.cpp

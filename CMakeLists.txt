@@ -9,6 +9,9 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+# Every executable lands in build/bin, so the launcher finds its processes beside it.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+
 option(SWARM_WERROR "Treat warnings in our own code as errors" ON)
 option(SWARM_BUILD_TESTS "Build the Catch2 test suite" ON)
 

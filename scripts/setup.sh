@@ -26,4 +26,4 @@ fi
 BUILD_DIR="${SWARM_BUILD_DIR:-build}"
 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release
 cmake --build "$BUILD_DIR" --parallel "$(nproc)"
-echo "setup: built $BUILD_DIR/cli/swarm"
+echo "setup: built $BUILD_DIR/bin/swarm"

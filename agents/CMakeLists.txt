@@ -1,5 +1,6 @@
 # On-board state of a UAV: evidence buffer, observation.
 add_library(swarm_agents STATIC
+  agent.cpp
   evidence_buffer.cpp
   observation.cpp)
 target_include_directories(swarm_agents PUBLIC ${PROJECT_SOURCE_DIR})

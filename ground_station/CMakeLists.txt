@@ -1,6 +1,7 @@
 # The ground station's fusion logic: DS algebra, the belief map, claims, decay.
 add_library(swarm_ground_station STATIC
   belief_map.cpp
+  ground_station.cpp
   entropy.cpp)
 target_include_directories(swarm_ground_station PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_ground_station PUBLIC swarm_core Eigen3::Eigen PRIVATE swarm_warnings)

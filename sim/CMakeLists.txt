@@ -1,6 +1,7 @@
 # Ground truth, sensing, the link rule and the in-process environment.
 add_library(swarm_sim STATIC
   env.cpp
+  simulator.cpp
   sensor.cpp
   world.cpp)
 target_include_directories(swarm_sim PUBLIC ${PROJECT_SOURCE_DIR})

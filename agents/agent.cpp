@@ -1,0 +1,53 @@
+#include "agents/agent.hpp"
+
+#include <algorithm>
+
+#include "core/grid.hpp"
+
+namespace swarm::agents {
+
+Agent::Agent(const core::Scenario& scenario, bool with_observation)
+    : gated_(scenario.downlink == core::Downlink::kGated),
+      aoi_max_(scenario.aoi_max),
+      has_belief_planes_(with_observation && scenario.features.belief_obs) {
+  const int cells = scenario.grid_size * scenario.grid_size;
+  // A UAV can buffer at most one coverage zone per step of the horizon.
+  const std::size_t coverage = core::manhattan_ball(scenario.sensor.radius).size();
+  const std::size_t peak = std::min<std::size_t>(coverage * scenario.horizon, std::size_t{1} << 20);
+  state_.buffer.configure(static_cast<std::size_t>(scenario.buffer_limit), peak);
+  if (gated_) state_.local = gs::BeliefMap(cells);
+  if (with_observation) observation_.configure(ObservationLayout::make(scenario.grid_size, scenario.features));
+}
+
+void Agent::reset(int start_cell, const std::vector<std::uint8_t>& blocked) {
+  state_.freshness = 0;
+  state_.buffer.clear();
+  state_.belief_is_global = true;
+  linked_ = !blocked[start_cell];
+  buffered_ = dropped_ = 0;
+  if (!observation_.data().empty()) observation_.set_blockage(blocked);
+}
+
+void Agent::update_link(bool linked, const gs::BeliefMap& last_received) {
+  linked_ = linked;
+  state_.update_link(linked);
+  if (gated_ && !linked && state_.belief_is_global) {
+    state_.local.copy_from(last_received);
+    state_.belief_is_global = false;
+  }
+}
+
+void Agent::keep(const gs::EvidenceRecord* readings, std::size_t count) {
+  for (std::size_t i = 0; i < count; ++i) {
+    dropped_ += state_.buffer.push(readings[i]) ? 1 : 0;
+    if (gated_) state_.local.fuse(readings[i].cell, readings[i].evidence);
+  }
+  buffered_ += static_cast<long long>(count);
+}
+
+void Agent::end_step(double decay) {
+  if (linked_) state_.belief_is_global = true;
+  else if (!state_.belief_is_global) state_.local.decay(decay);
+}
+
+}  // namespace swarm::agents

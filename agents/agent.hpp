@@ -1,0 +1,70 @@
+#pragma once
+// One UAV's on-board logic (MODEL.md §4, §6): its freshness index, the buffer
+// of evidence recorded without a link, its own belief copy in gated mode, and
+// its observation. The in-process Env and the swarm-agent process both drive
+// this class.
+#include <cstring>
+#include <vector>
+
+#include "agents/observation.hpp"
+#include "agents/onboard.hpp"
+#include "core/scenario.hpp"
+
+namespace swarm::agents {
+
+class Agent {
+ public:
+  Agent(const core::Scenario& scenario, bool with_observation);
+
+  // A new episode: no link history, empty buffer, the UAV at `start_cell`.
+  void reset(int start_cell, const std::vector<std::uint8_t>& blocked);
+
+  // §5.2 on board. `last_received` is the global map as the UAV last received
+  // it: on entering a blocked zone (gated downlink) the UAV keeps a copy.
+  void update_link(bool linked, const gs::BeliefMap& last_received);
+
+  // §5.4 without a link: keep this step's readings in the buffer and, with a
+  // gated downlink, fuse them into the own copy.
+  void keep(const gs::EvidenceRecord* readings, std::size_t count);
+
+  // The records waiting for the uplink, oldest first; cleared once delivered.
+  const EvidenceBuffer& pending() const { return state_.buffer; }
+  void delivered() { state_.buffer.clear(); }
+
+  // §5.6: while blocked the own copy decays like the global map.
+  void end_step(double decay);
+
+  // §5.9. `global_planes()` returns the global map as planes (m_T, m_N, m_U);
+  // it is called only when this UAV holds the global map.
+  template <class GlobalPlanes>
+  void observe(int cell, GlobalPlanes&& global_planes) {
+    observation_.set_position(cell);
+    observation_.set_freshness(static_cast<float>(state_.staleness(aoi_max_)));
+    if (!has_belief_planes_) return;
+    const std::size_t plane = observation_.view().layout->plane();
+    float* planes = observation_.belief_planes();
+    if (state_.belief_is_global) std::memcpy(planes, global_planes(), 3 * plane * sizeof(float));
+    else state_.local.write_planes(planes, planes + plane, planes + 2 * plane);
+  }
+
+  const OnboardState& state() const { return state_; }
+  bool linked() const { return linked_; }
+  const gs::BeliefMap& held(const gs::BeliefMap& global) const {
+    return state_.belief_is_global ? global : state_.local;
+  }
+  const Observation& observation() const { return observation_; }
+  long long records_buffered() const { return buffered_; }
+  long long records_dropped() const { return dropped_; }
+
+ private:
+  bool gated_;
+  double aoi_max_;
+  bool has_belief_planes_;
+  OnboardState state_;
+  Observation observation_;
+  bool linked_ = true;
+  long long buffered_ = 0;
+  long long dropped_ = 0;
+};
+
+}  // namespace swarm::agents

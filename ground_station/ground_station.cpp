@@ -1,0 +1,21 @@
+#include "ground_station/ground_station.hpp"
+
+namespace swarm::gs {
+
+GroundStation::GroundStation(const core::Scenario& scenario)
+    : grid_(scenario.grid_size),
+      radius_(scenario.sensor.radius),
+      sync_{scenario.aoi_rate, scenario.features.aoi_weighting},
+      claim_{scenario.verify_belief, scenario.verify_undetermined},
+      decay_(scenario.belief_decay),
+      map_(grid_.cells()),
+      judged_in_(grid_.cells(), 0) {}
+
+void GroundStation::reset() {
+  map_.reset();
+  ledger_.clear();
+  conflicts_ = 0;
+  synced_ = 0;
+}
+
+}  // namespace swarm::gs

@@ -1,0 +1,82 @@
+#pragma once
+// The ground station's logic (MODEL.md §3–5): the only global belief map, the
+// fusion of delivered evidence with its freshness weight, claims and decay.
+// The in-process Env and the swarm-gs process both drive this class, so the
+// two compute the same map bit for bit.
+#include <algorithm>
+#include <cstdint>
+#include <cstdlib>
+#include <vector>
+
+#include "core/grid.hpp"
+#include "core/scenario.hpp"
+#include "ground_station/belief_map.hpp"
+#include "ground_station/entropy.hpp"
+#include "ground_station/evidence.hpp"
+
+namespace swarm::gs {
+
+class GroundStation {
+ public:
+  explicit GroundStation(const core::Scenario& scenario);
+
+  void reset();  // all-ignorant map, counters to zero
+
+  // §5.4. Starts the step's evidence gain.
+  void begin_step() noexcept { ledger_.clear(); }
+  // Fuses one delivered record at step `now`: a record observed earlier was
+  // buffered on board and is discounted by ψ(now − t_obs) first.
+  void deliver(const EvidenceRecord& record, int now) noexcept {
+    const bool buffered = record.t_obs < now;
+    synced_ += buffered ? 1 : 0;
+    if (!map_.fuse(record.cell, buffered ? sync_.weighted(record, now) : record.evidence, &ledger_)) ++conflicts_;
+  }
+  // G_t: Σ E(before) − E(after) over the step's fusions.
+  double evidence_gain() noexcept { return ledger_.gain(); }
+
+  // §5.5. Judges each cell of the coverage zones around the linked UAVs'
+  // positions once; for every cell that qualifies calls judge(cell) and resets
+  // it to (0, 1, 0). Cells are visited UAV by UAV, each zone in ascending flat
+  // order, so the order of judgements is the same wherever this runs.
+  template <class Judge>
+  void claim(const core::Cell* linked_positions, std::size_t count, Judge&& judge) {
+    ++judging_round_;
+    const int size = grid_.size();
+    for (std::size_t k = 0; k < count; ++k) {
+      const core::Cell centre = linked_positions[k];
+      const int y_first = std::max(0, centre.y - radius_), y_last = std::min(size - 1, centre.y + radius_);
+      for (int y = y_first; y <= y_last; ++y) {
+        const int reach = radius_ - std::abs(y - centre.y);
+        const int x_first = std::max(0, centre.x - reach), x_last = std::min(size - 1, centre.x + reach);
+        for (int cell = y * size + x_first; cell <= y * size + x_last; ++cell) {
+          if (judged_in_[cell] == judging_round_) continue;
+          judged_in_[cell] = judging_round_;
+          if (!claim_.qualifies(map_.at(cell))) continue;
+          judge(cell);
+          map_.set(cell, kCleared);
+        }
+      }
+    }
+  }
+
+  void decay() noexcept { map_.decay(decay_); }  // §5.6
+
+  const BeliefMap& map() const { return map_; }
+  long long conflicts() const { return conflicts_; }
+  long long synced() const { return synced_; }
+
+ private:
+  core::Grid grid_;
+  int radius_;  // of the coverage zone
+  SyncRule sync_;
+  ClaimRule claim_;
+  double decay_;
+  BeliefMap map_;
+  GainLedger ledger_;
+  std::vector<std::uint64_t> judged_in_;  // per cell: the judging round that last saw it
+  std::uint64_t judging_round_ = 0;
+  long long conflicts_ = 0;
+  long long synced_ = 0;
+};
+
+}  // namespace swarm::gs

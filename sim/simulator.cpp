@@ -1,0 +1,145 @@
+#include "sim/simulator.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace swarm::sim {
+
+double team_reward(const core::Scenario& scenario, int verified, double evidence_gain, double staleness) {
+  const auto& w = scenario.reward;
+  double reward = w.verify * verified - w.step;
+  if (scenario.features.evidence_reward) reward += w.evidence * evidence_gain;
+  if (scenario.features.freshness_penalty) reward -= w.freshness * staleness;
+  return reward;
+}
+
+Simulator::Simulator(const core::Scenario& scenario) : scenario_(scenario), sensor_(scenario.sensor) {
+  core::validate(scenario_);
+  const int uavs = scenario_.uav_count;
+  positions_.resize(uavs);
+  linked_positions_.reserve(uavs);
+  linked_.assign(uavs, 1);
+  freshness_.assign(uavs, 0);
+  sensor_rngs_.resize(uavs);
+  readings_.resize(uavs);
+  for (auto& r : readings_) r.storage.resize(sensor_.coverage().size());
+}
+
+void Simulator::reset(std::uint64_t seed) {
+  generate_world(scenario_, seed, world_);
+  start_episode(seed);
+}
+
+void Simulator::reset(std::uint64_t seed, const World& world) {
+  if (world.grid.size() != scenario_.grid_size || static_cast<int>(world.starts.size()) != scenario_.uav_count)
+    throw std::invalid_argument("the given world does not match the scenario's grid size and UAV count");
+  world_ = world;
+  start_episode(seed);
+}
+
+void Simulator::start_episode(std::uint64_t seed) {
+  t_ = 0;
+  done_ = false;
+  freshness_sum_ = 0;
+  result_ = StepResult{};
+  metrics_ = EpisodeMetrics{};
+  trajectory_ = core::Digest{};
+  trajectory_.add(seed);
+  for (int k = 0; k < uav_count(); ++k) {
+    positions_[k] = world_.starts[k];
+    linked_[k] = world_.has_link(positions_[k]);
+    freshness_[k] = 0;
+    sensor_rngs_[k].reseed(core::derive_seed(seed, core::Stream::kSensor, static_cast<std::uint64_t>(k)));
+    trajectory_.add(world_.grid.flat(positions_[k]));
+  }
+}
+
+void Simulator::check_actions(const std::vector<int>& actions) const {
+  if (done_) throw std::logic_error("step: the episode is over (or was never reset); call reset() first");
+  if (static_cast<int>(actions.size()) != uav_count())
+    throw std::invalid_argument("step: got " + std::to_string(actions.size()) + " actions for " +
+                                std::to_string(uav_count()) + " UAVs");
+  for (int k = 0; k < uav_count(); ++k)
+    if (actions[k] < 0 || actions[k] >= core::kActionCount)
+      throw std::invalid_argument("step: action " + std::to_string(actions[k]) + " of UAV " + std::to_string(k) +
+                                  " is not one of 0 stay, 1 north, 2 south, 3 west, 4 east");
+}
+
+void Simulator::begin_step(const std::vector<int>& actions) {
+  check_actions(actions);
+  result_ = StepResult{};
+  ++t_;
+  linked_positions_.clear();
+  for (int k = 0; k < uav_count(); ++k) {
+    positions_[k] = world_.grid.moved(positions_[k], actions[k]);
+    const bool link = world_.has_link(positions_[k]);
+    linked_[k] = link;
+    if (link) linked_positions_.push_back(positions_[k]);
+    freshness_[k] = link ? 0 : freshness_[k] + 1;
+    result_.staleness += std::min(freshness_[k] / scenario_.aoi_max, 1.0);
+    metrics_.blocked_steps += link ? 0 : 1;
+    metrics_.peak_freshness = std::max(metrics_.peak_freshness, freshness_[k]);
+    freshness_sum_ += freshness_[k];
+  }
+}
+
+const Readings& Simulator::sense(int k) {
+  // Row by row over the coverage zone clipped to the grid: ascending flat
+  // index, as MODEL.md §5.3 orders the draws, with no per-cell bounds test.
+  const int size = world_.grid.size();
+  const int radius = scenario_.sensor.radius;
+  Readings& readings = readings_[k];
+  gs::EvidenceRecord* record = readings.storage.data();
+  core::Rng& rng = sensor_rngs_[k];
+  const core::Cell centre = positions_[k];
+  const int y_first = std::max(0, centre.y - radius), y_last = std::min(size - 1, centre.y + radius);
+  for (int y = y_first; y <= y_last; ++y) {
+    const int dy = std::abs(y - centre.y), reach = radius - dy;
+    const int x_first = std::max(0, centre.x - reach), x_last = std::min(size - 1, centre.x + reach);
+    for (int x = x_first; x <= x_last; ++x) {
+      const int cell = y * size + x;
+      const int distance = dy + std::abs(x - centre.x);
+      const bool reading = sensor_.read(rng, distance, world_.active_target_at(cell) >= 0);
+      // Field by field: building the record whole on the stack and copying
+      // it stalls on store forwarding (measured: half the time of sensing).
+      record->cell = cell;
+      record->t_obs = t_;
+      record->evidence = sensor_.evidence(distance, reading);
+      ++record;
+    }
+  }
+  readings.count = static_cast<std::size_t>(record - readings.storage.data());
+  return readings;
+}
+
+void Simulator::judge(int cell) {
+  const int target = world_.active_target_at(cell);
+  if (target >= 0) {
+    world_.target_active[target] = 0;
+    ++result_.verified;
+    trajectory_.add(target);
+  } else {
+    ++result_.false_claims;
+  }
+}
+
+const StepResult& Simulator::finish_step(double evidence_gain) {
+  result_.evidence_gain = evidence_gain;
+  result_.reward = team_reward(scenario_, result_.verified, evidence_gain, result_.staleness);
+  metrics_.episode_return += result_.reward;
+  metrics_.verified += result_.verified;
+  metrics_.false_claims += result_.false_claims;
+  metrics_.length = t_;
+  metrics_.mean_freshness = static_cast<double>(freshness_sum_) / (static_cast<double>(t_) * uav_count());
+  result_.success = metrics_.verified >= scenario_.mission;
+  result_.done = result_.success || t_ >= scenario_.horizon;
+  metrics_.success = result_.success;
+  done_ = result_.done;
+  trajectory_.add(t_);
+  for (const auto p : positions_) trajectory_.add(world_.grid.flat(p));
+  trajectory_.add(result_.reward);
+  return result_;
+}
+
+}  // namespace swarm::sim

@@ -1,0 +1,112 @@
+#pragma once
+// The simulator's logic (MODEL.md §1, §2, §5): ground truth, the clock, UAV
+// kinematics, the link rule, sensor draws, the judging of claims, the reward.
+// The in-process Env and the swarm-sim process both drive this class.
+#include <cstdint>
+#include <vector>
+
+#include "core/digest.hpp"
+#include "core/rng.hpp"
+#include "core/scenario.hpp"
+#include "ground_station/evidence.hpp"
+#include "sim/sensor.hpp"
+#include "sim/world.hpp"
+
+namespace swarm::sim {
+
+// What one step produced. The reward is w_v·verified + w_g·evidence_gain
+// − w_f·staleness − c_s, with the terms the features switch off left out.
+struct StepResult {
+  double reward = 0.0;
+  int verified = 0;            // n_t
+  double evidence_gain = 0.0;  // G_t
+  double staleness = 0.0;      // Σ_k min(Δ_k/Δmax, 1)
+  int false_claims = 0;
+  bool done = false;
+  bool success = false;
+};
+
+double team_reward(const core::Scenario& scenario, int verified, double evidence_gain, double staleness);
+
+// Episode metrics of MODEL.md §5.
+struct EpisodeMetrics {
+  double episode_return = 0.0;
+  bool success = false;
+  int verified = 0;
+  int length = 0;
+  int false_claims = 0;
+  long long blocked_steps = 0;  // UAV-steps spent on blocked cells
+  int peak_freshness = 0;       // peak Δ over UAVs and steps
+  double mean_freshness = 0.0;  // mean Δ over UAVs and steps
+  long long records_buffered = 0;
+  long long records_synced = 0;
+  long long records_dropped = 0;
+  long long conflicts = 0;  // total-conflict events on the global map
+};
+
+// One UAV's readings of a step, in storage sized once for a whole coverage
+// zone so that sensing writes through a plain pointer.
+struct Readings {
+  std::vector<gs::EvidenceRecord> storage;
+  std::size_t count = 0;
+  const gs::EvidenceRecord* begin() const { return storage.data(); }
+  const gs::EvidenceRecord* end() const { return storage.data() + count; }
+  std::size_t size() const { return count; }
+};
+
+class Simulator {
+ public:
+  explicit Simulator(const core::Scenario& scenario);
+
+  void reset(std::uint64_t seed);                      // draws the world from the seed
+  void reset(std::uint64_t seed, const World& world);  // a given world; the seed seeds the sensors
+
+  // §5.1–2: t ← t + 1, moves, links. Throws std::invalid_argument on a bad
+  // action, std::logic_error when the episode is over.
+  void begin_step(const std::vector<int>& actions);
+  // §5.3: UAV k's readings of this step, ascending flat index.
+  const Readings& sense(int uav);
+  // §5.5: the ground station claimed `cell`: verifies its active target, or
+  // counts a false claim.
+  void judge(int cell);
+  // §5.7–8: reward, done, metrics.
+  const StepResult& finish_step(double evidence_gain);
+
+  const core::Scenario& scenario() const { return scenario_; }
+  const World& world() const { return world_; }
+  const Sensor& sensor() const { return sensor_; }
+  int uav_count() const { return scenario_.uav_count; }
+  int time() const { return t_; }
+  bool done() const { return done_; }
+  core::Cell position(int uav) const { return positions_[uav]; }
+  const std::vector<core::Cell>& positions() const { return positions_; }
+  bool linked(int uav) const { return linked_[uav] != 0; }
+  // Positions of the UAVs with a link this step, in UAV order.
+  const std::vector<core::Cell>& linked_positions() const { return linked_positions_; }
+  const StepResult& last_step() const { return result_; }
+  // Metrics the simulator knows; buffer and map counters come from elsewhere.
+  const EpisodeMetrics& metrics() const { return metrics_; }
+  const core::Digest& trajectory() const { return trajectory_; }
+
+ private:
+  void check_actions(const std::vector<int>& actions) const;
+  void start_episode(std::uint64_t seed);
+
+  core::Scenario scenario_;
+  Sensor sensor_;
+  World world_;
+  std::vector<core::Cell> positions_;
+  std::vector<core::Cell> linked_positions_;
+  std::vector<std::uint8_t> linked_;
+  std::vector<int> freshness_;  // Δ_k, for the reward and the metrics
+  std::vector<core::Rng> sensor_rngs_;
+  std::vector<Readings> readings_;
+  int t_ = 0;
+  bool done_ = true;
+  long long freshness_sum_ = 0;
+  StepResult result_;
+  EpisodeMetrics metrics_;
+  core::Digest trajectory_;
+};
+
+}  // namespace swarm::sim

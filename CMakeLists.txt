@@ -25,11 +25,12 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 # (scalar or vectorised, in-process or over DDS) computes them.
 add_library(swarm_warnings INTERFACE)
 target_compile_options(swarm_warnings INTERFACE
-  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
   -ffp-contract=off
-  $<$<BOOL:${SWARM_WERROR}>:-Werror>)
+  $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion>
+  $<$<AND:$<COMPILE_LANGUAGE:CXX>,$<BOOL:${SWARM_WERROR}>>:-Werror>)
 
 add_subdirectory(core)
+add_subdirectory(idl)
 add_subdirectory(ground_station)
 add_subdirectory(agents)
 add_subdirectory(sim)

@@ -3,11 +3,15 @@ add_library(swarm_cli STATIC
   args.cpp
   bench_command.cpp
   episode_command.cpp
+  launcher.cpp
   progress.cpp
   render.cpp
+  run_command.cpp
   summary.cpp)
 target_include_directories(swarm_cli PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(swarm_cli PUBLIC swarm_policies PRIVATE swarm_warnings PkgConfig::CAIRO)
+target_link_libraries(swarm_cli PUBLIC swarm_policies swarm_idl PRIVATE swarm_warnings PkgConfig::CAIRO)
 
 add_executable(swarm main.cpp)
 target_link_libraries(swarm PRIVATE swarm_cli swarm_warnings)
+# swarm run starts these from beside itself.
+add_dependencies(swarm swarm-sim swarm-gs swarm-agent)

@@ -8,5 +8,6 @@ namespace swarm::cli {
 int episode_command(const std::vector<std::string>& args);
 int bench_command(const std::vector<std::string>& args);
 int keys_command(const std::vector<std::string>& args);
+int run_command(const std::vector<std::string>& args);
 
 }  // namespace swarm::cli

@@ -20,6 +20,12 @@ class Digest {
     add(bits);
   }
   std::uint64_t value() const noexcept { return state_; }
+  // Continues a digest whose value() was passed on, e.g. between processes.
+  static Digest resume(std::uint64_t value) noexcept {
+    Digest digest;
+    digest.state_ = value;
+    return digest;
+  }
 
  private:
   std::uint64_t state_ = 0x6A09E667F3BCC908ULL;

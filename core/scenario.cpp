@@ -197,6 +197,8 @@ const std::vector<FieldSpec>& schema() {
       bool_field("features.freshness_penalty", [](Scenario& s) -> bool& { return s.features.freshness_penalty; }),
       bool_field("features.belief_obs", [](Scenario& s) -> bool& { return s.features.belief_obs; }),
       bool_field("features.evidence_reward", [](Scenario& s) -> bool& { return s.features.evidence_reward; }),
+      integer_field("dds.domain", [](Scenario& s) -> int& { return s.dds_domain; }, 0, 232),
+      real_field("dds.tick_hz", [](Scenario& s) -> double& { return s.dds_tick_hz; }, 0, 100000, true),
   };
   return fields;
 }

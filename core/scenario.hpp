@@ -69,6 +69,8 @@ struct Scenario {
   int buffer_limit = 0;  // 0: unlimited
   RewardConfig reward;
   Features features;
+  int dds_domain = 0;      // DDS domain id of the emulation (swarm run)
+  double dds_tick_hz = 50; // simulator clock in real-time mode
 };
 
 class ScenarioError : public std::runtime_error {

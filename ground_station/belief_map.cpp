@@ -36,6 +36,15 @@ void BeliefMap::copy_from(const BeliefMap& other) {
   inverse_scale_ = other.inverse_scale_;
 }
 
+bool BeliefMap::assign_stored(double scale, double inverse_scale, const double* t, const double* n, int cells) {
+  if (cells != this->cells()) return false;
+  scale_ = scale;
+  inverse_scale_ = inverse_scale;
+  t_ = Eigen::Map<const Eigen::ArrayXd>(t, cells);
+  n_ = Eigen::Map<const Eigen::ArrayXd>(n, cells);
+  return true;
+}
+
 void BeliefMap::write_planes(float* t, float* n, float* u) const noexcept {
   const Eigen::Index count = t_.size();
   Eigen::Map<Eigen::ArrayXf> t_plane(t, count), n_plane(n, count), u_plane(u, count);

@@ -51,6 +51,19 @@ class BeliefMap {
   // Writes the m_T, m_N and m_U planes (cells() floats each).
   void write_planes(float* t, float* n, float* u) const noexcept;
 
+  // The stored form, for copying a map bit for bit between processes: each
+  // cell's (m_T, m_N) divided by the common scale.
+  double scale() const noexcept { return scale_; }
+  double inverse_scale() const noexcept { return inverse_scale_; }
+  double stored_t(int cell) const noexcept { return t_[cell]; }
+  double stored_n(int cell) const noexcept { return n_[cell]; }
+  void set_stored(int cell, double t, double n) noexcept {
+    t_[cell] = t;
+    n_[cell] = n;
+  }
+  // Replaces the whole map; false when `cells` does not match.
+  bool assign_stored(double scale, double inverse_scale, const double* t, const double* n, int cells);
+
   double entropy(int cell) const noexcept { return deng_entropy(at(cell)); }
   std::uint64_t digest() const noexcept;  // of the true masses, bit-exact
 

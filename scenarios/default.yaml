@@ -33,3 +33,6 @@ reward:
   freshness: 1.0
   step: 1.0
 features: aoi_ds
+dds:
+  domain: 0
+  tick_hz: 50

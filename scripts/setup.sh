@@ -10,6 +10,7 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libyaml-cpp-dev catch2
   libcairo2-dev fonts-dejavu-core
+  cyclonedds-dev cyclonedds-tools iproute2
 )
 
 missing=()

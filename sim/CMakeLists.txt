@@ -6,3 +6,7 @@ add_library(swarm_sim STATIC
   world.cpp)
 target_include_directories(swarm_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_sim PUBLIC swarm_agents swarm_ground_station swarm_core PRIVATE swarm_warnings)
+
+# The simulator process: the logic above adapted to topics.
+add_executable(swarm-sim sim_main.cpp)
+target_link_libraries(swarm-sim PRIVATE swarm_sim swarm_idl swarm_warnings)

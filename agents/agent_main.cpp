@@ -1,0 +1,311 @@
+// swarm-agent: the on-board process of one or more UAVs. Keeps each UAV's
+// buffer until the ground station acknowledges it, its freshness index, its
+// own copy of the belief, builds its observation and runs its policy.
+//
+//   swarm-agent --uav K|A-B [--policy random|greedy] [--domain D]
+#include <unistd.h>
+
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "agents/agent.hpp"
+#include "core/rng.hpp"
+#include "idl/process.hpp"
+#include "policies/policy.hpp"
+
+namespace {
+
+using namespace swarm;
+using std::chrono::milliseconds;
+
+// One hosted UAV: its logic, its replica of the global map as last received,
+// and its ends of the partitioned topics.
+struct Uav {
+  int id;
+  agents::Agent agent;
+  gs::BeliefMap replica;
+  std::unique_ptr<policies::Policy> policy;
+  std::vector<float> planes;
+  dds::Writer<swarm_Uplink> uplink;
+  dds::Reader<swarm_SensorFrame> frames;
+  dds::Reader<swarm_Ack> acks;
+  dds::Reader<swarm_BeliefDelta> deltas;
+  dds::Reader<swarm_BeliefSnapshot> snapshots;
+  // Step state.
+  int cell = 0;
+  int waiting_for = 0;  // the step whose downlink is awaited, 0 when acting
+  bool linked = true, linked_before = true;
+  bool have_delta = false, have_snapshot = false, have_ack = false;
+  std::uint64_t next_seq = 1;     // seq of the next record recorded
+  std::uint64_t buffer_front = 1; // seq of the oldest record in the buffer
+  std::uint64_t last_sent = 0;
+  bool done = false;
+};
+
+class AgentProcess {
+ public:
+  AgentProcess(dds::Node& node, const dds::PublishedScenario& published, int first, int count,
+               const std::string& policy)
+      : node_(node), scenario_(published.scenario), episodes_(published.episodes), first_(first), count_(count),
+        waitset_(node.participant()) {
+    const auto& t = node.topics();
+    action_writer_ = node.writer(t.action, "", dds::action_qos());
+    hello_writer_ = node.writer(t.hello, "", dds::durable_qos());
+    report_writer_ = node.writer(t.episode_report, "", dds::durable_qos());
+    start_reader_ = node.reader(t.episode_start, "", dds::durable_qos());
+    step_reader_ = node.reader(t.step_report, "", dds::step_qos());
+    waitset_.attach(start_reader_);
+    waitset_.attach(step_reader_);
+    const int cells = scenario_.grid_size * scenario_.grid_size;
+    for (int k = first; k < first + count; ++k) {
+      const std::string partition = dds::uav_partition(k);
+      uavs_.push_back(std::unique_ptr<Uav>(new Uav{k, agents::Agent(scenario_, true), gs::BeliefMap(cells),
+                                                   policies::make_policy(policy, scenario_),
+                                                   std::vector<float>(3 * cells),
+                                                   node.writer(t.uplink, dds::kAirPartition, dds::step_qos()),
+                                                   node.reader(t.sensor, partition, dds::step_qos()),
+                                                   node.reader(t.ack, partition, dds::step_qos()),
+                                                   node.reader(t.delta, partition, dds::step_qos()),
+                                                   node.reader(t.snapshot, partition, dds::step_qos())}));
+      auto& u = *uavs_.back();
+      waitset_.attach(u.frames);
+      waitset_.attach(u.acks);
+      waitset_.attach(u.deltas);
+      waitset_.attach(u.snapshots);
+    }
+  }
+
+  int run() {
+    dds::wait_for(
+        waitset_, [] {},
+        [&] {
+          for (const auto& u : uavs_)
+            if (u->uplink.matched() < 1) return false;
+          return action_writer_.matched() >= 1;
+        },
+        milliseconds(30000), "swarm-sim to subscribe");
+    hello_writer_.write(swarm_Hello{dds::kAgentRole, first_, count_, static_cast<std::int32_t>(getpid())});
+    while (finished_episodes_ < episodes_) {
+      waitset_.wait(milliseconds(100));
+      pump();
+    }
+    dds_wait_for_acks(report_writer_.get(), DDS_SECS(5));
+    return 0;
+  }
+
+ private:
+  // A copy of an EpisodeStart, kept until the episode before it is finished.
+  struct Start {
+    int episode;
+    std::uint64_t seed;
+    std::vector<std::uint8_t> blocked;
+    std::vector<std::int32_t> start_cells;
+  };
+
+  void pump() {
+    start_reader_.take_each([&](const swarm_EpisodeStart& s) {
+      starts_.push_back({s.episode, s.seed, {s.blocked._buffer, s.blocked._buffer + s.blocked._length},
+                         {s.start_cells._buffer, s.start_cells._buffer + s.start_cells._length}});
+    });
+    step_reader_.take_each([&](const swarm_StepReport& r) {
+      if (r.episode >= episode_) reports_[{r.episode, r.t}] = r;
+    });
+    if (episode_ >= 0) {
+      for (auto& u : uavs_) pump(*u);
+      if (!reported_ && all_done()) publish_report();
+    }
+    // The next episode starts only once this one is finished on board.
+    while ((episode_ < 0 || reported_) && !starts_.empty()) {
+      const Start next = starts_.front();
+      starts_.erase(starts_.begin());
+      if (next.episode > episode_) start_episode(next);
+    }
+  }
+
+  void start_episode(const Start& s) {
+    episode_ = s.episode;
+    reported_ = false;
+    for (auto it = reports_.begin(); it != reports_.end();) it = it->first.first < episode_ ? reports_.erase(it) : ++it;
+    for (auto& u : uavs_) {
+      const std::vector<std::uint8_t>& blocked = s.blocked;
+      u->cell = s.start_cells.at(static_cast<std::size_t>(u->id));
+      u->agent.reset(u->cell, blocked);
+      u->replica.reset();
+      u->policy->reset(core::derive_seed(s.seed, core::Stream::kPolicy, static_cast<std::uint64_t>(u->id)));
+      u->next_seq = u->buffer_front = 1;
+      u->last_sent = 0;
+      u->linked = u->linked_before = true;
+      u->done = false;
+      act(*u, 1);
+    }
+  }
+
+  void pump(Uav& u) {
+    u.frames.take_each([&](const swarm_SensorFrame& f) { on_frame(u, f); });
+    u.acks.take_each([&](const swarm_Ack& a) {
+      if (a.t == u.waiting_for && a.upto >= u.last_sent) {
+        u.agent.delivered();
+        u.buffer_front = u.next_seq;
+        u.have_ack = true;
+      }
+    });
+    u.deltas.take_each([&](const swarm_BeliefDelta& d) {
+      if (d.t != u.waiting_for) return;
+      for (std::uint32_t i = 0; i < d.cells._length; ++i)
+        u.replica.set_stored(d.cells._buffer[i].cell, d.cells._buffer[i].t, d.cells._buffer[i].n);
+      u.replica.decay(d.decay);
+      u.have_delta = true;
+    });
+    u.snapshots.take_each([&](const swarm_BeliefSnapshot& s) {
+      if (s.t != u.waiting_for) return;
+      if (!u.replica.assign_stored(s.scale, s.inverse_scale, s.stored_t._buffer, s.stored_n._buffer,
+                                   static_cast<int>(s.stored_t._length)))
+        throw std::runtime_error("a belief snapshot does not fit the scenario's grid");
+      u.have_snapshot = true;
+    });
+    if (u.waiting_for > 0 && downlink_complete(u)) finish_step(u);
+  }
+
+  // §5.2–4 on board: the frame of step t brings the UAV's position, link and readings.
+  void on_frame(Uav& u, const swarm_SensorFrame& f) {
+    u.cell = f.cell;
+    u.linked_before = u.linked;
+    u.linked = f.linked;
+    u.agent.update_link(f.linked, u.replica);
+    fresh_.clear();
+    for (std::uint32_t i = 0; i < f.readings._length; ++i) {
+      const auto& r = f.readings._buffer[i];
+      fresh_.push_back({r.cell, r.t_obs, {r.e.t, r.e.n, r.e.u}});
+    }
+    if (f.linked) {
+      send_uplink(u, f.t);
+    } else {
+      const long long dropped_before = u.agent.records_dropped();
+      u.agent.keep(fresh_.data(), fresh_.size());
+      u.next_seq += fresh_.size();
+      u.buffer_front += static_cast<std::uint64_t>(u.agent.records_dropped() - dropped_before);
+    }
+    u.agent.end_step(scenario_.belief_decay);
+    u.waiting_for = f.t;
+    u.have_delta = u.have_snapshot = u.have_ack = false;
+  }
+
+  // Buffered records first (their seqs run from buffer_front), then this step's.
+  void send_uplink(Uav& u, int t) {
+    records_.clear();
+    std::uint64_t seq = u.buffer_front;
+    u.agent.pending().for_each([&](const gs::EvidenceRecord& r) {
+      records_.push_back({seq++, r.cell, r.t_obs, {r.evidence.t, r.evidence.n, r.evidence.u}});
+    });
+    for (const auto& r : fresh_) records_.push_back({u.next_seq++, r.cell, r.t_obs, {r.evidence.t, r.evidence.n, r.evidence.u}});
+    u.last_sent = u.next_seq - 1;
+    swarm_Uplink msg{};
+    msg.episode = episode_;
+    msg.uav = u.id;
+    msg.t = t;
+    dds::borrow(msg.records, records_);
+    u.uplink.write(msg);
+  }
+
+  bool downlink_complete(const Uav& u) const {
+    if (!reports_.count({episode_, u.waiting_for})) return false;
+    const bool gated = scenario_.downlink == core::Downlink::kGated;
+    if (u.linked && !u.have_ack) return false;
+    if (gated && u.linked && !u.linked_before) return u.have_snapshot;
+    if (gated && !u.linked) return true;
+    return u.have_delta;
+  }
+
+  void finish_step(Uav& u) {
+    const auto& report = reports_.at({episode_, u.waiting_for});
+    const int next = u.waiting_for + 1;
+    u.waiting_for = 0;
+    if (report.done) {
+      u.done = true;
+      return;
+    }
+    act(u, next);
+  }
+
+  // §5.9 and the policy: observe, decide, send the action of step t.
+  void act(Uav& u, int t) {
+    const std::size_t plane = static_cast<std::size_t>(scenario_.grid_size) * scenario_.grid_size;
+    u.agent.observe(u.cell, [&] {
+      u.replica.write_planes(u.planes.data(), u.planes.data() + plane, u.planes.data() + 2 * plane);
+      return u.planes.data();
+    });
+    const int move = u.policy->act(u.agent.observation().view());
+    action_writer_.write(swarm_Action{u.id, t, move});
+  }
+
+  bool all_done() const {
+    for (const auto& u : uavs_)
+      if (!u->done) return false;
+    return true;
+  }
+
+  void publish_report() {
+    swarm_EpisodeReport report{};
+    report.role = dds::kAgentRole;
+    report.episode = episode_;
+    for (const auto& u : uavs_) {
+      report.records_buffered += u->agent.records_buffered();
+      report.records_dropped += u->agent.records_dropped();
+    }
+    report.verified = count_;  // how many UAVs this report covers
+    report_writer_.write(report);
+    reported_ = true;
+    ++finished_episodes_;
+  }
+
+  dds::Node& node_;
+  core::Scenario scenario_;
+  int episodes_;
+  int first_, count_;
+  dds::WaitSet waitset_;
+  std::vector<std::unique_ptr<Uav>> uavs_;
+  std::map<std::pair<int, int>, swarm_StepReport> reports_;  // by (episode, t)
+  std::vector<Start> starts_;
+  std::vector<gs::EvidenceRecord> fresh_;
+  std::vector<swarm_EvidenceMsg> records_;
+  int episode_ = -1;
+  bool reported_ = false;
+  int finished_episodes_ = 0;
+  dds::Writer<swarm_Action> action_writer_;
+  dds::Writer<swarm_Hello> hello_writer_;
+  dds::Writer<swarm_EpisodeReport> report_writer_;
+  dds::Reader<swarm_EpisodeStart> start_reader_;
+  dds::Reader<swarm_StepReport> step_reader_;
+};
+
+// "3" or "0-15".
+std::pair<int, int> parse_range(const std::string& text, int uav_count) {
+  const auto dash = text.find('-');
+  const int first = std::stoi(text.substr(0, dash));
+  const int last = dash == std::string::npos ? first : std::stoi(text.substr(dash + 1));
+  if (first < 0 || last < first || last >= uav_count)
+    throw std::invalid_argument("--uav " + text + ": expected K or A-B with 0 <= A <= B < " + std::to_string(uav_count));
+  return {first, last - first + 1};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return swarm::dds::guarded_main("swarm-agent", [&] {
+    const std::vector<std::string> args(argv + 1, argv + argc);
+    if (!args.empty() && args[0] == "--help") {
+      std::puts("usage: swarm-agent --uav K|A-B [--policy random|greedy] [--domain D]");
+      return 0;
+    }
+    const std::string uav = swarm::dds::option(args, "--uav", "");
+    if (uav.empty()) throw std::invalid_argument("--uav K|A-B is required");
+    swarm::dds::Node node(std::stoi(swarm::dds::option(args, "--domain", "0")));
+    const auto published = swarm::dds::await_scenario(node, std::chrono::milliseconds(30000));
+    const auto [first, count] = parse_range(uav, published.scenario.uav_count);
+    return AgentProcess(node, published, first, count, swarm::dds::option(args, "--policy", "greedy")).run();
+  });
+}

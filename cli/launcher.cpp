@@ -1,0 +1,118 @@
+#include "cli/launcher.hpp"
+
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <stdexcept>
+#include <thread>
+
+extern char** environ;
+
+namespace swarm::cli {
+
+namespace {
+std::string own_directory() {
+  char path[4096];
+  const ssize_t n = readlink("/proc/self/exe", path, sizeof path - 1);
+  if (n <= 0) throw std::runtime_error(std::string("cannot find the swarm executable: ") + std::strerror(errno));
+  path[n] = '\0';
+  std::string full(path);
+  return full.substr(0, full.rfind('/'));
+}
+}  // namespace
+
+Launcher::Launcher(std::vector<std::pair<std::string, std::string>> environment)
+    : environment_(std::move(environment)), directory_(own_directory()) {}
+
+Launcher::~Launcher() { stop_all(); }
+
+void Launcher::start(const std::string& program, const std::vector<std::string>& args, const std::string& label) {
+  const std::string path = directory_ + "/" + program;
+  if (access(path.c_str(), X_OK) != 0)
+    throw std::runtime_error("cannot run " + path + ": " + std::strerror(errno) + " (build the project first)");
+  std::vector<std::string> env_strings;
+  for (char** e = environ; *e; ++e) {
+    bool replaced = false;
+    for (const auto& [key, value] : environment_) replaced = replaced || std::strncmp(*e, (key + "=").c_str(), key.size() + 1) == 0;
+    if (!replaced) env_strings.emplace_back(*e);
+  }
+  for (const auto& [key, value] : environment_) env_strings.push_back(key + "=" + value);
+  std::vector<char*> envp, argv;
+  for (auto& s : env_strings) envp.push_back(s.data());
+  envp.push_back(nullptr);
+  std::vector<std::string> all_args{path};
+  all_args.insert(all_args.end(), args.begin(), args.end());
+  for (auto& a : all_args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, path.c_str(), nullptr, nullptr, argv.data(), envp.data());
+  if (rc != 0) throw std::runtime_error("cannot start " + label + ": " + std::strerror(rc));
+  children_.push_back({label, pid, true, 0, 0});
+}
+
+const Child* Launcher::poll() {
+  const Child* failed = nullptr;
+  for (auto& child : children_) {
+    if (!child.running) continue;
+    int status = 0;
+    if (waitpid(child.pid, &status, WNOHANG) != child.pid) continue;
+    child.running = false;
+    child.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    child.signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
+    if ((child.exit_code != 0 || child.signal != 0) && !failed) failed = &child;
+  }
+  return failed;
+}
+
+bool Launcher::running(const std::string& label_prefix) const {
+  for (const auto& child : children_)
+    if (child.running && child.label.rfind(label_prefix, 0) == 0) return true;
+  return false;
+}
+
+void Launcher::finish(double seconds) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < deadline) {
+    poll();
+    bool any = false;
+    for (const auto& child : children_) any = any || child.running;
+    if (!any) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  stop_all();
+}
+
+void Launcher::stop_all() {
+  bool any = false;
+  for (auto& child : children_)
+    if (child.running) kill(child.pid, SIGTERM), any = true;
+  if (!any) return;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+  while (std::chrono::steady_clock::now() < deadline) {
+    poll();
+    bool left = false;
+    for (const auto& child : children_) left = left || child.running;
+    if (!left) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  for (auto& child : children_)
+    if (child.running) {
+      kill(child.pid, SIGKILL);
+      waitpid(child.pid, nullptr, 0);
+      child.running = false;
+      child.signal = SIGKILL;
+    }
+}
+
+std::string describe_end(const Child& child) {
+  if (child.signal) return child.label + " (pid " + std::to_string(child.pid) + ") was killed by signal " +
+                           std::to_string(child.signal) + " (" + strsignal(child.signal) + ")";
+  return child.label + " (pid " + std::to_string(child.pid) + ") exited with code " + std::to_string(child.exit_code);
+}
+
+}  // namespace swarm::cli

@@ -1,0 +1,41 @@
+#pragma once
+// Starts, watches and stops the emulation's processes for `swarm run`.
+#include <sys/types.h>
+
+#include <string>
+#include <vector>
+
+namespace swarm::cli {
+
+struct Child {
+  std::string label;  // e.g. "swarm-agent --uav 2"
+  pid_t pid = -1;
+  bool running = false;
+  int exit_code = 0;  // valid once not running
+  int signal = 0;     // the signal that ended it, or 0
+};
+
+class Launcher {
+ public:
+  explicit Launcher(std::vector<std::pair<std::string, std::string>> environment);
+  ~Launcher();  // stops whatever is still running
+
+  // Starts `program` (looked up beside the running executable) with `args`.
+  void start(const std::string& program, const std::vector<std::string>& args, const std::string& label);
+  // Reaps children that ended; returns the first that failed, or nullptr.
+  const Child* poll();
+  bool running(const std::string& label_prefix) const;
+  // Waits up to `seconds` for every child to end by itself, then stops the rest.
+  void finish(double seconds);
+  void stop_all();  // SIGTERM, then SIGKILL after a grace period
+  const std::vector<Child>& children() const { return children_; }
+
+ private:
+  std::vector<std::pair<std::string, std::string>> environment_;
+  std::string directory_;
+  std::vector<Child> children_;
+};
+
+std::string describe_end(const Child& child);
+
+}  // namespace swarm::cli

@@ -1,0 +1,185 @@
+// `swarm run`: the multi-process DDS emulation of a scenario, in lockstep.
+#include <signal.h>
+
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <map>
+
+#include "cli/args.hpp"
+#include "cli/commands.hpp"
+#include "cli/launcher.hpp"
+#include "cli/progress.hpp"
+#include "cli/summary.hpp"
+#include "idl/process.hpp"
+#include "policies/policy.hpp"
+#include "sim/env.hpp"
+
+namespace swarm::cli {
+
+namespace {
+
+std::atomic<int> interrupted{0};
+extern "C" void on_signal(int signal) { interrupted = signal; }
+
+struct RunOptions {
+  std::string scenario_path, policy = "greedy", episodes = "1", seed, mode = "lockstep", domain, json,
+              per_agent = "1";
+  std::vector<std::string> overrides;
+  bool quiet = false;
+};
+
+// The reports of one episode, gathered from every process.
+struct Gathered {
+  bool have_sim = false, have_ground = false;
+  int agent_reports = 0;
+  swarm_EpisodeReport sim{}, ground{};
+  long long buffered = 0, dropped = 0;
+};
+
+policies::EpisodeResult combine(const Gathered& g) {
+  policies::EpisodeResult r;
+  r.seed = g.sim.seed;
+  auto& m = r.metrics;
+  m.episode_return = g.sim.episode_return;
+  m.success = g.sim.success;
+  m.verified = g.sim.verified;
+  m.length = g.sim.length;
+  m.false_claims = g.sim.false_claims;
+  m.blocked_steps = g.sim.blocked_steps;
+  m.peak_freshness = g.sim.peak_freshness;
+  m.mean_freshness = g.sim.mean_freshness;
+  m.records_synced = g.ground.records_synced;
+  m.conflicts = g.ground.conflicts;
+  m.records_buffered = g.buffered;
+  m.records_dropped = g.dropped;
+  core::Digest digest = core::Digest::resume(g.sim.digest);
+  digest.add(g.ground.digest);
+  r.digest = digest.value();
+  return r;
+}
+
+}  // namespace
+
+int run_command(const std::vector<std::string>& args) {
+  RunOptions o;
+  ArgParser parser("swarm run <scenario.yaml> [options]",
+                   "Runs the scenario as separate processes over Cyclone DDS: swarm-sim (world, clock, channel\n"
+                   "gate), swarm-gs (global belief) and swarm-agent (one per UAV, or --uavs-per-agent). In lockstep\n"
+                   "mode it prints the same summary and digest as `swarm episode` for the same seeds.");
+  parser.positional("<scenario.yaml>", "the scenario file", &o.scenario_path);
+  parser.option("--policy", "NAME", "policy of every UAV: random or greedy (default greedy)", &o.policy);
+  parser.option("--episodes", "N", "episodes to run (default 1)", &o.episodes);
+  parser.option("--seed", "S", "seed of the first episode (default: the scenario's seed key)", &o.seed);
+  parser.option("--mode", "MODE", "lockstep (default; the only mode so far)", &o.mode);
+  parser.option("--domain", "D", "DDS domain id (default: the scenario's dds.domain)", &o.domain);
+  parser.option("--uavs-per-agent", "N", "UAVs hosted by each agent process (default 1)", &o.per_agent);
+  parser.repeated("--set", "KEY=VALUE", "override a scenario key (repeatable)", &o.overrides);
+  parser.option("--json", "FILE", "write one JSON line per episode to FILE ('-' for stdout)", &o.json);
+  parser.flag("--quiet", "print no progress bar", &o.quiet);
+  if (!parser.parse(args)) return 0;
+  if (o.mode != "lockstep") throw UsageError("--mode " + o.mode + " is not available; allowed: lockstep");
+
+  const core::Scenario scenario = core::load_scenario_file(o.scenario_path, o.overrides);
+  policies::make_policy(o.policy, scenario);  // refuse a bad policy before anything starts
+  const auto episodes = static_cast<int>(to_unsigned("--episodes", o.episodes, 1, 1000000));
+  const std::uint64_t seed = o.seed.empty() ? scenario.seed : to_unsigned("--seed", o.seed, 0, UINT64_MAX);
+  const int domain = o.domain.empty() ? scenario.dds_domain : static_cast<int>(to_unsigned("--domain", o.domain, 0, 232));
+  const int per_agent = static_cast<int>(to_unsigned("--uavs-per-agent", o.per_agent, 1, 4096));
+  const int agent_processes = (scenario.uav_count + per_agent - 1) / per_agent;
+
+  // Loopback only, unless the caller brought a Cyclone configuration of its own.
+  const char* user_config = std::getenv("CYCLONEDDS_URI");
+  const std::string config = user_config && *user_config ? user_config : dds::loopback_config(agent_processes + 8);
+  setenv("CYCLONEDDS_URI", config.c_str(), 1);
+
+  std::ofstream json_file;
+  std::ostream* json = nullptr;
+  if (o.json == "-") json = &std::cout;
+  else if (!o.json.empty()) {
+    json_file.open(o.json);
+    if (!json_file) throw std::runtime_error("cannot write '" + o.json + "': " + std::strerror(errno));
+    json = &json_file;
+  }
+
+  dds::Node node(domain);
+  auto reports = node.reader(node.topics().episode_report, "", dds::durable_qos());
+  auto steps = node.reader(node.topics().step_report, "", dds::step_qos());
+  dds::WaitSet waitset(node.participant());
+  waitset.attach(reports);
+  waitset.attach(steps);
+
+  signal(SIGINT, on_signal);
+  signal(SIGTERM, on_signal);
+  Launcher launcher({{"CYCLONEDDS_URI", config}});
+  const std::string d = std::to_string(domain);
+  launcher.start("swarm-gs", {"--domain", d}, "swarm-gs");
+  for (int first = 0; first < scenario.uav_count; first += per_agent) {
+    const int last = std::min(scenario.uav_count, first + per_agent) - 1;
+    const std::string range = first == last ? std::to_string(first) : std::to_string(first) + "-" + std::to_string(last);
+    launcher.start("swarm-agent", {"--uav", range, "--policy", o.policy, "--domain", d}, "swarm-agent --uav " + range);
+  }
+  std::vector<std::string> sim_args{o.scenario_path, "--seed", std::to_string(seed), "--episodes",
+                                    std::to_string(episodes), "--domain", d};
+  for (const auto& s : o.overrides) sim_args.insert(sim_args.end(), {"--set", s});
+  launcher.start("swarm-sim", sim_args, "swarm-sim");
+
+  std::map<int, Gathered> gathered;
+  std::vector<policies::EpisodeResult> results;
+  ProgressBar progress("episodes", episodes, !o.quiet);
+  while (static_cast<int>(results.size()) < episodes) {
+    if (interrupted) {
+      launcher.stop_all();
+      std::fprintf(stderr, "swarm run: interrupted; stopped every process it started\n");
+      return 130;
+    }
+    if (const Child* failed = launcher.poll()) {
+      launcher.stop_all();
+      std::fprintf(stderr, "swarm run: %s; stopped the others\n", describe_end(*failed).c_str());
+      return 1;
+    }
+    waitset.wait(std::chrono::milliseconds(100));
+    steps.take_each([&](const swarm_StepReport& r) {
+      progress.update(static_cast<long long>(results.size()), "step " + std::to_string(r.t));
+    });
+    reports.take_each([&](const swarm_EpisodeReport& r) {
+      Gathered& g = gathered[r.episode];
+      if (r.role == dds::kSimulatorRole) g.sim = r, g.have_sim = true;
+      if (r.role == dds::kGroundStationRole) g.ground = r, g.have_ground = true;
+      if (r.role == dds::kAgentRole) {
+        ++g.agent_reports;
+        g.buffered += r.records_buffered;
+        g.dropped += r.records_dropped;
+      }
+    });
+    for (auto it = gathered.begin(); it != gathered.end() && it->first == static_cast<int>(results.size());) {
+      const Gathered& g = it->second;
+      if (!g.have_sim || !g.have_ground || g.agent_reports < agent_processes) break;
+      results.push_back(combine(g));
+      if (json) *json << episode_json(results.back()) << '\n';
+      progress.update(static_cast<long long>(results.size()));
+      it = gathered.erase(it);
+    }
+  }
+  progress.finish();
+  launcher.finish(10.0);
+  for (const auto& child : launcher.children())
+    if (child.exit_code != 0 || child.signal != 0) {
+      std::fprintf(stderr, "swarm run: %s\n", describe_end(child).c_str());
+      return 1;
+    }
+  if (json) json->flush();
+  std::cout << "scenario " << o.scenario_path << "  policy " << o.policy << "  downlink "
+            << core::to_string(scenario.downlink) << "  episodes " << episodes << "  seeds " << seed << ".."
+            << seed + static_cast<std::uint64_t>(episodes) - 1 << "  mode lockstep over DDS (domain " << domain
+            << ", " << agent_processes << " agent processes)\n\n"
+            << summary_table(results) << "\n"
+            << "digest " << combined_digest(results)
+            << (episodes == 1 ? "  (trajectory and final belief map)\n" : "  (of every episode's digest, in seed order)\n");
+  return 0;
+}
+
+}  // namespace swarm::cli

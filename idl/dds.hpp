@@ -1,0 +1,197 @@
+#pragma once
+// A thin RAII layer over the Cyclone DDS C API: move-only handles that delete
+// their entity, and every negative return turned into swarm::dds::Error naming
+// the call and dds_strretcode. The only hand-written header that includes
+// dds/dds.h.
+#include <dds/dds.h>
+
+#include <chrono>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace swarm::dds {
+
+class Error : public std::runtime_error {
+ public:
+  Error(const std::string& call, dds_return_t code);
+  dds_return_t code() const { return code_; }
+
+ private:
+  dds_return_t code_;
+};
+
+// Returns `rc` when it is not negative; throws Error naming `call` otherwise.
+template <class Rc>
+Rc check(Rc rc, const char* call) {
+  if (rc < 0) throw Error(call, static_cast<dds_return_t>(rc));
+  return rc;
+}
+
+// An owned entity; deleting it deletes its children too.
+class Entity {
+ public:
+  Entity() = default;
+  explicit Entity(dds_entity_t handle) : handle_(handle) {}
+  Entity(Entity&& other) noexcept : handle_(std::exchange(other.handle_, 0)) {}
+  Entity& operator=(Entity&& other) noexcept {
+    if (this != &other) {
+      reset();
+      handle_ = std::exchange(other.handle_, 0);
+    }
+    return *this;
+  }
+  Entity(const Entity&) = delete;
+  Entity& operator=(const Entity&) = delete;
+  ~Entity() { reset(); }
+
+  dds_entity_t get() const { return handle_; }
+  void reset() noexcept {
+    if (handle_ > 0) dds_delete(handle_);
+    handle_ = 0;
+  }
+
+ private:
+  dds_entity_t handle_ = 0;
+};
+
+// Owned QoS with chainable setters.
+class Qos {
+ public:
+  Qos() : qos_(dds_create_qos()) {}
+  Qos(Qos&& other) noexcept : qos_(std::exchange(other.qos_, nullptr)) {}
+  Qos(const Qos&) = delete;
+  Qos& operator=(const Qos&) = delete;
+  ~Qos() {
+    if (qos_) dds_delete_qos(qos_);
+  }
+  const dds_qos_t* get() const { return qos_; }
+
+  Qos& reliable(std::chrono::milliseconds max_blocking = std::chrono::seconds(10));
+  Qos& best_effort();
+  Qos& keep_all();
+  Qos& keep_last(int depth);
+  Qos& transient_local();
+  Qos& partition(const std::string& name);
+  Qos& liveliness_lease(std::chrono::milliseconds lease);
+
+ private:
+  dds_qos_t* qos_;
+};
+
+class Participant : public Entity {
+ public:
+  explicit Participant(dds_domainid_t domain);
+};
+
+template <class T>
+class Topic : public Entity {
+ public:
+  Topic(const Participant& participant, const dds_topic_descriptor_t& descriptor, const std::string& name,
+        const Qos& qos)
+      : Entity(check(dds_create_topic(participant.get(), &descriptor, name.c_str(), qos.get(), nullptr),
+                     "dds_create_topic")) {}
+};
+
+// A publisher or subscriber: where the partition is set.
+class Publisher : public Entity {
+ public:
+  Publisher(const Participant& participant, const Qos& qos)
+      : Entity(check(dds_create_publisher(participant.get(), qos.get(), nullptr), "dds_create_publisher")) {}
+};
+class Subscriber : public Entity {
+ public:
+  Subscriber(const Participant& participant, const Qos& qos)
+      : Entity(check(dds_create_subscriber(participant.get(), qos.get(), nullptr), "dds_create_subscriber")) {}
+};
+
+template <class T>
+class Writer : public Entity {
+ public:
+  Writer() = default;
+  Writer(const Publisher& publisher, const Topic<T>& topic, const Qos& qos)
+      : Entity(check(dds_create_writer(publisher.get(), topic.get(), qos.get(), nullptr), "dds_create_writer")) {}
+  void write(const T& sample) const { check(dds_write(get(), &sample), "dds_write"); }
+  // How many readers this writer has discovered and matched.
+  int matched() const {
+    dds_publication_matched_status_t status;
+    check(dds_get_publication_matched_status(get(), &status), "dds_get_publication_matched_status");
+    return static_cast<int>(status.current_count);
+  }
+};
+
+template <class T>
+class Reader : public Entity {
+ public:
+  Reader() = default;
+  Reader(const Subscriber& subscriber, const Topic<T>& topic, const Qos& qos)
+      : Entity(check(dds_create_reader(subscriber.get(), topic.get(), qos.get(), nullptr), "dds_create_reader")) {}
+
+  // Takes every available sample and hands each valid one to visit(const T&)
+  // while it is on loan from Cyclone. Returns how many were visited.
+  template <class Visit>
+  int take_each(Visit&& visit) const {
+    constexpr int kBatch = 64;
+    int visited = 0;
+    for (;;) {
+      void* samples[kBatch] = {nullptr};
+      dds_sample_info_t infos[kBatch];
+      const dds_return_t n = check(dds_take(get(), samples, infos, kBatch, kBatch), "dds_take");
+      if (n == 0) return visited;
+      for (dds_return_t i = 0; i < n; ++i)
+        if (infos[i].valid_data) {
+          visit(*static_cast<const T*>(samples[i]));
+          ++visited;
+        }
+      check(dds_return_loan(get(), samples, n), "dds_return_loan");
+      if (n < kBatch) return visited;
+    }
+  }
+  int matched() const {
+    dds_subscription_matched_status_t status;
+    check(dds_get_subscription_matched_status(get(), &status), "dds_get_subscription_matched_status");
+    return static_cast<int>(status.current_count);
+  }
+  // Writers of this topic whose liveliness has been lost so far.
+  int not_alive_writers() const {
+    dds_liveliness_changed_status_t status;
+    check(dds_get_liveliness_changed_status(get(), &status), "dds_get_liveliness_changed_status");
+    return static_cast<int>(status.not_alive_count);
+  }
+};
+
+// Waits on data arriving at any attached reader.
+class WaitSet {
+ public:
+  explicit WaitSet(const Participant& participant);
+  template <class T>
+  void attach(const Reader<T>& reader) {
+    conditions_.emplace_back(check(dds_create_readcondition(reader.get(), DDS_ANY_STATE), "dds_create_readcondition"));
+    check(dds_waitset_attach(waitset_.get(), conditions_.back().get(), 0), "dds_waitset_attach");
+  }
+  // Returns false on timeout.
+  bool wait(std::chrono::milliseconds timeout) const;
+
+ private:
+  Entity waitset_;
+  std::vector<Entity> conditions_;
+};
+
+// Points a C sequence at a vector's storage for writing; nothing is copied.
+template <class Sequence, class Element>
+void borrow(Sequence& sequence, std::vector<Element>& values) {
+  sequence._buffer = values.data();
+  sequence._length = static_cast<uint32_t>(values.size());
+  sequence._maximum = static_cast<uint32_t>(values.size());
+  sequence._release = false;
+}
+
+// A Cyclone configuration that keeps all traffic on the loopback interface
+// with unicast discovery (no multicast on lo), for up to `participants`
+// participants on the machine.
+std::string loopback_config(int participants);
+// Same, on the named network interface, with the given peers for discovery.
+std::string interface_config(const std::string& interface, const std::vector<std::string>& peers, int participants);
+
+}  // namespace swarm::dds

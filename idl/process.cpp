@@ -1,0 +1,57 @@
+#include "idl/process.hpp"
+
+#include <cstdio>
+#include <exception>
+#include <stdexcept>
+
+namespace swarm::dds {
+
+int guarded_main(const char* name, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: error: %s\n", name, e.what());
+    return 1;
+  }
+}
+
+void wait_for(const WaitSet& waitset, const std::function<void()>& step, const std::function<bool()>& done,
+              std::chrono::milliseconds timeout, const std::string& what) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  step();
+  while (!done()) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0) throw std::runtime_error("timed out after " + std::to_string(timeout.count()) +
+                                                    " ms waiting for " + what);
+    waitset.wait(std::min(left, std::chrono::milliseconds(100)));
+    step();
+  }
+}
+
+PublishedScenario await_scenario(Node& node, std::chrono::milliseconds timeout) {
+  auto reader = node.reader(node.topics().scenario, "", durable_qos());
+  WaitSet waitset(node.participant());
+  waitset.attach(reader);
+  PublishedScenario published;
+  bool have = false;
+  wait_for(
+      waitset,
+      [&] {
+        reader.take_each([&](const swarm_ScenarioMsg& msg) {
+          published.scenario = core::parse_scenario(msg.yaml, "the published scenario");
+          published.seed = msg.seed;
+          published.episodes = msg.episodes;
+          have = true;
+        });
+      },
+      [&] { return have; }, timeout, "the scenario from swarm-sim");
+  return published;
+}
+
+std::string option(const std::vector<std::string>& args, const std::string& name, const std::string& fallback) {
+  for (std::size_t i = 0; i + 1 < args.size(); ++i)
+    if (args[i] == name) return args[i + 1];
+  return fallback;
+}
+
+}  // namespace swarm::dds

@@ -1,0 +1,33 @@
+#pragma once
+// What every emulation process shares: a top-level error guard, waiting on a
+// condition with a deadline, and reading the scenario the simulator published.
+#include <chrono>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/scenario.hpp"
+#include "idl/topics.hpp"
+
+namespace swarm::dds {
+
+// Runs body(); prints "<name>: error: ..." and returns 1 on any exception.
+int guarded_main(const char* name, const std::function<int()>& body);
+
+// Pumps `step` (which takes what arrived) until `done()` or the deadline;
+// throws std::runtime_error("timed out waiting for <what>") on timeout.
+void wait_for(const WaitSet& waitset, const std::function<void()>& step, const std::function<bool()>& done,
+              std::chrono::milliseconds timeout, const std::string& what);
+
+// The scenario as the simulator published it (durable), parsed and validated.
+struct PublishedScenario {
+  core::Scenario scenario;
+  std::uint64_t seed = 0;
+  int episodes = 1;
+};
+PublishedScenario await_scenario(Node& node, std::chrono::milliseconds timeout);
+
+// "--name value" from argv, or fallback.
+std::string option(const std::vector<std::string>& args, const std::string& name, const std::string& fallback);
+
+}  // namespace swarm::dds

@@ -1,0 +1,99 @@
+#pragma once
+// The emulation's topics, partitions and QoS, chosen in one place.
+//
+// | topic            | partition(s)            | QoS                                   |
+// |------------------|-------------------------|---------------------------------------|
+// | ScenarioMsg      | (default)               | durable: reliable, transient-local    |
+// | EpisodeStart     | (default)               | durable                               |
+// | Hello            | (default)               | durable                               |
+// | EpisodeReport    | (default)               | durable                               |
+// | SensorFrame      | uav/k                   | step: reliable, keep-all              |
+// | Uplink           | air, then ground        | step                                  |
+// | TickClose        | ground                  | step                                  |
+// | Claims           | ground                  | step                                  |
+// | Ack              | ground, then uav/k      | step                                  |
+// | BeliefDelta      | ground, then uav/k      | step                                  |
+// | BeliefSnapshot   | ground, then uav/k      | step                                  |
+// | StepReport       | (default)               | step                                  |
+// | Action           | (default)               | step + liveliness lease (dead agents) |
+//
+// Step traffic is reliable with keep-all history: in lockstep nothing may be
+// lost or overwritten. Durable topics let late joiners (a restarted agent,
+// the launcher) read what was said before they came.
+#include <chrono>
+#include <string>
+
+#include "idl/dds.hpp"
+#include "swarm.h"
+
+namespace swarm::dds {
+
+inline Qos step_qos() { return std::move(Qos().reliable().keep_all()); }
+inline Qos durable_qos() { return std::move(Qos().reliable().keep_all().transient_local()); }
+inline Qos action_qos() { return std::move(Qos().reliable().keep_all().liveliness_lease(std::chrono::seconds(2))); }
+
+inline std::string uav_partition(int uav) { return "uav/" + std::to_string(uav); }
+constexpr const char* kAirPartition = "air";
+constexpr const char* kGroundPartition = "ground";
+
+enum Role : int { kSimulatorRole = 0, kGroundStationRole = 1, kAgentRole = 2 };
+
+struct Topics {
+  explicit Topics(const Participant& p)
+      : scenario(p, swarm_ScenarioMsg_desc, "swarm_scenario", durable_qos()),
+        episode_start(p, swarm_EpisodeStart_desc, "swarm_episode_start", durable_qos()),
+        hello(p, swarm_Hello_desc, "swarm_hello", durable_qos()),
+        episode_report(p, swarm_EpisodeReport_desc, "swarm_episode_report", durable_qos()),
+        sensor(p, swarm_SensorFrame_desc, "swarm_sensor", step_qos()),
+        uplink(p, swarm_Uplink_desc, "swarm_uplink", step_qos()),
+        tick_close(p, swarm_TickClose_desc, "swarm_tick_close", step_qos()),
+        claims(p, swarm_Claims_desc, "swarm_claims", step_qos()),
+        ack(p, swarm_Ack_desc, "swarm_ack", step_qos()),
+        delta(p, swarm_BeliefDelta_desc, "swarm_belief_delta", step_qos()),
+        snapshot(p, swarm_BeliefSnapshot_desc, "swarm_belief_snapshot", step_qos()),
+        step_report(p, swarm_StepReport_desc, "swarm_step_report", step_qos()),
+        action(p, swarm_Action_desc, "swarm_action", action_qos()) {}
+
+  Topic<swarm_ScenarioMsg> scenario;
+  Topic<swarm_EpisodeStart> episode_start;
+  Topic<swarm_Hello> hello;
+  Topic<swarm_EpisodeReport> episode_report;
+  Topic<swarm_SensorFrame> sensor;
+  Topic<swarm_Uplink> uplink;
+  Topic<swarm_TickClose> tick_close;
+  Topic<swarm_Claims> claims;
+  Topic<swarm_Ack> ack;
+  Topic<swarm_BeliefDelta> delta;
+  Topic<swarm_BeliefSnapshot> snapshot;
+  Topic<swarm_StepReport> step_report;
+  Topic<swarm_Action> action;
+};
+
+// A participant with the swarm's topics and one publisher and subscriber per
+// partition it uses.
+class Node {
+ public:
+  explicit Node(dds_domainid_t domain) : participant_(domain), topics_(participant_) {}
+  const Participant& participant() const { return participant_; }
+  const Topics& topics() const { return topics_; }
+
+  template <class T>
+  Writer<T> writer(const Topic<T>& topic, const std::string& partition, const Qos& qos) {
+    return Writer<T>(publisher(partition), topic, qos);
+  }
+  template <class T>
+  Reader<T> reader(const Topic<T>& topic, const std::string& partition, const Qos& qos) {
+    return Reader<T>(subscriber(partition), topic, qos);
+  }
+
+ private:
+  const Publisher& publisher(const std::string& partition);
+  const Subscriber& subscriber(const std::string& partition);
+
+  Participant participant_;
+  Topics topics_;
+  std::vector<std::pair<std::string, Publisher>> publishers_;
+  std::vector<std::pair<std::string, Subscriber>> subscribers_;
+};
+
+}  // namespace swarm::dds

@@ -1,0 +1,321 @@
+// swarm-sim: the simulator process. Owns ground truth and the clock, draws the
+// sensors, and is the radio channel: it relays uplink and downlink traffic
+// between partitions only while a UAV stands on an accessible cell.
+//
+//   swarm-sim <scenario.yaml> [--set k=v ...] [--seed S] [--episodes N] [--domain D]
+#include <cstdio>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "core/scenario.hpp"
+#include "idl/process.hpp"
+#include "sim/simulator.hpp"
+
+namespace {
+
+using namespace swarm;
+using std::chrono::milliseconds;
+constexpr milliseconds kStepTimeout{30000};
+
+class SimProcess {
+ public:
+  SimProcess(const core::Scenario& scenario, std::uint64_t seed, int episodes, int domain)
+      : scenario_(scenario), seed_(seed), episodes_(episodes), node_(domain), sim_(scenario), waitset_(node_.participant()) {
+    const auto& t = node_.topics();
+    scenario_writer_ = node_.writer(t.scenario, "", dds::durable_qos());
+    start_writer_ = node_.writer(t.episode_start, "", dds::durable_qos());
+    report_writer_ = node_.writer(t.episode_report, "", dds::durable_qos());
+    step_writer_ = node_.writer(t.step_report, "", dds::step_qos());
+    uplink_relay_ = node_.writer(t.uplink, dds::kGroundPartition, dds::step_qos());
+    close_writer_ = node_.writer(t.tick_close, dds::kGroundPartition, dds::step_qos());
+    for (int k = 0; k < scenario.uav_count; ++k) {
+      const std::string partition = dds::uav_partition(k);
+      sensor_writers_.push_back(node_.writer(t.sensor, partition, dds::step_qos()));
+      ack_relays_.push_back(node_.writer(t.ack, partition, dds::step_qos()));
+      delta_relays_.push_back(node_.writer(t.delta, partition, dds::step_qos()));
+      snapshot_relays_.push_back(node_.writer(t.snapshot, partition, dds::step_qos()));
+    }
+    uplink_reader_ = node_.reader(t.uplink, dds::kAirPartition, dds::step_qos());
+    claims_reader_ = node_.reader(t.claims, dds::kGroundPartition, dds::step_qos());
+    ack_reader_ = node_.reader(t.ack, dds::kGroundPartition, dds::step_qos());
+    delta_reader_ = node_.reader(t.delta, dds::kGroundPartition, dds::step_qos());
+    snapshot_reader_ = node_.reader(t.snapshot, dds::kGroundPartition, dds::step_qos());
+    action_reader_ = node_.reader(t.action, "", dds::action_qos());
+    hello_reader_ = node_.reader(t.hello, "", dds::durable_qos());
+    waitset_.attach(uplink_reader_);
+    waitset_.attach(claims_reader_);
+    waitset_.attach(ack_reader_);
+    waitset_.attach(delta_reader_);
+    waitset_.attach(snapshot_reader_);
+    waitset_.attach(action_reader_);
+    waitset_.attach(hello_reader_);
+  }
+
+  int run() {
+    publish_scenario();
+    await_processes();
+    for (int e = 0; e < episodes_; ++e) run_episode(e, seed_ + static_cast<std::uint64_t>(e));
+    flush();
+    return 0;
+  }
+
+ private:
+  void publish_scenario() {
+    const std::string yaml = core::to_yaml(scenario_);
+    swarm_ScenarioMsg msg{};
+    msg.run_id = const_cast<char*>("swarm");
+    msg.seed = seed_;
+    msg.episodes = episodes_;
+    msg.yaml = const_cast<char*>(yaml.c_str());
+    scenario_writer_.write(msg);
+  }
+
+  // Every UAV hosted by some agent process, a ground station, and every
+  // writer matched with its reader.
+  void await_processes() {
+    std::set<int> uavs;
+    bool ground_station = false;
+    dds::wait_for(
+        waitset_,
+        [&] {
+          hello_reader_.take_each([&](const swarm_Hello& h) {
+            if (h.role == dds::kGroundStationRole) ground_station = true;
+            if (h.role == dds::kAgentRole) {
+              ++agent_processes_;
+              for (int k = h.uav; k < h.uav + h.uav_count; ++k) uavs.insert(k);
+            }
+          });
+        },
+        [&] {
+          if (!ground_station || static_cast<int>(uavs.size()) < scenario_.uav_count) return false;
+          for (int k = 0; k < scenario_.uav_count; ++k)
+            if (sensor_writers_[k].matched() < 1 || delta_relays_[k].matched() < 1) return false;
+          return uplink_relay_.matched() >= 1 && close_writer_.matched() >= 1 &&
+                 step_writer_.matched() >= agent_processes_ + 1;
+        },
+        kStepTimeout,
+        "the ground station and agents for all " + std::to_string(scenario_.uav_count) + " UAVs to join");
+  }
+
+  void run_episode(int episode, std::uint64_t seed) {
+    sim_.reset(seed);
+    linked_now_.assign(scenario_.uav_count, 1);  // every UAV starts in range
+    publish_start(episode, seed);
+    std::vector<int> actions(scenario_.uav_count);
+    while (!sim_.done()) {
+      const int t = sim_.time() + 1;
+      collect_actions(t, actions);
+      sim_.begin_step(actions);
+      linked_before_ = linked_now_;
+      for (int k = 0; k < scenario_.uav_count; ++k) linked_now_[k] = sim_.linked(k);
+      for (int k = 0; k < scenario_.uav_count; ++k) send_frame(k, t);
+      relay_uplinks(episode, t);
+      close_tick(episode, t);
+      const swarm_StepReport report = finish_step(episode, t);
+      step_writer_.write(report);
+    }
+    publish_report(episode, seed);
+  }
+
+  void publish_start(int episode, std::uint64_t seed) {
+    const auto& world = sim_.world();
+    std::vector<std::uint8_t> blocked = world.blocked;
+    std::vector<std::int32_t> starts;
+    for (const auto c : world.starts) starts.push_back(world.grid.flat(c));
+    swarm_EpisodeStart msg{};
+    msg.episode = episode;
+    msg.seed = seed;
+    dds::borrow(msg.blocked, blocked);
+    dds::borrow(msg.start_cells, starts);
+    start_writer_.write(msg);
+  }
+
+  // Relays the ground station's downlink to the UAVs the channel reaches, and
+  // counts what arrived for step `t`.
+  void pump_downlink(int t = -1) {
+    const bool gated = scenario_.downlink == core::Downlink::kGated;
+    ack_reader_.take_each([&](const swarm_Ack& a) {
+      if (valid_uav(a.uav) && linked_now_[a.uav]) ack_relays_[a.uav].write(a);
+      downlink_seen_ += a.t == t ? 1 : 0;
+    });
+    delta_reader_.take_each([&](const swarm_BeliefDelta& d) {
+      for (int k = 0; k < scenario_.uav_count; ++k)
+        if (!gated || linked_now_[k]) delta_relays_[k].write(d);
+      downlink_seen_ += d.t == t ? 1 : 0;
+    });
+    snapshot_reader_.take_each([&](const swarm_BeliefSnapshot& s) {
+      if (valid_uav(s.uav) && linked_now_[s.uav]) snapshot_relays_[s.uav].write(s);
+      downlink_seen_ += s.t == t ? 1 : 0;
+    });
+  }
+
+  // What the ground station sends down after step t: one delta, an ack per
+  // linked UAV, and (gated) a snapshot per UAV that just came back in range.
+  int expected_downlink() const {
+    int expected = 1;
+    for (int k = 0; k < scenario_.uav_count; ++k) {
+      expected += linked_now_[k];
+      if (scenario_.downlink == core::Downlink::kGated && linked_now_[k] && !linked_before_[k]) ++expected;
+    }
+    return expected;
+  }
+
+  bool valid_uav(int uav) const { return uav >= 0 && uav < scenario_.uav_count; }
+
+  void collect_actions(int t, std::vector<int>& actions) {
+    std::vector<std::uint8_t> have(scenario_.uav_count, 0);
+    int count = 0;
+    dds::wait_for(
+        waitset_,
+        [&] {
+          pump_downlink();
+          action_reader_.take_each([&](const swarm_Action& a) {
+            if (!valid_uav(a.uav) || a.t != t || have[a.uav]) return;
+            actions[a.uav] = (a.move >= 0 && a.move < core::kActionCount) ? a.move : core::kStay;
+            have[a.uav] = 1;
+            ++count;
+          });
+        },
+        [&] { return count == scenario_.uav_count; }, kStepTimeout, "the actions of step " + std::to_string(t));
+  }
+
+  void send_frame(int k, int t) {
+    const auto& readings = sim_.sense(k);
+    frame_records_.clear();
+    for (const auto& r : readings) frame_records_.push_back({0, r.cell, r.t_obs, {r.evidence.t, r.evidence.n, r.evidence.u}});
+    swarm_SensorFrame frame{};
+    frame.uav = k;
+    frame.t = t;
+    frame.cell = sim_.world().grid.flat(sim_.position(k));
+    frame.linked = sim_.linked(k);
+    dds::borrow(frame.readings, frame_records_);
+    sensor_writers_[k].write(frame);
+  }
+
+  // The gate: an uplink goes on to the ground only from a UAV with a link.
+  void relay_uplinks(int episode, int t) {
+    std::vector<std::uint8_t> have(scenario_.uav_count, 0);
+    int expected = 0, count = 0;
+    for (int k = 0; k < scenario_.uav_count; ++k) expected += linked_now_[k];
+    dds::wait_for(
+        waitset_,
+        [&] {
+          pump_downlink();
+          uplink_reader_.take_each([&](const swarm_Uplink& u) {
+            if (!valid_uav(u.uav) || !linked_now_[u.uav]) return;  // no link: the radio drops it
+            uplink_relay_.write(u);
+            if (u.episode == episode && u.t == t && !have[u.uav]) have[u.uav] = 1, ++count;
+          });
+        },
+        [&] { return count == expected; }, kStepTimeout, "the uplinks of step " + std::to_string(t));
+  }
+
+  void close_tick(int episode, int t) {
+    std::vector<std::int32_t> uavs, cells;
+    for (int k = 0; k < scenario_.uav_count; ++k)
+      if (linked_now_[k]) uavs.push_back(k), cells.push_back(sim_.world().grid.flat(sim_.position(k)));
+    swarm_TickClose msg{};
+    msg.episode = episode;
+    msg.t = t;
+    dds::borrow(msg.linked_uavs, uavs);
+    dds::borrow(msg.linked_cells, cells);
+    close_writer_.write(msg);
+  }
+
+  swarm_StepReport finish_step(int episode, int t) {
+    bool have = false;
+    double gain = 0;
+    downlink_seen_ = 0;
+    const int expected = expected_downlink();
+    dds::wait_for(
+        waitset_,
+        [&] {
+          pump_downlink(t);
+          claims_reader_.take_each([&](const swarm_Claims& c) {
+            if (c.episode != episode || c.t != t || have) return;
+            for (std::uint32_t i = 0; i < c.cells._length; ++i) sim_.judge(c.cells._buffer[i]);
+            gain = c.evidence_gain;
+            have = true;
+          });
+        },
+        [&] { return have && downlink_seen_ >= expected; }, kStepTimeout,
+        "the ground station's claims and downlink of step " + std::to_string(t));
+    const auto& r = sim_.finish_step(gain);
+    return {episode, t, r.reward, r.verified, r.false_claims, r.done, r.success};
+  }
+
+  void publish_report(int episode, std::uint64_t seed) {
+    const auto& m = sim_.metrics();
+    swarm_EpisodeReport report{};
+    report.role = dds::kSimulatorRole;
+    report.episode = episode;
+    report.seed = seed;
+    report.digest = sim_.trajectory().value();
+    report.episode_return = m.episode_return;
+    report.success = m.success;
+    report.verified = m.verified;
+    report.length = m.length;
+    report.false_claims = m.false_claims;
+    report.blocked_steps = m.blocked_steps;
+    report.peak_freshness = m.peak_freshness;
+    report.mean_freshness = m.mean_freshness;
+    report_writer_.write(report);
+  }
+
+  // Lets reliable writers deliver what is queued before the process exits.
+  void flush() {
+    for (dds_entity_t w : {step_writer_.get(), report_writer_.get()}) dds_wait_for_acks(w, DDS_SECS(5));
+    for (int k = 0; k < scenario_.uav_count; ++k)
+      for (dds_entity_t w : {delta_relays_[k].get(), ack_relays_[k].get(), snapshot_relays_[k].get()})
+        dds_wait_for_acks(w, DDS_SECS(5));
+  }
+
+  core::Scenario scenario_;
+  std::uint64_t seed_;
+  int episodes_;
+  dds::Node node_;
+  sim::Simulator sim_;
+  dds::WaitSet waitset_;
+  int agent_processes_ = 0;
+  std::vector<std::uint8_t> linked_now_, linked_before_;
+  int downlink_seen_ = 0;
+  std::vector<swarm_EvidenceMsg> frame_records_;
+  dds::Writer<swarm_ScenarioMsg> scenario_writer_;
+  dds::Writer<swarm_EpisodeStart> start_writer_;
+  dds::Writer<swarm_EpisodeReport> report_writer_;
+  dds::Writer<swarm_StepReport> step_writer_;
+  dds::Writer<swarm_Uplink> uplink_relay_;
+  dds::Writer<swarm_TickClose> close_writer_;
+  std::vector<dds::Writer<swarm_SensorFrame>> sensor_writers_;
+  std::vector<dds::Writer<swarm_Ack>> ack_relays_;
+  std::vector<dds::Writer<swarm_BeliefDelta>> delta_relays_;
+  std::vector<dds::Writer<swarm_BeliefSnapshot>> snapshot_relays_;
+  dds::Reader<swarm_Uplink> uplink_reader_;
+  dds::Reader<swarm_Claims> claims_reader_;
+  dds::Reader<swarm_Ack> ack_reader_;
+  dds::Reader<swarm_BeliefDelta> delta_reader_;
+  dds::Reader<swarm_BeliefSnapshot> snapshot_reader_;
+  dds::Reader<swarm_Action> action_reader_;
+  dds::Reader<swarm_Hello> hello_reader_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return swarm::dds::guarded_main("swarm-sim", [&] {
+    const std::vector<std::string> args(argv + 1, argv + argc);
+    if (args.empty() || args[0] == "--help") {
+      std::puts("usage: swarm-sim <scenario.yaml> [--set key=value ...] [--seed S] [--episodes N] [--domain D]");
+      return args.empty() ? 2 : 0;
+    }
+    std::vector<std::string> overrides;
+    for (std::size_t i = 1; i + 1 < args.size(); ++i)
+      if (args[i] == "--set") overrides.push_back(args[i + 1]);
+    const auto scenario = swarm::core::load_scenario_file(args[0], overrides);
+    const auto seed = std::stoull(swarm::dds::option(args, "--seed", std::to_string(scenario.seed)));
+    const int episodes = std::stoi(swarm::dds::option(args, "--episodes", "1"));
+    const int domain = std::stoi(swarm::dds::option(args, "--domain", std::to_string(scenario.dds_domain)));
+    return SimProcess(scenario, seed, episodes, domain).run();
+  });
+}

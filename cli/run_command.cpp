@@ -129,6 +129,8 @@ int run_command(const std::vector<std::string>& args) {
 
   std::map<int, Gathered> gathered;
   std::vector<policies::EpisodeResult> results;
+  long long ticks = 0, rejected = 0, duplicates = 0;
+  std::chrono::steady_clock::time_point first_tick, last_tick;
   ProgressBar progress("episodes", episodes, !o.quiet);
   while (static_cast<int>(results.size()) < episodes) {
     if (interrupted) {
@@ -143,12 +145,18 @@ int run_command(const std::vector<std::string>& args) {
     }
     waitset.wait(std::chrono::milliseconds(100));
     steps.take_each([&](const swarm_StepReport& r) {
+      last_tick = std::chrono::steady_clock::now();
+      if (ticks++ == 0) first_tick = last_tick;
       progress.update(static_cast<long long>(results.size()), "step " + std::to_string(r.t));
     });
     reports.take_each([&](const swarm_EpisodeReport& r) {
       Gathered& g = gathered[r.episode];
       if (r.role == dds::kSimulatorRole) g.sim = r, g.have_sim = true;
-      if (r.role == dds::kGroundStationRole) g.ground = r, g.have_ground = true;
+      if (r.role == dds::kGroundStationRole) {
+        g.ground = r, g.have_ground = true;
+        rejected += r.rejected;
+        duplicates += r.duplicates;
+      }
       if (r.role == dds::kAgentRole) {
         ++g.agent_reports;
         g.buffered += r.records_buffered;
@@ -177,7 +185,12 @@ int run_command(const std::vector<std::string>& args) {
             << seed + static_cast<std::uint64_t>(episodes) - 1 << "  mode lockstep over DDS (domain " << domain
             << ", " << agent_processes << " agent processes)\n\n"
             << summary_table(results) << "\n"
-            << "digest " << combined_digest(results)
+            << "ground station: " << rejected << " records rejected, " << duplicates << " duplicates ignored\n";
+  const double seconds = std::chrono::duration<double>(last_tick - first_tick).count();
+  if (ticks > 1 && seconds > 0)
+    std::printf("lockstep: %lld ticks in %.3f s after start-up = %.0f ticks/s\n", ticks, seconds,
+                static_cast<double>(ticks - 1) / seconds);
+  std::cout << "digest " << combined_digest(results)
             << (episodes == 1 ? "  (trajectory and final belief map)\n" : "  (of every episode's digest, in seed order)\n");
   return 0;
 }

@@ -36,3 +36,30 @@ set_tests_properties(cli.bad_scenario_key PROPERTIES WILL_FAIL FALSE
 add_test(NAME cli.episode_runs
   COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSOURCE=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_out
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_episode.cmake)
+
+# Lockstep equivalence over DDS (each test on its own domain id, so that
+# ctest --parallel never lets two runs meet).
+set(domain 40)
+foreach(scenario default urban)
+  foreach(policy greedy random)
+    foreach(downlink gated ideal)
+      math(EXPR domain "${domain} + 1")
+      math(EXPR seed "${domain} * 7")
+      set(name dds.equivalence.${scenario}.${policy}.${downlink})
+      add_test(NAME ${name}
+        COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/${scenario}.yaml
+                -DPOLICY=${policy} -DSEED=${seed} -DEPISODES=3 -DDOMAIN=${domain} -DSETS=comms.downlink=${downlink}
+                -DOUT=${CMAKE_CURRENT_BINARY_DIR}/${name} -P ${CMAKE_CURRENT_SOURCE_DIR}/dds_equivalence.cmake)
+      set_tests_properties(${name} PROPERTIES LABELS "dds;integration")
+    endforeach()
+  endforeach()
+endforeach()
+add_test(NAME dds.equivalence.urban.limited_buffer
+  COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/urban.yaml
+          -DPOLICY=random -DSEED=5 -DEPISODES=2 -DDOMAIN=60 -DSETS=comms.buffer_limit=10
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/dds.limited -P ${CMAKE_CURRENT_SOURCE_DIR}/dds_equivalence.cmake)
+add_test(NAME dds.equivalence.large.hosted
+  COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/large.yaml
+          -DPOLICY=greedy -DSEED=2 -DEPISODES=1 -DDOMAIN=61 -DEXTRA=--uavs-per-agent=4
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/dds.large -P ${CMAKE_CURRENT_SOURCE_DIR}/dds_equivalence.cmake)
+set_tests_properties(dds.equivalence.urban.limited_buffer dds.equivalence.large.hosted PROPERTIES LABELS "dds;integration")

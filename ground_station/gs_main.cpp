@@ -125,6 +125,8 @@ class GroundStationProcess {
       }
       copy.records.push_back({r.seq, {r.cell, r.t_obs, {r.e.t, r.e.n, r.e.u}}});
     }
+    // Nothing left to fuse: it must not count as the UAV's uplink of the step.
+    if (copy.records.empty() && u.records._length > 0) return;
     // An uplink for a step already processed joins the next step.
     pending_[std::max(u.t, tick_ + 1)].push_back(std::move(copy));
   }

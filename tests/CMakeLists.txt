@@ -63,3 +63,11 @@ add_test(NAME dds.equivalence.large.hosted
           -DPOLICY=greedy -DSEED=2 -DEPISODES=1 -DDOMAIN=61 -DEXTRA=--uavs-per-agent=4
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/dds.large -P ${CMAKE_CURRENT_SOURCE_DIR}/dds_equivalence.cmake)
 set_tests_properties(dds.equivalence.urban.limited_buffer dds.equivalence.large.hosted PROPERTIES LABELS "dds;integration")
+
+# Bad messages from a foreign participant are rejected, counted, and never
+# reach the map.
+add_executable(swarm_bad_messages_test bad_messages_test.cpp)
+target_link_libraries(swarm_bad_messages_test PRIVATE swarm_policies swarm_idl swarm_warnings)
+add_test(NAME dds.bad_messages
+  COMMAND swarm_bad_messages_test ${SWARM} ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 62 ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(dds.bad_messages PROPERTIES LABELS "dds;integration")

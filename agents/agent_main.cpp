@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <map>
 #include <memory>
 #include <stdexcept>
@@ -44,6 +45,14 @@ struct Uav {
   std::uint64_t buffer_front = 1; // seq of the oldest record in the buffer
   std::uint64_t last_sent = 0;
   bool done = false;
+  bool seen_frame = false;
+  int ack_t = 0;                // the last ack: its step and highest seq
+  std::uint64_t ack_upto = 0;
+  struct Delta {
+    double decay;
+    std::vector<swarm_StoredCell> cells;
+  };
+  std::map<int, Delta> early_deltas{};  // by step
 };
 
 class AgentProcess {
@@ -68,7 +77,7 @@ class AgentProcess {
                                                    std::vector<float>(3 * cells),
                                                    node.writer(t.uplink, dds::kAirPartition, dds::step_qos()),
                                                    node.reader(t.sensor, partition, dds::step_qos()),
-                                                   node.reader(t.ack, partition, dds::step_qos()),
+                                                   node.reader(t.ack, partition, dds::ack_relay_qos()),
                                                    node.reader(t.delta, partition, dds::step_qos()),
                                                    node.reader(t.snapshot, partition, dds::step_qos())}));
       auto& u = *uavs_.back();
@@ -89,7 +98,7 @@ class AgentProcess {
         },
         milliseconds(30000), "swarm-sim to subscribe");
     hello_writer_.write(swarm_Hello{dds::kAgentRole, first_, count_, static_cast<std::int32_t>(getpid())});
-    while (finished_episodes_ < episodes_) {
+    while (!(reported_ && episode_ == episodes_ - 1)) {
       waitset_.wait(milliseconds(100));
       pump();
     }
@@ -118,6 +127,8 @@ class AgentProcess {
       for (auto& u : uavs_) pump(*u);
       if (!reported_ && all_done()) publish_report();
     }
+    // A late joiner goes straight to the current episode.
+    if (episode_ < 0 && starts_.size() > 1) starts_.erase(starts_.begin(), starts_.end() - 1);
     // The next episode starts only once this one is finished on board.
     while ((episode_ < 0 || reported_) && !starts_.empty()) {
       const Start next = starts_.front();
@@ -139,27 +150,43 @@ class AgentProcess {
       u->next_seq = u->buffer_front = 1;
       u->last_sent = 0;
       u->linked = u->linked_before = true;
+      u->seen_frame = false;
+      u->ack_t = 0;
+      u->early_deltas.clear();
       u->done = false;
       act(*u, 1);
     }
   }
 
   void pump(Uav& u) {
-    u.frames.take_each([&](const swarm_SensorFrame& f) { on_frame(u, f); });
     u.acks.take_each([&](const swarm_Ack& a) {
-      if (a.t == u.waiting_for && a.upto >= u.last_sent) {
-        u.agent.delivered();
-        u.buffer_front = u.next_seq;
-        u.have_ack = true;
-      }
+      if (a.episode != episode_) return;
+      // Only a restarted agent sees an ack beyond what it numbered: it goes on
+      // from where the ground station stands.
+      if (a.upto >= u.next_seq) u.next_seq = u.buffer_front = a.upto + 1;
+      u.ack_t = a.t;
+      u.ack_upto = a.upto;
     });
+    u.frames.take_each([&](const swarm_SensorFrame& f) { on_frame(u, f); });
+    if (u.waiting_for > 0 && !u.have_ack && u.ack_t == u.waiting_for && u.ack_upto >= u.last_sent) {
+      u.agent.delivered();
+      u.buffer_front = u.next_seq;
+      u.have_ack = true;
+    }
+    // A delta may overtake the frame of its step (different topics): keep it.
     u.deltas.take_each([&](const swarm_BeliefDelta& d) {
-      if (d.t != u.waiting_for) return;
-      for (std::uint32_t i = 0; i < d.cells._length; ++i)
-        u.replica.set_stored(d.cells._buffer[i].cell, d.cells._buffer[i].t, d.cells._buffer[i].n);
-      u.replica.decay(d.decay);
-      u.have_delta = true;
+      if (d.t < u.waiting_for) return;
+      u.early_deltas[d.t] = {d.decay, {d.cells._buffer, d.cells._buffer + d.cells._length}};
     });
+    if (u.waiting_for > 0 && !u.have_delta) {
+      const auto it = u.early_deltas.find(u.waiting_for);
+      if (it != u.early_deltas.end()) {
+        for (const auto& c : it->second.cells) u.replica.set_stored(c.cell, c.t, c.n);
+        u.replica.decay(it->second.decay);
+        u.have_delta = true;
+      }
+      u.early_deltas.erase(u.early_deltas.begin(), u.early_deltas.upper_bound(u.waiting_for));
+    }
     u.snapshots.take_each([&](const swarm_BeliefSnapshot& s) {
       if (s.t != u.waiting_for) return;
       if (!u.replica.assign_stored(s.scale, s.inverse_scale, s.stored_t._buffer, s.stored_n._buffer,
@@ -173,7 +200,9 @@ class AgentProcess {
   // §5.2–4 on board: the frame of step t brings the UAV's position, link and readings.
   void on_frame(Uav& u, const swarm_SensorFrame& f) {
     u.cell = f.cell;
-    u.linked_before = u.linked;
+    // An agent that joins mid-episode holds no map yet: it waits for a snapshot.
+    u.linked_before = (f.t == 1 || u.seen_frame) ? u.linked : false;
+    u.seen_frame = true;
     u.linked = f.linked;
     u.agent.update_link(f.linked, u.replica);
     fresh_.clear();
@@ -215,7 +244,7 @@ class AgentProcess {
     if (!reports_.count({episode_, u.waiting_for})) return false;
     const bool gated = scenario_.downlink == core::Downlink::kGated;
     if (u.linked && !u.have_ack) return false;
-    if (gated && u.linked && !u.linked_before) return u.have_snapshot;
+    if (u.linked && !u.linked_before) return u.have_snapshot;
     if (gated && !u.linked) return true;
     return u.have_delta;
   }

@@ -27,7 +27,7 @@ extern "C" void on_signal(int signal) { interrupted = signal; }
 
 struct RunOptions {
   std::string scenario_path, policy = "greedy", episodes = "1", seed, mode = "lockstep", domain, json,
-              per_agent = "1";
+              per_agent = "1", agent_timeout = "2000";
   std::vector<std::string> overrides;
   bool quiet = false;
 };
@@ -37,6 +37,7 @@ struct Gathered {
   bool have_sim = false, have_ground = false;
   int agent_reports = 0;
   swarm_EpisodeReport sim{}, ground{};
+  std::chrono::steady_clock::time_point ground_at;
   long long buffered = 0, dropped = 0;
 };
 
@@ -77,6 +78,9 @@ int run_command(const std::vector<std::string>& args) {
   parser.option("--mode", "MODE", "lockstep (default; the only mode so far)", &o.mode);
   parser.option("--domain", "D", "DDS domain id (default: the scenario's dds.domain)", &o.domain);
   parser.option("--uavs-per-agent", "N", "UAVs hosted by each agent process (default 1)", &o.per_agent);
+  parser.option("--agent-timeout-ms", "T",
+                "an agent silent this long is lost and its UAV hovers until an agent rejoins (default 2000)",
+                &o.agent_timeout);
   parser.repeated("--set", "KEY=VALUE", "override a scenario key (repeatable)", &o.overrides);
   parser.option("--json", "FILE", "write one JSON line per episode to FILE ('-' for stdout)", &o.json);
   parser.flag("--quiet", "print no progress bar", &o.quiet);
@@ -90,6 +94,7 @@ int run_command(const std::vector<std::string>& args) {
   const int domain = o.domain.empty() ? scenario.dds_domain : static_cast<int>(to_unsigned("--domain", o.domain, 0, 232));
   const int per_agent = static_cast<int>(to_unsigned("--uavs-per-agent", o.per_agent, 1, 4096));
   const int agent_processes = (scenario.uav_count + per_agent - 1) / per_agent;
+  const auto agent_timeout = to_unsigned("--agent-timeout-ms", o.agent_timeout, 50, 600000);
 
   // Loopback only, unless the caller brought a Cyclone configuration of its own.
   const char* user_config = std::getenv("CYCLONEDDS_URI");
@@ -123,13 +128,16 @@ int run_command(const std::vector<std::string>& args) {
     launcher.start("swarm-agent", {"--uav", range, "--policy", o.policy, "--domain", d}, "swarm-agent --uav " + range);
   }
   std::vector<std::string> sim_args{o.scenario_path, "--seed", std::to_string(seed), "--episodes",
-                                    std::to_string(episodes), "--domain", d};
+                                    std::to_string(episodes), "--domain", d, "--agent-timeout-ms",
+                                    std::to_string(agent_timeout)};
   for (const auto& s : o.overrides) sim_args.insert(sim_args.end(), {"--set", s});
   launcher.start("swarm-sim", sim_args, "swarm-sim");
 
   std::map<int, Gathered> gathered;
   std::vector<policies::EpisodeResult> results;
-  long long ticks = 0, rejected = 0, duplicates = 0;
+  long long ticks = 0, rejected = 0, duplicates = 0, fused = 0, acked = 0;
+  std::vector<std::string> lost_agents;
+  std::string events;
   std::chrono::steady_clock::time_point first_tick, last_tick;
   ProgressBar progress("episodes", episodes, !o.quiet);
   while (static_cast<int>(results.size()) < episodes) {
@@ -139,9 +147,15 @@ int run_command(const std::vector<std::string>& args) {
       return 130;
     }
     if (const Child* failed = launcher.poll()) {
-      launcher.stop_all();
-      std::fprintf(stderr, "swarm run: %s; stopped the others\n", describe_end(*failed).c_str());
-      return 1;
+      if (failed->label.rfind("swarm-agent", 0) == 0) {  // a fault the emulation survives
+        std::fprintf(stderr, "swarm run: %s; its UAVs hover until an agent for them rejoins\n",
+                     describe_end(*failed).c_str());
+        lost_agents.push_back(failed->label);
+      } else {
+        launcher.stop_all();
+        std::fprintf(stderr, "swarm run: %s; stopped the others\n", describe_end(*failed).c_str());
+        return 1;
+      }
     }
     waitset.wait(std::chrono::milliseconds(100));
     steps.take_each([&](const swarm_StepReport& r) {
@@ -151,11 +165,17 @@ int run_command(const std::vector<std::string>& args) {
     });
     reports.take_each([&](const swarm_EpisodeReport& r) {
       Gathered& g = gathered[r.episode];
-      if (r.role == dds::kSimulatorRole) g.sim = r, g.have_sim = true;
+      if (r.role == dds::kSimulatorRole) {
+        g.sim = r, g.have_sim = true;
+        if (r.events && *r.events) events += "episode " + std::to_string(r.episode) + ": " + r.events;
+      }
       if (r.role == dds::kGroundStationRole) {
         g.ground = r, g.have_ground = true;
         rejected += r.rejected;
         duplicates += r.duplicates;
+        fused += r.fused;
+        acked += r.acked;
+        g.ground_at = std::chrono::steady_clock::now();
       }
       if (r.role == dds::kAgentRole) {
         ++g.agent_reports;
@@ -165,7 +185,10 @@ int run_command(const std::vector<std::string>& args) {
     });
     for (auto it = gathered.begin(); it != gathered.end() && it->first == static_cast<int>(results.size());) {
       const Gathered& g = it->second;
-      if (!g.have_sim || !g.have_ground || g.agent_reports < agent_processes) break;
+      // A lost agent never reports; wait a moment for the others, then go on.
+      const bool agents_in = g.agent_reports >= agent_processes ||
+                             (g.have_ground && std::chrono::steady_clock::now() - g.ground_at > std::chrono::seconds(2));
+      if (!g.have_sim || !g.have_ground || !agents_in) break;
       results.push_back(combine(g));
       if (json) *json << episode_json(results.back()) << '\n';
       progress.update(static_cast<long long>(results.size()));
@@ -175,7 +198,7 @@ int run_command(const std::vector<std::string>& args) {
   progress.finish();
   launcher.finish(10.0);
   for (const auto& child : launcher.children())
-    if (child.exit_code != 0 || child.signal != 0) {
+    if ((child.exit_code != 0 || child.signal != 0) && child.label.rfind("swarm-agent", 0) != 0) {
       std::fprintf(stderr, "swarm run: %s\n", describe_end(child).c_str());
       return 1;
     }
@@ -185,7 +208,12 @@ int run_command(const std::vector<std::string>& args) {
             << seed + static_cast<std::uint64_t>(episodes) - 1 << "  mode lockstep over DDS (domain " << domain
             << ", " << agent_processes << " agent processes)\n\n"
             << summary_table(results) << "\n"
-            << "ground station: " << rejected << " records rejected, " << duplicates << " duplicates ignored\n";
+            << "ground station: " << rejected << " records rejected, " << duplicates << " duplicates ignored, "
+            << fused << " records fused, acknowledged sequence numbers sum to " << acked << "\n";
+  if (!events.empty() || !lost_agents.empty()) {
+    std::cout << "faults:\n" << events;
+    for (const auto& label : lost_agents) std::cout << "  process lost: " << label << "\n";
+  }
   const double seconds = std::chrono::duration<double>(last_tick - first_tick).count();
   if (ticks > 1 && seconds > 0)
     std::printf("lockstep: %lld ticks in %.3f s after start-up = %.0f ticks/s\n", ticks, seconds,

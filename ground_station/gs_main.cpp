@@ -25,7 +25,12 @@ struct Record {
 };
 struct UplinkCopy {
   int uav;
+  std::uint64_t last_seq;  // highest seq the message carried, kept or not
   std::vector<Record> records;
+};
+struct Close {
+  std::vector<int> uavs, cells;
+  std::vector<std::uint64_t> last_seq;
 };
 
 class GroundStationProcess {
@@ -76,9 +81,9 @@ class GroundStationProcess {
     close_reader_.take_each([&](const swarm_TickClose& c) {
       if (c.episode > episode_) start_episode(c.episode);
       if (c.episode != episode_) return;
-      std::vector<int> uavs(c.linked_uavs._buffer, c.linked_uavs._buffer + c.linked_uavs._length);
-      std::vector<int> cells(c.linked_cells._buffer, c.linked_cells._buffer + c.linked_cells._length);
-      closes_[c.t] = {uavs, cells};
+      closes_[c.t] = Close{{c.linked_uavs._buffer, c.linked_uavs._buffer + c.linked_uavs._length},
+                           {c.linked_cells._buffer, c.linked_cells._buffer + c.linked_cells._length},
+                           {c.last_seq._buffer, c.last_seq._buffer + c.last_seq._length}};
     });
     while (ready(tick_ + 1)) process_tick(++tick_);
     step_reader_.take_each([&](const swarm_StepReport& r) {
@@ -96,7 +101,7 @@ class GroundStationProcess {
     linked_before_.assign(scenario_.uav_count, 1);  // every UAV starts in range with the fresh map
     pending_.clear();
     closes_.clear();
-    rejected_ = duplicates_ = 0;
+    rejected_ = duplicates_ = fused_ = 0;
   }
 
   bool valid_record(const swarm_EvidenceMsg& r) const {
@@ -112,9 +117,10 @@ class GroundStationProcess {
       rejected_ += u.records._length;
       return;
     }
-    UplinkCopy copy{u.uav, {}};
+    UplinkCopy copy{u.uav, 0, {}};
     for (std::uint32_t i = 0; i < u.records._length; ++i) {
       const auto& r = u.records._buffer[i];
+      copy.last_seq = std::max<std::uint64_t>(copy.last_seq, r.seq);
       if (!valid_record(r) || r.t_obs > std::max(u.t, tick_ + 1)) {
         ++rejected_;
         continue;
@@ -125,8 +131,6 @@ class GroundStationProcess {
       }
       copy.records.push_back({r.seq, {r.cell, r.t_obs, {r.e.t, r.e.n, r.e.u}}});
     }
-    // Nothing left to fuse: it must not count as the UAV's uplink of the step.
-    if (copy.records.empty() && u.records._length > 0) return;
     // An uplink for a step already processed joins the next step.
     pending_[std::max(u.t, tick_ + 1)].push_back(std::move(copy));
   }
@@ -134,18 +138,23 @@ class GroundStationProcess {
   bool ready(int t) const {
     const auto close = closes_.find(t);
     if (close == closes_.end()) return false;
+    // Each linked UAV's uplink as the simulator relayed it, recognised by its
+    // highest seq: a foreign message for the same UAV and step does not count.
     const auto uplinks = pending_.find(t);
-    for (int uav : close->second.first) {
+    const Close& c = close->second;
+    for (std::size_t i = 0; i < c.uavs.size(); ++i) {
       bool have = false;
       if (uplinks != pending_.end())
-        for (const auto& u : uplinks->second) have = have || u.uav == uav;
+        for (const auto& u : uplinks->second) have = have || (u.uav == c.uavs[i] && u.last_seq == c.last_seq[i]);
       if (!have) return false;
     }
     return true;
   }
 
   void process_tick(int t) {
-    const auto [uavs, cells] = closes_[t];
+    const Close close = closes_[t];
+    const auto& uavs = close.uavs;
+    const auto& cells = close.cells;
     auto& uplinks = pending_[t];
     ++stamp_;
     changed_.clear();
@@ -167,8 +176,9 @@ class GroundStationProcess {
     std::vector<std::uint8_t> linked(scenario_.uav_count, 0);
     for (int uav : uavs) {
       linked[uav] = 1;
-      ack_writer_.write(swarm_Ack{uav, t, fused_upto_[uav]});
-      if (scenario_.downlink == core::Downlink::kGated && !linked_before_[uav]) publish_snapshot(uav, t);
+      ack_writer_.write(swarm_Ack{episode_, uav, t, fused_upto_[uav]});
+      // Back in range (or back from a lost agent): it missed deltas.
+      if (!linked_before_[uav]) publish_snapshot(uav, t);
     }
     linked_before_ = linked;
     pending_.erase(t);
@@ -183,6 +193,7 @@ class GroundStationProcess {
       }
       ground_.deliver(r.record, tick_);
       fused_upto_[u.uav] = r.seq;
+      ++fused_;
       mark_changed(r.record.cell);
     }
   }
@@ -238,6 +249,9 @@ class GroundStationProcess {
     report.conflicts = ground_.conflicts();
     report.rejected = rejected_;
     report.duplicates = duplicates_;
+    report.fused = fused_;
+    for (const auto upto : fused_upto_) report.acked += static_cast<long long>(upto);
+    report.events = const_cast<char*>("");
     report_writer_.write(report);
     reported_ = true;
     ++finished_episodes_;
@@ -255,12 +269,12 @@ class GroundStationProcess {
   std::vector<std::uint64_t> fused_upto_;
   std::vector<std::uint8_t> linked_before_;
   std::map<int, std::vector<UplinkCopy>> pending_;
-  std::map<int, std::pair<std::vector<int>, std::vector<int>>> closes_;
+  std::map<int, Close> closes_;
   std::vector<std::uint64_t> changed_stamp_;
   std::uint64_t stamp_ = 0;
   std::vector<int> changed_;
   std::vector<std::int32_t> claimed_;
-  long long rejected_ = 0, duplicates_ = 0;
+  long long rejected_ = 0, duplicates_ = 0, fused_ = 0;
   dds::Writer<swarm_Claims> claims_writer_;
   dds::Writer<swarm_Ack> ack_writer_;
   dds::Writer<swarm_BeliefDelta> delta_writer_;

@@ -50,7 +50,9 @@ std::string config(const std::string& interface_xml, const std::vector<std::stri
   for (const auto& peer : peers) peer_xml += "<Peer address=\"" + peer + "\"/>";
   return "<CycloneDDS><Domain id=\"any\"><General><Interfaces>" + interface_xml +
          "</Interfaces><AllowMulticast>false</AllowMulticast></General>"
-         "<Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>" +
+         // A short lease: a killed process's readers are dropped within 2 s, so
+         // reliable writers stop waiting on them.
+         "<Discovery><LeaseDuration>2s</LeaseDuration><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>" +
          std::to_string(participants) + "</MaxAutoParticipantIndex><Peers>" + peer_xml +
          "</Peers></Discovery></Domain></CycloneDDS>";
 }

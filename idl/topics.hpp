@@ -11,7 +11,7 @@
 // | Uplink           | air, then ground        | step                                  |
 // | TickClose        | ground                  | step                                  |
 // | Claims           | ground                  | step                                  |
-// | Ack              | ground, then uav/k      | step                                  |
+// | Ack              | ground, then uav/k      | step; on uav/k durable, keep-last 1   |
 // | BeliefDelta      | ground, then uav/k      | step                                  |
 // | BeliefSnapshot   | ground, then uav/k      | step                                  |
 // | StepReport       | (default)               | step                                  |
@@ -30,6 +30,9 @@ namespace swarm::dds {
 
 inline Qos step_qos() { return std::move(Qos().reliable().keep_all()); }
 inline Qos durable_qos() { return std::move(Qos().reliable().keep_all().transient_local()); }
+// The last ack per UAV is durable, so a restarted agent learns where the
+// ground station stands before it numbers new records.
+inline Qos ack_relay_qos() { return std::move(Qos().reliable().keep_last(1).transient_local()); }
 inline Qos action_qos() { return std::move(Qos().reliable().keep_all().liveliness_lease(std::chrono::seconds(2))); }
 
 inline std::string uav_partition(int uav) { return "uav/" + std::to_string(uav); }

@@ -3,6 +3,7 @@
 // between partitions only while a UAV stands on an accessible cell.
 //
 //   swarm-sim <scenario.yaml> [--set k=v ...] [--seed S] [--episodes N] [--domain D]
+//             [--agent-timeout-ms T]
 #include <cstdio>
 #include <set>
 #include <string>
@@ -20,8 +21,11 @@ constexpr milliseconds kStepTimeout{30000};
 
 class SimProcess {
  public:
-  SimProcess(const core::Scenario& scenario, std::uint64_t seed, int episodes, int domain)
-      : scenario_(scenario), seed_(seed), episodes_(episodes), node_(domain), sim_(scenario), waitset_(node_.participant()) {
+  SimProcess(const core::Scenario& scenario, std::uint64_t seed, int episodes, int domain, milliseconds agent_timeout)
+      : scenario_(scenario), seed_(seed), episodes_(episodes), agent_timeout_(agent_timeout), node_(domain),
+        sim_(scenario), waitset_(node_.participant()) {
+    alive_.assign(scenario.uav_count, 1);
+    rejoining_.assign(scenario.uav_count, 0);
     const auto& t = node_.topics();
     scenario_writer_ = node_.writer(t.scenario, "", dds::durable_qos());
     start_writer_ = node_.writer(t.episode_start, "", dds::durable_qos());
@@ -32,7 +36,7 @@ class SimProcess {
     for (int k = 0; k < scenario.uav_count; ++k) {
       const std::string partition = dds::uav_partition(k);
       sensor_writers_.push_back(node_.writer(t.sensor, partition, dds::step_qos()));
-      ack_relays_.push_back(node_.writer(t.ack, partition, dds::step_qos()));
+      ack_relays_.push_back(node_.writer(t.ack, partition, dds::ack_relay_qos()));
       delta_relays_.push_back(node_.writer(t.delta, partition, dds::step_qos()));
       snapshot_relays_.push_back(node_.writer(t.snapshot, partition, dds::step_qos()));
     }
@@ -108,8 +112,12 @@ class SimProcess {
       collect_actions(t, actions);
       sim_.begin_step(actions);
       linked_before_ = linked_now_;
-      for (int k = 0; k < scenario_.uav_count; ++k) linked_now_[k] = sim_.linked(k);
-      for (int k = 0; k < scenario_.uav_count; ++k) send_frame(k, t);
+      // A UAV whose agent is lost is out of the protocol: no uplink, no claims.
+      for (int k = 0; k < scenario_.uav_count; ++k) linked_now_[k] = sim_.linked(k) && alive_[k];
+      for (int k = 0; k < scenario_.uav_count; ++k) {
+        const auto& readings = sim_.sense(k);  // drawn for every UAV: the streams stay aligned
+        if (alive_[k]) send_frame(k, t, readings);
+      }
       relay_uplinks(episode, t);
       close_tick(episode, t);
       const swarm_StepReport report = finish_step(episode, t);
@@ -151,37 +159,67 @@ class SimProcess {
   }
 
   // What the ground station sends down after step t: one delta, an ack per
-  // linked UAV, and (gated) a snapshot per UAV that just came back in range.
+  // linked UAV, and a snapshot per UAV that was not linked the step before.
   int expected_downlink() const {
     int expected = 1;
-    for (int k = 0; k < scenario_.uav_count; ++k) {
-      expected += linked_now_[k];
-      if (scenario_.downlink == core::Downlink::kGated && linked_now_[k] && !linked_before_[k]) ++expected;
-    }
+    for (int k = 0; k < scenario_.uav_count; ++k) expected += linked_now_[k] + (linked_now_[k] && !linked_before_[k]);
     return expected;
   }
 
   bool valid_uav(int uav) const { return uav >= 0 && uav < scenario_.uav_count; }
 
+  // Actions of every live agent for step t. An agent silent for the agent
+  // timeout is lost: its UAV hovers (stay) until a new agent for it says hello.
   void collect_actions(int t, std::vector<int>& actions) {
     std::vector<std::uint8_t> have(scenario_.uav_count, 0);
-    int count = 0;
-    dds::wait_for(
-        waitset_,
-        [&] {
-          pump_downlink();
-          action_reader_.take_each([&](const swarm_Action& a) {
-            if (!valid_uav(a.uav) || a.t != t || have[a.uav]) return;
-            actions[a.uav] = (a.move >= 0 && a.move < core::kActionCount) ? a.move : core::kStay;
-            have[a.uav] = 1;
-            ++count;
-          });
-        },
-        [&] { return count == scenario_.uav_count; }, kStepTimeout, "the actions of step " + std::to_string(t));
+    take_hellos();
+    for (int k = 0; k < scenario_.uav_count; ++k) {
+      actions[k] = core::kStay;
+      if (!alive_[k] && rejoining_[k] && sensor_writers_[k].matched() >= 1) {
+        alive_[k] = 1, rejoining_[k] = 0, have[k] = 1;  // it acts from the next step
+        note("UAV " + std::to_string(k) + " rejoined at step " + std::to_string(t));
+      }
+      if (!alive_[k]) have[k] = 1;
+    }
+    auto missing = [&] {
+      int count = 0;
+      for (int k = 0; k < scenario_.uav_count; ++k) count += have[k] ? 0 : 1;
+      return count;
+    };
+    const auto deadline = std::chrono::steady_clock::now() + agent_timeout_;
+    for (;;) {
+      pump_downlink();
+      action_reader_.take_each([&](const swarm_Action& a) {
+        if (!valid_uav(a.uav) || a.t != t || have[a.uav]) return;
+        actions[a.uav] = (a.move >= 0 && a.move < core::kActionCount) ? a.move : core::kStay;
+        have[a.uav] = 1;
+      });
+      if (missing() == 0) return;
+      if (std::chrono::steady_clock::now() >= deadline) break;
+      waitset_.wait(milliseconds(20));
+    }
+    for (int k = 0; k < scenario_.uav_count; ++k)
+      if (!have[k]) {
+        alive_[k] = 0;
+        note("UAV " + std::to_string(k) + " lost at step " + std::to_string(t) + ": no action within " +
+             std::to_string(agent_timeout_.count()) + " ms; it hovers");
+      }
   }
 
-  void send_frame(int k, int t) {
-    const auto& readings = sim_.sense(k);
+  void take_hellos() {
+    hello_reader_.take_each([&](const swarm_Hello& h) {
+      if (h.role != dds::kAgentRole) return;
+      for (int k = std::max(0, h.uav); k < std::min(scenario_.uav_count, h.uav + h.uav_count); ++k)
+        if (!alive_[k]) rejoining_[k] = 1;
+    });
+  }
+
+  void note(const std::string& event) {
+    std::fprintf(stderr, "swarm-sim: %s\n", event.c_str());
+    events_ += event + "\n";
+  }
+
+  void send_frame(int k, int t, const sim::Readings& readings) {
     frame_records_.clear();
     for (const auto& r : readings) frame_records_.push_back({0, r.cell, r.t_obs, {r.evidence.t, r.evidence.n, r.evidence.u}});
     swarm_SensorFrame frame{};
@@ -205,7 +243,12 @@ class SimProcess {
           uplink_reader_.take_each([&](const swarm_Uplink& u) {
             if (!valid_uav(u.uav) || !linked_now_[u.uav]) return;  // no link: the radio drops it
             uplink_relay_.write(u);
-            if (u.episode == episode && u.t == t && !have[u.uav]) have[u.uav] = 1, ++count;
+            if (u.episode == episode && u.t == t && !have[u.uav]) {
+              have[u.uav] = 1, ++count;
+              last_seq_[u.uav] = 0;
+              for (std::uint32_t i = 0; i < u.records._length; ++i)
+                last_seq_[u.uav] = std::max<std::uint64_t>(last_seq_[u.uav], u.records._buffer[i].seq);
+            }
           });
         },
         [&] { return count == expected; }, kStepTimeout, "the uplinks of step " + std::to_string(t));
@@ -213,13 +256,19 @@ class SimProcess {
 
   void close_tick(int episode, int t) {
     std::vector<std::int32_t> uavs, cells;
+    std::vector<std::uint64_t> last_seqs;
     for (int k = 0; k < scenario_.uav_count; ++k)
-      if (linked_now_[k]) uavs.push_back(k), cells.push_back(sim_.world().grid.flat(sim_.position(k)));
+      if (linked_now_[k]) {
+        uavs.push_back(k);
+        cells.push_back(sim_.world().grid.flat(sim_.position(k)));
+        last_seqs.push_back(last_seq_[k]);
+      }
     swarm_TickClose msg{};
     msg.episode = episode;
     msg.t = t;
     dds::borrow(msg.linked_uavs, uavs);
     dds::borrow(msg.linked_cells, cells);
+    dds::borrow(msg.last_seq, last_seqs);
     close_writer_.write(msg);
   }
 
@@ -260,7 +309,9 @@ class SimProcess {
     report.blocked_steps = m.blocked_steps;
     report.peak_freshness = m.peak_freshness;
     report.mean_freshness = m.mean_freshness;
+    report.events = const_cast<char*>(events_.c_str());
     report_writer_.write(report);
+    events_.clear();
   }
 
   // Lets reliable writers deliver what is queued before the process exits.
@@ -274,6 +325,10 @@ class SimProcess {
   core::Scenario scenario_;
   std::uint64_t seed_;
   int episodes_;
+  milliseconds agent_timeout_;
+  std::vector<std::uint8_t> alive_, rejoining_;
+  std::vector<std::uint64_t> last_seq_ = std::vector<std::uint64_t>(4096, 0);  // per UAV, this step
+  std::string events_;
   dds::Node node_;
   sim::Simulator sim_;
   dds::WaitSet waitset_;
@@ -306,7 +361,8 @@ int main(int argc, char** argv) {
   return swarm::dds::guarded_main("swarm-sim", [&] {
     const std::vector<std::string> args(argv + 1, argv + argc);
     if (args.empty() || args[0] == "--help") {
-      std::puts("usage: swarm-sim <scenario.yaml> [--set key=value ...] [--seed S] [--episodes N] [--domain D]");
+      std::puts("usage: swarm-sim <scenario.yaml> [--set key=value ...] [--seed S] [--episodes N] [--domain D] "
+                "[--agent-timeout-ms T]");
       return args.empty() ? 2 : 0;
     }
     std::vector<std::string> overrides;
@@ -316,6 +372,7 @@ int main(int argc, char** argv) {
     const auto seed = std::stoull(swarm::dds::option(args, "--seed", std::to_string(scenario.seed)));
     const int episodes = std::stoi(swarm::dds::option(args, "--episodes", "1"));
     const int domain = std::stoi(swarm::dds::option(args, "--domain", std::to_string(scenario.dds_domain)));
-    return SimProcess(scenario, seed, episodes, domain).run();
+    const std::chrono::milliseconds agent_timeout(std::stoi(swarm::dds::option(args, "--agent-timeout-ms", "2000")));
+    return SimProcess(scenario, seed, episodes, domain, agent_timeout).run();
   });
 }

@@ -71,3 +71,10 @@ target_link_libraries(swarm_bad_messages_test PRIVATE swarm_policies swarm_idl s
 add_test(NAME dds.bad_messages
   COMMAND swarm_bad_messages_test ${SWARM} ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 62 ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(dds.bad_messages PROPERTIES LABELS "dds;integration")
+
+# An agent killed mid-run: detected, hovers, rejoins; exactly-once holds.
+add_executable(swarm_agent_fault_test agent_fault_test.cpp)
+target_link_libraries(swarm_agent_fault_test PRIVATE swarm_idl swarm_warnings)
+add_test(NAME dds.agent_fault
+  COMMAND swarm_agent_fault_test ${SWARM} ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 65 ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(dds.agent_fault PROPERTIES LABELS "dds;integration")

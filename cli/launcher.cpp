@@ -31,7 +31,8 @@ Launcher::Launcher(std::vector<std::pair<std::string, std::string>> environment)
 
 Launcher::~Launcher() { stop_all(); }
 
-void Launcher::start(const std::string& program, const std::vector<std::string>& args, const std::string& label) {
+void Launcher::start(const std::string& program, const std::vector<std::string>& args, const std::string& label,
+                     const std::vector<std::string>& prefix) {
   const std::string path = directory_ + "/" + program;
   if (access(path.c_str(), X_OK) != 0)
     throw std::runtime_error("cannot run " + path + ": " + std::strerror(errno) + " (build the project first)");
@@ -45,12 +46,15 @@ void Launcher::start(const std::string& program, const std::vector<std::string>&
   std::vector<char*> envp, argv;
   for (auto& s : env_strings) envp.push_back(s.data());
   envp.push_back(nullptr);
-  std::vector<std::string> all_args{path};
+  std::vector<std::string> all_args = prefix;
+  all_args.push_back(path);
   all_args.insert(all_args.end(), args.begin(), args.end());
   for (auto& a : all_args) argv.push_back(a.data());
   argv.push_back(nullptr);
   pid_t pid = -1;
-  const int rc = posix_spawn(&pid, path.c_str(), nullptr, nullptr, argv.data(), envp.data());
+  // With a prefix the first word is looked up on PATH, like a shell would.
+  const int rc = prefix.empty() ? posix_spawn(&pid, path.c_str(), nullptr, nullptr, argv.data(), envp.data())
+                                : posix_spawnp(&pid, prefix[0].c_str(), nullptr, nullptr, argv.data(), envp.data());
   if (rc != 0) throw std::runtime_error("cannot start " + label + ": " + std::strerror(rc));
   children_.push_back({label, pid, true, 0, 0});
 }

@@ -20,8 +20,10 @@ class Launcher {
   explicit Launcher(std::vector<std::pair<std::string, std::string>> environment);
   ~Launcher();  // stops whatever is still running
 
-  // Starts `program` (looked up beside the running executable) with `args`.
-  void start(const std::string& program, const std::vector<std::string>& args, const std::string& label);
+  // Starts `program` (looked up beside the running executable) with `args`,
+  // through `prefix` when one is given (e.g. {"ip", "netns", "exec", "h1"}).
+  void start(const std::string& program, const std::vector<std::string>& args, const std::string& label,
+             const std::vector<std::string>& prefix = {});
   // Reaps children that ended; returns the first that failed, or nullptr.
   const Child* poll();
   bool running(const std::string& label_prefix) const;

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <sstream>
 
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
@@ -27,7 +28,7 @@ extern "C" void on_signal(int signal) { interrupted = signal; }
 
 struct RunOptions {
   std::string scenario_path, policy = "greedy", episodes = "1", seed, mode = "lockstep", domain, json,
-              per_agent = "1", agent_timeout = "2000";
+              per_agent = "1", agent_timeout = "2000", agent_netns;
   std::vector<std::string> overrides;
   bool quiet = false;
 };
@@ -78,6 +79,9 @@ int run_command(const std::vector<std::string>& args) {
   parser.option("--mode", "MODE", "lockstep (default; the only mode so far)", &o.mode);
   parser.option("--domain", "D", "DDS domain id (default: the scenario's dds.domain)", &o.domain);
   parser.option("--uavs-per-agent", "N", "UAVs hosted by each agent process (default 1)", &o.per_agent);
+  parser.option("--agent-netns", "NS[,NS...]",
+                "start the agents in these network namespaces, round robin (ip netns exec; needs root)",
+                &o.agent_netns);
   parser.option("--agent-timeout-ms", "T",
                 "an agent silent this long is lost and its UAV hovers until an agent rejoins (default 2000)",
                 &o.agent_timeout);
@@ -122,10 +126,24 @@ int run_command(const std::vector<std::string>& args) {
   Launcher launcher({{"CYCLONEDDS_URI", config}});
   const std::string d = std::to_string(domain);
   launcher.start("swarm-gs", {"--domain", d}, "swarm-gs");
-  for (int first = 0; first < scenario.uav_count; first += per_agent) {
+  std::vector<std::string> namespaces;
+  for (std::stringstream list(o.agent_netns); list.good();) {
+    std::string name;
+    std::getline(list, name, ',');
+    if (!name.empty()) namespaces.push_back(name);
+  }
+  for (int first = 0, index = 0; first < scenario.uav_count; first += per_agent, ++index) {
     const int last = std::min(scenario.uav_count, first + per_agent) - 1;
     const std::string range = first == last ? std::to_string(first) : std::to_string(first) + "-" + std::to_string(last);
-    launcher.start("swarm-agent", {"--uav", range, "--policy", o.policy, "--domain", d}, "swarm-agent --uav " + range);
+    std::vector<std::string> prefix;
+    std::string where;
+    if (!namespaces.empty()) {
+      const std::string& ns = namespaces[static_cast<std::size_t>(index) % namespaces.size()];
+      prefix = {"ip", "netns", "exec", ns};
+      where = " in netns " + ns;
+    }
+    launcher.start("swarm-agent", {"--uav", range, "--policy", o.policy, "--domain", d},
+                   "swarm-agent --uav " + range + where, prefix);
   }
   std::vector<std::string> sim_args{o.scenario_path, "--seed", std::to_string(seed), "--episodes",
                                     std::to_string(episodes), "--domain", d, "--agent-timeout-ms",

@@ -231,27 +231,40 @@ class SimProcess {
     sensor_writers_[k].write(frame);
   }
 
-  // The gate: an uplink goes on to the ground only from a UAV with a link.
+  // The gate: an uplink goes on to the ground only from a UAV with a link. An
+  // agent that sends none within the agent timeout is lost (it may die between
+  // its action and its uplink) and leaves this step's protocol.
   void relay_uplinks(int episode, int t) {
     std::vector<std::uint8_t> have(scenario_.uav_count, 0);
-    int expected = 0, count = 0;
-    for (int k = 0; k < scenario_.uav_count; ++k) expected += linked_now_[k];
-    dds::wait_for(
-        waitset_,
-        [&] {
-          pump_downlink();
-          uplink_reader_.take_each([&](const swarm_Uplink& u) {
-            if (!valid_uav(u.uav) || !linked_now_[u.uav]) return;  // no link: the radio drops it
-            uplink_relay_.write(u);
-            if (u.episode == episode && u.t == t && !have[u.uav]) {
-              have[u.uav] = 1, ++count;
-              last_seq_[u.uav] = 0;
-              for (std::uint32_t i = 0; i < u.records._length; ++i)
-                last_seq_[u.uav] = std::max<std::uint64_t>(last_seq_[u.uav], u.records._buffer[i].seq);
-            }
-          });
-        },
-        [&] { return count == expected; }, kStepTimeout, "the uplinks of step " + std::to_string(t));
+    auto missing = [&] {
+      int count = 0;
+      for (int k = 0; k < scenario_.uav_count; ++k) count += linked_now_[k] && !have[k];
+      return count;
+    };
+    const auto deadline = std::chrono::steady_clock::now() + agent_timeout_;
+    for (;;) {
+      pump_downlink();
+      uplink_reader_.take_each([&](const swarm_Uplink& u) {
+        if (!valid_uav(u.uav) || !linked_now_[u.uav]) return;  // no link: the radio drops it
+        uplink_relay_.write(u);
+        if (u.episode == episode && u.t == t && !have[u.uav]) {
+          have[u.uav] = 1;
+          last_seq_[u.uav] = 0;
+          for (std::uint32_t i = 0; i < u.records._length; ++i)
+            last_seq_[u.uav] = std::max<std::uint64_t>(last_seq_[u.uav], u.records._buffer[i].seq);
+        }
+      });
+      if (missing() == 0) return;
+      if (std::chrono::steady_clock::now() >= deadline) break;
+      waitset_.wait(milliseconds(20));
+    }
+    for (int k = 0; k < scenario_.uav_count; ++k)
+      if (linked_now_[k] && !have[k]) {
+        alive_[k] = 0;
+        linked_now_[k] = 0;
+        note("UAV " + std::to_string(k) + " lost at step " + std::to_string(t) + ": no uplink within " +
+             std::to_string(agent_timeout_.count()) + " ms; it hovers");
+      }
   }
 
   void close_tick(int episode, int t) {

@@ -78,3 +78,8 @@ target_link_libraries(swarm_agent_fault_test PRIVATE swarm_idl swarm_warnings)
 add_test(NAME dds.agent_fault
   COMMAND swarm_agent_fault_test ${SWARM} ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 65 ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(dds.agent_fault PROPERTIES LABELS "dds;integration")
+
+# Ground station and simulator in one network namespace, agents in two others.
+add_test(NAME dds.multihost
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/multihost_test.sh ${SWARM} ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 66)
+set_tests_properties(dds.multihost PROPERTIES LABELS "dds;integration;netns")

@@ -30,6 +30,7 @@ class Agent {
   // The records waiting for the uplink, oldest first; cleared once delivered.
   const EvidenceBuffer& pending() const { return state_.buffer; }
   void delivered() { state_.buffer.clear(); }
+  void delivered(std::size_t oldest) { state_.buffer.drop_oldest(oldest); }
 
   // §5.6: while blocked the own copy decays like the global map.
   void end_step(double decay);

@@ -2,7 +2,7 @@
 // buffer until the ground station acknowledges it, its freshness index, its
 // own copy of the belief, builds its observation and runs its policy.
 //
-//   swarm-agent --uav K|A-B [--policy random|greedy] [--domain D]
+//   swarm-agent --uav K|A-B [--policy random|greedy] [--domain D] [--decision-delay-ms T]
 #include <unistd.h>
 
 #include <cstdio>
@@ -11,6 +11,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "agents/agent.hpp"
@@ -42,8 +43,6 @@ struct Uav {
   bool linked = true, linked_before = true;
   bool have_delta = false, have_snapshot = false, have_ack = false;
   std::uint64_t next_seq = 1;     // seq of the next record recorded
-  std::uint64_t buffer_front = 1; // seq of the oldest record in the buffer
-  std::uint64_t last_sent = 0;
   bool done = false;
   bool seen_frame = false;
   int ack_t = 0;                // the last ack: its step and highest seq
@@ -58,9 +57,9 @@ struct Uav {
 class AgentProcess {
  public:
   AgentProcess(dds::Node& node, const dds::PublishedScenario& published, int first, int count,
-               const std::string& policy)
+               const std::string& policy, milliseconds decision_delay)
       : node_(node), scenario_(published.scenario), episodes_(published.episodes), first_(first), count_(count),
-        waitset_(node.participant()) {
+        decision_delay_(decision_delay), waitset_(node.participant()) {
     const auto& t = node.topics();
     action_writer_ = node.writer(t.action, "", dds::action_qos());
     hello_writer_ = node.writer(t.hello, "", dds::durable_qos());
@@ -147,8 +146,7 @@ class AgentProcess {
       u->agent.reset(u->cell, blocked);
       u->replica.reset();
       u->policy->reset(core::derive_seed(s.seed, core::Stream::kPolicy, static_cast<std::uint64_t>(u->id)));
-      u->next_seq = u->buffer_front = 1;
-      u->last_sent = 0;
+      u->next_seq = 1;
       u->linked = u->linked_before = true;
       u->seen_frame = false;
       u->ack_t = 0;
@@ -163,14 +161,16 @@ class AgentProcess {
       if (a.episode != episode_) return;
       // Only a restarted agent sees an ack beyond what it numbered: it goes on
       // from where the ground station stands.
-      if (a.upto >= u.next_seq) u.next_seq = u.buffer_front = a.upto + 1;
+      if (a.upto >= u.next_seq) u.next_seq = a.upto + 1;
       u.ack_t = a.t;
       u.ack_upto = a.upto;
     });
     u.frames.take_each([&](const swarm_SensorFrame& f) { on_frame(u, f); });
-    if (u.waiting_for > 0 && !u.have_ack && u.ack_t == u.waiting_for && u.ack_upto >= u.last_sent) {
-      u.agent.delivered();
-      u.buffer_front = u.next_seq;
+    if (u.waiting_for > 0 && !u.have_ack && u.ack_t == u.waiting_for) {
+      // Drop what the ack covers; a late uplink's records wait for a later ack.
+      std::size_t covered = 0;
+      while (covered < u.agent.pending().size() && u.agent.pending()[covered].seq <= u.ack_upto) ++covered;
+      u.agent.delivered(covered);
       u.have_ack = true;
     }
     // A delta may overtake the frame of its step (different topics): keep it.
@@ -208,30 +208,23 @@ class AgentProcess {
     fresh_.clear();
     for (std::uint32_t i = 0; i < f.readings._length; ++i) {
       const auto& r = f.readings._buffer[i];
-      fresh_.push_back({r.cell, r.t_obs, {r.e.t, r.e.n, r.e.u}});
+      fresh_.push_back({r.cell, r.t_obs, {r.e.t, r.e.n, r.e.u}, u.next_seq++});
     }
-    if (f.linked) {
-      send_uplink(u, f.t);
-    } else {
-      const long long dropped_before = u.agent.records_dropped();
-      u.agent.keep(fresh_.data(), fresh_.size());
-      u.next_seq += fresh_.size();
-      u.buffer_front += static_cast<std::uint64_t>(u.agent.records_dropped() - dropped_before);
-    }
+    if (f.linked) send_uplink(u, f.t);
+    else u.agent.keep(fresh_.data(), fresh_.size());
     u.agent.end_step(scenario_.belief_decay);
     u.waiting_for = f.t;
     u.have_delta = u.have_snapshot = u.have_ack = false;
   }
 
-  // Buffered records first (their seqs run from buffer_front), then this step's.
+  // Buffered records first, then this step's, each with its seq.
   void send_uplink(Uav& u, int t) {
     records_.clear();
-    std::uint64_t seq = u.buffer_front;
-    u.agent.pending().for_each([&](const gs::EvidenceRecord& r) {
-      records_.push_back({seq++, r.cell, r.t_obs, {r.evidence.t, r.evidence.n, r.evidence.u}});
-    });
-    for (const auto& r : fresh_) records_.push_back({u.next_seq++, r.cell, r.t_obs, {r.evidence.t, r.evidence.n, r.evidence.u}});
-    u.last_sent = u.next_seq - 1;
+    auto add = [&](const gs::EvidenceRecord& r) {
+      records_.push_back({r.seq, r.cell, r.t_obs, {r.evidence.t, r.evidence.n, r.evidence.u}});
+    };
+    u.agent.pending().for_each(add);
+    for (const auto& r : fresh_) add(r);
     swarm_Uplink msg{};
     msg.episode = episode_;
     msg.uav = u.id;
@@ -268,6 +261,7 @@ class AgentProcess {
       return u.planes.data();
     });
     const int move = u.policy->act(u.agent.observation().view());
+    if (decision_delay_.count() > 0) std::this_thread::sleep_for(decision_delay_);  // a slow on-board computer
     action_writer_.write(swarm_Action{u.id, t, move});
   }
 
@@ -295,6 +289,7 @@ class AgentProcess {
   core::Scenario scenario_;
   int episodes_;
   int first_, count_;
+  milliseconds decision_delay_;
   dds::WaitSet waitset_;
   std::vector<std::unique_ptr<Uav>> uavs_;
   std::map<std::pair<int, int>, swarm_StepReport> reports_;  // by (episode, t)
@@ -327,7 +322,7 @@ int main(int argc, char** argv) {
   return swarm::dds::guarded_main("swarm-agent", [&] {
     const std::vector<std::string> args(argv + 1, argv + argc);
     if (!args.empty() && args[0] == "--help") {
-      std::puts("usage: swarm-agent --uav K|A-B [--policy random|greedy] [--domain D]");
+      std::puts("usage: swarm-agent --uav K|A-B [--policy random|greedy] [--domain D] [--decision-delay-ms T]");
       return 0;
     }
     const std::string uav = swarm::dds::option(args, "--uav", "");
@@ -335,6 +330,7 @@ int main(int argc, char** argv) {
     swarm::dds::Node node(std::stoi(swarm::dds::option(args, "--domain", "0")));
     const auto published = swarm::dds::await_scenario(node, std::chrono::milliseconds(30000));
     const auto [first, count] = parse_range(uav, published.scenario.uav_count);
-    return AgentProcess(node, published, first, count, swarm::dds::option(args, "--policy", "greedy")).run();
+    const milliseconds delay(std::stoi(swarm::dds::option(args, "--decision-delay-ms", "0")));
+    return AgentProcess(node, published, first, count, swarm::dds::option(args, "--policy", "greedy"), delay).run();
   });
 }

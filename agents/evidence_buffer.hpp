@@ -25,6 +25,12 @@ class EvidenceBuffer {
   const gs::EvidenceRecord& operator[](std::size_t i) const { return ring_[(head_ + i) % ring_.size()]; }
 
   void clear() noexcept { head_ = count_ = 0; }
+  // Forgets the `n` oldest records (those acknowledged), at most all of them.
+  void drop_oldest(std::size_t n) noexcept {
+    n = n < count_ ? n : count_;
+    head_ = ring_.empty() ? 0 : (head_ + n) % ring_.size();
+    count_ -= n;
+  }
   std::size_t size() const noexcept { return count_; }
   bool empty() const noexcept { return count_ == 0; }
   std::size_t limit() const noexcept { return limit_; }

@@ -28,7 +28,7 @@ extern "C" void on_signal(int signal) { interrupted = signal; }
 
 struct RunOptions {
   std::string scenario_path, policy = "greedy", episodes = "1", seed, mode = "lockstep", domain, json,
-              per_agent = "1", agent_timeout = "2000", agent_netns;
+              per_agent = "1", agent_timeout = "2000", agent_netns, decision_delay = "0";
   std::vector<std::string> overrides;
   bool quiet = false;
 };
@@ -76,12 +76,17 @@ int run_command(const std::vector<std::string>& args) {
   parser.option("--policy", "NAME", "policy of every UAV: random or greedy (default greedy)", &o.policy);
   parser.option("--episodes", "N", "episodes to run (default 1)", &o.episodes);
   parser.option("--seed", "S", "seed of the first episode (default: the scenario's seed key)", &o.seed);
-  parser.option("--mode", "MODE", "lockstep (default; the only mode so far)", &o.mode);
+  parser.option("--mode", "MODE",
+                "lockstep (default: every step waits for every agent) or realtime (the simulator ticks at\n"
+                "      dds.tick_hz; a late action means stay, a late uplink is fused later by its age)",
+                &o.mode);
   parser.option("--domain", "D", "DDS domain id (default: the scenario's dds.domain)", &o.domain);
   parser.option("--uavs-per-agent", "N", "UAVs hosted by each agent process (default 1)", &o.per_agent);
   parser.option("--agent-netns", "NS[,NS...]",
                 "start the agents in these network namespaces, round robin (ip netns exec; needs root)",
                 &o.agent_netns);
+  parser.option("--decision-delay-ms", "T", "every agent waits T ms before each action (a slow computer)",
+                &o.decision_delay);
   parser.option("--agent-timeout-ms", "T",
                 "an agent silent this long is lost and its UAV hovers until an agent rejoins (default 2000)",
                 &o.agent_timeout);
@@ -89,7 +94,8 @@ int run_command(const std::vector<std::string>& args) {
   parser.option("--json", "FILE", "write one JSON line per episode to FILE ('-' for stdout)", &o.json);
   parser.flag("--quiet", "print no progress bar", &o.quiet);
   if (!parser.parse(args)) return 0;
-  if (o.mode != "lockstep") throw UsageError("--mode " + o.mode + " is not available; allowed: lockstep");
+  if (o.mode != "lockstep" && o.mode != "realtime")
+    throw UsageError("--mode " + o.mode + ": allowed: lockstep or realtime");
 
   const core::Scenario scenario = core::load_scenario_file(o.scenario_path, o.overrides);
   policies::make_policy(o.policy, scenario);  // refuse a bad policy before anything starts
@@ -142,18 +148,21 @@ int run_command(const std::vector<std::string>& args) {
       prefix = {"ip", "netns", "exec", ns};
       where = " in netns " + ns;
     }
-    launcher.start("swarm-agent", {"--uav", range, "--policy", o.policy, "--domain", d},
+    launcher.start("swarm-agent",
+                   {"--uav", range, "--policy", o.policy, "--domain", d, "--decision-delay-ms",
+                    std::to_string(to_unsigned("--decision-delay-ms", o.decision_delay, 0, 60000))},
                    "swarm-agent --uav " + range + where, prefix);
   }
   std::vector<std::string> sim_args{o.scenario_path, "--seed", std::to_string(seed), "--episodes",
                                     std::to_string(episodes), "--domain", d, "--agent-timeout-ms",
-                                    std::to_string(agent_timeout)};
+                                    std::to_string(agent_timeout), "--mode", o.mode};
   for (const auto& s : o.overrides) sim_args.insert(sim_args.end(), {"--set", s});
   launcher.start("swarm-sim", sim_args, "swarm-sim");
 
   std::map<int, Gathered> gathered;
   std::vector<policies::EpisodeResult> results;
-  long long ticks = 0, rejected = 0, duplicates = 0, fused = 0, acked = 0;
+  long long ticks = 0, rejected = 0, duplicates = 0, fused = 0, acked = 0, misses = 0, late = 0;
+  double p50_sum = 0, p99_max = 0;
   std::vector<std::string> lost_agents;
   std::string events;
   std::chrono::steady_clock::time_point first_tick, last_tick;
@@ -186,6 +195,10 @@ int run_command(const std::vector<std::string>& args) {
       if (r.role == dds::kSimulatorRole) {
         g.sim = r, g.have_sim = true;
         if (r.events && *r.events) events += "episode " + std::to_string(r.episode) + ": " + r.events;
+        p50_sum += r.latency_p50_ms;
+        p99_max = std::max(p99_max, r.latency_p99_ms);
+        misses += r.deadline_misses;
+        late += r.late_uplinks;
       }
       if (r.role == dds::kGroundStationRole) {
         g.ground = r, g.have_ground = true;
@@ -223,7 +236,7 @@ int run_command(const std::vector<std::string>& args) {
   if (json) json->flush();
   std::cout << "scenario " << o.scenario_path << "  policy " << o.policy << "  downlink "
             << core::to_string(scenario.downlink) << "  episodes " << episodes << "  seeds " << seed << ".."
-            << seed + static_cast<std::uint64_t>(episodes) - 1 << "  mode lockstep over DDS (domain " << domain
+            << seed + static_cast<std::uint64_t>(episodes) - 1 << "  mode " << o.mode << " over DDS (domain " << domain
             << ", " << agent_processes << " agent processes)\n\n"
             << summary_table(results) << "\n"
             << "ground station: " << rejected << " records rejected, " << duplicates << " duplicates ignored, "
@@ -234,8 +247,13 @@ int run_command(const std::vector<std::string>& args) {
   }
   const double seconds = std::chrono::duration<double>(last_tick - first_tick).count();
   if (ticks > 1 && seconds > 0)
-    std::printf("lockstep: %lld ticks in %.3f s after start-up = %.0f ticks/s\n", ticks, seconds,
+    std::printf("%s: %lld ticks in %.3f s after start-up = %.0f ticks/s\n", o.mode.c_str(), ticks, seconds,
                 static_cast<double>(ticks - 1) / seconds);
+  std::printf("tick latency (start to step report): p50 %.3f ms (mean over episodes), p99 %.3f ms (worst episode)\n",
+              p50_sum / episodes, p99_max);
+  if (o.mode == "realtime")
+    std::printf("real time at %g Hz: %lld actions missed their deadline (UAV stayed), %lld uplinks came a step late\n",
+                scenario.dds_tick_hz, misses, late);
   std::cout << "digest " << combined_digest(results)
             << (episodes == 1 ? "  (trajectory and final belief map)\n" : "  (of every episode's digest, in seed order)\n");
   return 0;

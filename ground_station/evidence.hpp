@@ -6,11 +6,13 @@
 
 namespace swarm::gs {
 
-// One local evidence mass for one cell, observed at step t_obs.
+// One local evidence mass for one cell, observed at step t_obs. Over DDS a
+// record also carries its UAV's sequence number, for exactly-once fusion.
 struct EvidenceRecord {
   std::int32_t cell = 0;
   std::int32_t t_obs = 0;
   Mass evidence;
+  std::uint64_t seq = 0;
 };
 
 // How a record observed at t_obs is weighted when it reaches the map at step

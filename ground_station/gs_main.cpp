@@ -6,6 +6,7 @@
 //   swarm-gs [--domain D]
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <string>
@@ -29,8 +30,9 @@ struct UplinkCopy {
   std::vector<Record> records;
 };
 struct Close {
-  std::vector<int> uavs, cells;
-  std::vector<std::uint64_t> last_seq;
+  std::vector<int> uavs, cells;         // linked UAVs and positions: claims, acks
+  std::vector<int> uplink_uavs;         // uplinks relayed for the step
+  std::vector<std::uint64_t> last_seq;  // and the highest seq of each
 };
 
 class GroundStationProcess {
@@ -83,6 +85,7 @@ class GroundStationProcess {
       if (c.episode != episode_) return;
       closes_[c.t] = Close{{c.linked_uavs._buffer, c.linked_uavs._buffer + c.linked_uavs._length},
                            {c.linked_cells._buffer, c.linked_cells._buffer + c.linked_cells._length},
+                           {c.uplink_uavs._buffer, c.uplink_uavs._buffer + c.uplink_uavs._length},
                            {c.last_seq._buffer, c.last_seq._buffer + c.last_seq._length}};
     });
     while (ready(tick_ + 1)) process_tick(++tick_);
@@ -142,10 +145,10 @@ class GroundStationProcess {
     // highest seq: a foreign message for the same UAV and step does not count.
     const auto uplinks = pending_.find(t);
     const Close& c = close->second;
-    for (std::size_t i = 0; i < c.uavs.size(); ++i) {
+    for (std::size_t i = 0; i < c.uplink_uavs.size(); ++i) {
       bool have = false;
       if (uplinks != pending_.end())
-        for (const auto& u : uplinks->second) have = have || (u.uav == c.uavs[i] && u.last_seq == c.last_seq[i]);
+        for (const auto& u : uplinks->second) have = have || (u.uav == c.uplink_uavs[i] && u.last_seq == c.last_seq[i]);
       if (!have) return false;
     }
     return true;
@@ -159,7 +162,12 @@ class GroundStationProcess {
     ++stamp_;
     changed_.clear();
     ground_.begin_step();
-    for (int uav : uavs)  // canonical order: UAV by UAV, records as recorded
+    // Canonical order: UAV by UAV, each one's uplinks as they came, records as
+    // recorded. Only uplinks the simulator relayed for this step are fused.
+    std::vector<int> senders = close.uplink_uavs;
+    std::sort(senders.begin(), senders.end());
+    senders.erase(std::unique(senders.begin(), senders.end()), senders.end());
+    for (int uav : senders)
       for (const auto& u : uplinks)
         if (u.uav == uav) fuse(u);
     std::vector<core::Cell> positions;

@@ -3,7 +3,8 @@
 // between partitions only while a UAV stands on an accessible cell.
 //
 //   swarm-sim <scenario.yaml> [--set k=v ...] [--seed S] [--episodes N] [--domain D]
-//             [--agent-timeout-ms T]
+//             [--agent-timeout-ms T] [--mode lockstep|realtime]
+#include <algorithm>
 #include <cstdio>
 #include <set>
 #include <string>
@@ -21,9 +22,15 @@ constexpr milliseconds kStepTimeout{30000};
 
 class SimProcess {
  public:
-  SimProcess(const core::Scenario& scenario, std::uint64_t seed, int episodes, int domain, milliseconds agent_timeout)
+  SimProcess(const core::Scenario& scenario, std::uint64_t seed, int episodes, int domain, milliseconds agent_timeout,
+             bool realtime)
       : scenario_(scenario), seed_(seed), episodes_(episodes), agent_timeout_(agent_timeout), node_(domain),
         sim_(scenario), waitset_(node_.participant()) {
+    realtime_ = realtime;
+    period_ = realtime ? std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                             std::chrono::duration<double>(1.0 / scenario.dds_tick_hz))
+                       : std::chrono::steady_clock::duration::zero();
+    last_heard_.assign(scenario.uav_count, std::chrono::steady_clock::now());
     alive_.assign(scenario.uav_count, 1);
     rejoining_.assign(scenario.uav_count, 0);
     const auto& t = node_.topics();
@@ -105,11 +112,17 @@ class SimProcess {
   void run_episode(int episode, std::uint64_t seed) {
     sim_.reset(seed);
     linked_now_.assign(scenario_.uav_count, 1);  // every UAV starts in range
+    latencies_ms_.clear();
+    deadline_misses_ = late_uplinks_ = 0;
     publish_start(episode, seed);
     std::vector<int> actions(scenario_.uav_count);
+    auto tick_start = std::chrono::steady_clock::now() + period_;
     while (!sim_.done()) {
       const int t = sim_.time() + 1;
-      collect_actions(t, actions);
+      // Lockstep waits for every live agent; real time takes what came by the tick.
+      if (realtime_) collect_actions(t, actions, tick_start, true);
+      else collect_actions(t, actions, std::chrono::steady_clock::now() + agent_timeout_, false);
+      const auto started = realtime_ ? tick_start : std::chrono::steady_clock::now();
       sim_.begin_step(actions);
       linked_before_ = linked_now_;
       // A UAV whose agent is lost is out of the protocol: no uplink, no claims.
@@ -118,10 +131,12 @@ class SimProcess {
         const auto& readings = sim_.sense(k);  // drawn for every UAV: the streams stay aligned
         if (alive_[k]) send_frame(k, t, readings);
       }
-      relay_uplinks(episode, t);
+      relay_uplinks(episode, t, realtime_ ? started + period_ / 2 : std::chrono::steady_clock::now() + agent_timeout_);
       close_tick(episode, t);
       const swarm_StepReport report = finish_step(episode, t);
       step_writer_.write(report);
+      latencies_ms_.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count());
+      tick_start += period_;
     }
     publish_report(episode, seed);
   }
@@ -168,15 +183,20 @@ class SimProcess {
 
   bool valid_uav(int uav) const { return uav >= 0 && uav < scenario_.uav_count; }
 
-  // Actions of every live agent for step t. An agent silent for the agent
-  // timeout is lost: its UAV hovers (stay) until a new agent for it says hello.
-  void collect_actions(int t, std::vector<int>& actions) {
+  // Actions for step t. Lockstep: every live agent's, and an agent silent
+  // until `deadline` (the agent timeout) is lost: its UAV hovers until a new
+  // agent for it says hello. Real time: whatever came by `deadline` (the tick);
+  // a missing action means stay and counts as a deadline miss, and an agent
+  // silent for the agent timeout is lost.
+  void collect_actions(int t, std::vector<int>& actions, std::chrono::steady_clock::time_point deadline,
+                       bool realtime) {
     std::vector<std::uint8_t> have(scenario_.uav_count, 0);
     take_hellos();
     for (int k = 0; k < scenario_.uav_count; ++k) {
       actions[k] = core::kStay;
       if (!alive_[k] && rejoining_[k] && sensor_writers_[k].matched() >= 1) {
         alive_[k] = 1, rejoining_[k] = 0, have[k] = 1;  // it acts from the next step
+        last_heard_[k] = std::chrono::steady_clock::now();
         note("UAV " + std::to_string(k) + " rejoined at step " + std::to_string(t));
       }
       if (!alive_[k]) have[k] = 1;
@@ -186,24 +206,30 @@ class SimProcess {
       for (int k = 0; k < scenario_.uav_count; ++k) count += have[k] ? 0 : 1;
       return count;
     };
-    const auto deadline = std::chrono::steady_clock::now() + agent_timeout_;
     for (;;) {
       pump_downlink();
       action_reader_.take_each([&](const swarm_Action& a) {
-        if (!valid_uav(a.uav) || a.t != t || have[a.uav]) return;
+        if (!valid_uav(a.uav)) return;
+        last_heard_[a.uav] = std::chrono::steady_clock::now();
+        if (a.t != t || have[a.uav]) return;
         actions[a.uav] = (a.move >= 0 && a.move < core::kActionCount) ? a.move : core::kStay;
         have[a.uav] = 1;
       });
-      if (missing() == 0) return;
-      if (std::chrono::steady_clock::now() >= deadline) break;
-      waitset_.wait(milliseconds(20));
+      const auto now = std::chrono::steady_clock::now();
+      if ((missing() == 0 && !realtime) || now >= deadline) break;
+      const auto left = std::chrono::duration_cast<milliseconds>(deadline - now);
+      waitset_.wait(std::max(milliseconds(1), std::min(left, milliseconds(20))));
     }
-    for (int k = 0; k < scenario_.uav_count; ++k)
-      if (!have[k]) {
+    const auto now = std::chrono::steady_clock::now();
+    for (int k = 0; k < scenario_.uav_count; ++k) {
+      if (have[k]) continue;
+      if (realtime) ++deadline_misses_;
+      if (!realtime || now - last_heard_[k] > agent_timeout_) {
         alive_[k] = 0;
         note("UAV " + std::to_string(k) + " lost at step " + std::to_string(t) + ": no action within " +
              std::to_string(agent_timeout_.count()) + " ms; it hovers");
       }
+    }
   }
 
   void take_hellos() {
@@ -231,33 +257,38 @@ class SimProcess {
     sensor_writers_[k].write(frame);
   }
 
-  // The gate: an uplink goes on to the ground only from a UAV with a link. An
-  // agent that sends none within the agent timeout is lost (it may die between
-  // its action and its uplink) and leaves this step's protocol.
-  void relay_uplinks(int episode, int t) {
+  // The gate: an uplink goes on to the ground only from a UAV with a link.
+  // Waits until `deadline` for the linked UAVs' uplinks of step t. Lockstep: an
+  // agent that sends none is lost (it may die between its action and its
+  // uplink). Real time: a missing uplink is late; it is relayed with a later
+  // step and fused then, weighted by its age.
+  void relay_uplinks(int episode, int t, std::chrono::steady_clock::time_point deadline) {
     std::vector<std::uint8_t> have(scenario_.uav_count, 0);
+    relayed_uavs_.clear();
+    relayed_last_seq_.clear();
     auto missing = [&] {
       int count = 0;
       for (int k = 0; k < scenario_.uav_count; ++k) count += linked_now_[k] && !have[k];
       return count;
     };
-    const auto deadline = std::chrono::steady_clock::now() + agent_timeout_;
     for (;;) {
       pump_downlink();
       uplink_reader_.take_each([&](const swarm_Uplink& u) {
-        if (!valid_uav(u.uav) || !linked_now_[u.uav]) return;  // no link: the radio drops it
+        if (!valid_uav(u.uav) || !linked_now_[u.uav] || u.episode != episode) return;  // no link: dropped
         uplink_relay_.write(u);
-        if (u.episode == episode && u.t == t && !have[u.uav]) {
-          have[u.uav] = 1;
-          last_seq_[u.uav] = 0;
-          for (std::uint32_t i = 0; i < u.records._length; ++i)
-            last_seq_[u.uav] = std::max<std::uint64_t>(last_seq_[u.uav], u.records._buffer[i].seq);
-        }
+        std::uint64_t last = 0;
+        for (std::uint32_t i = 0; i < u.records._length; ++i) last = std::max<std::uint64_t>(last, u.records._buffer[i].seq);
+        relayed_uavs_.push_back(u.uav);
+        relayed_last_seq_.push_back(last);
+        if (u.t == t) have[u.uav] = 1;
+        else ++late_uplinks_;
       });
-      if (missing() == 0) return;
-      if (std::chrono::steady_clock::now() >= deadline) break;
-      waitset_.wait(milliseconds(20));
+      const auto now = std::chrono::steady_clock::now();
+      if (missing() == 0 || now >= deadline) break;
+      const auto left = std::chrono::duration_cast<milliseconds>(deadline - now);
+      waitset_.wait(std::max(milliseconds(1), std::min(left, milliseconds(20))));
     }
+    if (realtime_) return;
     for (int k = 0; k < scenario_.uav_count; ++k)
       if (linked_now_[k] && !have[k]) {
         alive_[k] = 0;
@@ -269,19 +300,18 @@ class SimProcess {
 
   void close_tick(int episode, int t) {
     std::vector<std::int32_t> uavs, cells;
-    std::vector<std::uint64_t> last_seqs;
     for (int k = 0; k < scenario_.uav_count; ++k)
       if (linked_now_[k]) {
         uavs.push_back(k);
         cells.push_back(sim_.world().grid.flat(sim_.position(k)));
-        last_seqs.push_back(last_seq_[k]);
       }
     swarm_TickClose msg{};
     msg.episode = episode;
     msg.t = t;
     dds::borrow(msg.linked_uavs, uavs);
     dds::borrow(msg.linked_cells, cells);
-    dds::borrow(msg.last_seq, last_seqs);
+    dds::borrow(msg.uplink_uavs, relayed_uavs_);
+    dds::borrow(msg.last_seq, relayed_last_seq_);
     close_writer_.write(msg);
   }
 
@@ -323,6 +353,14 @@ class SimProcess {
     report.peak_freshness = m.peak_freshness;
     report.mean_freshness = m.mean_freshness;
     report.events = const_cast<char*>(events_.c_str());
+    std::vector<double> sorted = latencies_ms_;
+    std::sort(sorted.begin(), sorted.end());
+    if (!sorted.empty()) {
+      report.latency_p50_ms = sorted[sorted.size() / 2];
+      report.latency_p99_ms = sorted[std::min(sorted.size() - 1, sorted.size() * 99 / 100)];
+    }
+    report.deadline_misses = deadline_misses_;
+    report.late_uplinks = late_uplinks_;
     report_writer_.write(report);
     events_.clear();
   }
@@ -340,7 +378,13 @@ class SimProcess {
   int episodes_;
   milliseconds agent_timeout_;
   std::vector<std::uint8_t> alive_, rejoining_;
-  std::vector<std::uint64_t> last_seq_ = std::vector<std::uint64_t>(4096, 0);  // per UAV, this step
+  std::vector<std::int32_t> relayed_uavs_;       // uplinks relayed this step: whose
+  std::vector<std::uint64_t> relayed_last_seq_;  // and their highest seq
+  std::vector<std::chrono::steady_clock::time_point> last_heard_;
+  bool realtime_;
+  std::chrono::steady_clock::duration period_;
+  std::vector<double> latencies_ms_;
+  long long deadline_misses_ = 0, late_uplinks_ = 0;
   std::string events_;
   dds::Node node_;
   sim::Simulator sim_;
@@ -375,7 +419,7 @@ int main(int argc, char** argv) {
     const std::vector<std::string> args(argv + 1, argv + argc);
     if (args.empty() || args[0] == "--help") {
       std::puts("usage: swarm-sim <scenario.yaml> [--set key=value ...] [--seed S] [--episodes N] [--domain D] "
-                "[--agent-timeout-ms T]");
+                "[--agent-timeout-ms T] [--mode lockstep|realtime]");
       return args.empty() ? 2 : 0;
     }
     std::vector<std::string> overrides;
@@ -386,6 +430,9 @@ int main(int argc, char** argv) {
     const int episodes = std::stoi(swarm::dds::option(args, "--episodes", "1"));
     const int domain = std::stoi(swarm::dds::option(args, "--domain", std::to_string(scenario.dds_domain)));
     const std::chrono::milliseconds agent_timeout(std::stoi(swarm::dds::option(args, "--agent-timeout-ms", "2000")));
-    return SimProcess(scenario, seed, episodes, domain, agent_timeout).run();
+    const std::string mode = swarm::dds::option(args, "--mode", "lockstep");
+    if (mode != "lockstep" && mode != "realtime")
+      throw std::invalid_argument("--mode " + mode + ": allowed: lockstep or realtime");
+    return SimProcess(scenario, seed, episodes, domain, agent_timeout, mode == "realtime").run();
   });
 }

@@ -83,3 +83,12 @@ set_tests_properties(dds.agent_fault PROPERTIES LABELS "dds;integration")
 add_test(NAME dds.multihost
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/multihost_test.sh ${SWARM} ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 66)
 set_tests_properties(dds.multihost PROPERTIES LABELS "dds;integration;netns")
+
+# Real-time mode: on time it is the lockstep trajectory; slow agents miss deadlines.
+add_test(NAME dds.realtime.on_time
+  COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/default.yaml -DDOMAIN=67
+          -DDELAY=0 -P ${CMAKE_CURRENT_SOURCE_DIR}/dds_realtime.cmake)
+add_test(NAME dds.realtime.slow_agents
+  COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/default.yaml -DDOMAIN=68
+          -DDELAY=15 -P ${CMAKE_CURRENT_SOURCE_DIR}/dds_realtime.cmake)
+set_tests_properties(dds.realtime.on_time dds.realtime.slow_agents PROPERTIES LABELS "dds;integration")

@@ -43,8 +43,9 @@ pid_t spawn(std::vector<std::string> args, const std::string& stdout_path) {
   return pid;
 }
 
-// The pid of the process whose command line is exactly `wanted`, or -1.
-pid_t find_process(const std::vector<std::string>& wanted_tail) {
+// The pid of a swarm-agent whose command line holds `--uav <uav>` and
+// `--domain <domain>`, or -1.
+pid_t find_agent(const std::string& uav, const std::string& domain) {
   DIR* proc = opendir("/proc");
   pid_t found = -1;
   while (dirent* entry = readdir(proc)) {
@@ -55,10 +56,14 @@ pid_t find_process(const std::vector<std::string>& wanted_tail) {
     std::vector<std::string> parts;
     std::stringstream split(cmdline);
     for (std::string part; std::getline(split, part, '\0');) parts.push_back(part);
-    if (parts.size() < wanted_tail.size() + 1) continue;
-    if (std::equal(wanted_tail.begin(), wanted_tail.end(), parts.end() - static_cast<long>(wanted_tail.size())) &&
-        parts[0].size() >= 11 && parts[0].compare(parts[0].size() - 11, 11, "swarm-agent") == 0)
-      found = pid;
+    auto has = [&](const std::string& flag, const std::string& value) {
+      for (std::size_t i = 0; i + 1 < parts.size(); ++i)
+        if (parts[i] == flag && parts[i + 1] == value) return true;
+      return false;
+    };
+    const bool is_agent = !parts.empty() && parts[0].size() >= 11 &&
+                          parts[0].compare(parts[0].size() - 11, 11, "swarm-agent") == 0;
+    if (is_agent && has("--uav", uav) && has("--domain", domain)) found = pid;
   }
   closedir(proc);
   return found;
@@ -93,7 +98,7 @@ int main(int argc, char** argv) {
     long ticks = 0;
     swarm::dds::wait_for(waitset, [&] { ticks += steps.take_each([](const swarm_StepReport&) {}); },
                          [&] { return ticks >= 300; }, std::chrono::seconds(60), "300 steps of the run");
-    const pid_t victim = find_process({"--uav", "1", "--policy", "greedy", "--domain", domain});
+    const pid_t victim = find_agent("1", domain);
     if (victim < 0) throw std::runtime_error("no agent process for UAV 1 found");
     kill(victim, SIGKILL);
     std::this_thread::sleep_for(std::chrono::milliseconds(300));

@@ -1,0 +1,36 @@
+# Real-time mode. With no deadline missed, a real-time run is the lockstep
+# trajectory; with agents slower than the tick, actions miss their deadline
+# (the UAV stays), uplinks come late, and the run still completes.
+# Arguments: SWARM, SCENARIO, DOMAIN, DELAY (ms per decision, 0 for none).
+execute_process(COMMAND ${SWARM} run ${SCENARIO} --mode realtime --set dds.tick_hz=100 --domain ${DOMAIN}
+                        --decision-delay-ms ${DELAY} --quiet
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 120)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "swarm run --mode realtime failed (${rc}): ${err}\n${out}")
+endif()
+if(NOT out MATCHES "real time at 100 Hz: ([0-9]+) actions missed their deadline \\(UAV stayed\\), ([0-9]+) uplinks came a step late")
+  message(FATAL_ERROR "no real-time report in:\n${out}")
+endif()
+set(misses ${CMAKE_MATCH_1})
+set(late ${CMAKE_MATCH_2})
+if(NOT out MATCHES "tick latency \\(start to step report\\): p50 [0-9.]+ ms")
+  message(FATAL_ERROR "no tick latency in:\n${out}")
+endif()
+string(REGEX MATCH "digest [0-9a-f]+" realtime_digest "${out}")
+if(DELAY GREATER 0)
+  if(misses EQUAL 0)
+    message(FATAL_ERROR "agents ${DELAY} ms slow at 100 Hz missed no deadline:\n${out}")
+  endif()
+  message(STATUS "${misses} deadline misses, ${late} late uplinks; the run completed")
+  return()
+endif()
+execute_process(COMMAND ${SWARM} episode ${SCENARIO} --quiet OUTPUT_VARIABLE reference RESULT_VARIABLE rc)
+string(REGEX MATCH "digest [0-9a-f]+" reference_digest "${reference}")
+if(misses EQUAL 0 AND late EQUAL 0)
+  if(NOT realtime_digest STREQUAL reference_digest)
+    message(FATAL_ERROR "no deadline missed, yet ${realtime_digest} differs from ${reference_digest}")
+  endif()
+  message(STATUS "no deadline missed: ${realtime_digest} as in lockstep")
+else()
+  message(STATUS "this machine missed ${misses} deadlines (${late} late uplinks): trajectories may differ")
+endif()

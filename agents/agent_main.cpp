@@ -52,6 +52,7 @@ struct Uav {
     std::vector<swarm_StoredCell> cells;
   };
   std::map<int, Delta> early_deltas{};  // by step
+  std::vector<std::pair<int, std::string>> commands{};  // policy commands waiting for a tick
 };
 
 class AgentProcess {
@@ -66,6 +67,9 @@ class AgentProcess {
     report_writer_ = node.writer(t.episode_report, "", dds::durable_qos());
     start_reader_ = node.reader(t.episode_start, "", dds::durable_qos());
     step_reader_ = node.reader(t.step_report, "", dds::step_qos());
+    command_reader_ = node.reader(t.policy_command, "", dds::step_qos());
+    policy_ack_writer_ = node.writer(t.policy_ack, "", dds::step_qos());
+    waitset_.attach(command_reader_);
     waitset_.attach(start_reader_);
     waitset_.attach(step_reader_);
     const int cells = scenario_.grid_size * scenario_.grid_size;
@@ -122,6 +126,10 @@ class AgentProcess {
     step_reader_.take_each([&](const swarm_StepReport& r) {
       if (r.episode >= episode_) reports_[{r.episode, r.t}] = r;
     });
+    command_reader_.take_each([&](const swarm_PolicyCommand& c) {
+      for (auto& u : uavs_)
+        if (u->id == c.uav) u->commands.push_back({c.id, c.policy});
+    });
     if (episode_ >= 0) {
       for (auto& u : uavs_) pump(*u);
       if (!reported_ && all_done()) publish_report();
@@ -138,6 +146,7 @@ class AgentProcess {
 
   void start_episode(const Start& s) {
     episode_ = s.episode;
+    episode_seed_ = s.seed;
     reported_ = false;
     for (auto it = reports_.begin(); it != reports_.end();) it = it->first.first < episode_ ? reports_.erase(it) : ++it;
     for (auto& u : uavs_) {
@@ -253,8 +262,36 @@ class AgentProcess {
     act(u, next);
   }
 
+  // A policy command takes effect at a tick boundary, just before a decision.
+  // A policy that cannot be made leaves the old one in place.
+  void apply_commands(Uav& u, int t) {
+    for (const auto& [id, spec] : u.commands) {
+      swarm_PolicyAck ack{};
+      ack.uav = u.id;
+      ack.id = id;
+      std::string message;
+      try {
+        auto next = policies::make_policy(spec, scenario_);
+        next->reset(core::derive_seed(episode_seed_ + static_cast<std::uint64_t>(t), core::Stream::kPolicy,
+                                      static_cast<std::uint64_t>(u.id)));
+        u.policy = std::move(next);
+        ack.ok = true;
+        message = "policy " + spec + " in force from step " + std::to_string(t);
+      } catch (const std::exception& e) {
+        ack.ok = false;
+        message = std::string("kept ") + u.policy->name() + ": " + e.what();
+      }
+      const std::string name = u.policy->name();
+      ack.policy = const_cast<char*>(name.c_str());
+      ack.message = const_cast<char*>(message.c_str());
+      policy_ack_writer_.write(ack);
+    }
+    u.commands.clear();
+  }
+
   // §5.9 and the policy: observe, decide, send the action of step t.
   void act(Uav& u, int t) {
+    if (!u.commands.empty()) apply_commands(u, t);
     const std::size_t plane = static_cast<std::size_t>(scenario_.grid_size) * scenario_.grid_size;
     u.agent.observe(u.cell, [&] {
       u.replica.write_planes(u.planes.data(), u.planes.data() + plane, u.planes.data() + 2 * plane);
@@ -297,6 +334,7 @@ class AgentProcess {
   std::vector<gs::EvidenceRecord> fresh_;
   std::vector<swarm_EvidenceMsg> records_;
   int episode_ = -1;
+  std::uint64_t episode_seed_ = 0;
   bool reported_ = false;
   int finished_episodes_ = 0;
   dds::Writer<swarm_Action> action_writer_;
@@ -304,6 +342,8 @@ class AgentProcess {
   dds::Writer<swarm_EpisodeReport> report_writer_;
   dds::Reader<swarm_EpisodeStart> start_reader_;
   dds::Reader<swarm_StepReport> step_reader_;
+  dds::Reader<swarm_PolicyCommand> command_reader_;
+  dds::Writer<swarm_PolicyAck> policy_ack_writer_;
 };
 
 // "3" or "0-15".

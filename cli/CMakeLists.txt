@@ -3,6 +3,7 @@ add_library(swarm_cli STATIC
   args.cpp
   bench_command.cpp
   episode_command.cpp
+  policy_command.cpp
   launcher.cpp
   progress.cpp
   render.cpp

@@ -9,5 +9,6 @@ int episode_command(const std::vector<std::string>& args);
 int bench_command(const std::vector<std::string>& args);
 int keys_command(const std::vector<std::string>& args);
 int run_command(const std::vector<std::string>& args);
+int policy_command(const std::vector<std::string>& args);
 
 }  // namespace swarm::cli

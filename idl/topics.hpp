@@ -16,6 +16,8 @@
 // | BeliefSnapshot   | ground, then uav/k      | step                                  |
 // | StepReport       | (default)               | step                                  |
 // | Action           | (default)               | step + liveliness lease (dead agents) |
+// | PolicyCommand    | (default)               | step                                  |
+// | PolicyAck        | (default)               | step                                  |
 //
 // Step traffic is reliable with keep-all history: in lockstep nothing may be
 // lost or overwritten. Durable topics let late joiners (a restarted agent,
@@ -55,7 +57,9 @@ struct Topics {
         delta(p, swarm_BeliefDelta_desc, "swarm_belief_delta", step_qos()),
         snapshot(p, swarm_BeliefSnapshot_desc, "swarm_belief_snapshot", step_qos()),
         step_report(p, swarm_StepReport_desc, "swarm_step_report", step_qos()),
-        action(p, swarm_Action_desc, "swarm_action", action_qos()) {}
+        action(p, swarm_Action_desc, "swarm_action", action_qos()),
+        policy_command(p, swarm_PolicyCommand_desc, "swarm_policy_command", step_qos()),
+        policy_ack(p, swarm_PolicyAck_desc, "swarm_policy_ack", step_qos()) {}
 
   Topic<swarm_ScenarioMsg> scenario;
   Topic<swarm_EpisodeStart> episode_start;
@@ -70,6 +74,8 @@ struct Topics {
   Topic<swarm_BeliefSnapshot> snapshot;
   Topic<swarm_StepReport> step_report;
   Topic<swarm_Action> action;
+  Topic<swarm_PolicyCommand> policy_command;
+  Topic<swarm_PolicyAck> policy_ack;
 };
 
 // A participant with the swarm's topics and one publisher and subscriber per

@@ -8,6 +8,7 @@ add_executable(swarm_tests
   test_rng.cpp
   test_mass.cpp
   test_belief_map.cpp
+  test_dds.cpp
   test_sensor.cpp
   test_scenario.cpp
   test_world.cpp
@@ -16,7 +17,7 @@ add_executable(swarm_tests
   test_allocation.cpp
   test_policies.cpp
   test_summary.cpp)
-target_link_libraries(swarm_tests PRIVATE swarm_cli swarm_policies Catch2::Catch2 swarm_warnings)
+target_link_libraries(swarm_tests PRIVATE swarm_cli swarm_policies swarm_idl Catch2::Catch2 swarm_warnings)
 target_compile_definitions(swarm_tests PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 catch_discover_tests(swarm_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
@@ -92,3 +93,11 @@ add_test(NAME dds.realtime.slow_agents
   COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/default.yaml -DDOMAIN=68
           -DDELAY=15 -P ${CMAKE_CURRENT_SOURCE_DIR}/dds_realtime.cmake)
 set_tests_properties(dds.realtime.on_time dds.realtime.slow_agents PROPERTIES LABELS "dds;integration")
+add_test(NAME dds.ground_station_fault
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gs_fault_test.sh ${SWARM} ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 69
+          ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(dds.ground_station_fault PROPERTIES LABELS "dds;integration")
+add_test(NAME dds.hot_swap
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hot_swap_test.sh ${SWARM} ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 74
+          ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(dds.hot_swap PROPERTIES LABELS "dds;integration")

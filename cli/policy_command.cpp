@@ -1,0 +1,56 @@
+// `swarm policy`: tells a running agent to load another policy at its next
+// tick boundary, and reports the agent's acknowledgement.
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+
+#include "cli/args.hpp"
+#include "cli/commands.hpp"
+#include "idl/process.hpp"
+
+namespace swarm::cli {
+
+int policy_command(const std::vector<std::string>& args) {
+  std::string uav_text, policy, domain_text = "0", timeout_text = "10000";
+  ArgParser parser("swarm policy --uav K --policy NAME [options]",
+                   "Hot-swaps the policy of UAV K in a running `swarm run`: the agent loads it at its next tick\n"
+                   "boundary and acknowledges; a policy that cannot be loaded leaves the old one in place.");
+  parser.option("--uav", "K", "the UAV whose policy to change", &uav_text);
+  parser.option("--policy", "NAME", "the policy to load: random or greedy", &policy);
+  parser.option("--domain", "D", "DDS domain id of the run (default 0)", &domain_text);
+  parser.option("--timeout-ms", "T", "how long to wait for the acknowledgement (default 10000)", &timeout_text);
+  if (!parser.parse(args)) return 0;
+  if (uav_text.empty() || policy.empty()) throw UsageError("--uav and --policy are required (see --help)");
+  const int uav = static_cast<int>(to_unsigned("--uav", uav_text, 0, 100000));
+  const int domain = static_cast<int>(to_unsigned("--domain", domain_text, 0, 232));
+  const std::chrono::milliseconds timeout(to_unsigned("--timeout-ms", timeout_text, 1, 3600000));
+  const char* user_config = std::getenv("CYCLONEDDS_URI");
+  if (!user_config || !*user_config) setenv("CYCLONEDDS_URI", dds::loopback_config(64).c_str(), 1);
+
+  dds::Node node(domain);
+  auto writer = node.writer(node.topics().policy_command, "", dds::step_qos());
+  auto acks = node.reader(node.topics().policy_ack, "", dds::step_qos());
+  dds::WaitSet waitset(node.participant());
+  waitset.attach(acks);
+  dds::wait_for(waitset, [] {}, [&] { return writer.matched() >= 1 && acks.matched() >= 1; }, timeout,
+                "an agent on domain " + std::to_string(domain));
+  const int id = static_cast<int>(getpid());
+  swarm_PolicyCommand command{uav, id, const_cast<char*>(policy.c_str())};
+  writer.write(command);
+  bool answered = false, ok = false;
+  dds::wait_for(
+      waitset,
+      [&] {
+        acks.take_each([&](const swarm_PolicyAck& a) {
+          if (a.uav != uav || a.id != id) return;
+          answered = true;
+          ok = a.ok;
+          std::printf("UAV %d: %s (%s)\n", uav, a.message, a.ok ? "swapped" : "refused");
+        });
+      },
+      [&] { return answered; }, timeout, "UAV " + std::to_string(uav) + " to acknowledge");
+  return ok ? 0 : 1;
+}
+
+}  // namespace swarm::cli

@@ -34,24 +34,24 @@ struct Uav {
   std::vector<float> planes;
   dds::Writer<swarm_Uplink> uplink;
   dds::Reader<swarm_SensorFrame> frames;
-  dds::Reader<swarm_Ack> acks;
-  dds::Reader<swarm_BeliefDelta> deltas;
+  dds::Reader<swarm_Downlink> downlinks;
   dds::Reader<swarm_BeliefSnapshot> snapshots;
   // Step state.
   int cell = 0;
   int waiting_for = 0;  // the step whose downlink is awaited, 0 when acting
   bool linked = true, linked_before = true;
-  bool have_delta = false, have_snapshot = false, have_ack = false;
+  bool have_snapshot = false;
   std::uint64_t next_seq = 1;     // seq of the next record recorded
   bool done = false;
   bool seen_frame = false;
-  int ack_t = 0;                // the last ack: its step and highest seq
-  std::uint64_t ack_upto = 0;
-  struct Delta {
+  // A downlink, kept by step: it may overtake the frame of its step.
+  struct Down {
+    bool done, has_ack, has_delta;
+    std::uint64_t acked;
     double decay;
-    std::vector<swarm_StoredCell> cells;
+    std::vector<swarm_StoredCell> changed;
   };
-  std::map<int, Delta> early_deltas{};  // by step
+  std::map<int, Down> downs{};
   std::vector<std::pair<int, std::string>> commands{};  // policy commands waiting for a tick
 };
 
@@ -66,12 +66,10 @@ class AgentProcess {
     hello_writer_ = node.writer(t.hello, "", dds::durable_qos());
     report_writer_ = node.writer(t.episode_report, "", dds::durable_qos());
     start_reader_ = node.reader(t.episode_start, "", dds::durable_qos());
-    step_reader_ = node.reader(t.step_report, "", dds::step_qos());
     command_reader_ = node.reader(t.policy_command, "", dds::step_qos());
     policy_ack_writer_ = node.writer(t.policy_ack, "", dds::step_qos());
     waitset_.attach(command_reader_);
     waitset_.attach(start_reader_);
-    waitset_.attach(step_reader_);
     const int cells = scenario_.grid_size * scenario_.grid_size;
     for (int k = first; k < first + count; ++k) {
       const std::string partition = dds::uav_partition(k);
@@ -80,13 +78,11 @@ class AgentProcess {
                                                    std::vector<float>(3 * cells),
                                                    node.writer(t.uplink, dds::kAirPartition, dds::step_qos()),
                                                    node.reader(t.sensor, partition, dds::step_qos()),
-                                                   node.reader(t.ack, partition, dds::ack_relay_qos()),
-                                                   node.reader(t.delta, partition, dds::step_qos()),
+                                                   node.reader(t.downlink, partition, dds::step_qos()),
                                                    node.reader(t.snapshot, partition, dds::step_qos())}));
       auto& u = *uavs_.back();
       waitset_.attach(u.frames);
-      waitset_.attach(u.acks);
-      waitset_.attach(u.deltas);
+      waitset_.attach(u.downlinks);
       waitset_.attach(u.snapshots);
     }
   }
@@ -123,9 +119,6 @@ class AgentProcess {
       starts_.push_back({s.episode, s.seed, {s.blocked._buffer, s.blocked._buffer + s.blocked._length},
                          {s.start_cells._buffer, s.start_cells._buffer + s.start_cells._length}});
     });
-    step_reader_.take_each([&](const swarm_StepReport& r) {
-      if (r.episode >= episode_) reports_[{r.episode, r.t}] = r;
-    });
     command_reader_.take_each([&](const swarm_PolicyCommand& c) {
       for (auto& u : uavs_)
         if (u->id == c.uav) u->commands.push_back({c.id, c.policy});
@@ -148,7 +141,6 @@ class AgentProcess {
     episode_ = s.episode;
     episode_seed_ = s.seed;
     reported_ = false;
-    for (auto it = reports_.begin(); it != reports_.end();) it = it->first.first < episode_ ? reports_.erase(it) : ++it;
     for (auto& u : uavs_) {
       const std::vector<std::uint8_t>& blocked = s.blocked;
       u->cell = s.start_cells.at(static_cast<std::size_t>(u->id));
@@ -158,44 +150,19 @@ class AgentProcess {
       u->next_seq = 1;
       u->linked = u->linked_before = true;
       u->seen_frame = false;
-      u->ack_t = 0;
-      u->early_deltas.clear();
+      u->downs.clear();
       u->done = false;
       act(*u, 1);
     }
   }
 
   void pump(Uav& u) {
-    u.acks.take_each([&](const swarm_Ack& a) {
-      if (a.episode != episode_) return;
-      // Only a restarted agent sees an ack beyond what it numbered: it goes on
-      // from where the ground station stands.
-      if (a.upto >= u.next_seq) u.next_seq = a.upto + 1;
-      u.ack_t = a.t;
-      u.ack_upto = a.upto;
-    });
     u.frames.take_each([&](const swarm_SensorFrame& f) { on_frame(u, f); });
-    if (u.waiting_for > 0 && !u.have_ack && u.ack_t == u.waiting_for) {
-      // Drop what the ack covers; a late uplink's records wait for a later ack.
-      std::size_t covered = 0;
-      while (covered < u.agent.pending().size() && u.agent.pending()[covered].seq <= u.ack_upto) ++covered;
-      u.agent.delivered(covered);
-      u.have_ack = true;
-    }
-    // A delta may overtake the frame of its step (different topics): keep it.
-    u.deltas.take_each([&](const swarm_BeliefDelta& d) {
-      if (d.t < u.waiting_for) return;
-      u.early_deltas[d.t] = {d.decay, {d.cells._buffer, d.cells._buffer + d.cells._length}};
+    u.downlinks.take_each([&](const swarm_Downlink& d) {
+      if (d.episode != episode_ || (u.waiting_for > 0 && d.t < u.waiting_for)) return;
+      u.downs[d.t] = {static_cast<bool>(d.done), static_cast<bool>(d.has_ack), static_cast<bool>(d.has_delta),
+                      d.acked, d.decay, {d.changed._buffer, d.changed._buffer + d.changed._length}};
     });
-    if (u.waiting_for > 0 && !u.have_delta) {
-      const auto it = u.early_deltas.find(u.waiting_for);
-      if (it != u.early_deltas.end()) {
-        for (const auto& c : it->second.cells) u.replica.set_stored(c.cell, c.t, c.n);
-        u.replica.decay(it->second.decay);
-        u.have_delta = true;
-      }
-      u.early_deltas.erase(u.early_deltas.begin(), u.early_deltas.upper_bound(u.waiting_for));
-    }
     u.snapshots.take_each([&](const swarm_BeliefSnapshot& s) {
       if (s.t != u.waiting_for) return;
       if (!u.replica.assign_stored(s.scale, s.inverse_scale, s.stored_t._buffer, s.stored_n._buffer,
@@ -203,11 +170,19 @@ class AgentProcess {
         throw std::runtime_error("a belief snapshot does not fit the scenario's grid");
       u.have_snapshot = true;
     });
-    if (u.waiting_for > 0 && downlink_complete(u)) finish_step(u);
+    if (u.waiting_for == 0) return;
+    const auto down = u.downs.find(u.waiting_for);
+    const bool needs_snapshot = u.linked && !u.linked_before;
+    if (down == u.downs.end() || (needs_snapshot && !u.have_snapshot)) return;
+    finish_step(u, down->second, needs_snapshot);
+    u.downs.erase(u.downs.begin(), u.downs.upper_bound(u.waiting_for));
   }
 
   // §5.2–4 on board: the frame of step t brings the UAV's position, link and readings.
   void on_frame(Uav& u, const swarm_SensorFrame& f) {
+    // Only a restarted agent numbers below what the ground station has fused:
+    // it goes on from there.
+    if (f.acked >= u.next_seq) u.next_seq = f.acked + 1;
     u.cell = f.cell;
     // An agent that joins mid-episode holds no map yet: it waits for a snapshot.
     u.linked_before = (f.t == 1 || u.seen_frame) ? u.linked : false;
@@ -223,7 +198,7 @@ class AgentProcess {
     else u.agent.keep(fresh_.data(), fresh_.size());
     u.agent.end_step(scenario_.belief_decay);
     u.waiting_for = f.t;
-    u.have_delta = u.have_snapshot = u.have_ack = false;
+    u.have_snapshot = false;
   }
 
   // Buffered records first, then this step's, each with its seq.
@@ -242,20 +217,22 @@ class AgentProcess {
     u.uplink.write(msg);
   }
 
-  bool downlink_complete(const Uav& u) const {
-    if (!reports_.count({episode_, u.waiting_for})) return false;
-    const bool gated = scenario_.downlink == core::Downlink::kGated;
-    if (u.linked && !u.have_ack) return false;
-    if (u.linked && !u.linked_before) return u.have_snapshot;
-    if (gated && !u.linked) return true;
-    return u.have_delta;
-  }
-
-  void finish_step(Uav& u) {
-    const auto& report = reports_.at({episode_, u.waiting_for});
+  // The downlink of the awaited step: drop what the ack covers (a late
+  // uplink's records wait for a later ack), bring the replica up to date
+  // (a snapshot replaces it), then act unless the episode is over.
+  void finish_step(Uav& u, const Uav::Down& down, bool snapshot) {
+    if (down.has_ack) {
+      std::size_t covered = 0;
+      while (covered < u.agent.pending().size() && u.agent.pending()[covered].seq <= down.acked) ++covered;
+      u.agent.delivered(covered);
+    }
+    if (down.has_delta && !snapshot) {
+      for (const auto& c : down.changed) u.replica.set_stored(c.cell, c.t, c.n);
+      u.replica.decay(down.decay);
+    }
     const int next = u.waiting_for + 1;
     u.waiting_for = 0;
-    if (report.done) {
+    if (down.done) {
       u.done = true;
       return;
     }
@@ -329,7 +306,6 @@ class AgentProcess {
   milliseconds decision_delay_;
   dds::WaitSet waitset_;
   std::vector<std::unique_ptr<Uav>> uavs_;
-  std::map<std::pair<int, int>, swarm_StepReport> reports_;  // by (episode, t)
   std::vector<Start> starts_;
   std::vector<gs::EvidenceRecord> fresh_;
   std::vector<swarm_EvidenceMsg> records_;
@@ -341,7 +317,6 @@ class AgentProcess {
   dds::Writer<swarm_Hello> hello_writer_;
   dds::Writer<swarm_EpisodeReport> report_writer_;
   dds::Reader<swarm_EpisodeStart> start_reader_;
-  dds::Reader<swarm_StepReport> step_reader_;
   dds::Reader<swarm_PolicyCommand> command_reader_;
   dds::Writer<swarm_PolicyAck> policy_ack_writer_;
 };

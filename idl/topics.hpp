@@ -8,11 +8,10 @@
 // | Hello            | (default)               | durable                               |
 // | EpisodeReport    | (default)               | durable                               |
 // | SensorFrame      | uav/k                   | step: reliable, keep-all              |
-// | Uplink           | air, then ground        | step                                  |
-// | TickClose        | ground                  | step                                  |
-// | Claims           | ground                  | step                                  |
-// | Ack              | ground, then uav/k      | step; on uav/k durable, keep-last 1   |
-// | BeliefDelta      | ground, then uav/k      | step                                  |
+// | Uplink           | air (foreign: ground)   | step                                  |
+// | TickClose        | ground (uplinks bundled)| step                                  |
+// | Claims           | ground (acks, delta)    | step                                  |
+// | Downlink         | uav/k                   | step                                  |
 // | BeliefSnapshot   | ground, then uav/k      | step                                  |
 // | StepReport       | (default)               | step                                  |
 // | Action           | (default)               | step + liveliness lease (dead agents) |
@@ -21,7 +20,9 @@
 //
 // Step traffic is reliable with keep-all history: in lockstep nothing may be
 // lost or overwritten. Durable topics let late joiners (a restarted agent,
-// the launcher) read what was said before they came.
+// the launcher) read what was said before they came. Messages are bundled so
+// that a tick costs one message per UAV and hop: every DDS delivery wakes a
+// receive thread and a reader, and those wake-ups bound the tick rate.
 #include <chrono>
 #include <string>
 
@@ -32,9 +33,6 @@ namespace swarm::dds {
 
 inline Qos step_qos() { return std::move(Qos().reliable().keep_all()); }
 inline Qos durable_qos() { return std::move(Qos().reliable().keep_all().transient_local()); }
-// The last ack per UAV is durable, so a restarted agent learns where the
-// ground station stands before it numbers new records.
-inline Qos ack_relay_qos() { return std::move(Qos().reliable().keep_last(1).transient_local()); }
 inline Qos action_qos() { return std::move(Qos().reliable().keep_all().liveliness_lease(std::chrono::seconds(2))); }
 
 inline std::string uav_partition(int uav) { return "uav/" + std::to_string(uav); }
@@ -53,8 +51,7 @@ struct Topics {
         uplink(p, swarm_Uplink_desc, "swarm_uplink", step_qos()),
         tick_close(p, swarm_TickClose_desc, "swarm_tick_close", step_qos()),
         claims(p, swarm_Claims_desc, "swarm_claims", step_qos()),
-        ack(p, swarm_Ack_desc, "swarm_ack", step_qos()),
-        delta(p, swarm_BeliefDelta_desc, "swarm_belief_delta", step_qos()),
+        downlink(p, swarm_Downlink_desc, "swarm_downlink", step_qos()),
         snapshot(p, swarm_BeliefSnapshot_desc, "swarm_belief_snapshot", step_qos()),
         step_report(p, swarm_StepReport_desc, "swarm_step_report", step_qos()),
         action(p, swarm_Action_desc, "swarm_action", action_qos()),
@@ -69,8 +66,7 @@ struct Topics {
   Topic<swarm_Uplink> uplink;
   Topic<swarm_TickClose> tick_close;
   Topic<swarm_Claims> claims;
-  Topic<swarm_Ack> ack;
-  Topic<swarm_BeliefDelta> delta;
+  Topic<swarm_Downlink> downlink;
   Topic<swarm_BeliefSnapshot> snapshot;
   Topic<swarm_StepReport> step_report;
   Topic<swarm_Action> action;

@@ -38,26 +38,21 @@ class SimProcess {
     start_writer_ = node_.writer(t.episode_start, "", dds::durable_qos());
     report_writer_ = node_.writer(t.episode_report, "", dds::durable_qos());
     step_writer_ = node_.writer(t.step_report, "", dds::step_qos());
-    uplink_relay_ = node_.writer(t.uplink, dds::kGroundPartition, dds::step_qos());
     close_writer_ = node_.writer(t.tick_close, dds::kGroundPartition, dds::step_qos());
     for (int k = 0; k < scenario.uav_count; ++k) {
       const std::string partition = dds::uav_partition(k);
       sensor_writers_.push_back(node_.writer(t.sensor, partition, dds::step_qos()));
-      ack_relays_.push_back(node_.writer(t.ack, partition, dds::ack_relay_qos()));
-      delta_relays_.push_back(node_.writer(t.delta, partition, dds::step_qos()));
+      downlink_writers_.push_back(node_.writer(t.downlink, partition, dds::step_qos()));
       snapshot_relays_.push_back(node_.writer(t.snapshot, partition, dds::step_qos()));
     }
+    acked_.assign(scenario.uav_count, 0);
     uplink_reader_ = node_.reader(t.uplink, dds::kAirPartition, dds::step_qos());
     claims_reader_ = node_.reader(t.claims, dds::kGroundPartition, dds::step_qos());
-    ack_reader_ = node_.reader(t.ack, dds::kGroundPartition, dds::step_qos());
-    delta_reader_ = node_.reader(t.delta, dds::kGroundPartition, dds::step_qos());
     snapshot_reader_ = node_.reader(t.snapshot, dds::kGroundPartition, dds::step_qos());
     action_reader_ = node_.reader(t.action, "", dds::action_qos());
     hello_reader_ = node_.reader(t.hello, "", dds::durable_qos());
     waitset_.attach(uplink_reader_);
     waitset_.attach(claims_reader_);
-    waitset_.attach(ack_reader_);
-    waitset_.attach(delta_reader_);
     waitset_.attach(snapshot_reader_);
     waitset_.attach(action_reader_);
     waitset_.attach(hello_reader_);
@@ -101,9 +96,8 @@ class SimProcess {
         [&] {
           if (!ground_station || static_cast<int>(uavs.size()) < scenario_.uav_count) return false;
           for (int k = 0; k < scenario_.uav_count; ++k)
-            if (sensor_writers_[k].matched() < 1 || delta_relays_[k].matched() < 1) return false;
-          return uplink_relay_.matched() >= 1 && close_writer_.matched() >= 1 &&
-                 step_writer_.matched() >= agent_processes_ + 1;
+            if (sensor_writers_[k].matched() < 1 || downlink_writers_[k].matched() < 1) return false;
+          return close_writer_.matched() >= 1 && step_writer_.matched() >= 1;
         },
         kStepTimeout,
         "the ground station and agents for all " + std::to_string(scenario_.uav_count) + " UAVs to join");
@@ -112,6 +106,7 @@ class SimProcess {
   void run_episode(int episode, std::uint64_t seed) {
     sim_.reset(seed);
     linked_now_.assign(scenario_.uav_count, 1);  // every UAV starts in range
+    acked_.assign(scenario_.uav_count, 0);       // the ground station starts a new count too
     latencies_ms_.clear();
     deadline_misses_ = late_uplinks_ = 0;
     publish_start(episode, seed);
@@ -134,6 +129,7 @@ class SimProcess {
       relay_uplinks(episode, t, realtime_ ? started + period_ / 2 : std::chrono::steady_clock::now() + agent_timeout_);
       close_tick(episode, t);
       const swarm_StepReport report = finish_step(episode, t);
+      send_downlinks(report);
       step_writer_.write(report);
       latencies_ms_.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count());
       tick_start += period_;
@@ -154,31 +150,42 @@ class SimProcess {
     start_writer_.write(msg);
   }
 
-  // Relays the ground station's downlink to the UAVs the channel reaches, and
-  // counts what arrived for step `t`.
+  // Relays the ground station's snapshots to the UAVs the channel reaches, and
+  // counts those that arrived for step `t`.
   void pump_downlink(int t = -1) {
-    const bool gated = scenario_.downlink == core::Downlink::kGated;
-    ack_reader_.take_each([&](const swarm_Ack& a) {
-      if (valid_uav(a.uav) && linked_now_[a.uav]) ack_relays_[a.uav].write(a);
-      downlink_seen_ += a.t == t ? 1 : 0;
-    });
-    delta_reader_.take_each([&](const swarm_BeliefDelta& d) {
-      for (int k = 0; k < scenario_.uav_count; ++k)
-        if (!gated || linked_now_[k]) delta_relays_[k].write(d);
-      downlink_seen_ += d.t == t ? 1 : 0;
-    });
     snapshot_reader_.take_each([&](const swarm_BeliefSnapshot& s) {
       if (valid_uav(s.uav) && linked_now_[s.uav]) snapshot_relays_[s.uav].write(s);
-      downlink_seen_ += s.t == t ? 1 : 0;
+      snapshots_seen_ += s.t == t ? 1 : 0;
     });
   }
 
-  // What the ground station sends down after step t: one delta, an ack per
-  // linked UAV, and a snapshot per UAV that was not linked the step before.
-  int expected_downlink() const {
-    int expected = 1;
-    for (int k = 0; k < scenario_.uav_count; ++k) expected += linked_now_[k] + (linked_now_[k] && !linked_before_[k]);
+  // The ground station snapshots its map for each UAV newly in range.
+  int expected_snapshots() const {
+    int expected = 0;
+    for (int k = 0; k < scenario_.uav_count; ++k) expected += linked_now_[k] && !linked_before_[k];
     return expected;
+  }
+
+  // One message per live UAV: the step's outcome, and the ack and the map's
+  // change where the channel reaches it (every UAV with an ideal downlink).
+  void send_downlinks(const swarm_StepReport& report) {
+    const bool gated = scenario_.downlink == core::Downlink::kGated;
+    for (int k = 0; k < scenario_.uav_count; ++k) {
+      if (!alive_[k]) continue;
+      swarm_Downlink d{};
+      d.episode = report.episode;
+      d.t = report.t;
+      d.uav = k;
+      d.reward = report.reward;
+      d.done = report.done;
+      d.success = report.success;
+      d.has_ack = linked_now_[k];
+      d.acked = acked_[k];
+      d.has_delta = !gated || linked_now_[k];
+      d.decay = delta_decay_;
+      if (d.has_delta) dds::borrow(d.changed, delta_cells_);
+      downlink_writers_[k].write(d);
+    }
   }
 
   bool valid_uav(int uav) const { return uav >= 0 && uav < scenario_.uav_count; }
@@ -253,6 +260,7 @@ class SimProcess {
     frame.t = t;
     frame.cell = sim_.world().grid.flat(sim_.position(k));
     frame.linked = sim_.linked(k);
+    frame.acked = acked_[k];
     dds::borrow(frame.readings, frame_records_);
     sensor_writers_[k].write(frame);
   }
@@ -264,8 +272,7 @@ class SimProcess {
   // step and fused then, weighted by its age.
   void relay_uplinks(int episode, int t, std::chrono::steady_clock::time_point deadline) {
     std::vector<std::uint8_t> have(scenario_.uav_count, 0);
-    relayed_uavs_.clear();
-    relayed_last_seq_.clear();
+    bundle_.clear();
     auto missing = [&] {
       int count = 0;
       for (int k = 0; k < scenario_.uav_count; ++k) count += linked_now_[k] && !have[k];
@@ -275,11 +282,7 @@ class SimProcess {
       pump_downlink();
       uplink_reader_.take_each([&](const swarm_Uplink& u) {
         if (!valid_uav(u.uav) || !linked_now_[u.uav] || u.episode != episode) return;  // no link: dropped
-        uplink_relay_.write(u);
-        std::uint64_t last = 0;
-        for (std::uint32_t i = 0; i < u.records._length; ++i) last = std::max<std::uint64_t>(last, u.records._buffer[i].seq);
-        relayed_uavs_.push_back(u.uav);
-        relayed_last_seq_.push_back(last);
+        bundle_.push_back({u.uav, u.t, {u.records._buffer, u.records._buffer + u.records._length}});
         if (u.t == t) have[u.uav] = 1;
         else ++late_uplinks_;
       });
@@ -305,21 +308,27 @@ class SimProcess {
         uavs.push_back(k);
         cells.push_back(sim_.world().grid.flat(sim_.position(k)));
       }
+    std::vector<swarm_Uplink> uplinks(bundle_.size());
+    for (std::size_t i = 0; i < bundle_.size(); ++i) {
+      uplinks[i].episode = episode;
+      uplinks[i].uav = bundle_[i].uav;
+      uplinks[i].t = bundle_[i].t;
+      dds::borrow(uplinks[i].records, bundle_[i].records);
+    }
     swarm_TickClose msg{};
     msg.episode = episode;
     msg.t = t;
     dds::borrow(msg.linked_uavs, uavs);
     dds::borrow(msg.linked_cells, cells);
-    dds::borrow(msg.uplink_uavs, relayed_uavs_);
-    dds::borrow(msg.last_seq, relayed_last_seq_);
+    dds::borrow(msg.uplinks, uplinks);
     close_writer_.write(msg);
   }
 
   swarm_StepReport finish_step(int episode, int t) {
     bool have = false;
     double gain = 0;
-    downlink_seen_ = 0;
-    const int expected = expected_downlink();
+    snapshots_seen_ = 0;
+    const int expected = expected_snapshots();
     dds::wait_for(
         waitset_,
         [&] {
@@ -327,11 +336,15 @@ class SimProcess {
           claims_reader_.take_each([&](const swarm_Claims& c) {
             if (c.episode != episode || c.t != t || have) return;
             for (std::uint32_t i = 0; i < c.cells._length; ++i) sim_.judge(c.cells._buffer[i]);
+            for (std::uint32_t i = 0; i < c.acks._length; ++i)
+              if (valid_uav(c.acks._buffer[i].uav)) acked_[c.acks._buffer[i].uav] = c.acks._buffer[i].upto;
+            delta_cells_.assign(c.changed._buffer, c.changed._buffer + c.changed._length);
+            delta_decay_ = c.decay;
             gain = c.evidence_gain;
             have = true;
           });
         },
-        [&] { return have && downlink_seen_ >= expected; }, kStepTimeout,
+        [&] { return have && snapshots_seen_ >= expected; }, kStepTimeout,
         "the ground station's claims and downlink of step " + std::to_string(t));
     const auto& r = sim_.finish_step(gain);
     return {episode, t, r.reward, r.verified, r.false_claims, r.done, r.success};
@@ -369,7 +382,7 @@ class SimProcess {
   void flush() {
     for (dds_entity_t w : {step_writer_.get(), report_writer_.get()}) dds_wait_for_acks(w, DDS_SECS(5));
     for (int k = 0; k < scenario_.uav_count; ++k)
-      for (dds_entity_t w : {delta_relays_[k].get(), ack_relays_[k].get(), snapshot_relays_[k].get()})
+      for (dds_entity_t w : {downlink_writers_[k].get(), snapshot_relays_[k].get()})
         dds_wait_for_acks(w, DDS_SECS(5));
   }
 
@@ -378,8 +391,6 @@ class SimProcess {
   int episodes_;
   milliseconds agent_timeout_;
   std::vector<std::uint8_t> alive_, rejoining_;
-  std::vector<std::int32_t> relayed_uavs_;       // uplinks relayed this step: whose
-  std::vector<std::uint64_t> relayed_last_seq_;  // and their highest seq
   std::vector<std::chrono::steady_clock::time_point> last_heard_;
   bool realtime_;
   std::chrono::steady_clock::duration period_;
@@ -391,22 +402,27 @@ class SimProcess {
   dds::WaitSet waitset_;
   int agent_processes_ = 0;
   std::vector<std::uint8_t> linked_now_, linked_before_;
-  int downlink_seen_ = 0;
+  int snapshots_seen_ = 0;
+  std::vector<std::uint64_t> acked_;            // per UAV: the highest seq the ground station fused
+  std::vector<swarm_StoredCell> delta_cells_;   // the map's change of the step
+  double delta_decay_ = 1.0;
+  struct Relayed {
+    int uav;
+    int t;
+    std::vector<swarm_EvidenceMsg> records;
+  };
+  std::vector<Relayed> bundle_;                 // uplinks relayed this step
   std::vector<swarm_EvidenceMsg> frame_records_;
   dds::Writer<swarm_ScenarioMsg> scenario_writer_;
   dds::Writer<swarm_EpisodeStart> start_writer_;
   dds::Writer<swarm_EpisodeReport> report_writer_;
   dds::Writer<swarm_StepReport> step_writer_;
-  dds::Writer<swarm_Uplink> uplink_relay_;
   dds::Writer<swarm_TickClose> close_writer_;
   std::vector<dds::Writer<swarm_SensorFrame>> sensor_writers_;
-  std::vector<dds::Writer<swarm_Ack>> ack_relays_;
-  std::vector<dds::Writer<swarm_BeliefDelta>> delta_relays_;
+  std::vector<dds::Writer<swarm_Downlink>> downlink_writers_;
   std::vector<dds::Writer<swarm_BeliefSnapshot>> snapshot_relays_;
   dds::Reader<swarm_Uplink> uplink_reader_;
   dds::Reader<swarm_Claims> claims_reader_;
-  dds::Reader<swarm_Ack> ack_reader_;
-  dds::Reader<swarm_BeliefDelta> delta_reader_;
   dds::Reader<swarm_BeliefSnapshot> snapshot_reader_;
   dds::Reader<swarm_Action> action_reader_;
   dds::Reader<swarm_Hello> hello_reader_;

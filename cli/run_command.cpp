@@ -122,10 +122,8 @@ int run_command(const std::vector<std::string>& args) {
 
   dds::Node node(domain);
   auto reports = node.reader(node.topics().episode_report, "", dds::durable_qos());
-  auto steps = node.reader(node.topics().step_report, "", dds::step_qos());
   dds::WaitSet waitset(node.participant());
   waitset.attach(reports);
-  waitset.attach(steps);
 
   signal(SIGINT, on_signal);
   signal(SIGTERM, on_signal);
@@ -162,10 +160,9 @@ int run_command(const std::vector<std::string>& args) {
   std::map<int, Gathered> gathered;
   std::vector<policies::EpisodeResult> results;
   long long ticks = 0, rejected = 0, duplicates = 0, fused = 0, acked = 0, misses = 0, late = 0;
-  double p50_sum = 0, p99_max = 0;
+  double p50_sum = 0, p99_max = 0, seconds = 0;
   std::vector<std::string> lost_agents;
   std::string events;
-  std::chrono::steady_clock::time_point first_tick, last_tick;
   ProgressBar progress("episodes", episodes, !o.quiet);
   while (static_cast<int>(results.size()) < episodes) {
     if (interrupted) {
@@ -185,17 +182,14 @@ int run_command(const std::vector<std::string>& args) {
       }
     }
     waitset.wait(std::chrono::milliseconds(100));
-    steps.take_each([&](const swarm_StepReport& r) {
-      last_tick = std::chrono::steady_clock::now();
-      if (ticks++ == 0) first_tick = last_tick;
-      progress.update(static_cast<long long>(results.size()), "step " + std::to_string(r.t));
-    });
     reports.take_each([&](const swarm_EpisodeReport& r) {
       Gathered& g = gathered[r.episode];
       if (r.role == dds::kSimulatorRole) {
         g.sim = r, g.have_sim = true;
         if (r.events && *r.events) events += "episode " + std::to_string(r.episode) + ": " + r.events;
         p50_sum += r.latency_p50_ms;
+        ticks += r.length;
+        seconds += r.seconds;
         p99_max = std::max(p99_max, r.latency_p99_ms);
         misses += r.deadline_misses;
         late += r.late_uplinks;
@@ -245,10 +239,9 @@ int run_command(const std::vector<std::string>& args) {
     std::cout << "faults:\n" << events;
     for (const auto& label : lost_agents) std::cout << "  process lost: " << label << "\n";
   }
-  const double seconds = std::chrono::duration<double>(last_tick - first_tick).count();
-  if (ticks > 1 && seconds > 0)
-    std::printf("%s: %lld ticks in %.3f s after start-up = %.0f ticks/s\n", o.mode.c_str(), ticks, seconds,
-                static_cast<double>(ticks - 1) / seconds);
+  if (seconds > 0)
+    std::printf("%s: %lld ticks in %.3f s of stepping = %.0f ticks/s\n", o.mode.c_str(), ticks, seconds,
+                static_cast<double>(ticks) / seconds);
   std::printf("tick latency (start to step report): p50 %.3f ms (mean over episodes), p99 %.3f ms (worst episode)\n",
               p50_sum / episodes, p99_max);
   if (o.mode == "realtime")

@@ -30,10 +30,8 @@ class GroundStationProcess {
     hello_writer_ = node.writer(t.hello, "", dds::durable_qos());
     close_reader_ = node.reader(t.tick_close, dds::kGroundPartition, dds::step_qos());
     foreign_reader_ = node.reader(t.uplink, dds::kGroundPartition, dds::step_qos());
-    step_reader_ = node.reader(t.step_report, "", dds::step_qos());
     waitset_.attach(close_reader_);
     waitset_.attach(foreign_reader_);
-    waitset_.attach(step_reader_);
     changed_stamp_.assign(scenario_.grid_size * scenario_.grid_size, 0);
   }
 
@@ -45,15 +43,14 @@ class GroundStationProcess {
       waitset_.wait(milliseconds(100));
       close_reader_.take_each([&](const swarm_TickClose& c) {
         if (c.episode > episode_) start_episode(c.episode);
-        if (c.episode == episode_ && c.t == tick_ + 1) process_tick(c);
+        if (c.episode != episode_) return;
+        if (c.episode_over && !reported_) publish_report();
+        else if (!c.episode_over && c.t == tick_ + 1) process_tick(c);
       });
       // Uplinks reach the ground station only bundled in the simulator's tick
       // close; anything on the uplink topic itself is foreign: checked,
       // counted, never fused.
       foreign_reader_.take_each([&](const swarm_Uplink& u) { screen(u, false); });
-      step_reader_.take_each([&](const swarm_StepReport& r) {
-        if (r.done && r.episode == episode_ && !reported_) publish_report();
-      });
     }
     dds_wait_for_acks(report_writer_.get(), DDS_SECS(5));
     return 0;
@@ -207,7 +204,6 @@ class GroundStationProcess {
   dds::Writer<swarm_Hello> hello_writer_;
   dds::Reader<swarm_TickClose> close_reader_;
   dds::Reader<swarm_Uplink> foreign_reader_;
-  dds::Reader<swarm_StepReport> step_reader_;
 };
 
 }  // namespace

@@ -97,7 +97,7 @@ class SimProcess {
           if (!ground_station || static_cast<int>(uavs.size()) < scenario_.uav_count) return false;
           for (int k = 0; k < scenario_.uav_count; ++k)
             if (sensor_writers_[k].matched() < 1 || downlink_writers_[k].matched() < 1) return false;
-          return close_writer_.matched() >= 1 && step_writer_.matched() >= 1;
+          return close_writer_.matched() >= 1;
         },
         kStepTimeout,
         "the ground station and agents for all " + std::to_string(scenario_.uav_count) + " UAVs to join");
@@ -112,12 +112,14 @@ class SimProcess {
     publish_start(episode, seed);
     std::vector<int> actions(scenario_.uav_count);
     auto tick_start = std::chrono::steady_clock::now() + period_;
+    std::chrono::steady_clock::time_point first_step{};
     while (!sim_.done()) {
       const int t = sim_.time() + 1;
       // Lockstep waits for every live agent; real time takes what came by the tick.
       if (realtime_) collect_actions(t, actions, tick_start, true);
       else collect_actions(t, actions, std::chrono::steady_clock::now() + agent_timeout_, false);
       const auto started = realtime_ ? tick_start : std::chrono::steady_clock::now();
+      if (t == 1) first_step = started;
       sim_.begin_step(actions);
       linked_before_ = linked_now_;
       // A UAV whose agent is lost is out of the protocol: no uplink, no claims.
@@ -134,6 +136,12 @@ class SimProcess {
       latencies_ms_.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count());
       tick_start += period_;
     }
+    stepping_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - first_step).count();
+    swarm_TickClose over{};
+    over.episode = episode;
+    over.t = sim_.time() + 1;
+    over.episode_over = true;
+    close_writer_.write(over);
     publish_report(episode, seed);
   }
 
@@ -374,6 +382,7 @@ class SimProcess {
     }
     report.deadline_misses = deadline_misses_;
     report.late_uplinks = late_uplinks_;
+    report.seconds = stepping_seconds_;
     report_writer_.write(report);
     events_.clear();
   }
@@ -396,6 +405,7 @@ class SimProcess {
   std::chrono::steady_clock::duration period_;
   std::vector<double> latencies_ms_;
   long long deadline_misses_ = 0, late_uplinks_ = 0;
+  double stepping_seconds_ = 0;
   std::string events_;
   dds::Node node_;
   sim::Simulator sim_;

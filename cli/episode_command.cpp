@@ -63,14 +63,7 @@ int episode_command(const std::vector<std::string>& args) {
   }
   auto team = policies::make_team(o.policy, scenario);
 
-  std::ofstream json_file;
-  std::ostream* json = nullptr;
-  if (o.json == "-") json = &std::cout;
-  else if (!o.json.empty()) {
-    json_file.open(o.json);
-    if (!json_file) throw std::runtime_error("cannot write '" + o.json + "': " + std::strerror(errno));
-    json = &json_file;
-  }
+  JsonLines json(o.json);
 
   sim::Env env(scenario);
   std::vector<policies::EpisodeResult> results;
@@ -88,18 +81,17 @@ int episode_command(const std::vector<std::string>& args) {
       };
     results.push_back(policies::run_episode(env, team, seed, observer));
     for (int t : pending) unrendered.push_back("seed " + std::to_string(seed) + " step " + std::to_string(t));
-    if (json) *json << episode_json(results.back()) << '\n';
+    json.write(results.back());
     progress.update(static_cast<long long>(i + 1));
   }
   progress.finish();
-  if (json) json->flush();
+  json.flush();
 
   std::cout << "scenario " << o.scenario_path << "  policy " << o.policy << "  downlink "
             << core::to_string(scenario.downlink) << "  episodes " << episodes << "  seeds " << first_seed << ".."
             << first_seed + episodes - 1 << "\n\n"
             << summary_table(results) << "\n"
-            << "digest " << combined_digest(results)
-            << (episodes == 1 ? "  (trajectory and final belief map)\n" : "  (of every episode's digest, in seed order)\n");
+            << digest_line(results);
   if (!unrendered.empty()) {
     std::cerr << "note: " << unrendered.size() << " chosen steps were not reached (the episode ended first), e.g. "
               << unrendered.front() << "\n";

@@ -111,14 +111,7 @@ int run_command(const std::vector<std::string>& args) {
   const std::string config = user_config && *user_config ? user_config : dds::loopback_config(agent_processes + 8);
   setenv("CYCLONEDDS_URI", config.c_str(), 1);
 
-  std::ofstream json_file;
-  std::ostream* json = nullptr;
-  if (o.json == "-") json = &std::cout;
-  else if (!o.json.empty()) {
-    json_file.open(o.json);
-    if (!json_file) throw std::runtime_error("cannot write '" + o.json + "': " + std::strerror(errno));
-    json = &json_file;
-  }
+  JsonLines json(o.json);
 
   dds::Node node(domain);
   auto reports = node.reader(node.topics().episode_report, "", dds::durable_qos());
@@ -215,7 +208,7 @@ int run_command(const std::vector<std::string>& args) {
                              (g.have_ground && std::chrono::steady_clock::now() - g.ground_at > std::chrono::seconds(2));
       if (!g.have_sim || !g.have_ground || !agents_in) break;
       results.push_back(combine(g));
-      if (json) *json << episode_json(results.back()) << '\n';
+      json.write(results.back());
       progress.update(static_cast<long long>(results.size()));
       it = gathered.erase(it);
     }
@@ -227,7 +220,7 @@ int run_command(const std::vector<std::string>& args) {
       std::fprintf(stderr, "swarm run: %s\n", describe_end(child).c_str());
       return 1;
     }
-  if (json) json->flush();
+  json.flush();
   std::cout << "scenario " << o.scenario_path << "  policy " << o.policy << "  downlink "
             << core::to_string(scenario.downlink) << "  episodes " << episodes << "  seeds " << seed << ".."
             << seed + static_cast<std::uint64_t>(episodes) - 1 << "  mode " << o.mode << " over DDS (domain " << domain
@@ -247,8 +240,7 @@ int run_command(const std::vector<std::string>& args) {
   if (o.mode == "realtime")
     std::printf("real time at %g Hz: %lld actions missed their deadline (UAV stayed), %lld uplinks came a step late\n",
                 scenario.dds_tick_hz, misses, late);
-  std::cout << "digest " << combined_digest(results)
-            << (episodes == 1 ? "  (trajectory and final belief map)\n" : "  (of every episode's digest, in seed order)\n");
+  std::cout << digest_line(results);
   return 0;
 }
 

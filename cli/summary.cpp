@@ -2,7 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <stdexcept>
 #include <functional>
 
 #include "core/digest.hpp"
@@ -78,6 +82,29 @@ std::string combined_digest(const std::vector<policies::EpisodeResult>& results)
   core::Digest digest;
   for (const auto& r : results) digest.add(r.digest);
   return core::to_hex(digest.value());
+}
+
+std::string digest_line(const std::vector<policies::EpisodeResult>& results) {
+  return "digest " + combined_digest(results) +
+         (results.size() == 1 ? "  (trajectory and final belief map)\n" : "  (of every episode's digest, in seed order)\n");
+}
+
+JsonLines::JsonLines(const std::string& target) {
+  if (target == "-") {
+    out_ = &std::cout;
+  } else if (!target.empty()) {
+    file_.open(target);
+    if (!file_) throw std::runtime_error("cannot write '" + target + "': " + std::strerror(errno));
+    out_ = &file_;
+  }
+}
+
+void JsonLines::write(const policies::EpisodeResult& result) {
+  if (out_) *out_ << episode_json(result) << '\n';
+}
+
+void JsonLines::flush() {
+  if (out_) out_->flush();
 }
 
 }  // namespace swarm::cli

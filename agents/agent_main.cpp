@@ -24,6 +24,14 @@ namespace {
 using namespace swarm;
 using std::chrono::milliseconds;
 
+// A sensor frame as received, kept until its episode is the agent's.
+struct Frame {
+  int episode, t, cell;
+  bool linked;
+  std::uint64_t acked;
+  std::vector<swarm_EvidenceMsg> readings;
+};
+
 // One hosted UAV: its logic, its replica of the global map as last received,
 // and its ends of the partitioned topics.
 struct Uav {
@@ -52,6 +60,7 @@ struct Uav {
     std::vector<swarm_StoredCell> changed;
   };
   std::map<int, Down> downs{};
+  std::vector<Frame> held{};
   std::vector<std::pair<int, std::string>> commands{};  // policy commands waiting for a tick
 };
 
@@ -91,8 +100,9 @@ class AgentProcess {
     dds::wait_for(
         waitset_, [] {},
         [&] {
+          // Our readers too: a frame written before they match would be lost.
           for (const auto& u : uavs_)
-            if (u->uplink.matched() < 1) return false;
+            if (u->uplink.matched() < 1 || u->frames.matched() < 1 || u->downlinks.matched() < 1) return false;
           return action_writer_.matched() >= 1;
         },
         milliseconds(30000), "swarm-sim to subscribe");
@@ -116,6 +126,12 @@ class AgentProcess {
 
   void pump() {
     start_reader_.take_each([&](const swarm_EpisodeStart& s) {
+      const int cells = scenario_.grid_size * scenario_.grid_size;
+      if (s.blocked._length != static_cast<std::uint32_t>(cells) ||
+          s.start_cells._length != static_cast<std::uint32_t>(scenario_.uav_count))
+        return refuse("an episode start", 0);
+      for (std::uint32_t i = 0; i < s.start_cells._length; ++i)
+        if (s.start_cells._buffer[i] < 0 || s.start_cells._buffer[i] >= cells) return refuse("an episode start", 0);
       starts_.push_back({s.episode, s.seed, {s.blocked._buffer, s.blocked._buffer + s.blocked._length},
                          {s.start_cells._buffer, s.start_cells._buffer + s.start_cells._length}});
     });
@@ -157,29 +173,68 @@ class AgentProcess {
   }
 
   void pump(Uav& u) {
-    u.frames.take_each([&](const swarm_SensorFrame& f) { on_frame(u, f); });
+    const int cells = scenario_.grid_size * scenario_.grid_size;
     u.downlinks.take_each([&](const swarm_Downlink& d) {
-      if (d.episode != episode_ || (u.waiting_for > 0 && d.t < u.waiting_for)) return;
+      if (d.episode != episode_ || d.t < 1) return;
+      for (std::uint32_t i = 0; i < d.changed._length; ++i)
+        if (d.changed._buffer[i].cell < 0 || d.changed._buffer[i].cell >= cells) return refuse("a downlink", d.t);
       u.downs[d.t] = {static_cast<bool>(d.done), static_cast<bool>(d.has_ack), static_cast<bool>(d.has_delta),
                       d.acked, d.decay, {d.changed._buffer, d.changed._buffer + d.changed._length}};
     });
     u.snapshots.take_each([&](const swarm_BeliefSnapshot& s) {
       if (s.t != u.waiting_for) return;
-      if (!u.replica.assign_stored(s.scale, s.inverse_scale, s.stored_t._buffer, s.stored_n._buffer,
-                                   static_cast<int>(s.stored_t._length)))
-        throw std::runtime_error("a belief snapshot does not fit the scenario's grid");
+      if (s.stored_t._length != static_cast<std::uint32_t>(cells) || s.stored_n._length != static_cast<std::uint32_t>(cells))
+        return refuse("a snapshot", s.t);
+      u.replica.assign_stored(s.scale, s.inverse_scale, s.stored_t._buffer, s.stored_n._buffer, cells);
       u.have_snapshot = true;
     });
+    u.frames.take_each([&](const swarm_SensorFrame& f) {
+      Frame frame{f.episode, f.t, f.cell, static_cast<bool>(f.linked), f.acked,
+                  {f.readings._buffer, f.readings._buffer + f.readings._length}};
+      if (!valid_frame(frame)) return refuse("a sensor frame", f.t);
+      u.held.push_back(std::move(frame));
+    });
+    // Frames of a later episode wait until this one is finished on board.
+    while (!u.held.empty() && u.held.front().episode <= episode_) {
+      const Frame frame = std::move(u.held.front());
+      u.held.erase(u.held.begin());
+      if (frame.episode < episode_) continue;
+      // Real time: a frame of a later step while this step's downlink is still
+      // awaited. Bring the replica up to date with what came, and go on.
+      if (u.waiting_for > 0 && frame.t > u.waiting_for) catch_up(u);
+      on_frame(u, frame);
+    }
     if (u.waiting_for == 0) return;
     const auto down = u.downs.find(u.waiting_for);
     const bool needs_snapshot = u.linked && !u.linked_before;
     if (down == u.downs.end() || (needs_snapshot && !u.have_snapshot)) return;
-    finish_step(u, down->second, needs_snapshot);
+    if (finish_step(u, down->second, needs_snapshot)) act(u, u.waiting_for + 1);
     u.downs.erase(u.downs.begin(), u.downs.upper_bound(u.waiting_for));
+    u.waiting_for = 0;
+  }
+
+  bool valid_frame(const Frame& f) const {
+    const int cells = scenario_.grid_size * scenario_.grid_size;
+    if (f.cell < 0 || f.cell >= cells || f.t < 1) return false;
+    for (const auto& r : f.readings)
+      if (r.cell < 0 || r.cell >= cells || !gs::is_valid_mass({r.e.t, r.e.n, r.e.u})) return false;
+    return true;
+  }
+
+  void refuse(const char* what, int t) {
+    ++rejected_;
+    std::fprintf(stderr, "swarm-agent: rejected %s for step %d: a cell outside the grid or a bad mass\n", what, t);
+  }
+
+  void catch_up(Uav& u) {
+    const auto down = u.downs.find(u.waiting_for);
+    if (down != u.downs.end()) finish_step(u, down->second, u.linked && !u.linked_before && u.have_snapshot);
+    u.downs.erase(u.downs.begin(), u.downs.upper_bound(u.waiting_for));
+    u.waiting_for = 0;
   }
 
   // §5.2–4 on board: the frame of step t brings the UAV's position, link and readings.
-  void on_frame(Uav& u, const swarm_SensorFrame& f) {
+  void on_frame(Uav& u, const Frame& f) {
     // Only a restarted agent numbers below what the ground station has fused:
     // it goes on from there.
     if (f.acked >= u.next_seq) u.next_seq = f.acked + 1;
@@ -190,10 +245,7 @@ class AgentProcess {
     u.linked = f.linked;
     u.agent.update_link(f.linked, u.replica);
     fresh_.clear();
-    for (std::uint32_t i = 0; i < f.readings._length; ++i) {
-      const auto& r = f.readings._buffer[i];
-      fresh_.push_back({r.cell, r.t_obs, {r.e.t, r.e.n, r.e.u}, u.next_seq++});
-    }
+    for (const auto& r : f.readings) fresh_.push_back({r.cell, r.t_obs, {r.e.t, r.e.n, r.e.u}, u.next_seq++});
     if (f.linked) send_uplink(u, f.t);
     else u.agent.keep(fresh_.data(), fresh_.size());
     u.agent.end_step(scenario_.belief_decay);
@@ -218,9 +270,9 @@ class AgentProcess {
   }
 
   // The downlink of the awaited step: drop what the ack covers (a late
-  // uplink's records wait for a later ack), bring the replica up to date
-  // (a snapshot replaces it), then act unless the episode is over.
-  void finish_step(Uav& u, const Uav::Down& down, bool snapshot) {
+  // uplink's records wait for a later ack) and bring the replica up to date
+  // (a snapshot replaces it). Returns whether the episode goes on.
+  bool finish_step(Uav& u, const Uav::Down& down, bool snapshot) {
     if (down.has_ack) {
       std::size_t covered = 0;
       while (covered < u.agent.pending().size() && u.agent.pending()[covered].seq <= down.acked) ++covered;
@@ -230,13 +282,8 @@ class AgentProcess {
       for (const auto& c : down.changed) u.replica.set_stored(c.cell, c.t, c.n);
       u.replica.decay(down.decay);
     }
-    const int next = u.waiting_for + 1;
-    u.waiting_for = 0;
-    if (down.done) {
-      u.done = true;
-      return;
-    }
-    act(u, next);
+    if (down.done) u.done = true;
+    return !down.done;
   }
 
   // A policy command takes effect at a tick boundary, just before a decision.
@@ -276,7 +323,7 @@ class AgentProcess {
     });
     const int move = u.policy->act(u.agent.observation().view());
     if (decision_delay_.count() > 0) std::this_thread::sleep_for(decision_delay_);  // a slow on-board computer
-    action_writer_.write(swarm_Action{u.id, t, move});
+    action_writer_.write(swarm_Action{episode_, u.id, t, move});
   }
 
   bool all_done() const {
@@ -310,6 +357,7 @@ class AgentProcess {
   std::vector<gs::EvidenceRecord> fresh_;
   std::vector<swarm_EvidenceMsg> records_;
   int episode_ = -1;
+  long long rejected_ = 0;
   std::uint64_t episode_seed_ = 0;
   bool reported_ = false;
   int finished_episodes_ = 0;
@@ -324,8 +372,11 @@ class AgentProcess {
 // "3" or "0-15".
 std::pair<int, int> parse_range(const std::string& text, int uav_count) {
   const auto dash = text.find('-');
-  const int first = std::stoi(text.substr(0, dash));
-  const int last = dash == std::string::npos ? first : std::stoi(text.substr(dash + 1));
+  const std::string a = text.substr(0, dash), b = dash == std::string::npos ? a : text.substr(dash + 1);
+  const bool digits = !a.empty() && !b.empty() && a.find_first_not_of("0123456789") == std::string::npos &&
+                      b.find_first_not_of("0123456789") == std::string::npos && a.size() < 7 && b.size() < 7;
+  const int first = digits ? std::stoi(a) : -1;
+  const int last = digits ? std::stoi(b) : -1;
   if (first < 0 || last < first || last >= uav_count)
     throw std::invalid_argument("--uav " + text + ": expected K or A-B with 0 <= A <= B < " + std::to_string(uav_count));
   return {first, last - first + 1};
@@ -342,10 +393,11 @@ int main(int argc, char** argv) {
     }
     const std::string uav = swarm::dds::option(args, "--uav", "");
     if (uav.empty()) throw std::invalid_argument("--uav K|A-B is required");
-    swarm::dds::Node node(std::stoi(swarm::dds::option(args, "--domain", "0")));
+    const milliseconds delay(swarm::dds::integer_option(args, "--decision-delay-ms", 0, 0, 600000));
+    const std::string policy = swarm::dds::option(args, "--policy", "greedy");
+    swarm::dds::Node node(static_cast<int>(swarm::dds::integer_option(args, "--domain", 0, 0, 232)));
     const auto published = swarm::dds::await_scenario(node, std::chrono::milliseconds(30000));
     const auto [first, count] = parse_range(uav, published.scenario.uav_count);
-    const milliseconds delay(std::stoi(swarm::dds::option(args, "--decision-delay-ms", "0")));
-    return AgentProcess(node, published, first, count, swarm::dds::option(args, "--policy", "greedy"), delay).run();
+    return AgentProcess(node, published, first, count, policy, delay).run();
   });
 }

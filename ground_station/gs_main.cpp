@@ -45,7 +45,7 @@ class GroundStationProcess {
         if (c.episode > episode_) start_episode(c.episode);
         if (c.episode != episode_) return;
         if (c.episode_over && !reported_) publish_report();
-        else if (!c.episode_over && c.t == tick_ + 1) process_tick(c);
+        else if (!c.episode_over && c.t == tick_ + 1 && valid_close(c)) process_tick(c);
       });
       // Uplinks reach the ground station only bundled in the simulator's tick
       // close; anything on the uplink topic itself is foreign: checked,
@@ -66,6 +66,19 @@ class GroundStationProcess {
     fused_upto_.assign(scenario_.uav_count, 0);
     linked_before_.assign(scenario_.uav_count, 1);  // every UAV starts in range with the fresh map
     rejected_ = duplicates_ = fused_ = 0;
+  }
+
+  // A tick close names linked UAVs and their cells: both must be in range.
+  bool valid_close(const swarm_TickClose& c) {
+    bool ok = c.linked_uavs._length == c.linked_cells._length;
+    for (std::uint32_t i = 0; ok && i < c.linked_uavs._length; ++i)
+      ok = c.linked_uavs._buffer[i] >= 0 && c.linked_uavs._buffer[i] < scenario_.uav_count &&
+           c.linked_cells._buffer[i] >= 0 && c.linked_cells._buffer[i] < scenario_.grid_size * scenario_.grid_size;
+    if (!ok) {
+      ++rejected_;
+      std::fprintf(stderr, "swarm-gs: rejected a malformed tick close for step %d\n", c.t);
+    }
+    return ok;
   }
 
   bool valid_record(const swarm_EvidenceMsg& r, int t) const {
@@ -215,7 +228,7 @@ int main(int argc, char** argv) {
       std::puts("usage: swarm-gs [--domain D]");
       return 0;
     }
-    swarm::dds::Node node(std::stoi(swarm::dds::option(args, "--domain", "0")));
+    swarm::dds::Node node(static_cast<int>(swarm::dds::integer_option(args, "--domain", 0, 0, 232)));
     const auto published = swarm::dds::await_scenario(node, std::chrono::milliseconds(30000));
     return GroundStationProcess(node, published).run();
   });

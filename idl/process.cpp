@@ -1,6 +1,8 @@
 #include "idl/process.hpp"
 
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <stdexcept>
 
@@ -49,9 +51,24 @@ PublishedScenario await_scenario(Node& node, std::chrono::milliseconds timeout) 
 }
 
 std::string option(const std::vector<std::string>& args, const std::string& name, const std::string& fallback) {
-  for (std::size_t i = 0; i + 1 < args.size(); ++i)
-    if (args[i] == name) return args[i + 1];
+  for (std::size_t i = 0; i < args.size(); ++i)
+    if (args[i] == name) {
+      if (i + 1 == args.size()) throw std::invalid_argument(name + " needs a value");
+      return args[i + 1];
+    }
   return fallback;
+}
+
+long long integer_option(const std::vector<std::string>& args, const std::string& name, long long fallback,
+                         long long lo, long long hi) {
+  const std::string text = option(args, name, std::to_string(fallback));
+  char* end = nullptr;
+  errno = 0;
+  const long long value = std::strtoll(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || errno != 0 || value < lo || value > hi)
+    throw std::invalid_argument(name + " '" + text + "': expected an integer in [" + std::to_string(lo) + ", " +
+                                std::to_string(hi) + "]");
+  return value;
 }
 
 }  // namespace swarm::dds

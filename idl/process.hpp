@@ -27,7 +27,11 @@ struct PublishedScenario {
 };
 PublishedScenario await_scenario(Node& node, std::chrono::milliseconds timeout);
 
-// "--name value" from argv, or fallback.
+// "--name value" from argv, or fallback. A flag given without a value throws.
 std::string option(const std::vector<std::string>& args, const std::string& name, const std::string& fallback);
+// The same, as an integer in [lo, hi]; throws std::invalid_argument naming the
+// option, the text and the range.
+long long integer_option(const std::vector<std::string>& args, const std::string& name, long long fallback,
+                         long long lo, long long hi);
 
 }  // namespace swarm::dds

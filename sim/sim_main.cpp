@@ -105,8 +105,10 @@ class SimProcess {
 
   void run_episode(int episode, std::uint64_t seed) {
     sim_.reset(seed);
+    episode_now_ = episode;
     linked_now_.assign(scenario_.uav_count, 1);  // every UAV starts in range
     acked_.assign(scenario_.uav_count, 0);       // the ground station starts a new count too
+    link_history_.assign(scenario_.uav_count, std::vector<std::uint8_t>(scenario_.horizon + 2, 0));
     latencies_ms_.clear();
     deadline_misses_ = late_uplinks_ = 0;
     publish_start(episode, seed);
@@ -116,14 +118,17 @@ class SimProcess {
     while (!sim_.done()) {
       const int t = sim_.time() + 1;
       // Lockstep waits for every live agent; real time takes what came by the tick.
-      if (realtime_) collect_actions(t, actions, tick_start, true);
-      else collect_actions(t, actions, std::chrono::steady_clock::now() + agent_timeout_, false);
+      if (realtime_) collect_actions(episode, t, actions, tick_start, true);
+      else collect_actions(episode, t, actions, std::chrono::steady_clock::now() + agent_timeout_, false);
       const auto started = realtime_ ? tick_start : std::chrono::steady_clock::now();
       if (t == 1) first_step = started;
       sim_.begin_step(actions);
       linked_before_ = linked_now_;
       // A UAV whose agent is lost is out of the protocol: no uplink, no claims.
-      for (int k = 0; k < scenario_.uav_count; ++k) linked_now_[k] = sim_.linked(k) && alive_[k];
+      for (int k = 0; k < scenario_.uav_count; ++k) {
+        linked_now_[k] = sim_.linked(k) && alive_[k];
+        link_history_[k][t] = linked_now_[k];
+      }
       for (int k = 0; k < scenario_.uav_count; ++k) {
         const auto& readings = sim_.sense(k);  // drawn for every UAV: the streams stay aligned
         if (alive_[k]) send_frame(k, t, readings);
@@ -203,7 +208,7 @@ class SimProcess {
   // agent for it says hello. Real time: whatever came by `deadline` (the tick);
   // a missing action means stay and counts as a deadline miss, and an agent
   // silent for the agent timeout is lost.
-  void collect_actions(int t, std::vector<int>& actions, std::chrono::steady_clock::time_point deadline,
+  void collect_actions(int episode, int t, std::vector<int>& actions, std::chrono::steady_clock::time_point deadline,
                        bool realtime) {
     std::vector<std::uint8_t> have(scenario_.uav_count, 0);
     take_hellos();
@@ -224,8 +229,9 @@ class SimProcess {
     for (;;) {
       pump_downlink();
       action_reader_.take_each([&](const swarm_Action& a) {
-        if (!valid_uav(a.uav)) return;
+        if (!valid_uav(a.uav) || a.episode != episode) return;
         last_heard_[a.uav] = std::chrono::steady_clock::now();
+        if (!alive_[a.uav]) rejoining_[a.uav] = 1;  // declared lost, yet it speaks: back from the next step
         if (a.t != t || have[a.uav]) return;
         actions[a.uav] = (a.move >= 0 && a.move < core::kActionCount) ? a.move : core::kStay;
         have[a.uav] = 1;
@@ -264,6 +270,7 @@ class SimProcess {
     frame_records_.clear();
     for (const auto& r : readings) frame_records_.push_back({0, r.cell, r.t_obs, {r.evidence.t, r.evidence.n, r.evidence.u}});
     swarm_SensorFrame frame{};
+    frame.episode = episode_now_;
     frame.uav = k;
     frame.t = t;
     frame.cell = sim_.world().grid.flat(sim_.position(k));
@@ -289,7 +296,9 @@ class SimProcess {
     for (;;) {
       pump_downlink();
       uplink_reader_.take_each([&](const swarm_Uplink& u) {
-        if (!valid_uav(u.uav) || !linked_now_[u.uav] || u.episode != episode) return;  // no link: dropped
+        // The link that counts is the one the UAV had when it sent (a late
+        // uplink may arrive while the UAV is already in a blocked zone).
+        if (!valid_uav(u.uav) || u.episode != episode || u.t < 1 || u.t > t || !link_history_[u.uav][u.t]) return;
         bundle_.push_back({u.uav, u.t, {u.records._buffer, u.records._buffer + u.records._length}});
         if (u.t == t) have[u.uav] = 1;
         else ++late_uplinks_;
@@ -343,7 +352,9 @@ class SimProcess {
           pump_downlink(t);
           claims_reader_.take_each([&](const swarm_Claims& c) {
             if (c.episode != episode || c.t != t || have) return;
-            for (std::uint32_t i = 0; i < c.cells._length; ++i) sim_.judge(c.cells._buffer[i]);
+            const int cells = scenario_.grid_size * scenario_.grid_size;
+            for (std::uint32_t i = 0; i < c.cells._length; ++i)
+              if (c.cells._buffer[i] >= 0 && c.cells._buffer[i] < cells) sim_.judge(c.cells._buffer[i]);
             for (std::uint32_t i = 0; i < c.acks._length; ++i)
               if (valid_uav(c.acks._buffer[i].uav)) acked_[c.acks._buffer[i].uav] = c.acks._buffer[i].upto;
             delta_cells_.assign(c.changed._buffer, c.changed._buffer + c.changed._length);
@@ -389,7 +400,8 @@ class SimProcess {
 
   // Lets reliable writers deliver what is queued before the process exits.
   void flush() {
-    for (dds_entity_t w : {step_writer_.get(), report_writer_.get()}) dds_wait_for_acks(w, DDS_SECS(5));
+    for (dds_entity_t w : {step_writer_.get(), report_writer_.get(), close_writer_.get(), start_writer_.get()})
+      dds_wait_for_acks(w, DDS_SECS(5));
     for (int k = 0; k < scenario_.uav_count; ++k)
       for (dds_entity_t w : {downlink_writers_[k].get(), snapshot_relays_[k].get()})
         dds_wait_for_acks(w, DDS_SECS(5));
@@ -413,7 +425,9 @@ class SimProcess {
   int agent_processes_ = 0;
   std::vector<std::uint8_t> linked_now_, linked_before_;
   int snapshots_seen_ = 0;
+  int episode_now_ = 0;
   std::vector<std::uint64_t> acked_;            // per UAV: the highest seq the ground station fused
+  std::vector<std::vector<std::uint8_t>> link_history_;  // per UAV and step of the episode: linked?
   std::vector<swarm_StoredCell> delta_cells_;   // the map's change of the step
   double delta_decay_ = 1.0;
   struct Relayed {
@@ -452,10 +466,14 @@ int main(int argc, char** argv) {
     for (std::size_t i = 1; i + 1 < args.size(); ++i)
       if (args[i] == "--set") overrides.push_back(args[i + 1]);
     const auto scenario = swarm::core::load_scenario_file(args[0], overrides);
-    const auto seed = std::stoull(swarm::dds::option(args, "--seed", std::to_string(scenario.seed)));
-    const int episodes = std::stoi(swarm::dds::option(args, "--episodes", "1"));
-    const int domain = std::stoi(swarm::dds::option(args, "--domain", std::to_string(scenario.dds_domain)));
-    const std::chrono::milliseconds agent_timeout(std::stoi(swarm::dds::option(args, "--agent-timeout-ms", "2000")));
+    using swarm::dds::integer_option;
+    const std::string seed_text = swarm::dds::option(args, "--seed", std::to_string(scenario.seed));
+    if (seed_text.empty() || seed_text.find_first_not_of("0123456789") != std::string::npos)
+      throw std::invalid_argument("--seed '" + seed_text + "': expected a non-negative integer");
+    const auto seed = std::stoull(seed_text);
+    const int episodes = static_cast<int>(integer_option(args, "--episodes", 1, 1, 1000000));
+    const int domain = static_cast<int>(integer_option(args, "--domain", scenario.dds_domain, 0, 232));
+    const std::chrono::milliseconds agent_timeout(integer_option(args, "--agent-timeout-ms", 2000, 50, 600000));
     const std::string mode = swarm::dds::option(args, "--mode", "lockstep");
     if (mode != "lockstep" && mode != "realtime")
       throw std::invalid_argument("--mode " + mode + ": allowed: lockstep or realtime");

@@ -2,8 +2,12 @@
 # trajectory; with agents slower than the tick, actions miss their deadline
 # (the UAV stays), uplinks come late, and the run still completes.
 # Arguments: SWARM, SCENARIO, DOMAIN, DELAY (ms per decision, 0 for none).
+# Slow agents: several short episodes, so that steps and episodes overlap.
+if(DELAY GREATER 0)
+  set(extra --episodes 4 --set horizon=40)
+endif()
 execute_process(COMMAND ${SWARM} run ${SCENARIO} --mode realtime --set dds.tick_hz=100 --domain ${DOMAIN}
-                        --decision-delay-ms ${DELAY} --quiet
+                        --decision-delay-ms ${DELAY} --quiet ${extra}
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 120)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "swarm run --mode realtime failed (${rc}): ${err}\n${out}")
@@ -21,7 +25,13 @@ if(DELAY GREATER 0)
   if(misses EQUAL 0)
     message(FATAL_ERROR "agents ${DELAY} ms slow at 100 Hz missed no deadline:\n${out}")
   endif()
-  message(STATUS "${misses} deadline misses, ${late} late uplinks; the run completed")
+  if(NOT out MATCHES "episodes 4")
+    message(FATAL_ERROR "not every episode was reported:\n${out}")
+  endif()
+  if(NOT out MATCHES "([0-9]+) duplicates ignored, ([0-9]+) records fused, acknowledged sequence numbers sum to ([0-9]+)")
+    message(FATAL_ERROR "no exactly-once counts in:\n${out}")
+  endif()
+  message(STATUS "${misses} deadline misses, ${late} late uplinks; every episode completed")
   return()
 endif()
 execute_process(COMMAND ${SWARM} episode ${SCENARIO} --quiet OUTPUT_VARIABLE reference RESULT_VARIABLE rc)

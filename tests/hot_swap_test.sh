@@ -5,7 +5,8 @@
 # Usage: hot_swap_test.sh <swarm> <scenario> <domain> <out-dir>
 set -uo pipefail
 swarm="$1" scenario="$2" domain="$3" out="$4"
-"$swarm" run "$scenario" --episodes 30 --domain "$domain" --quiet >"$out/hot_swap.out" 2>&1 &
+# Slowed down (2 ms a decision) so that the commands land well before the end.
+"$swarm" run "$scenario" --episodes 15 --decision-delay-ms 2 --domain "$domain" --quiet >"$out/hot_swap.out" 2>&1 &
 run=$!
 stop() { kill "$run" 2>/dev/null; wait "$run" 2>/dev/null; }
 swapped=$("$swarm" policy --uav 1 --policy random --domain "$domain") || { echo "FAILED: swap: $swapped"; stop; exit 1; }
@@ -16,7 +17,7 @@ refused_rc=$?
   { echo "FAILED: a bad policy was not refused: $refused ($refused_rc)"; stop; exit 1; }
 wait "$run" || { echo "FAILED: swarm run failed"; cat "$out/hot_swap.out"; exit 1; }
 # Greedy everywhere gives this digest; with UAV 1 random from some step on the trajectory differs.
-greedy=$("$swarm" episode "$scenario" --episodes 30 --quiet | grep '^digest')
+greedy=$("$swarm" episode "$scenario" --episodes 15 --quiet | grep '^digest')
 grep -q "^$greedy" "$out/hot_swap.out" && { echo "FAILED: the swap changed nothing"; exit 1; }
 echo "$swapped"
 echo "$refused"

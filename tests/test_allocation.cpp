@@ -12,8 +12,15 @@ std::atomic<bool> counting{false};
 std::atomic<long> allocations{0};
 }  // namespace
 
-void* operator new(std::size_t size) {
+// Eigen allocates with malloc, not operator new: count both (glibc's
+// __libc_malloc is the real allocator behind our malloc).
+extern "C" void* __libc_malloc(std::size_t size);
+extern "C" void* malloc(std::size_t size) {
   if (counting) ++allocations;
+  return __libc_malloc(size);
+}
+
+void* operator new(std::size_t size) {
   if (void* p = std::malloc(size ? size : 1)) return p;
   throw std::bad_alloc();
 }
@@ -21,6 +28,15 @@ void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 TEST_CASE("Env::step allocates nothing after the first reset", "[env][allocation]") {
+  // The counter sees both kinds of allocation.
+  counting = true;
+  { std::vector<int> by_new(100); }
+  void* by_malloc = std::malloc(64);
+  counting = false;
+  std::free(by_malloc);
+  REQUIRE(allocations == 2);
+  allocations = 0;
+
   for (const char* downlink : {"gated", "ideal"}) {
     auto s = swarm::core::parse_scenario("zones: {count: 6, radius: 6}\n", "alloc.yaml", {std::string("comms.downlink=") + downlink});
     swarm::sim::Env env(s);
@@ -39,7 +55,7 @@ TEST_CASE("Env::step allocates nothing after the first reset", "[env][allocation
     }
     INFO("downlink " << downlink);
     REQUIRE(steps > 1000);
-    REQUIRE(env.metrics().records_synced >= 0);
+    REQUIRE(env.metrics().records_synced > 0);  // the buffer and sync paths ran
     REQUIRE(allocations == 0);
   }
 }

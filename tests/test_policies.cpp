@@ -70,12 +70,21 @@ TEST_CASE("Greedy leaves a blocked zone by a shortest path", "[policy][greedy]")
 }
 
 TEST_CASE("Greedy is reproducible from its seed", "[policy][greedy][determinism]") {
-  HandObservation o;
+  HandObservation o;  // at the centre with radius 1 every action sees 5 cells: a five-way tie
   for (int i = 0; i < 81; ++i) o.data[o.layout.plane() * (o.layout.belief + 2) + i] = 1.0f;
-  swarm::policies::GreedyPolicy a(4), b(4);
+  swarm::policies::GreedyPolicy a(1), b(1), c(1);
   a.reset(9);
   b.reset(9);
-  for (int i = 0; i < 50; ++i) CHECK(a.act(o.view()) == b.act(o.view()));
+  c.reset(10);
+  std::vector<int> from_a, from_b, from_c;
+  for (int i = 0; i < 50; ++i) {
+    from_a.push_back(a.act(o.view()));
+    from_b.push_back(b.act(o.view()));
+    from_c.push_back(c.act(o.view()));
+  }
+  CHECK(from_a == from_b);
+  CHECK(from_a != from_c);
+  CHECK(std::set<int>(from_a.begin(), from_a.end()).size() == 5);
 }
 
 TEST_CASE("Random draws every action about equally", "[policy][random]") {

@@ -47,14 +47,13 @@ struct Uav {
   // Step state.
   int cell = 0;
   int waiting_for = 0;  // the step whose downlink is awaited, 0 when acting
-  bool linked = true, linked_before = true;
+  bool linked = true;
   bool have_snapshot = false;
   std::uint64_t next_seq = 1;     // seq of the next record recorded
   bool done = false;
-  bool seen_frame = false;
   // A downlink, kept by step: it may overtake the frame of its step.
   struct Down {
-    bool done, has_ack, has_delta;
+    bool done, has_ack, has_delta, snapshot;
     std::uint64_t acked;
     double decay;
     std::vector<swarm_StoredCell> changed;
@@ -75,8 +74,8 @@ class AgentProcess {
     hello_writer_ = node.writer(t.hello, "", dds::durable_qos());
     report_writer_ = node.writer(t.episode_report, "", dds::durable_qos());
     start_reader_ = node.reader(t.episode_start, "", dds::durable_qos());
-    command_reader_ = node.reader(t.policy_command, "", dds::step_qos());
-    policy_ack_writer_ = node.writer(t.policy_ack, "", dds::step_qos());
+    command_reader_ = node.reader(t.policy_command, "", dds::durable_qos());
+    policy_ack_writer_ = node.writer(t.policy_ack, "", dds::durable_qos());
     waitset_.attach(command_reader_);
     waitset_.attach(start_reader_);
     const int cells = scenario_.grid_size * scenario_.grid_size;
@@ -164,8 +163,7 @@ class AgentProcess {
       u->replica.reset();
       u->policy->reset(core::derive_seed(s.seed, core::Stream::kPolicy, static_cast<std::uint64_t>(u->id)));
       u->next_seq = 1;
-      u->linked = u->linked_before = true;
-      u->seen_frame = false;
+      u->linked = true;
       u->downs.clear();
       u->done = false;
       act(*u, 1);
@@ -179,7 +177,8 @@ class AgentProcess {
       for (std::uint32_t i = 0; i < d.changed._length; ++i)
         if (d.changed._buffer[i].cell < 0 || d.changed._buffer[i].cell >= cells) return refuse("a downlink", d.t);
       u.downs[d.t] = {static_cast<bool>(d.done), static_cast<bool>(d.has_ack), static_cast<bool>(d.has_delta),
-                      d.acked, d.decay, {d.changed._buffer, d.changed._buffer + d.changed._length}};
+                      static_cast<bool>(d.snapshot), d.acked, d.decay,
+                      {d.changed._buffer, d.changed._buffer + d.changed._length}};
     });
     u.snapshots.take_each([&](const swarm_BeliefSnapshot& s) {
       if (s.t != u.waiting_for) return;
@@ -205,10 +204,11 @@ class AgentProcess {
       on_frame(u, frame);
     }
     if (u.waiting_for == 0) return;
+    // The simulator says whether a snapshot follows, so agent, simulator and
+    // ground station cannot disagree about it.
     const auto down = u.downs.find(u.waiting_for);
-    const bool needs_snapshot = u.linked && !u.linked_before;
-    if (down == u.downs.end() || (needs_snapshot && !u.have_snapshot)) return;
-    if (finish_step(u, down->second, needs_snapshot)) act(u, u.waiting_for + 1);
+    if (down == u.downs.end() || (down->second.snapshot && !u.have_snapshot)) return;
+    if (finish_step(u, down->second, down->second.snapshot)) act(u, u.waiting_for + 1);
     u.downs.erase(u.downs.begin(), u.downs.upper_bound(u.waiting_for));
     u.waiting_for = 0;
   }
@@ -228,7 +228,7 @@ class AgentProcess {
 
   void catch_up(Uav& u) {
     const auto down = u.downs.find(u.waiting_for);
-    if (down != u.downs.end()) finish_step(u, down->second, u.linked && !u.linked_before && u.have_snapshot);
+    if (down != u.downs.end()) finish_step(u, down->second, down->second.snapshot && u.have_snapshot);
     u.downs.erase(u.downs.begin(), u.downs.upper_bound(u.waiting_for));
     u.waiting_for = 0;
   }
@@ -239,9 +239,6 @@ class AgentProcess {
     // it goes on from there.
     if (f.acked >= u.next_seq) u.next_seq = f.acked + 1;
     u.cell = f.cell;
-    // An agent that joins mid-episode holds no map yet: it waits for a snapshot.
-    u.linked_before = (f.t == 1 || u.seen_frame) ? u.linked : false;
-    u.seen_frame = true;
     u.linked = f.linked;
     u.agent.update_link(f.linked, u.replica);
     fresh_.clear();

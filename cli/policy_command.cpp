@@ -29,8 +29,8 @@ int policy_command(const std::vector<std::string>& args) {
   if (!user_config || !*user_config) setenv("CYCLONEDDS_URI", dds::loopback_config(64).c_str(), 1);
 
   dds::Node node(domain);
-  auto writer = node.writer(node.topics().policy_command, "", dds::step_qos());
-  auto acks = node.reader(node.topics().policy_ack, "", dds::step_qos());
+  auto writer = node.writer(node.topics().policy_command, "", dds::durable_qos());
+  auto acks = node.reader(node.topics().policy_ack, "", dds::durable_qos());
   dds::WaitSet waitset(node.participant());
   waitset.attach(acks);
   dds::wait_for(waitset, [] {}, [&] { return writer.matched() >= 1 && acks.matched() >= 1; }, timeout,

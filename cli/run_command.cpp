@@ -179,6 +179,7 @@ int run_command(const std::vector<std::string>& args) {
       Gathered& g = gathered[r.episode];
       if (r.role == dds::kSimulatorRole) {
         g.sim = r, g.have_sim = true;
+        g.sim.events = nullptr;  // points into the loan, which ends with this call
         if (r.events && *r.events) events += "episode " + std::to_string(r.episode) + ": " + r.events;
         p50_sum += r.latency_p50_ms;
         ticks += r.length;

@@ -15,8 +15,8 @@
 // | BeliefSnapshot   | ground, then uav/k      | step                                  |
 // | StepReport       | (default)               | step                                  |
 // | Action           | (default)               | step + liveliness lease (dead agents) |
-// | PolicyCommand    | (default)               | step                                  |
-// | PolicyAck        | (default)               | step                                  |
+// | PolicyCommand    | (default)               | durable (reaches agents matched late) |
+// | PolicyAck        | (default)               | durable                               |
 //
 // Step traffic is reliable with keep-all history: in lockstep nothing may be
 // lost or overwritten. Durable topics let late joiners (a restarted agent,
@@ -55,8 +55,8 @@ struct Topics {
         snapshot(p, swarm_BeliefSnapshot_desc, "swarm_belief_snapshot", step_qos()),
         step_report(p, swarm_StepReport_desc, "swarm_step_report", step_qos()),
         action(p, swarm_Action_desc, "swarm_action", action_qos()),
-        policy_command(p, swarm_PolicyCommand_desc, "swarm_policy_command", step_qos()),
-        policy_ack(p, swarm_PolicyAck_desc, "swarm_policy_ack", step_qos()) {}
+        policy_command(p, swarm_PolicyCommand_desc, "swarm_policy_command", durable_qos()),
+        policy_ack(p, swarm_PolicyAck_desc, "swarm_policy_ack", durable_qos()) {}
 
   Topic<swarm_ScenarioMsg> scenario;
   Topic<swarm_EpisodeStart> episode_start;

@@ -195,6 +195,7 @@ class SimProcess {
       d.has_ack = linked_now_[k];
       d.acked = acked_[k];
       d.has_delta = !gated || linked_now_[k];
+      d.snapshot = linked_now_[k] && !linked_before_[k];  // as the ground station decides (expected_snapshots)
       d.decay = delta_decay_;
       if (d.has_delta) dds::borrow(d.changed, delta_cells_);
       downlink_writers_[k].write(d);

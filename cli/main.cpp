@@ -15,7 +15,7 @@ namespace {
 constexpr const char* kUsage =
     "usage: swarm <command> [options]\n"
     "\n"
-    "UAV swarm search under signal-blocked zones (MODEL.md), in process.\n"
+    "UAV swarm search under signal-blocked zones (MODEL.md), in process or as processes over DDS.\n"
     "\n"
     "commands:\n"
     "  episode   run episodes of a scenario under a policy and summarise them\n"

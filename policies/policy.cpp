@@ -4,10 +4,11 @@
 
 #include "policies/greedy_policy.hpp"
 #include "policies/random_policy.hpp"
+#include "policies/torch_policy.hpp"
 
 namespace swarm::policies {
 
-const char* const kPolicyNames = "random, greedy";
+const char* const kPolicyNames = "random, greedy, torch:PATH (a TorchScript module)";
 
 std::unique_ptr<Policy> make_policy(const std::string& spec, const core::Scenario& scenario) {
   if (spec == "random") return std::make_unique<RandomPolicy>();
@@ -16,6 +17,14 @@ std::unique_ptr<Policy> make_policy(const std::string& spec, const core::Scenari
       throw std::invalid_argument("policy 'greedy' reads the belief channels, but features.belief_obs is off in " +
                                   scenario.source);
     return std::make_unique<GreedyPolicy>(scenario.sensor.radius);
+  }
+  if (spec.rfind("torch:", 0) == 0) {
+#ifdef SWARM_WITH_TORCH
+    return load_torchscript_policy(spec.substr(6),
+                                   agents::ObservationLayout::make(scenario.grid_size, scenario.features));
+#else
+    throw std::invalid_argument("policy '" + spec + "': this build has no libtorch (install libtorch-dev and rebuild)");
+#endif
   }
   throw std::invalid_argument("unknown policy '" + spec + "'; allowed: " + kPolicyNames);
 }

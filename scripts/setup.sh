@@ -11,6 +11,7 @@ PACKAGES=(
   libeigen3-dev libyaml-cpp-dev catch2
   libcairo2-dev fonts-dejavu-core
   cyclonedds-dev cyclonedds-tools iproute2
+  libtorch-dev libopenblas0-pthread python3-torch
 )
 
 missing=()

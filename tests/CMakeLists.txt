@@ -101,3 +101,14 @@ add_test(NAME dds.hot_swap
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hot_swap_test.sh ${SWARM} ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 74
           ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(dds.hot_swap PROPERTIES LABELS "dds;integration")
+
+# TorchScript policies (when built with libtorch). Debian's python3-torch is
+# for /usr/bin/python3, whatever python3 comes first on PATH.
+if(TARGET swarm_torch_policy)
+  add_test(NAME policies.torchscript
+    COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DPYTHON=/usr/bin/python3
+            -DMAKER=${CMAKE_CURRENT_SOURCE_DIR}/make_torchscript.py
+            -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/default.yaml -DDOMAIN=75
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/torchscript -P ${CMAKE_CURRENT_SOURCE_DIR}/torch_policy.cmake)
+  set_tests_properties(policies.torchscript PROPERTIES LABELS "torch;dds;integration")
+endif()

@@ -100,7 +100,7 @@ TEST_CASE("Policies are made by name and refuse what they cannot use", "[policy]
   swarm::core::Scenario s;
   CHECK(swarm::policies::make_policy("random", s)->name() == "random");
   CHECK(swarm::policies::make_policy("greedy", s)->name() == "greedy");
-  CHECK_THROWS_WITH(swarm::policies::make_policy("ppo", s), Catch::Contains("unknown policy 'ppo'; allowed: random, greedy"));
+  CHECK_THROWS_WITH(swarm::policies::make_policy("ppo", s), Catch::Contains("unknown policy 'ppo'; allowed: random, greedy, torch:PATH"));
   s.features.belief_obs = false;
   CHECK_THROWS_WITH(swarm::policies::make_policy("greedy", s), Catch::Contains("features.belief_obs is off"));
 }

@@ -5,6 +5,7 @@
 //   swarm-agent --uav K|A-B [--policy random|greedy] [--domain D] [--decision-delay-ms T]
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <map>
@@ -141,6 +142,18 @@ class AgentProcess {
     if (episode_ >= 0) {
       for (auto& u : uavs_) pump(*u);
       if (!reported_ && all_done()) publish_report();
+    }
+    // A frame of a later episode whose start is known means the simulator has
+    // moved on: this episode is over on board too (a late joiner may have
+    // started a stale one; a slow agent misses only the last downlink).
+    int newest_frame = -1;
+    for (const auto& u : uavs_)
+      for (const auto& f : u->held) newest_frame = std::max(newest_frame, f.episode);
+    const bool known = std::any_of(starts_.begin(), starts_.end(), [&](const Start& s) { return s.episode == newest_frame; });
+    if (episode_ >= 0 && newest_frame > episode_ && known) {
+      if (!reported_) publish_report();
+      starts_.erase(std::remove_if(starts_.begin(), starts_.end(), [&](const Start& s) { return s.episode < newest_frame; }),
+                    starts_.end());
     }
     // A late joiner goes straight to the current episode.
     if (episode_ < 0 && starts_.size() > 1) starts_.erase(starts_.begin(), starts_.end() - 1);

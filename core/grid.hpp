@@ -1,5 +1,6 @@
 #pragma once
 // Grid geometry: cells, flat indices, Manhattan balls.
+#include <algorithm>
 #include <cstdlib>
 #include <vector>
 
@@ -37,6 +38,20 @@ class Grid {
  private:
   int size_;
 };
+
+// Calls visit(cell, distance) for every cell of the Manhattan ball of `radius`
+// around `centre`, clipped to the grid, in ascending flat index (row by row,
+// so there is no per-cell bounds test).
+template <class Visit>
+void for_each_in_ball(const Grid& grid, Cell centre, int radius, Visit&& visit) {
+  const int size = grid.size();
+  const int y_first = std::max(0, centre.y - radius), y_last = std::min(size - 1, centre.y + radius);
+  for (int y = y_first; y <= y_last; ++y) {
+    const int dy = std::abs(y - centre.y), reach = radius - dy;
+    const int x_first = std::max(0, centre.x - reach), x_last = std::min(size - 1, centre.x + reach);
+    for (int x = x_first; x <= x_last; ++x) visit(y * size + x, dy + std::abs(x - centre.x));
+  }
+}
 
 // Offsets of a Manhattan ball, ordered so that adding them to any centre visits
 // the covered cells in ascending flat index (rows top to bottom, then x).

@@ -41,22 +41,14 @@ class GroundStation {
   template <class Judge>
   void claim(const core::Cell* linked_positions, std::size_t count, Judge&& judge) {
     ++judging_round_;
-    const int size = grid_.size();
-    for (std::size_t k = 0; k < count; ++k) {
-      const core::Cell centre = linked_positions[k];
-      const int y_first = std::max(0, centre.y - radius_), y_last = std::min(size - 1, centre.y + radius_);
-      for (int y = y_first; y <= y_last; ++y) {
-        const int reach = radius_ - std::abs(y - centre.y);
-        const int x_first = std::max(0, centre.x - reach), x_last = std::min(size - 1, centre.x + reach);
-        for (int cell = y * size + x_first; cell <= y * size + x_last; ++cell) {
-          if (judged_in_[cell] == judging_round_) continue;
-          judged_in_[cell] = judging_round_;
-          if (!claim_.qualifies(map_.at(cell))) continue;
-          judge(cell);
-          map_.set(cell, kCleared);
-        }
-      }
-    }
+    for (std::size_t k = 0; k < count; ++k)
+      core::for_each_in_ball(grid_, linked_positions[k], radius_, [&](int cell, int) {
+        if (judged_in_[cell] == judging_round_) return;
+        judged_in_[cell] = judging_round_;
+        if (!claim_.qualifies(map_.at(cell))) return;
+        judge(cell);
+        map_.set(cell, kCleared);
+      });
   }
 
   void decay() noexcept { map_.decay(decay_); }  // §5.6

@@ -11,7 +11,7 @@ namespace {
 constexpr double kTieTolerance = 1e-9;
 }  // namespace
 
-GreedyPolicy::GreedyPolicy(int sensor_radius) : coverage_(core::manhattan_ball(sensor_radius)) {}
+GreedyPolicy::GreedyPolicy(int sensor_radius) : radius_(sensor_radius) {}
 
 int GreedyPolicy::act(const agents::ObservationView& observation) {
   const auto& layout = *observation.layout;
@@ -35,10 +35,7 @@ int GreedyPolicy::most_undetermined_move(const agents::ObservationView& observat
     const core::Cell next{here.x + core::kActionDx[action], here.y + core::kActionDy[action]};
     if (!grid.contains(next)) continue;  // same as staying
     allowed[action] = true;
-    for (const auto& offset : coverage_) {
-      const core::Cell c{next.x + offset.dx, next.y + offset.dy};
-      if (grid.contains(c)) scores[action] += undetermined[grid.flat(c)];
-    }
+    core::for_each_in_ball(grid, next, radius_, [&](int cell, int) { scores[action] += undetermined[cell]; });
   }
   return pick_best(scores, allowed, true);
 }

@@ -24,7 +24,7 @@ class GreedyPolicy final : public Policy {
   int way_out_of_blockage(const agents::ObservationView& observation, core::Cell here);
   int pick_best(const double* scores, const bool* allowed, bool maximise);
 
-  std::vector<core::BallOffset> coverage_;
+  int radius_;  // of the coverage zone
   core::Rng rng_;
 };
 

@@ -85,30 +85,19 @@ void Simulator::begin_step(const std::vector<int>& actions) {
 }
 
 const Readings& Simulator::sense(int k) {
-  // Row by row over the coverage zone clipped to the grid: ascending flat
-  // index, as MODEL.md §5.3 orders the draws, with no per-cell bounds test.
-  const int size = world_.grid.size();
-  const int radius = scenario_.sensor.radius;
   Readings& readings = readings_[k];
   gs::EvidenceRecord* record = readings.storage.data();
   core::Rng& rng = sensor_rngs_[k];
-  const core::Cell centre = positions_[k];
-  const int y_first = std::max(0, centre.y - radius), y_last = std::min(size - 1, centre.y + radius);
-  for (int y = y_first; y <= y_last; ++y) {
-    const int dy = std::abs(y - centre.y), reach = radius - dy;
-    const int x_first = std::max(0, centre.x - reach), x_last = std::min(size - 1, centre.x + reach);
-    for (int x = x_first; x <= x_last; ++x) {
-      const int cell = y * size + x;
-      const int distance = dy + std::abs(x - centre.x);
-      const bool reading = sensor_.read(rng, distance, world_.active_target_at(cell) >= 0);
-      // Field by field: building the record whole on the stack and copying
-      // it stalls on store forwarding (measured: half the time of sensing).
-      record->cell = cell;
-      record->t_obs = t_;
-      record->evidence = sensor_.evidence(distance, reading);
-      ++record;
-    }
-  }
+  // Ascending flat index, as MODEL.md §5.3 orders the draws.
+  core::for_each_in_ball(world_.grid, positions_[k], scenario_.sensor.radius, [&](int cell, int distance) {
+    const bool reading = sensor_.read(rng, distance, world_.active_target_at(cell) >= 0);
+    // Field by field: building the record whole on the stack and copying
+    // it stalls on store forwarding (measured: half the time of sensing).
+    record->cell = cell;
+    record->t_obs = t_;
+    record->evidence = sensor_.evidence(distance, reading);
+    ++record;
+  });
   readings.count = static_cast<std::size_t>(record - readings.storage.data());
   return readings;
 }

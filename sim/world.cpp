@@ -10,14 +10,9 @@ namespace swarm::sim {
 namespace {
 
 void paint_zones(const core::Scenario& scenario, World& world) {
-  const int radius = scenario.zone_radius;
   world.blocked.assign(world.grid.cells(), 0);
   for (const core::Cell centre : world.zone_centres)
-    for (int dy = -radius; dy <= radius; ++dy)
-      for (int dx = -(radius - std::abs(dy)); dx <= radius - std::abs(dy); ++dx) {
-        const core::Cell c{centre.x + dx, centre.y + dy};
-        if (world.grid.contains(c)) world.blocked[world.grid.flat(c)] = 1;
-      }
+    core::for_each_in_ball(world.grid, centre, scenario.zone_radius, [&](int cell, int) { world.blocked[cell] = 1; });
 }
 
 void index_targets(World& world) {

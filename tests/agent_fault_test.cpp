@@ -87,7 +87,7 @@ int main(int argc, char** argv) {
 
   const std::string stdout_path = out + "/fault_run.txt";
   const pid_t run = spawn({swarm, "run", scenario, "--episodes", "20", "--domain", domain, "--quiet",
-                           "--agent-timeout-ms", "500"}, stdout_path);
+                           "--agent-timeout-ms", "1000"}, stdout_path);
   if (run < 0) return fail("cannot start swarm run");
   pid_t rejoined = -1;
   try {

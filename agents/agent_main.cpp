@@ -17,6 +17,7 @@
 
 #include "agents/agent.hpp"
 #include "core/rng.hpp"
+#include "idl/evidence_msg.hpp"
 #include "idl/process.hpp"
 #include "policies/policy.hpp"
 
@@ -255,7 +256,10 @@ class AgentProcess {
     u.linked = f.linked;
     u.agent.update_link(f.linked, u.replica);
     fresh_.clear();
-    for (const auto& r : f.readings) fresh_.push_back({r.cell, r.t_obs, {r.e.t, r.e.n, r.e.u}, u.next_seq++});
+    for (const auto& r : f.readings) {
+      fresh_.push_back(dds::to_record(r));
+      fresh_.back().seq = u.next_seq++;
+    }
     if (f.linked) send_uplink(u, f.t);
     else u.agent.keep(fresh_.data(), fresh_.size());
     u.agent.end_step(scenario_.belief_decay);
@@ -266,9 +270,7 @@ class AgentProcess {
   // Buffered records first, then this step's, each with its seq.
   void send_uplink(Uav& u, int t) {
     records_.clear();
-    auto add = [&](const gs::EvidenceRecord& r) {
-      records_.push_back({r.seq, r.cell, r.t_obs, {r.evidence.t, r.evidence.n, r.evidence.u}});
-    };
+    auto add = [&](const gs::EvidenceRecord& r) { records_.push_back(dds::to_message(r)); };
     u.agent.pending().for_each(add);
     for (const auto& r : fresh_) add(r);
     swarm_Uplink msg{};

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "ground_station/ground_station.hpp"
+#include "idl/evidence_msg.hpp"
 #include "idl/process.hpp"
 
 namespace {
@@ -100,7 +101,7 @@ class GroundStationProcess {
       } else if (r.seq <= fused_upto_[u.uav]) {
         ++duplicates_;  // the same record delivered twice
       } else if (fuse) {
-        ground_.deliver({r.cell, r.t_obs, {r.e.t, r.e.n, r.e.u}}, tick_);
+        ground_.deliver(dds::to_record(r), tick_);
         fused_upto_[u.uav] = r.seq;
         ++fused_;
         mark_changed(r.cell);

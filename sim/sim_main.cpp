@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/scenario.hpp"
+#include "idl/evidence_msg.hpp"
 #include "idl/process.hpp"
 #include "sim/simulator.hpp"
 
@@ -269,7 +270,7 @@ class SimProcess {
 
   void send_frame(int k, int t, const sim::Readings& readings) {
     frame_records_.clear();
-    for (const auto& r : readings) frame_records_.push_back({0, r.cell, r.t_obs, {r.evidence.t, r.evidence.n, r.evidence.u}});
+    for (const auto& r : readings) frame_records_.push_back(dds::to_message(r));  // seq 0: the agent numbers them
     swarm_SensorFrame frame{};
     frame.episode = episode_now_;
     frame.uav = k;

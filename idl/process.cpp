@@ -17,17 +17,23 @@ int guarded_main(const char* name, const std::function<int()>& body) {
   }
 }
 
-void wait_for(const WaitSet& waitset, const std::function<void()>& step, const std::function<bool()>& done,
-              std::chrono::milliseconds timeout, const std::string& what) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
+bool pump_until(const WaitSet& waitset, const std::function<void()>& step, const std::function<bool()>& done,
+                std::chrono::steady_clock::time_point deadline) {
+  using std::chrono::milliseconds;
   step();
   while (!done()) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
-    if (left.count() <= 0) throw std::runtime_error("timed out after " + std::to_string(timeout.count()) +
-                                                    " ms waiting for " + what);
-    waitset.wait(std::min(left, std::chrono::milliseconds(100)));
+    const auto left = std::chrono::duration_cast<milliseconds>(deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0) return false;
+    waitset.wait(std::min(left, milliseconds(100)));
     step();
   }
+  return true;
+}
+
+void wait_for(const WaitSet& waitset, const std::function<void()>& step, const std::function<bool()>& done,
+              std::chrono::milliseconds timeout, const std::string& what) {
+  if (!pump_until(waitset, step, done, std::chrono::steady_clock::now() + timeout))
+    throw std::runtime_error("timed out after " + std::to_string(timeout.count()) + " ms waiting for " + what);
 }
 
 PublishedScenario await_scenario(Node& node, std::chrono::milliseconds timeout) {

@@ -14,8 +14,13 @@ namespace swarm::dds {
 // Runs body(); prints "<name>: error: ..." and returns 1 on any exception.
 int guarded_main(const char* name, const std::function<int()>& body);
 
-// Pumps `step` (which takes what arrived) until `done()` or the deadline;
-// throws std::runtime_error("timed out waiting for <what>") on timeout.
+// Pumps `step` (which takes what arrived) until `done()` or `deadline`;
+// returns whether done() held.
+bool pump_until(const WaitSet& waitset, const std::function<void()>& step, const std::function<bool()>& done,
+                std::chrono::steady_clock::time_point deadline);
+
+// The same with a timeout; throws std::runtime_error("timed out waiting for
+// <what>") when it runs out.
 void wait_for(const WaitSet& waitset, const std::function<void()>& step, const std::function<bool()>& done,
               std::chrono::milliseconds timeout, const std::string& what);
 

@@ -89,7 +89,6 @@ class SimProcess {
           hello_reader_.take_each([&](const swarm_Hello& h) {
             if (h.role == dds::kGroundStationRole) ground_station = true;
             if (h.role == dds::kAgentRole) {
-              ++agent_processes_;
               for (int k = h.uav; k < h.uav + h.uav_count; ++k) uavs.insert(k);
             }
           });
@@ -228,21 +227,20 @@ class SimProcess {
       for (int k = 0; k < scenario_.uav_count; ++k) count += have[k] ? 0 : 1;
       return count;
     };
-    for (;;) {
-      pump_downlink();
-      action_reader_.take_each([&](const swarm_Action& a) {
-        if (!valid_uav(a.uav) || a.episode != episode) return;
-        last_heard_[a.uav] = std::chrono::steady_clock::now();
-        if (!alive_[a.uav]) rejoining_[a.uav] = 1;  // declared lost, yet it speaks: back from the next step
-        if (a.t != t || have[a.uav]) return;
-        actions[a.uav] = (a.move >= 0 && a.move < core::kActionCount) ? a.move : core::kStay;
-        have[a.uav] = 1;
-      });
-      const auto now = std::chrono::steady_clock::now();
-      if ((missing() == 0 && !realtime) || now >= deadline) break;
-      const auto left = std::chrono::duration_cast<milliseconds>(deadline - now);
-      waitset_.wait(std::max(milliseconds(1), std::min(left, milliseconds(20))));
-    }
+    dds::pump_until(
+        waitset_,
+        [&] {
+          pump_downlink();
+          action_reader_.take_each([&](const swarm_Action& a) {
+            if (!valid_uav(a.uav) || a.episode != episode) return;
+            last_heard_[a.uav] = std::chrono::steady_clock::now();
+            if (!alive_[a.uav]) rejoining_[a.uav] = 1;  // declared lost, yet it speaks: back from the next step
+            if (a.t != t || have[a.uav]) return;
+            actions[a.uav] = (a.move >= 0 && a.move < core::kActionCount) ? a.move : core::kStay;
+            have[a.uav] = 1;
+          });
+        },
+        [&] { return !realtime && missing() == 0; }, deadline);  // real time waits for the tick
     const auto now = std::chrono::steady_clock::now();
     for (int k = 0; k < scenario_.uav_count; ++k) {
       if (have[k]) continue;
@@ -295,21 +293,20 @@ class SimProcess {
       for (int k = 0; k < scenario_.uav_count; ++k) count += linked_now_[k] && !have[k];
       return count;
     };
-    for (;;) {
-      pump_downlink();
-      uplink_reader_.take_each([&](const swarm_Uplink& u) {
-        // The link that counts is the one the UAV had when it sent (a late
-        // uplink may arrive while the UAV is already in a blocked zone).
-        if (!valid_uav(u.uav) || u.episode != episode || u.t < 1 || u.t > t || !link_history_[u.uav][u.t]) return;
-        bundle_.push_back({u.uav, u.t, {u.records._buffer, u.records._buffer + u.records._length}});
-        if (u.t == t) have[u.uav] = 1;
-        else ++late_uplinks_;
-      });
-      const auto now = std::chrono::steady_clock::now();
-      if (missing() == 0 || now >= deadline) break;
-      const auto left = std::chrono::duration_cast<milliseconds>(deadline - now);
-      waitset_.wait(std::max(milliseconds(1), std::min(left, milliseconds(20))));
-    }
+    dds::pump_until(
+        waitset_,
+        [&] {
+          pump_downlink();
+          uplink_reader_.take_each([&](const swarm_Uplink& u) {
+            // The link that counts is the one the UAV had when it sent (a late
+            // uplink may arrive while the UAV is already in a blocked zone).
+            if (!valid_uav(u.uav) || u.episode != episode || u.t < 1 || u.t > t || !link_history_[u.uav][u.t]) return;
+            bundle_.push_back({u.uav, u.t, {u.records._buffer, u.records._buffer + u.records._length}});
+            if (u.t == t) have[u.uav] = 1;
+            else ++late_uplinks_;
+          });
+        },
+        [&] { return missing() == 0; }, deadline);
     if (realtime_) return;
     for (int k = 0; k < scenario_.uav_count; ++k)
       if (linked_now_[k] && !have[k]) {
@@ -424,7 +421,6 @@ class SimProcess {
   dds::Node node_;
   sim::Simulator sim_;
   dds::WaitSet waitset_;
-  int agent_processes_ = 0;
   std::vector<std::uint8_t> linked_now_, linked_before_;
   int snapshots_seen_ = 0;
   int episode_now_ = 0;

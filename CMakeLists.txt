@@ -19,6 +19,9 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+# Optional: learned policies (policies/). Found here so that every directory
+# sees its imported targets.
+find_package(Torch QUIET)
 
 # Our own targets get strict warnings; third-party headers are included as SYSTEM.
 # -ffp-contract=off keeps floating-point results identical whichever code path

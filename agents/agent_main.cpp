@@ -83,7 +83,7 @@ class AgentProcess {
     for (int k = first; k < first + count; ++k) {
       const std::string partition = dds::uav_partition(k);
       uavs_.push_back(std::unique_ptr<Uav>(new Uav{k, agents::Agent(scenario_, true), gs::BeliefMap(cells),
-                                                   policies::make_policy(policy, scenario_),
+                                                   policies::make_policy(policy, scenario_, k),
                                                    std::vector<float>(3 * cells),
                                                    node.writer(t.uplink, dds::kAirPartition, dds::step_qos()),
                                                    node.reader(t.sensor, partition, dds::step_qos()),
@@ -306,7 +306,7 @@ class AgentProcess {
       ack.id = id;
       std::string message;
       try {
-        auto next = policies::make_policy(spec, scenario_);
+        auto next = policies::make_policy(spec, scenario_, u.id);
         next->reset(core::derive_seed(episode_seed_ + static_cast<std::uint64_t>(t), core::Stream::kPolicy,
                                       static_cast<std::uint64_t>(u.id)));
         u.policy = std::move(next);

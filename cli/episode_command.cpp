@@ -38,7 +38,7 @@ int episode_command(const std::vector<std::string>& args) {
                    "Runs episodes of the in-process environment and prints their statistics.\n"
                    "Episode i uses seed S+i, where S is --seed or the scenario's seed.");
   parser.positional("<scenario.yaml>", "the scenario file (see scenarios/)", &o.scenario_path);
-  parser.option("--policy", "NAME", "the policy of every UAV: random or greedy (default greedy)", &o.policy);
+  parser.option("--policy", "NAME", "the policy of every UAV: random, greedy or torch:PATH (default greedy)", &o.policy);
   parser.option("--episodes", "N", "how many episodes to run (default 1)", &o.episodes);
   parser.option("--seed", "S", "seed of the first episode (default: the scenario's seed key)", &o.seed);
   parser.repeated("--set", "KEY=VALUE", "override a scenario key, e.g. --set comms.downlink=ideal (repeatable)",

@@ -20,6 +20,7 @@ constexpr const char* kUsage =
     "commands:\n"
     "  episode   run episodes of a scenario under a policy and summarise them\n"
     "  run       run a scenario as separate processes over Cyclone DDS\n"
+    "  train     train a PPO or MAPPO policy on a scenario\n"
     "  policy    hot-swap the policy of a UAV in a running `swarm run`\n"
     "  bench     measure env steps/s and Dempster fusions/s on one core\n"
     "  keys      list every scenario key, what it allows and its default\n"
@@ -39,9 +40,17 @@ int main(int argc, char** argv) {
     if (command == "episode") return swarm::cli::episode_command(args);
     if (command == "run") return swarm::cli::run_command(args);
     if (command == "policy") return swarm::cli::policy_command(args);
+    if (command == "train") {
+#ifdef SWARM_WITH_TORCH
+      return swarm::cli::train_command(args);
+#else
+      std::fprintf(stderr, "swarm train: this build has no libtorch (install libtorch-dev and rebuild)\n");
+      return 2;
+#endif
+    }
     if (command == "bench") return swarm::cli::bench_command(args);
     if (command == "keys") return swarm::cli::keys_command(args);
-    std::fprintf(stderr, "swarm: unknown command '%s'; allowed: episode, run, policy, bench, keys (see swarm --help)\n",
+    std::fprintf(stderr, "swarm: unknown command '%s'; allowed: episode, run, train, policy, bench, keys (see swarm --help)\n",
                  command.c_str());
     return 2;
   } catch (const swarm::cli::UsageError& e) {

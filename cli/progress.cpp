@@ -6,8 +6,8 @@
 
 namespace swarm::cli {
 
-ProgressBar::ProgressBar(std::string unit, long long total, bool enabled)
-    : unit_(std::move(unit)), total_(total), enabled_(enabled && isatty(STDERR_FILENO)) {
+ProgressBar::ProgressBar(std::string unit, long long total, bool enabled, long long initial)
+    : unit_(std::move(unit)), total_(total), initial_(initial), enabled_(enabled && isatty(STDERR_FILENO)) {
   start_ = last_draw_ = std::chrono::steady_clock::now();
 }
 
@@ -26,7 +26,7 @@ void ProgressBar::draw(long long done, const std::string& note) {
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   const double fraction = total_ > 0 ? static_cast<double>(done) / static_cast<double>(total_) : 1.0;
   const int filled = static_cast<int>(fraction * kWidth);
-  const double rate = elapsed > 0 ? static_cast<double>(done) / elapsed : 0.0;
+  const double rate = elapsed > 0 ? static_cast<double>(done - initial_) / elapsed : 0.0;
   const double eta = rate > 0 ? static_cast<double>(total_ - done) / rate : 0.0;
   std::string bar(static_cast<std::size_t>(filled), '#');
   bar.append(static_cast<std::size_t>(kWidth - filled), '-');

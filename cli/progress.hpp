@@ -7,7 +7,10 @@ namespace swarm::cli {
 
 class ProgressBar {
  public:
-  ProgressBar(std::string unit, long long total, bool enabled);
+  // `initial` is what was done before this bar started (a resumed run), left
+  // out of the rate.
+  ProgressBar(std::string unit, long long total, bool enabled, long long initial = 0);
+  bool enabled() const { return enabled_; }
   ~ProgressBar();
   void update(long long done, const std::string& note = "");
   void finish();
@@ -17,6 +20,7 @@ class ProgressBar {
 
   std::string unit_;
   long long total_;
+  long long initial_;
   bool enabled_;
   bool finished_ = false;
   std::chrono::steady_clock::time_point start_, last_draw_;

@@ -6,16 +6,23 @@ add_library(swarm_policies STATIC
 target_include_directories(swarm_policies PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_policies PUBLIC swarm_sim swarm_agents swarm_core PRIVATE swarm_warnings)
 
-# TorchScript policies, when libtorch is installed (scripts/setup.sh installs
-# it). Its headers are slow and noisy: only torch_policy.cpp includes them.
-find_package(Torch QUIET)
+# Learned policies, when libtorch is installed (scripts/setup.sh installs it):
+# the networks, PPO/MAPPO/QMIX training, checkpoints and TorchScript modules.
+# libtorch headers cost ~15 s per translation unit and stay inside these
+# sources; train.hpp and torch_policy.hpp, the public faces, include none.
 if(Torch_FOUND)
-  add_library(swarm_torch_policy STATIC torch_policy.cpp)
-  target_include_directories(swarm_torch_policy PUBLIC ${PROJECT_SOURCE_DIR})
-  target_link_libraries(swarm_torch_policy PUBLIC swarm_agents PRIVATE ${TORCH_LIBRARIES} swarm_warnings)
-  target_link_libraries(swarm_policies PUBLIC swarm_torch_policy)
-  target_compile_definitions(swarm_policies PRIVATE SWARM_WITH_TORCH)
-  message(STATUS "TorchScript policies: on (libtorch ${Torch_VERSION})")
+  add_library(swarm_learn STATIC
+    checkpoint.cpp
+    networks.cpp
+    ppo.cpp
+    torch_policy.cpp
+    trainer.cpp
+    vector_env.cpp)
+  target_include_directories(swarm_learn PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(swarm_learn PUBLIC swarm_sim swarm_agents ${TORCH_LIBRARIES} PRIVATE swarm_warnings)
+  target_link_libraries(swarm_policies PUBLIC swarm_learn)
+  target_compile_definitions(swarm_policies PUBLIC SWARM_WITH_TORCH)
+  message(STATUS "Learned policies: on (libtorch ${Torch_VERSION})")
 else()
-  message(STATUS "TorchScript policies: off (libtorch not found)")
+  message(STATUS "Learned policies: off (libtorch not found)")
 endif()

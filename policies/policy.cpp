@@ -8,9 +8,9 @@
 
 namespace swarm::policies {
 
-const char* const kPolicyNames = "random, greedy, torch:PATH (a TorchScript module)";
+const char* const kPolicyNames = "random, greedy, torch:PATH (a swarm checkpoint, a training run's folder or a TorchScript module)";
 
-std::unique_ptr<Policy> make_policy(const std::string& spec, const core::Scenario& scenario) {
+std::unique_ptr<Policy> make_policy(const std::string& spec, const core::Scenario& scenario, int uav) {
   if (spec == "random") return std::make_unique<RandomPolicy>();
   if (spec == "greedy") {
     if (!scenario.features.belief_obs)
@@ -20,8 +20,7 @@ std::unique_ptr<Policy> make_policy(const std::string& spec, const core::Scenari
   }
   if (spec.rfind("torch:", 0) == 0) {
 #ifdef SWARM_WITH_TORCH
-    return load_torchscript_policy(spec.substr(6),
-                                   agents::ObservationLayout::make(scenario.grid_size, scenario.features));
+    return load_torch_policy(spec.substr(6), scenario, uav);
 #else
     throw std::invalid_argument("policy '" + spec + "': this build has no libtorch (install libtorch-dev and rebuild)");
 #endif

@@ -18,9 +18,11 @@ class Policy {
   virtual int act(const agents::ObservationView& observation) = 0;
 };
 
-// "random" or "greedy". Throws std::invalid_argument naming what is allowed, or
-// when the scenario lacks what the policy needs (greedy needs belief_obs).
-std::unique_ptr<Policy> make_policy(const std::string& spec, const core::Scenario& scenario);
+// "random", "greedy" or "torch:PATH", for UAV `uav` (independent-PPO
+// checkpoints hold an actor per UAV). Throws std::invalid_argument naming what
+// is allowed, or when the scenario lacks what the policy needs (greedy needs
+// belief_obs; a checkpoint must fit the scenario).
+std::unique_ptr<Policy> make_policy(const std::string& spec, const core::Scenario& scenario, int uav = 0);
 extern const char* const kPolicyNames;
 
 }  // namespace swarm::policies

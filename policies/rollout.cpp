@@ -6,7 +6,7 @@ namespace swarm::policies {
 
 std::vector<std::unique_ptr<Policy>> make_team(const std::string& spec, const core::Scenario& scenario) {
   std::vector<std::unique_ptr<Policy>> team;
-  for (int k = 0; k < scenario.uav_count; ++k) team.push_back(make_policy(spec, scenario));
+  for (int k = 0; k < scenario.uav_count; ++k) team.push_back(make_policy(spec, scenario, k));
   return team;
 }
 

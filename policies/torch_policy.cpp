@@ -6,8 +6,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <filesystem>
+
 #include "core/grid.hpp"
 #include "core/rng.hpp"
+#include "policies/checkpoint.hpp"
+#include "policies/actor_policy.hpp"
+#include "policies/networks.hpp"
 
 namespace swarm::policies {
 
@@ -31,21 +36,8 @@ class TorchScriptPolicy final : public Policy {
   void reset(std::uint64_t seed) override { rng_.reseed(seed); }
 
   int act(const agents::ObservationView& observation) override {
-    if (!observation.data) throw std::invalid_argument("policy " + name() + " needs observations, but none are built");
     torch::NoGradGuard no_grad;
-    const auto input = torch::from_blob(const_cast<float*>(observation.data),
-                                        {1, layout_.channels, layout_.size, layout_.size}, torch::kFloat32);
-    const auto logits = module_.forward({input}).toTensor().to(torch::kFloat64).reshape({core::kActionCount});
-    const auto probabilities = torch::softmax(logits, 0);
-    const double* p = probabilities.data_ptr<double>();
-    // Inverse-CDF draw from the policy's own stream.
-    const double u = rng_.uniform();
-    double cumulative = 0.0;
-    for (int a = 0; a < core::kActionCount - 1; ++a) {
-      cumulative += p[a];
-      if (u < cumulative) return a;
-    }
-    return core::kActionCount - 1;
+    return sample_action(module_.forward({as_batch(observation, layout_, name())}).toTensor(), rng_);
   }
 
  private:
@@ -55,10 +47,44 @@ class TorchScriptPolicy final : public Policy {
   core::Rng rng_;
 };
 
+std::unique_ptr<Policy> load_checkpoint_policy(torch::serialize::InputArchive& archive, const learn::CheckpointMeta& meta,
+                                               const std::string& path, const core::Scenario& scenario, int uav) {
+  const std::string differences = learn::misfit(meta, scenario);
+  if (!differences.empty())
+    throw std::invalid_argument("checkpoint '" + path + "' (" + meta.algorithm + ", trained on " + meta.scenario +
+                                ") does not fit " + scenario.source + ": " + differences);
+  learn::EncoderSpec spec;
+  spec.kind = learn::parse_encoder(meta.encoder);
+  spec.layout = agents::ObservationLayout::make(scenario.grid_size, scenario.features);
+  if (meta.algorithm != "ppo" && meta.algorithm != "mappo")
+    throw std::invalid_argument("checkpoint '" + path + "' holds algorithm '" + meta.algorithm +
+                                "', which this build cannot run as a policy");
+  learn::ActorCriticSet nets(meta.algorithm, spec, meta.uavs);
+  nets.load_actors(archive);
+  return std::make_unique<ActorPolicy>(nets.actor(uav), path, spec.layout);
+}
+
 }  // namespace
 
-std::unique_ptr<Policy> load_torchscript_policy(const std::string& path, const agents::ObservationLayout& layout) {
-  at::set_num_threads(1);  // inference in agents and episodes runs on one thread
+std::unique_ptr<Policy> load_torch_policy(const std::string& given, const core::Scenario& scenario, int uav) {
+  learn::configure_cpu(1);  // inference in agents and episodes runs on one thread
+  // A run's folder stands for its latest checkpoint.
+  const std::string path =
+      std::filesystem::is_directory(given) ? (std::filesystem::path(given) / "checkpoint.pt").string() : given;
+  if (!std::filesystem::exists(path)) throw std::invalid_argument("no policy file '" + path + "'");
+  const auto layout = agents::ObservationLayout::make(scenario.grid_size, scenario.features);
+  {
+    torch::serialize::InputArchive archive;
+    learn::CheckpointMeta meta;
+    bool is_checkpoint = false;
+    try {
+      archive.load_from(path);
+      is_checkpoint = learn::read_meta(archive, meta);
+    } catch (const c10::Error&) {
+      // not an archive of ours: try it as TorchScript below
+    }
+    if (is_checkpoint) return load_checkpoint_policy(archive, meta, path, scenario, uav);
+  }
   torch::jit::Module module;
   try {
     module = torch::jit::load(path);

@@ -11,12 +11,16 @@
 #include <string>
 
 #include "agents/observation.hpp"
+#include "core/scenario.hpp"
 #include "policies/policy.hpp"
 
 namespace swarm::policies {
 
-// Throws std::invalid_argument naming the file when it cannot be loaded or
-// does not fit the layout (checked with a forward pass of a batch of two).
-std::unique_ptr<Policy> load_torchscript_policy(const std::string& path, const agents::ObservationLayout& layout);
+// PATH is a swarm checkpoint (or a training run's folder, meaning its
+// checkpoint.pt) or a TorchScript module. A checkpoint is checked against the
+// scenario by its own description; a module by a forward pass of a batch of
+// two. Throws std::invalid_argument naming the file and what does not fit.
+// `uav` picks UAV k's actor from an independent-PPO checkpoint.
+std::unique_ptr<Policy> load_torch_policy(const std::string& path, const core::Scenario& scenario, int uav);
 
 }  // namespace swarm::policies

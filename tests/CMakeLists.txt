@@ -19,6 +19,9 @@ add_executable(swarm_tests
   test_summary.cpp)
 target_link_libraries(swarm_tests PRIVATE swarm_cli swarm_policies swarm_idl Catch2::Catch2 swarm_warnings)
 target_compile_definitions(swarm_tests PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(TARGET swarm_learn)
+  target_sources(swarm_tests PRIVATE test_learning.cpp)
+endif()
 catch_discover_tests(swarm_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
 # The command line as a user meets it.
@@ -104,11 +107,16 @@ set_tests_properties(dds.hot_swap PROPERTIES LABELS "dds;integration")
 
 # TorchScript policies (when built with libtorch). Debian's python3-torch is
 # for /usr/bin/python3, whatever python3 comes first on PATH.
-if(TARGET swarm_torch_policy)
+if(TARGET swarm_learn)
   add_test(NAME policies.torchscript
     COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DPYTHON=/usr/bin/python3
             -DMAKER=${CMAKE_CURRENT_SOURCE_DIR}/make_torchscript.py
             -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/default.yaml -DDOMAIN=75
             -DOUT=${CMAKE_CURRENT_BINARY_DIR}/torchscript -P ${CMAKE_CURRENT_SOURCE_DIR}/torch_policy.cmake)
   set_tests_properties(policies.torchscript PROPERTIES LABELS "torch;dds;integration")
+  add_test(NAME learning.train_cli
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/train_cli_test.sh ${SWARM} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
+  add_test(NAME learning.mappo_beats_random
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/learning_test.sh ${SWARM} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(learning.train_cli learning.mappo_beats_random PROPERTIES LABELS "torch;learning")
 endif()

@@ -1,0 +1,122 @@
+// `swarm train`: PPO, MAPPO or QMIX on a scenario (docs/learning.md).
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <memory>
+
+#include "cli/args.hpp"
+#include "cli/commands.hpp"
+#include "cli/progress.hpp"
+#include "core/scenario.hpp"
+#include "policies/train.hpp"
+
+namespace swarm::cli {
+
+namespace {
+
+struct TrainArgs {
+  std::string algorithm, scenario_path, features, steps, envs = "8", seed = "0", out, encoder = "window", threads = "1",
+                                                                 checkpoint_every = "100000";
+  std::string time_limit;
+  std::string lr, rollout, epochs, batch, entropy, gamma;
+  std::vector<std::string> overrides;
+  bool resume = false, quiet = false;
+};
+
+extern "C" void on_interrupt(int) { policies::request_stop(); }
+
+std::string describe(const policies::TrainProgress& p) {
+  char note[160];
+  if (p.recent == 0) return "no episode finished yet";
+  std::snprintf(note, sizeof note, "return %.1f  success %.2f  length %.1f (last %d of %lld episodes)", p.mean_return,
+                p.success_rate, p.mean_length, p.recent, p.episodes);
+  return note;
+}
+
+}  // namespace
+
+int train_command(const std::vector<std::string>& args) {
+  TrainArgs a;
+  ArgParser parser("swarm train --algo ppo|mappo --scenario FILE --steps N --out DIR [options]",
+                   "Trains a policy on vectorised in-process environments. Writes DIR/metrics.csv (a row per update),\n"
+                   "DIR/checkpoint.pt (the latest; Ctrl-C saves it too) and DIR/checkpoint-<steps>.pt at the interval.\n"
+                   "Run the result with --policy torch:DIR/checkpoint.pt in swarm episode, swarm run or swarm policy.");
+  parser.option("--algo", "NAME", std::string("the learner: ") + policies::kAlgorithms, &a.algorithm);
+  parser.option("--scenario", "FILE", "the scenario to train on", &a.scenario_path);
+  parser.option("--features", "PRESET", std::string("ablation preset, overriding the scenario's: ") + core::kFeaturePresets,
+                &a.features);
+  parser.option("--steps", "N", "environment steps in total (a resumed run counts on to N)", &a.steps);
+  parser.option("--envs", "E", "environments stepped side by side (default 8)", &a.envs);
+  parser.option("--seed", "S", "seed of the networks, the episodes and the sampling (default 0)", &a.seed);
+  parser.option("--out", "DIR", "the run's folder", &a.out);
+  parser.flag("--resume", "continue the run in --out from its checkpoint.pt, with its own settings", &a.resume);
+  parser.option("--encoder", "NAME", "window (default: a window around the UAV plus a pooled map) or paper (a CNN over the map)",
+                &a.encoder);
+  parser.option("--threads", "N", "libtorch threads (default 1)", &a.threads);
+  parser.option("--checkpoint-every", "N", "environment steps between numbered checkpoints (default 100000)",
+                &a.checkpoint_every);
+  parser.option("--time-limit", "MIN", "stop (with a checkpoint) after the first update past MIN minutes", &a.time_limit);
+  parser.option("--lr", "X", "Adam learning rate (default 5e-4)", &a.lr);
+  parser.option("--rollout", "T", "steps per environment between updates (default 64)", &a.rollout);
+  parser.option("--epochs", "N", "passes over each rollout (default 4)", &a.epochs);
+  parser.option("--batch", "N", "transitions per minibatch (default 64)", &a.batch);
+  parser.option("--entropy-coef", "X", "entropy bonus coefficient (default 0.01)", &a.entropy);
+  parser.option("--gamma", "X", "discount factor (default 0.99)", &a.gamma);
+  parser.repeated("--set", "KEY=VALUE", "override a scenario key (repeatable)", &a.overrides);
+  parser.flag("--quiet", "print no progress", &a.quiet);
+  if (!parser.parse(args)) return 0;
+  if (a.algorithm.empty()) throw UsageError(std::string("--algo is required; allowed: ") + policies::kAlgorithms);
+  if (a.scenario_path.empty()) throw UsageError("--scenario FILE is required");
+  if (a.steps.empty()) throw UsageError("--steps N is required");
+  if (a.out.empty()) throw UsageError("--out DIR is required");
+
+  policies::TrainOptions o;
+  o.algorithm = a.algorithm;
+  o.scenario = core::load_scenario_file(a.scenario_path, a.overrides);
+  if (!a.features.empty()) o.scenario.features = core::features_preset(a.features);
+  o.encoder = a.encoder;
+  o.steps = static_cast<long long>(to_unsigned("--steps", a.steps, 1, 1'000'000'000'000ULL));
+  o.envs = static_cast<int>(to_unsigned("--envs", a.envs, 1, 1024));
+  o.seed = to_unsigned("--seed", a.seed, 0, INT64_MAX);
+  o.out = a.out;
+  o.resume = a.resume;
+  o.threads = static_cast<int>(to_unsigned("--threads", a.threads, 1, 256));
+  o.checkpoint_every = static_cast<long long>(to_unsigned("--checkpoint-every", a.checkpoint_every, 1, 1'000'000'000'000ULL));
+  if (!a.time_limit.empty()) o.time_limit = 60.0 * to_real("--time-limit", a.time_limit, 0.01, 1e6);
+  auto& h = o.hyper;
+  if (!a.lr.empty()) h.learning_rate = to_real("--lr", a.lr, 1e-8, 1.0);
+  if (!a.rollout.empty()) h.rollout = static_cast<int>(to_unsigned("--rollout", a.rollout, 1, 100000));
+  if (!a.epochs.empty()) h.epochs = static_cast<int>(to_unsigned("--epochs", a.epochs, 1, 1000));
+  if (!a.batch.empty()) h.batch = static_cast<int>(to_unsigned("--batch", a.batch, 1, 1000000));
+  if (!a.entropy.empty()) h.entropy_coef = to_real("--entropy-coef", a.entropy, 0.0, 10.0);
+  if (!a.gamma.empty()) h.gamma = to_real("--gamma", a.gamma, 0.0, 1.0);
+
+  std::signal(SIGINT, on_interrupt);
+  std::signal(SIGTERM, on_interrupt);
+  std::unique_ptr<ProgressBar> bar;
+  // Without a terminal (logs, CI), a status line every 30 s instead of the bar.
+  const bool terminal = isatty(STDERR_FILENO);
+  auto last_line = std::chrono::steady_clock::now();
+  const auto result = policies::train(o, [&](const policies::TrainProgress& p) {
+    if (a.quiet) return;
+    if (!bar) bar = std::make_unique<ProgressBar>("env steps", p.total_steps, true, p.env_steps);
+    char rate[64];
+    std::snprintf(rate, sizeof rate, "%.0f steps/s  ", p.steps_per_second);
+    if (terminal) {
+      bar->update(p.env_steps, describe(p));
+    } else if (std::chrono::steady_clock::now() - last_line > std::chrono::seconds(30) || p.env_steps >= p.total_steps) {
+      last_line = std::chrono::steady_clock::now();
+      std::fprintf(stderr, "%lld/%lld env steps  %s%s\n", p.env_steps, p.total_steps, rate, describe(p).c_str());
+    }
+  });
+  bar.reset();
+  std::printf("%s %lld env steps (%lld updates) in %.0f s this session; checkpoint %s\n",
+              result.interrupted ? "interrupted at" : result.out_of_time ? "out of time at" : "trained", result.env_steps, result.updates, result.seconds,
+              result.checkpoint.c_str());
+  if (result.interrupted) std::printf("continue with: swarm train ... --out %s --resume\n", o.out.c_str());
+  return result.interrupted ? 130 : 0;
+}
+
+}  // namespace swarm::cli

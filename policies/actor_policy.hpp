@@ -1,0 +1,56 @@
+#pragma once
+// Policies over libtorch networks: the actor of a PPO or MAPPO checkpoint, and
+// the action draw they share with TorchScript modules. Internal to policies/.
+#include <torch/torch.h>
+
+#include <string>
+
+#include "core/grid.hpp"
+#include "core/rng.hpp"
+#include "policies/networks.hpp"
+#include "policies/policy.hpp"
+
+namespace swarm::policies {
+
+// Inverse-CDF draw from softmax(logits) with one uniform of the policy's own stream.
+inline int sample_action(const torch::Tensor& logits, core::Rng& rng) {
+  const auto probabilities = torch::softmax(logits.to(torch::kFloat64).reshape({core::kActionCount}), 0);
+  const double* p = probabilities.data_ptr<double>();
+  const double u = rng.uniform();
+  double cumulative = 0.0;
+  for (int a = 0; a < core::kActionCount - 1; ++a) {
+    cumulative += p[a];
+    if (u < cumulative) return a;
+  }
+  return core::kActionCount - 1;
+}
+
+inline torch::Tensor as_batch(const agents::ObservationView& observation, const agents::ObservationLayout& layout,
+                       const std::string& name) {
+  if (!observation.data) throw std::invalid_argument("policy " + name + " needs observations, but none are built");
+  return torch::from_blob(const_cast<float*>(observation.data), {1, layout.channels, layout.size, layout.size},
+                          torch::kFloat32);
+}
+
+// A PPO or MAPPO checkpoint's actor (UAV k's own for independent PPO).
+class ActorPolicy final : public Policy {
+ public:
+  ActorPolicy(learn::Actor actor, std::string path, const agents::ObservationLayout& layout)
+      : actor_(std::move(actor)), path_(std::move(path)), layout_(layout) {
+    actor_->eval();
+  }
+  std::string name() const override { return "torch:" + path_; }
+  void reset(std::uint64_t seed) override { rng_.reseed(seed); }
+  int act(const agents::ObservationView& observation) override {
+    torch::NoGradGuard no_grad;
+    return sample_action(actor_->forward(as_batch(observation, layout_, name())), rng_);
+  }
+
+ private:
+  learn::Actor actor_;
+  std::string path_;
+  agents::ObservationLayout layout_;
+  core::Rng rng_;
+};
+
+}  // namespace swarm::policies

@@ -1,0 +1,51 @@
+#pragma once
+// Checkpoints that describe themselves (docs/learning.md): a libtorch archive
+// holding a "swarm" record of what was trained on what, the networks, and the
+// optimiser state for resumption.
+#include <torch/torch.h>
+
+#include <cstdint>
+#include <string>
+
+#include "agents/observation.hpp"
+#include "core/scenario.hpp"
+#include "policies/train.hpp"
+
+namespace swarm::policies::learn {
+
+struct CheckpointMeta {
+  std::string algorithm;  // ppo | mappo | qmix
+  std::string encoder;    // window | paper
+  std::string channels;   // e.g. "m_T,m_N,m_U,B,position,freshness"
+  std::string features;   // the feature flags that were on, e.g. "aoi_weighting,freshness_obs,…"
+  int grid_size = 0;
+  int uavs = 0;
+  long long env_steps = 0;
+  long long updates = 0;
+  long long episodes = 0;  // finished
+  long long started = 0;   // begun (seeds the next episode's world)
+  double seconds = 0.0;    // training wall time over every session
+  std::uint64_t seed = 0;
+  int envs = 0;
+  std::string scenario;  // where the training scenario came from
+  Hyperparameters hyper;
+};
+
+std::string channel_names(const agents::ObservationLayout& layout);
+std::string feature_names(const core::Features& features);
+
+// A meta describing training on `scenario` (counters zero).
+CheckpointMeta describe(const std::string& algorithm, const std::string& encoder, const core::Scenario& scenario);
+
+// Empty when a checkpoint with `meta` can act in `scenario`; else what differs,
+// each difference as "<what>: checkpoint <a>, scenario <b>".
+std::string misfit(const CheckpointMeta& meta, const core::Scenario& scenario);
+
+void write_meta(torch::serialize::OutputArchive& archive, const CheckpointMeta& meta);
+// False when the archive has no swarm record (e.g. a TorchScript module).
+bool read_meta(torch::serialize::InputArchive& archive, CheckpointMeta& meta);
+
+// Writes to PATH.tmp and renames, so a reader never sees half a file.
+void save_atomically(torch::serialize::OutputArchive& archive, const std::string& path);
+
+}  // namespace swarm::policies::learn

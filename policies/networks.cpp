@@ -1,0 +1,225 @@
+#include "policies/networks.hpp"
+
+#include <ATen/Parallel.h>
+#include <dlfcn.h>
+#include <malloc.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "core/grid.hpp"
+
+namespace swarm::policies::learn {
+
+namespace nn = torch::nn;
+
+EncoderKind parse_encoder(const std::string& name) {
+  if (name == "window") return EncoderKind::kWindow;
+  if (name == "paper") return EncoderKind::kPaper;
+  throw std::invalid_argument("unknown encoder '" + name + "'; allowed: window, paper");
+}
+
+std::string encoder_name(EncoderKind kind) { return kind == EncoderKind::kWindow ? "window" : "paper"; }
+
+namespace {
+
+nn::Conv2d conv(int in, int out, int kernel, int stride, int padding) {
+  return nn::Conv2d(nn::Conv2dOptions(in, out, kernel).stride(stride).padding(padding));
+}
+
+// Output side of a convolution over `side` cells.
+int conv_side(int side, int kernel, int stride, int padding) { return (side + 2 * padding - kernel) / stride + 1; }
+
+}  // namespace
+
+namespace {
+
+void orthogonal_init_one(nn::Module& module, double gain) {
+  auto* linear = dynamic_cast<nn::LinearImpl*>(&module);
+  auto* convolution = dynamic_cast<nn::Conv2dImpl*>(&module);
+  if (!linear && !convolution) return;
+  torch::NoGradGuard no_grad;
+  auto& weight = linear ? linear->weight : convolution->weight;
+  auto& bias = linear ? linear->bias : convolution->bias;
+  nn::init::orthogonal_(weight, gain);
+  if (bias.defined()) bias.zero_();
+}
+
+}  // namespace
+
+void configure_cpu(int threads) {
+  at::set_num_threads(threads);
+  using SetThreads = void (*)(int);
+  if (auto* set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) set(threads);
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 512 << 20);
+}
+
+// Children by modules(include_self=false): a module under construction is not
+// yet held by a shared_ptr.
+void orthogonal_init(nn::Module& module, double gain) {
+  orthogonal_init_one(module, gain);
+  for (auto& sub : module.modules(/*include_self=*/false)) orthogonal_init_one(*sub, gain);
+}
+
+EncoderImpl::EncoderImpl(const EncoderSpec& spec) : spec_(spec) {
+  const int c = spec.layout.channels;
+  const int side = spec.layout.size;
+  if (spec.kind == EncoderKind::kWindow) {
+    const int w = 2 * spec.window_radius + 1;
+    const int pooled = std::min(spec.pooled, side);
+    spec_.pooled = pooled;
+    local_ = register_module("window_cnn", nn::Sequential(conv(c + 1, 16, 3, 1, 1), nn::ReLU(), conv(16, 16, 3, 2, 0),
+                                                     nn::ReLU(), nn::Flatten()));
+    global_ = register_module("pooled_cnn", nn::Sequential(conv(c, 8, 3, 1, 1), nn::ReLU(), nn::Flatten()));
+    const int local_side = conv_side(w, 3, 2, 0);
+    const int inputs = 16 * local_side * local_side + 8 * pooled * pooled + 2;
+    trunk_ = register_module("trunk", nn::Sequential(nn::Linear(inputs, 128), nn::ReLU()));
+    features_ = 128;
+  } else {
+    global_ = register_module("cnn", nn::Sequential(conv(c, 16, 5, 2, 2), nn::ReLU(), conv(16, 32, 3, 2, 1), nn::ReLU(),
+                                                    conv(32, 32, 3, 2, 1), nn::ReLU(), nn::Flatten()));
+    const int s = conv_side(conv_side(conv_side(side, 5, 2, 2), 3, 2, 1), 3, 2, 1);
+    trunk_ = register_module("trunk", nn::Sequential(nn::Linear(32 * s * s, 256), nn::ReLU()));
+    features_ = 256;
+  }
+  orthogonal_init(*this, std::sqrt(2.0));
+}
+
+torch::Tensor EncoderImpl::forward(const torch::Tensor& observations) {
+  const auto& layout = spec_.layout;
+  if (observations.dim() != 4 || observations.size(1) != layout.channels || observations.size(2) != layout.size ||
+      observations.size(3) != layout.size)
+    throw std::invalid_argument("encoder expects observations [B, " + std::to_string(layout.channels) + ", " +
+                                std::to_string(layout.size) + ", " + std::to_string(layout.size) + "]");
+  return spec_.kind == EncoderKind::kWindow ? forward_window(observations) : forward_paper(observations);
+}
+
+torch::Tensor EncoderImpl::window(const torch::Tensor& observations) const {
+  const std::int64_t batch = observations.size(0);
+  const std::int64_t side = spec_.layout.size;
+  const std::int64_t r = spec_.window_radius;
+  const std::int64_t padded_side = side + 2 * r;
+  const std::int64_t w = 2 * r + 1;
+  const std::int64_t planes = spec_.layout.channels + 1;
+  const auto inside = torch::ones({batch, 1, side, side}, observations.options());
+  const auto padded = torch::constant_pad_nd(torch::cat({observations, inside}, 1), {r, r, r, r}, 0).flatten(2);
+  const auto cell = observations.select(1, spec_.layout.position).flatten(1).argmax(1);
+  const auto row = cell.div(side, "floor");
+  const auto col = cell.remainder(side);
+  // The UAV's cell sits at (row + r, col + r) of the padded map, so the window
+  // starts at (row, col) there.
+  const auto offsets = torch::arange(w, cell.options());
+  const auto rows = row.unsqueeze(1) + offsets;
+  const auto cols = col.unsqueeze(1) + offsets;
+  const auto index = (rows.unsqueeze(2) * padded_side + cols.unsqueeze(1)).view({batch, 1, w * w}).expand({batch, planes, w * w});
+  return padded.gather(2, index).view({batch, planes, w, w});
+}
+
+torch::Tensor EncoderImpl::forward_window(const torch::Tensor& observations) {
+  const std::int64_t side = spec_.layout.size;
+  const auto cell = observations.select(1, spec_.layout.position).flatten(1).argmax(1);
+  const auto scale = static_cast<double>(std::max<std::int64_t>(side - 1, 1));
+  const auto where = torch::stack({cell.div(side, "floor"), cell.remainder(side)}, 1).to(torch::kFloat32) / scale;
+  const auto local = local_->forward(window(observations));
+  const auto global = global_->forward(torch::adaptive_avg_pool2d(observations, {spec_.pooled, spec_.pooled}));
+  return trunk_->forward(torch::cat({local, global, where}, 1));
+}
+
+torch::Tensor EncoderImpl::forward_paper(const torch::Tensor& observations) {
+  return trunk_->forward(global_->forward(observations));
+}
+
+ActorImpl::ActorImpl(const EncoderSpec& spec) {
+  encoder_ = register_module("encoder", Encoder(spec));
+  head_ = register_module("head", nn::Linear(encoder_->features(), core::kActionCount));
+  orthogonal_init(*head_, 0.01);  // near-uniform first policy
+}
+
+torch::Tensor ActorImpl::forward(const torch::Tensor& observations) { return head_->forward(encoder_->forward(observations)); }
+
+LocalCriticImpl::LocalCriticImpl(const EncoderSpec& spec) {
+  encoder_ = register_module("encoder", Encoder(spec));
+  head_ = register_module("head", nn::Linear(encoder_->features(), 1));
+  orthogonal_init(*head_, 1.0);
+}
+
+torch::Tensor LocalCriticImpl::forward(const torch::Tensor& observations) {
+  return head_->forward(encoder_->forward(observations)).squeeze(1);
+}
+
+CentralCriticImpl::CentralCriticImpl(const EncoderSpec& spec, int uavs) : uavs_(uavs) {
+  encoder_ = register_module("encoder", Encoder(spec));
+  head_ = register_module("head", nn::Sequential(nn::Linear(uavs * encoder_->features(), 128), nn::ReLU(), nn::Linear(128, 1)));
+  orthogonal_init(*head_, std::sqrt(2.0));
+  orthogonal_init(*head_[2], 1.0);
+}
+
+torch::Tensor CentralCriticImpl::forward(const torch::Tensor& joint_observations) {
+  if (joint_observations.dim() != 5 || joint_observations.size(1) != uavs_)
+    throw std::invalid_argument("the central critic expects the stacked observations [B, " + std::to_string(uavs_) +
+                                ", C, L, L]");
+  const std::int64_t batch = joint_observations.size(0);
+  const auto features = encoder_->forward(joint_observations.flatten(0, 1)).view({batch, -1});
+  return head_->forward(features).squeeze(1);
+}
+
+ActorCriticSet::ActorCriticSet(const std::string& algorithm, const EncoderSpec& spec, int uavs) {
+  if (algorithm == "mappo") {
+    actors.emplace_back(spec);
+    central = CentralCritic(spec, uavs);
+  } else if (algorithm == "ppo") {
+    for (int k = 0; k < uavs; ++k) {
+      actors.emplace_back(spec);
+      critics.emplace_back(spec);
+    }
+  } else {
+    throw std::invalid_argument("no actor-critic networks for algorithm '" + algorithm + "'; allowed: ppo, mappo");
+  }
+}
+
+std::vector<torch::Tensor> ActorCriticSet::parameters(int group) const {
+  auto params = actors[group]->parameters();
+  const auto critic = shared() ? central->parameters() : critics[group]->parameters();
+  params.insert(params.end(), critic.begin(), critic.end());
+  return params;
+}
+
+namespace {
+
+std::string key(const char* what, const ActorCriticSet& set, std::size_t k) {
+  return set.shared() ? std::string(what) : std::string(what) + "_" + std::to_string(k);
+}
+
+template <typename ModuleHolder>
+void load_module(torch::serialize::InputArchive& archive, const std::string& name, ModuleHolder& module) {
+  torch::serialize::InputArchive sub;
+  if (!archive.try_read(name, sub)) throw std::invalid_argument("checkpoint lacks the network '" + name + "'");
+  module->load(sub);
+}
+
+}  // namespace
+
+void ActorCriticSet::save(torch::serialize::OutputArchive& archive) const {
+  for (std::size_t k = 0; k < actors.size(); ++k) {
+    torch::serialize::OutputArchive actor, critic;
+    actors[k]->save(actor);
+    archive.write(key("actor", *this, k), actor);
+    if (shared()) central->save(critic); else critics[k]->save(critic);
+    archive.write(key("critic", *this, k), critic);
+  }
+}
+
+void ActorCriticSet::load_actors(torch::serialize::InputArchive& archive) {
+  for (std::size_t k = 0; k < actors.size(); ++k) load_module(archive, key("actor", *this, k), actors[k]);
+}
+
+void ActorCriticSet::load(torch::serialize::InputArchive& archive) {
+  load_actors(archive);
+  for (std::size_t k = 0; k < actors.size(); ++k) {
+    if (shared()) load_module(archive, key("critic", *this, k), central);
+    else load_module(archive, key("critic", *this, k), critics[k]);
+  }
+}
+
+}  // namespace swarm::policies::learn

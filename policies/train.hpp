@@ -1,0 +1,76 @@
+#pragma once
+// `swarm train`: PPO, MAPPO and QMIX on vectorised in-process environments
+// (docs/learning.md). No libtorch header here, so the command line and tests
+// that only configure training stay cheap to compile.
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "core/scenario.hpp"
+
+namespace swarm::policies {
+
+struct Hyperparameters {
+  double learning_rate = 5e-4;
+  double gamma = 0.99;
+  double gae_lambda = 0.95;
+  double clip = 0.2;           // PPO clipping ε
+  double value_coef = 0.5;     // c_v
+  double entropy_coef = 0.01;  // c_e
+  double max_grad_norm = 0.5;
+  double reward_scale = 0.01;  // rewards are learned as r · scale (returns of ~3000 otherwise)
+  int rollout = 64;            // steps per environment between updates
+  int epochs = 4;
+  int batch = 64;              // transitions per minibatch (paper Table 3)
+};
+
+struct TrainOptions {
+  std::string algorithm;        // ppo | mappo
+  core::Scenario scenario;      // features already applied
+  std::string encoder = "window";
+  long long steps = 0;          // environment steps in total (a resumed run counts on)
+  int envs = 8;
+  std::uint64_t seed = 0;
+  std::string out;              // the run's folder
+  bool resume = false;
+  int threads = 1;              // libtorch intra-op threads
+  long long checkpoint_every = 100000;  // environment steps between numbered checkpoints
+  double time_limit = 0.0;              // seconds of this session; 0 for none. Stops after an update.
+  Hyperparameters hyper;
+};
+
+// What the progress bar shows after every update.
+struct TrainProgress {
+  long long env_steps = 0;
+  long long total_steps = 0;
+  long long episodes = 0;
+  double steps_per_second = 0.0;  // of this session
+  int recent = 0;                 // episodes in the window below
+  double mean_return = 0.0;       // over the last (up to) 20 finished episodes
+  double success_rate = 0.0;
+  double mean_length = 0.0;
+};
+using ProgressCallback = std::function<void(const TrainProgress&)>;
+
+struct TrainResult {
+  long long env_steps = 0;
+  long long updates = 0;
+  bool interrupted = false;  // by request_stop()
+  bool out_of_time = false;  // by time_limit
+  std::string checkpoint;  // the last one written
+  double seconds = 0.0;
+};
+
+// Trains, writing OUT/metrics.csv (a row per update), OUT/checkpoint.pt (the
+// latest, replaced atomically), OUT/checkpoint-<steps>.pt at the interval and
+// OUT/run.txt. Throws std::invalid_argument for bad options or a checkpoint
+// that does not fit a resumed run.
+TrainResult train(const TrainOptions& options, const ProgressCallback& progress);
+
+// Async-signal-safe: the run stops after the current environment step and
+// saves a checkpoint of the last update (the partial rollout is dropped).
+void request_stop() noexcept;
+
+extern const char* const kAlgorithms;  // "ppo, mappo"
+
+}  // namespace swarm::policies

@@ -1,0 +1,425 @@
+// PPO and MAPPO on vectorised in-process environments (docs/learning.md).
+#include <ATen/Parallel.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <ctime>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <numeric>
+#include <stdexcept>
+
+#include "core/rng.hpp"
+#include "policies/checkpoint.hpp"
+#include "policies/networks.hpp"
+#include "policies/ppo.hpp"
+#include "policies/train.hpp"
+#include "policies/vector_env.hpp"
+#include "sim/env.hpp"
+
+namespace swarm::policies {
+
+const char* const kAlgorithms = "ppo, mappo";
+
+namespace {
+std::atomic<bool> g_stop{false};
+}
+
+void request_stop() noexcept { g_stop.store(true); }
+
+namespace learn {
+
+bool stop_requested() noexcept { return g_stop.load(); }
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+// Inverse-CDF draw of an action from a row of probabilities.
+int draw(const float* p, double u) {
+  double cumulative = 0.0;
+  for (int a = 0; a < core::kActionCount - 1; ++a) {
+    cumulative += p[a];
+    if (u < cumulative) return a;
+  }
+  return core::kActionCount - 1;
+}
+
+// A permutation of 0..n-1 from our own stream, so that runs reproduce.
+std::vector<std::int64_t> shuffled(std::int64_t n, core::Rng& rng) {
+  std::vector<std::int64_t> order(static_cast<std::size_t>(n));
+  std::iota(order.begin(), order.end(), 0);
+  for (std::int64_t i = n - 1; i > 0; --i) {
+    const auto j = static_cast<std::int64_t>(rng.next() % static_cast<std::uint64_t>(i + 1));
+    std::swap(order[i], order[j]);
+  }
+  return order;
+}
+
+torch::Tensor to_tensor(const std::vector<double>& values) {
+  return torch::tensor(std::vector<float>(values.begin(), values.end()), torch::kFloat32);
+}
+
+struct UpdateStats {
+  double policy_loss = 0, value_loss = 0, entropy = 0, approx_kl = 0, clip_fraction = 0, grad_norm = 0;
+  int minibatches = 0;
+  void add(const PolicyTerms& p, const torch::Tensor& v, double norm) {
+    policy_loss += p.surrogate_loss.item<double>();
+    value_loss += v.item<double>();
+    entropy += p.entropy.item<double>();
+    approx_kl += p.approx_kl;
+    clip_fraction += p.clip_fraction;
+    grad_norm += norm;
+    ++minibatches;
+  }
+  double mean(double sum) const { return minibatches ? sum / minibatches : 0.0; }
+};
+
+class PpoTrainer {
+ public:
+  explicit PpoTrainer(const TrainOptions& options);
+  TrainResult run(const ProgressCallback& progress);
+
+ private:
+  bool collect();
+  void update();
+  void update_group(int group, const torch::Tensor& advantages, const torch::Tensor& returns, core::Rng& rng);
+  void save(const std::string& path);
+  void resume(const std::string& path);
+  void write_csv_row(double session_seconds, long long session_steps);
+  TrainProgress progress_now(double session_seconds, long long session_steps) const;
+
+  TrainOptions options_;
+  Hyperparameters hyper_;
+  CheckpointMeta meta_;
+  EncoderSpec spec_;
+  std::unique_ptr<ActorCriticSet> nets_;
+  std::vector<std::unique_ptr<torch::optim::Adam>> optimizers_;
+  std::unique_ptr<VectorEnv> envs_;
+  int steps_ = 0, env_count_ = 0, uavs_ = 0;
+  std::int64_t floats_ = 0;
+  torch::Tensor observations_;  // [T, E, K, C, L, L]
+  torch::Tensor bootstrap_;     // [E, K, C, L, L]: the observations after the last step
+  std::vector<std::int64_t> actions_;  // [T, E, K]
+  std::vector<float> log_probs_;       // [T, E, K]
+  std::vector<double> values_;         // [T, E] (MAPPO) or [T, E, K] (PPO)
+  std::vector<double> rewards_;        // [T, E], scaled
+  std::vector<std::uint8_t> dones_;    // [T, E]
+  std::vector<double> last_values_;
+  UpdateStats stats_;
+  std::ofstream csv_;
+};
+
+PpoTrainer::PpoTrainer(const TrainOptions& options) : options_(options), hyper_(options.hyper) {
+  if (options.algorithm != "ppo" && options.algorithm != "mappo")
+    throw std::invalid_argument("unknown algorithm '" + options.algorithm + "'; allowed: " + kAlgorithms);
+  meta_ = describe(options.algorithm, options.encoder, options.scenario);
+  spec_.kind = parse_encoder(options.encoder);
+  spec_.layout = agents::ObservationLayout::make(options.scenario.grid_size, options.scenario.features);
+  uavs_ = options.scenario.uav_count;
+  const std::string latest = (fs::path(options.out) / "checkpoint.pt").string();
+  if (options.resume) {
+    if (!fs::exists(latest)) throw std::invalid_argument("--resume: no checkpoint at " + latest);
+    resume(latest);
+  } else {
+    if (fs::exists(latest))
+      throw std::invalid_argument(options.out + " already holds a run (checkpoint.pt); pass --resume to continue it or "
+                                  "choose another --out");
+    meta_.seed = options.seed;
+    meta_.envs = options.envs;
+    meta_.hyper = hyper_;
+    torch::manual_seed(options.seed);
+    nets_ = std::make_unique<ActorCriticSet>(options.algorithm, spec_, uavs_);
+    for (int g = 0; g < nets_->groups(); ++g)
+      optimizers_.push_back(std::make_unique<torch::optim::Adam>(
+          nets_->parameters(g), torch::optim::AdamOptions(hyper_.learning_rate).eps(1e-5)));
+  }
+  if (hyper_.rollout < 1 || hyper_.epochs < 1 || hyper_.batch < 1)
+    throw std::invalid_argument("rollout, epochs and batch must be at least 1");
+  steps_ = hyper_.rollout;
+  env_count_ = meta_.envs;
+  floats_ = static_cast<std::int64_t>(spec_.layout.floats());
+  const std::int64_t c = spec_.layout.channels, l = spec_.layout.size;
+  observations_ = torch::zeros({steps_, env_count_, uavs_, c, l, l});
+  bootstrap_ = torch::zeros({env_count_, uavs_, c, l, l});
+  const std::size_t samples = static_cast<std::size_t>(steps_) * env_count_;
+  actions_.resize(samples * uavs_);
+  log_probs_.resize(samples * uavs_);
+  values_.resize(nets_->shared() ? samples : samples * uavs_);
+  rewards_.resize(samples);
+  dones_.resize(samples);
+  envs_ = std::make_unique<VectorEnv>(options.scenario, env_count_, meta_.seed, meta_.started);
+}
+
+void PpoTrainer::resume(const std::string& path) {
+  torch::serialize::InputArchive archive;
+  archive.load_from(path);
+  CheckpointMeta saved;
+  if (!read_meta(archive, saved)) throw std::invalid_argument(path + " is not a swarm checkpoint");
+  std::string differences = misfit(saved, options_.scenario);
+  auto compare = [&](const char* what, const std::string& theirs, const std::string& ours) {
+    if (theirs != ours) differences += (differences.empty() ? "" : "; ") + std::string(what) + ": checkpoint " + theirs + ", now " + ours;
+  };
+  compare("algorithm", saved.algorithm, meta_.algorithm);
+  compare("encoder", saved.encoder, meta_.encoder);
+  compare("features", saved.features, meta_.features);
+  compare("UAVs", std::to_string(saved.uavs), std::to_string(meta_.uavs));
+  if (!differences.empty()) throw std::invalid_argument("--resume: " + path + " does not fit this run: " + differences);
+  meta_ = saved;
+  hyper_ = saved.hyper;  // a resumed run keeps its own settings
+  nets_ = std::make_unique<ActorCriticSet>(saved.algorithm, spec_, uavs_);
+  nets_->load(archive);
+  for (int g = 0; g < nets_->groups(); ++g) {
+    optimizers_.push_back(std::make_unique<torch::optim::Adam>(
+        nets_->parameters(g), torch::optim::AdamOptions(hyper_.learning_rate).eps(1e-5)));
+    torch::serialize::InputArchive state;
+    archive.read("optimizer_" + std::to_string(g), state);
+    optimizers_.back()->load(state);
+  }
+}
+
+void PpoTrainer::save(const std::string& path) {
+  torch::serialize::OutputArchive archive;
+  write_meta(archive, meta_);
+  nets_->save(archive);
+  for (int g = 0; g < nets_->groups(); ++g) {
+    torch::serialize::OutputArchive state;
+    optimizers_[g]->save(state);
+    archive.write("optimizer_" + std::to_string(g), state);
+  }
+  save_atomically(archive, path);
+}
+
+bool PpoTrainer::collect() {
+  torch::NoGradGuard no_grad;
+  core::Rng rng(core::derive_seed(meta_.seed, core::Stream::kPolicy, static_cast<std::uint64_t>(meta_.updates)));
+  const std::int64_t c = spec_.layout.channels, l = spec_.layout.size;
+  const int agents = env_count_ * uavs_;
+  std::vector<int> joint(static_cast<std::size_t>(uavs_));
+  for (int t = 0; t < steps_ + 1; ++t) {
+    auto current = t < steps_ ? observations_[t] : bootstrap_;
+    envs_->write_observations(current.data_ptr<float>());
+    torch::Tensor values;
+    if (nets_->shared()) {
+      values = nets_->central->forward(current);
+    } else {
+      std::vector<torch::Tensor> columns;
+      for (int k = 0; k < uavs_; ++k) columns.push_back(nets_->critics[k]->forward(current.select(1, k)));
+      values = torch::stack(columns, 1);
+    }
+    values = values.contiguous();
+    const float* v = values.data_ptr<float>();
+    if (t == steps_) {
+      last_values_.assign(v, v + values.numel());
+      break;
+    }
+    std::copy(v, v + values.numel(), values_.begin() + static_cast<std::ptrdiff_t>(t) * values.numel());
+    torch::Tensor logits;
+    if (nets_->shared()) {
+      logits = nets_->actors[0]->forward(current.view({agents, c, l, l}));
+    } else {
+      std::vector<torch::Tensor> rows;
+      for (int k = 0; k < uavs_; ++k) rows.push_back(nets_->actors[k]->forward(current.select(1, k)));
+      logits = torch::stack(rows, 1).view({agents, core::kActionCount});
+    }
+    const auto log_p = torch::log_softmax(logits, 1).contiguous();
+    const auto p = log_p.exp().contiguous();
+    const float* lp = log_p.data_ptr<float>();
+    const float* pp = p.data_ptr<float>();
+    for (int e = 0; e < env_count_; ++e) {
+      for (int k = 0; k < uavs_; ++k) {
+        const int i = e * uavs_ + k;
+        const int a = draw(pp + i * core::kActionCount, rng.uniform());
+        joint[k] = a;
+        const std::size_t at = static_cast<std::size_t>(t) * agents + i;
+        actions_[at] = a;
+        log_probs_[at] = lp[i * core::kActionCount + a];
+      }
+      const auto step = envs_->step(e, joint);
+      rewards_[static_cast<std::size_t>(t) * env_count_ + e] = step.reward * hyper_.reward_scale;
+      dones_[static_cast<std::size_t>(t) * env_count_ + e] = step.done ? 1 : 0;
+    }
+    if (stop_requested()) return false;
+  }
+  return true;
+}
+
+void PpoTrainer::update() {
+  core::Rng rng(core::derive_seed(meta_.seed ^ 0x5348554646ULL, core::Stream::kPolicy,
+                                  static_cast<std::uint64_t>(meta_.updates)));
+  stats_ = {};
+  if (nets_->shared()) {
+    // One critic value per joint step; every UAV of a step shares its advantage.
+    const auto gae = compute_gae(rewards_, values_, dones_, last_values_, steps_, env_count_, hyper_.gamma,
+                                 hyper_.gae_lambda);
+    update_group(0, normalise_advantages(to_tensor(gae.advantages)), to_tensor(gae.returns), rng);
+    return;
+  }
+  // Independent learners: each UAV's own values, the team reward and dones.
+  const int columns = env_count_ * uavs_;
+  std::vector<double> rewards(values_.size());
+  std::vector<std::uint8_t> dones(values_.size());
+  for (int t = 0; t < steps_; ++t)
+    for (int i = 0; i < columns; ++i) {
+      rewards[static_cast<std::size_t>(t) * columns + i] = rewards_[static_cast<std::size_t>(t) * env_count_ + i / uavs_];
+      dones[static_cast<std::size_t>(t) * columns + i] = dones_[static_cast<std::size_t>(t) * env_count_ + i / uavs_];
+    }
+  const auto gae = compute_gae(rewards, values_, dones, last_values_, steps_, columns, hyper_.gamma, hyper_.gae_lambda);
+  const auto advantages = to_tensor(gae.advantages).view({steps_ * env_count_, uavs_});
+  const auto returns = to_tensor(gae.returns).view({steps_ * env_count_, uavs_});
+  for (int k = 0; k < uavs_; ++k)
+    update_group(k, normalise_advantages(advantages.select(1, k).contiguous()), returns.select(1, k).contiguous(), rng);
+}
+
+// Epochs of minibatch steps for one optimiser. MAPPO (group 0 of a shared
+// set): minibatches of joint steps, the actor on every UAV of each, the
+// central critic on their stacked observations. PPO: UAV `group` alone.
+void PpoTrainer::update_group(int group, const torch::Tensor& advantages, const torch::Tensor& returns, core::Rng& rng) {
+  const std::int64_t c = spec_.layout.channels, l = spec_.layout.size;
+  const std::int64_t samples = static_cast<std::int64_t>(steps_) * env_count_;
+  const auto joint = observations_.view({samples, uavs_, c, l, l});
+  const auto all_actions = torch::tensor(actions_, torch::kInt64).view({samples, uavs_});
+  const auto all_log_probs = torch::tensor(log_probs_, torch::kFloat32).view({samples, uavs_});
+  auto& optimizer = *optimizers_[group];
+  const auto parameters = nets_->parameters(group);
+  const bool shared = nets_->shared();
+  for (int epoch = 0; epoch < hyper_.epochs; ++epoch) {
+    const auto order = shuffled(samples, rng);
+    for (std::int64_t start = 0; start < samples; start += hyper_.batch) {
+      const std::int64_t end = std::min<std::int64_t>(start + hyper_.batch, samples);
+      const auto index = torch::tensor(std::vector<std::int64_t>(order.begin() + start, order.begin() + end), torch::kInt64);
+      const std::int64_t b = end - start;
+      PolicyTerms terms;
+      torch::Tensor value;
+      if (shared) {
+        const auto obs = joint.index_select(0, index);
+        const auto adv = advantages.index_select(0, index).unsqueeze(1).expand({b, uavs_}).reshape({-1});
+        terms = policy_terms(nets_->actors[0]->forward(obs.view({b * uavs_, c, l, l})),
+                             all_actions.index_select(0, index).view({-1}), all_log_probs.index_select(0, index).view({-1}),
+                             adv, hyper_.clip);
+        value = value_loss(nets_->central->forward(obs), returns.index_select(0, index));
+      } else {
+        const auto obs = joint.index_select(0, index).select(1, group);
+        terms = policy_terms(nets_->actors[group]->forward(obs), all_actions.index_select(0, index).select(1, group),
+                             all_log_probs.index_select(0, index).select(1, group), advantages.index_select(0, index),
+                             hyper_.clip);
+        value = value_loss(nets_->critics[group]->forward(obs), returns.index_select(0, index));
+      }
+      const auto loss = total_loss(terms, value, hyper_.value_coef, hyper_.entropy_coef);
+      optimizer.zero_grad();
+      loss.backward();
+      const double norm = clip_gradients(parameters, hyper_.max_grad_norm);
+      optimizer.step();
+      stats_.add(terms, value, norm);
+    }
+  }
+}
+
+TrainProgress PpoTrainer::progress_now(double session_seconds, long long session_steps) const {
+  TrainProgress p;
+  p.env_steps = meta_.env_steps;
+  p.total_steps = options_.steps;
+  p.episodes = meta_.episodes;
+  p.steps_per_second = session_seconds > 0 ? static_cast<double>(session_steps) / session_seconds : 0.0;
+  const auto& recent = envs_->recent();
+  p.recent = static_cast<int>(recent.size());
+  for (const auto& m : recent) {
+    p.mean_return += m.episode_return / static_cast<double>(recent.size());
+    p.success_rate += (m.success ? 1.0 : 0.0) / static_cast<double>(recent.size());
+    p.mean_length += m.length / static_cast<double>(recent.size());
+  }
+  return p;
+}
+
+void PpoTrainer::write_csv_row(double session_seconds, long long session_steps) {
+  const auto p = progress_now(session_seconds, session_steps);
+  char line[512];
+  std::snprintf(line, sizeof line, "%lld,%lld,%lld,%.1f,%.6g,%.2f,%.3f,%.1f,%d,%.6g,%.6g,%.6g,%.6g,%.4f,%.6g\n",
+                meta_.updates, meta_.env_steps, meta_.episodes, meta_.seconds, p.steps_per_second, p.mean_return,
+                p.success_rate, p.mean_length, p.recent, stats_.mean(stats_.policy_loss), stats_.mean(stats_.value_loss),
+                stats_.mean(stats_.entropy), stats_.mean(stats_.approx_kl), stats_.mean(stats_.clip_fraction),
+                stats_.mean(stats_.grad_norm));
+  csv_ << line << std::flush;
+}
+
+TrainResult PpoTrainer::run(const ProgressCallback& progress) {
+  fs::create_directories(options_.out);
+  const fs::path out(options_.out);
+  const fs::path csv_path = out / "metrics.csv";
+  const bool fresh_csv = !fs::exists(csv_path);
+  csv_.open(csv_path, std::ios::app);
+  if (!csv_) throw std::runtime_error("cannot write " + csv_path.string());
+  if (fresh_csv)
+    csv_ << "update,env_steps,episodes,wall_seconds,steps_per_second,mean_return,success_rate,mean_length,"
+            "recent_episodes,policy_loss,value_loss,entropy,approx_kl,clip_fraction,grad_norm\n";
+  {
+    std::ofstream run(out / "run.txt", std::ios::app);
+    const std::time_t now = std::time(nullptr);
+    char stamp[64];
+    std::strftime(stamp, sizeof stamp, "%Y-%m-%d %H:%M:%S UTC", std::gmtime(&now));
+    run << stamp << (options_.resume ? " resume" : " start") << " algorithm=" << meta_.algorithm
+        << " encoder=" << meta_.encoder << " scenario=" << meta_.scenario << " features=" << meta_.features
+        << " seed=" << meta_.seed << " envs=" << meta_.envs << " steps=" << options_.steps
+        << " threads=" << options_.threads << " lr=" << hyper_.learning_rate << " rollout=" << hyper_.rollout
+        << " epochs=" << hyper_.epochs << " batch=" << hyper_.batch << " from_step=" << meta_.env_steps << "\n";
+  }
+  configure_cpu(options_.threads);
+  const auto start = Clock::now();
+  const double seconds_before = meta_.seconds;
+  const long long steps_before = meta_.env_steps;
+  const long long per_update = static_cast<long long>(steps_) * env_count_;
+  TrainResult result;
+  const std::string latest = (out / "checkpoint.pt").string();
+  while (meta_.env_steps < options_.steps) {
+    if (!collect()) {
+      result.interrupted = true;
+      break;
+    }
+    update();
+    meta_.env_steps += per_update;
+    meta_.updates += 1;
+    meta_.episodes = envs_->finished();
+    meta_.started = envs_->started();
+    const double session = std::chrono::duration<double>(Clock::now() - start).count();
+    meta_.seconds = seconds_before + session;
+    write_csv_row(session, meta_.env_steps - steps_before);
+    const bool numbered = meta_.env_steps / options_.checkpoint_every != (meta_.env_steps - per_update) / options_.checkpoint_every;
+    if (numbered) {
+      char name[64];
+      std::snprintf(name, sizeof name, "checkpoint-%09lld.pt", meta_.env_steps);
+      save((out / name).string());
+      save(latest);
+    }
+    if (progress) progress(progress_now(session, meta_.env_steps - steps_before));
+    if (stop_requested()) {
+      result.interrupted = true;
+      break;
+    }
+    if (options_.time_limit > 0 && session >= options_.time_limit) {
+      result.out_of_time = true;
+      break;
+    }
+  }
+  save(latest);
+  result.env_steps = meta_.env_steps;
+  result.updates = meta_.updates;
+  result.checkpoint = latest;
+  result.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  return result;
+}
+
+}  // namespace
+}  // namespace learn
+
+TrainResult train(const TrainOptions& options, const ProgressCallback& progress) {
+  g_stop.store(false);
+  learn::PpoTrainer trainer(options);
+  return trainer.run(progress);
+}
+
+}  // namespace swarm::policies

@@ -1,0 +1,47 @@
+#include "policies/vector_env.hpp"
+
+#include <algorithm>
+
+#include "core/rng.hpp"
+
+namespace swarm::policies::learn {
+
+namespace {
+constexpr std::size_t kRecentEpisodes = 20;
+}
+
+VectorEnv::VectorEnv(const core::Scenario& scenario, int count, std::uint64_t seed, long long started)
+    : seed_(seed), uavs_(scenario.uav_count), started_(started) {
+  envs_.reserve(static_cast<std::size_t>(count));
+  for (int e = 0; e < count; ++e) {
+    envs_.emplace_back(scenario);
+    begin(e);
+  }
+}
+
+void VectorEnv::begin(int e) {
+  envs_[e].reset(core::derive_seed(seed_, core::Stream::kWorld, static_cast<std::uint64_t>(started_++)));
+}
+
+void VectorEnv::write_observations(float* out) const {
+  for (const auto& env : envs_) {
+    const std::size_t floats = env.observation_layout().floats();
+    for (int k = 0; k < uavs_; ++k) {
+      const float* data = env.observation(k).data;
+      out = std::copy(data, data + floats, out);
+    }
+  }
+}
+
+sim::StepResult VectorEnv::step(int e, const std::vector<int>& actions) {
+  const sim::StepResult result = envs_[e].step(actions);
+  if (result.done) {
+    recent_.push_back(envs_[e].metrics());
+    if (recent_.size() > kRecentEpisodes) recent_.pop_front();
+    ++finished_;
+    begin(e);
+  }
+  return result;
+}
+
+}  // namespace swarm::policies::learn

@@ -1,0 +1,60 @@
+#!/usr/bin/env bash
+# `swarm train` as a user meets it: checkpoints, metrics, resumption, Ctrl-C,
+# refusals with clear messages, and checkpoints as --policy torch:PATH.
+# Usage: train_cli_test.sh <swarm> <source-dir> <out-dir>
+set -uo pipefail
+swarm="$1" source="$2" out="$3/train_cli"
+rm -rf "$out" && mkdir -p "$out"
+tiny="$source/scenarios/tiny.yaml"
+fail() { echo "FAILED: $*"; exit 1; }
+expect_error() {  # expect_error <text> <command...>
+  local text="$1"; shift
+  local output; output=$("$@" 2>&1) && fail "succeeded: $*"
+  [[ "$output" == *"$text"* ]] || fail "'$*' said '$output', not '$text'"
+}
+rows() { tail -n +2 "$1/metrics.csv" | wc -l; }
+last() { tail -n 1 "$1/metrics.csv" | cut -d, -f"$2"; }
+
+small=(--scenario "$tiny" --envs 4 --rollout 16 --quiet)
+"$swarm" train --algo mappo "${small[@]}" --steps 1024 --out "$out/a" --checkpoint-every 512 >/dev/null ||
+  fail "a short MAPPO run"
+[[ $(rows "$out/a") -eq 16 && $(last "$out/a" 2) -eq 1024 ]] || fail "16 updates of 64 steps expected"
+[[ -f "$out/a/checkpoint.pt" && -f "$out/a/checkpoint-000000512.pt" && -f "$out/a/checkpoint-000001024.pt" ]] ||
+  fail "checkpoints missing: $(ls "$out/a")"
+expect_error "already holds a run" "$swarm" train --algo mappo "${small[@]}" --steps 2048 --out "$out/a"
+# Resumption continues the same run: counters, CSV and run log go on.
+"$swarm" train --algo mappo "${small[@]}" --steps 2048 --out "$out/a" --resume >/dev/null || fail "resume"
+[[ $(rows "$out/a") -eq 32 && $(last "$out/a" 1) -eq 32 && $(last "$out/a" 2) -eq 2048 ]] ||
+  fail "resumed run should end at update 32, step 2048: $(tail -n 1 "$out/a/metrics.csv")"
+grep -q " resume " "$out/a/run.txt" || fail "run.txt does not record the resumption"
+expect_error "features: checkpoint aoi_weighting,freshness_obs,freshness_penalty,belief_obs,evidence_reward, now belief_obs,evidence_reward" \
+  "$swarm" train --algo mappo "${small[@]}" --features no_aoi --steps 4096 --out "$out/a" --resume
+expect_error "algorithm: checkpoint mappo, now ppo" "$swarm" train --algo ppo "${small[@]}" --steps 4096 --out "$out/a" --resume
+expect_error "no checkpoint at" "$swarm" train --algo mappo "${small[@]}" --steps 4096 --out "$out/none" --resume
+expect_error "unknown algorithm 'dqn'; allowed: ppo, mappo" "$swarm" train --algo dqn "${small[@]}" --steps 64 --out "$out/x"
+expect_error "unknown encoder 'vit'; allowed: window, paper" \
+  "$swarm" train --algo mappo "${small[@]}" --encoder vit --steps 64 --out "$out/y"
+
+# A checkpoint is a policy; the wrong scenario is refused naming what differs.
+"$swarm" episode "$tiny" --policy "torch:$out/a" --episodes 3 --quiet >/dev/null || fail "episode with a checkpoint"
+expect_error "grid size: checkpoint 12, scenario 50" \
+  "$swarm" episode "$source/scenarios/default.yaml" --policy "torch:$out/a/checkpoint.pt" --quiet
+
+# Independent PPO with the paper's encoder, run as policies.
+"$swarm" train --algo ppo "${small[@]}" --encoder paper --steps 256 --out "$out/p" >/dev/null || fail "a PPO run"
+"$swarm" episode "$tiny" --policy "torch:$out/p" --episodes 2 --quiet >/dev/null || fail "episode with PPO"
+
+# Ctrl-C saves a checkpoint of the last update and exits 130.
+"$swarm" train --algo mappo "${small[@]}" --steps 10000000 --out "$out/c" >"$out/c.out" 2>&1 &
+pid=$!
+for _ in $(seq 600); do [[ -f "$out/c/metrics.csv" && $(rows "$out/c") -ge 3 ]] && break; sleep 0.1; done
+kill -INT "$pid"
+wait "$pid"
+rc=$?
+[[ $rc -eq 130 ]] || { kill "$pid" 2>/dev/null; fail "Ctrl-C: exit $rc, expected 130"; }
+grep -q "interrupted at" "$out/c.out" || fail "Ctrl-C: $(cat "$out/c.out")"
+steps=$(last "$out/c" 2)
+"$swarm" train --algo mappo "${small[@]}" --steps $((steps + 64)) --out "$out/c" --resume >/dev/null ||
+  fail "resume after Ctrl-C"
+[[ $(last "$out/c" 2) -eq $((steps + 64)) ]] || fail "resume after Ctrl-C did not go on from step $steps"
+echo "PASSED"

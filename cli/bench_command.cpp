@@ -1,5 +1,6 @@
 // `swarm bench`: throughput of the in-process environment and of DS fusion on
 // one core. Figures go to BENCHMARKS.md; tests never time anything.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 
@@ -8,6 +9,7 @@
 #include "core/rng.hpp"
 #include "ground_station/belief_map.hpp"
 #include "policies/random_policy.hpp"
+#include "policies/rollout.hpp"
 #include "sim/env.hpp"
 
 namespace swarm::cli {
@@ -74,14 +76,50 @@ double fusions_per_second(int cells, bool with_gain, double budget) {
   return static_cast<double>(fusions) / elapsed;
 }
 
+struct DecisionTimes {
+  double mean_us = 0, p50_us = 0, p99_us = 0;
+  long long decisions = 0;
+};
+
+// Time of one policy decision, on observations of episodes the policy itself
+// plays; only the act() calls are timed.
+DecisionTimes decision_times(const core::Scenario& scenario, const std::string& spec, double budget) {
+  sim::Env env(scenario);
+  auto team = policies::make_team(spec, scenario);
+  std::vector<int> actions(team.size());
+  std::vector<double> times;
+  std::uint64_t seed = 0;
+  env.reset(seed);
+  for (std::size_t k = 0; k < team.size(); ++k) team[k]->reset(core::derive_seed(seed, core::Stream::kPolicy, k));
+  const auto start = Clock::now();
+  while (seconds_since(start) < budget) {
+    if (env.done()) env.reset(++seed);
+    for (std::size_t k = 0; k < team.size(); ++k) {
+      const auto before = Clock::now();
+      actions[k] = team[k]->act(env.observation(static_cast<int>(k)));
+      times.push_back(std::chrono::duration<double, std::micro>(Clock::now() - before).count());
+    }
+    env.step(actions);
+  }
+  DecisionTimes d;
+  d.decisions = static_cast<long long>(times.size());
+  for (double t : times) d.mean_us += t / static_cast<double>(times.size());
+  std::sort(times.begin(), times.end());
+  d.p50_us = times[times.size() / 2];
+  d.p99_us = times[std::min(times.size() - 1, times.size() * 99 / 100)];
+  return d;
+}
+
 }  // namespace
 
 int bench_command(const std::vector<std::string>& args) {
   std::string scenario_path = "scenarios/default.yaml", seconds_text = "3";
-  std::vector<std::string> overrides;
+  std::vector<std::string> overrides, policy_specs;
   ArgParser parser("swarm bench [options]",
                    "Measures, on the calling thread (one core): env steps/s with the random policy with and\n"
-                   "without observations, and Dempster fusions/s.");
+                   "without observations, Dempster fusions/s, and the time of a decision of each --policy.");
+  parser.repeated("--policy", "SPEC", "also time the decisions of this policy (repeatable), e.g. torch:PATH",
+                  &policy_specs);
   parser.option("--scenario", "FILE", "scenario to step (default scenarios/default.yaml)", &scenario_path);
   parser.option("--seconds", "S", "time spent on each measurement (default 3)", &seconds_text);
   parser.repeated("--set", "KEY=VALUE", "override a scenario key (repeatable)", &overrides);
@@ -98,6 +136,11 @@ int bench_command(const std::vector<std::string>& args) {
   const int cells = scenario.grid_size * scenario.grid_size;
   std::printf("%-44s %14.0f\n", "Dempster fusions into the map, with gain", fusions_per_second(cells, true, seconds));
   std::printf("%-44s %14.0f\n", "Dempster fusions into the map, no gain", fusions_per_second(cells, false, seconds));
+  if (!policy_specs.empty()) std::printf("\n%-44s %10s %10s %10s %10s\n", "decision of policy", "mean us", "p50 us", "p99 us", "decisions");
+  for (const auto& spec : policy_specs) {
+    const auto d = decision_times(scenario, spec, seconds);
+    std::printf("%-44s %10.1f %10.1f %10.1f %10lld\n", spec.c_str(), d.mean_us, d.p50_us, d.p99_us, d.decisions);
+  }
   return 0;
 }
 

@@ -20,7 +20,9 @@ struct TrainArgs {
   std::string algorithm, scenario_path, features, steps, envs = "8", seed = "0", out, encoder = "window", threads = "1",
                                                                  checkpoint_every = "100000";
   std::string time_limit;
-  std::string lr, rollout, epochs, batch, entropy, gamma;
+  std::string lr, rollout, epochs, batch, entropy, gamma, grad_norm;
+  std::string replay, epsilon_steps, target_interval, n_step;
+  bool single_q = false;
   std::vector<std::string> overrides;
   bool resume = false, quiet = false;
 };
@@ -39,7 +41,7 @@ std::string describe(const policies::TrainProgress& p) {
 
 int train_command(const std::vector<std::string>& args) {
   TrainArgs a;
-  ArgParser parser("swarm train --algo ppo|mappo --scenario FILE --steps N --out DIR [options]",
+  ArgParser parser("swarm train --algo ppo|mappo|qmix --scenario FILE --steps N --out DIR [options]",
                    "Trains a policy on vectorised in-process environments. Writes DIR/metrics.csv (a row per update),\n"
                    "DIR/checkpoint.pt (the latest; Ctrl-C saves it too) and DIR/checkpoint-<steps>.pt at the interval.\n"
                    "Run the result with --policy torch:DIR/checkpoint.pt in swarm episode, swarm run or swarm policy.");
@@ -64,6 +66,14 @@ int train_command(const std::vector<std::string>& args) {
   parser.option("--batch", "N", "transitions per minibatch (default 64)", &a.batch);
   parser.option("--entropy-coef", "X", "entropy bonus coefficient (default 0.01)", &a.entropy);
   parser.option("--gamma", "X", "discount factor (default 0.99)", &a.gamma);
+  parser.option("--max-grad-norm", "X", "gradient clipping norm (default 0.5; QMIX 10)", &a.grad_norm);
+  parser.option("--replay", "N", "QMIX: episodes the replay keeps (default 5000)", &a.replay);
+  parser.option("--epsilon-steps", "N", "QMIX: env steps over which ε falls from 1 to 0.05 (default 200000)",
+                &a.epsilon_steps);
+  parser.option("--target-interval", "N", "QMIX: gradient steps between target syncs (default 200)", &a.target_interval);
+  parser.option("--n-step", "N", "QMIX: steps of reward before the TD target bootstraps (default 5)", &a.n_step);
+  parser.flag("--no-double-q", "QMIX: choose the next action with the target utilities, not the online ones",
+              &a.single_q);
   parser.repeated("--set", "KEY=VALUE", "override a scenario key (repeatable)", &a.overrides);
   parser.flag("--quiet", "print no progress", &a.quiet);
   if (!parser.parse(args)) return 0;
@@ -92,6 +102,15 @@ int train_command(const std::vector<std::string>& args) {
   if (!a.batch.empty()) h.batch = static_cast<int>(to_unsigned("--batch", a.batch, 1, 1000000));
   if (!a.entropy.empty()) h.entropy_coef = to_real("--entropy-coef", a.entropy, 0.0, 10.0);
   if (!a.gamma.empty()) h.gamma = to_real("--gamma", a.gamma, 0.0, 1.0);
+  if (o.algorithm == "qmix") h.max_grad_norm = 10.0;
+  if (!a.grad_norm.empty()) h.max_grad_norm = to_real("--max-grad-norm", a.grad_norm, 1e-6, 1e6);
+  if (!a.replay.empty()) h.replay_capacity = static_cast<int>(to_unsigned("--replay", a.replay, 1, 10'000'000));
+  if (!a.epsilon_steps.empty())
+    h.epsilon_steps = static_cast<long long>(to_unsigned("--epsilon-steps", a.epsilon_steps, 0, 1'000'000'000'000ULL));
+  if (!a.target_interval.empty())
+    h.target_interval = static_cast<int>(to_unsigned("--target-interval", a.target_interval, 1, 100'000'000));
+  if (!a.n_step.empty()) h.n_step = static_cast<int>(to_unsigned("--n-step", a.n_step, 1, 10000));
+  h.double_q = !a.single_q;
 
   std::signal(SIGINT, on_interrupt);
   std::signal(SIGTERM, on_interrupt);

@@ -15,6 +15,7 @@ if(Torch_FOUND)
     checkpoint.cpp
     networks.cpp
     ppo.cpp
+    qmix.cpp
     torch_policy.cpp
     trainer.cpp
     vector_env.cpp)

@@ -69,8 +69,10 @@ std::string misfit(const CheckpointMeta& meta, const core::Scenario& scenario) {
   };
   compare("grid size", std::to_string(meta.grid_size), std::to_string(here.grid_size));
   compare("observation channels", meta.channels, here.channels);
-  // Independent PPO has one actor per UAV; MAPPO and QMIX share theirs.
+  // Independent PPO has one actor per UAV; QMIX's utilities take the UAV's
+  // id as input; MAPPO's shared actor fits any number.
   if (meta.algorithm == "ppo") compare("UAVs (one PPO actor each)", std::to_string(meta.uavs), std::to_string(here.uavs));
+  if (meta.algorithm == "qmix") compare("UAVs (ids QMIX was trained on)", std::to_string(meta.uavs), std::to_string(here.uavs));
   return differences;
 }
 
@@ -103,6 +105,15 @@ void write_meta(torch::serialize::OutputArchive& archive, const CheckpointMeta& 
   put(m, "rollout", std::int64_t{h.rollout});
   put(m, "epochs", std::int64_t{h.epochs});
   put(m, "batch", std::int64_t{h.batch});
+  put(m, "epsilon_start", h.epsilon_start);
+  put(m, "epsilon_end", h.epsilon_end);
+  put(m, "epsilon_steps", std::int64_t{h.epsilon_steps});
+  put(m, "replay_capacity", std::int64_t{h.replay_capacity});
+  put(m, "replay_sample", std::int64_t{h.replay_sample});
+  put(m, "target_interval", std::int64_t{h.target_interval});
+  put(m, "double_q", std::int64_t{h.double_q ? 1 : 0});
+  put(m, "mixer_hidden", std::int64_t{h.mixer_hidden});
+  put(m, "n_step", std::int64_t{h.n_step});
   archive.write("swarm", m);
 }
 
@@ -139,6 +150,15 @@ bool read_meta(torch::serialize::InputArchive& archive, CheckpointMeta& meta) {
   h.rollout = static_cast<int>(get(m, "rollout").toInt());
   h.epochs = static_cast<int>(get(m, "epochs").toInt());
   h.batch = static_cast<int>(get(m, "batch").toInt());
+  h.epsilon_start = get(m, "epsilon_start").toDouble();
+  h.epsilon_end = get(m, "epsilon_end").toDouble();
+  h.epsilon_steps = get(m, "epsilon_steps").toInt();
+  h.replay_capacity = static_cast<int>(get(m, "replay_capacity").toInt());
+  h.replay_sample = static_cast<int>(get(m, "replay_sample").toInt());
+  h.target_interval = static_cast<int>(get(m, "target_interval").toInt());
+  h.double_q = get(m, "double_q").toInt() != 0;
+  h.mixer_hidden = static_cast<int>(get(m, "mixer_hidden").toInt());
+  h.n_step = static_cast<int>(get(m, "n_step").toInt());
   return true;
 }
 

@@ -13,6 +13,7 @@
 #include "policies/checkpoint.hpp"
 #include "policies/actor_policy.hpp"
 #include "policies/networks.hpp"
+#include "policies/qmix.hpp"
 
 namespace swarm::policies {
 
@@ -56,6 +57,7 @@ std::unique_ptr<Policy> load_checkpoint_policy(torch::serialize::InputArchive& a
   learn::EncoderSpec spec;
   spec.kind = learn::parse_encoder(meta.encoder);
   spec.layout = agents::ObservationLayout::make(scenario.grid_size, scenario.features);
+  if (meta.algorithm == "qmix") return learn::make_qmix_policy(archive, spec, meta.uavs, uav, path);
   if (meta.algorithm != "ppo" && meta.algorithm != "mappo")
     throw std::invalid_argument("checkpoint '" + path + "' holds algorithm '" + meta.algorithm +
                                 "', which this build cannot run as a policy");

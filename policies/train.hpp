@@ -22,10 +22,20 @@ struct Hyperparameters {
   int rollout = 64;            // steps per environment between updates
   int epochs = 4;
   int batch = 64;              // transitions per minibatch (paper Table 3)
+  // QMIX
+  double epsilon_start = 1.0;     // ε-greedy exploration, linear in env steps
+  double epsilon_end = 0.05;
+  long long epsilon_steps = 200000;
+  int replay_capacity = 5000;     // episodes kept (as seeds and actions: ~1 KB each at the default size)
+  int replay_sample = 8;          // episodes rebuilt per gradient step, the batch drawn from them
+  int target_interval = 200;      // gradient steps between target-network syncs
+  bool double_q = true;           // next action chosen by the online utilities, valued by the target
+  int mixer_hidden = 32;
+  int n_step = 5;                 // QMIX: the TD target bootstraps after n steps of reward
 };
 
 struct TrainOptions {
-  std::string algorithm;        // ppo | mappo
+  std::string algorithm;        // ppo | mappo | qmix
   core::Scenario scenario;      // features already applied
   std::string encoder = "window";
   long long steps = 0;          // environment steps in total (a resumed run counts on)
@@ -71,6 +81,6 @@ TrainResult train(const TrainOptions& options, const ProgressCallback& progress)
 // saves a checkpoint of the last update (the partial rollout is dropped).
 void request_stop() noexcept;
 
-extern const char* const kAlgorithms;  // "ppo, mappo"
+extern const char* const kAlgorithms;  // "ppo, mappo, qmix"
 
 }  // namespace swarm::policies

@@ -15,6 +15,7 @@
 
 #include "core/rng.hpp"
 #include "policies/checkpoint.hpp"
+#include "policies/learner.hpp"
 #include "policies/networks.hpp"
 #include "policies/ppo.hpp"
 #include "policies/train.hpp"
@@ -23,7 +24,7 @@
 
 namespace swarm::policies {
 
-const char* const kAlgorithms = "ppo, mappo";
+const char* const kAlgorithms = "ppo, mappo, qmix";
 
 namespace {
 std::atomic<bool> g_stop{false};
@@ -50,17 +51,6 @@ int draw(const float* p, double u) {
   return core::kActionCount - 1;
 }
 
-// A permutation of 0..n-1 from our own stream, so that runs reproduce.
-std::vector<std::int64_t> shuffled(std::int64_t n, core::Rng& rng) {
-  std::vector<std::int64_t> order(static_cast<std::size_t>(n));
-  std::iota(order.begin(), order.end(), 0);
-  for (std::int64_t i = n - 1; i > 0; --i) {
-    const auto j = static_cast<std::int64_t>(rng.next() % static_cast<std::uint64_t>(i + 1));
-    std::swap(order[i], order[j]);
-  }
-  return order;
-}
-
 torch::Tensor to_tensor(const std::vector<double>& values) {
   return torch::tensor(std::vector<float>(values.begin(), values.end()), torch::kFloat32);
 }
@@ -80,23 +70,31 @@ struct UpdateStats {
   double mean(double sum) const { return minibatches ? sum / minibatches : 0.0; }
 };
 
-class PpoTrainer {
+class PpoLearner final : public Learner {
  public:
-  explicit PpoTrainer(const TrainOptions& options);
-  TrainResult run(const ProgressCallback& progress);
+  explicit PpoLearner(const TrainOptions& options);
+  bool iterate() override {
+    if (!collect()) return false;
+    update();
+    return true;
+  }
+  long long steps_per_iteration() const override { return static_cast<long long>(steps_) * env_count_; }
+  void save(torch::serialize::OutputArchive& archive) override;
+  std::string csv_header() const override {
+    return "policy_loss,value_loss,entropy,approx_kl,clip_fraction,grad_norm";
+  }
+  std::string csv_values() const override;
+  const VectorEnv& envs() const override { return *envs_; }
 
  private:
   bool collect();
   void update();
   void update_group(int group, const torch::Tensor& advantages, const torch::Tensor& returns, core::Rng& rng);
-  void save(const std::string& path);
-  void resume(const std::string& path);
-  void write_csv_row(double session_seconds, long long session_steps);
-  TrainProgress progress_now(double session_seconds, long long session_steps) const;
+  void add_optimisers();
 
   TrainOptions options_;
   Hyperparameters hyper_;
-  CheckpointMeta meta_;
+  CheckpointMeta& meta_ = meta;
   EncoderSpec spec_;
   std::unique_ptr<ActorCriticSet> nets_;
   std::vector<std::unique_ptr<torch::optim::Adam>> optimizers_;
@@ -112,35 +110,26 @@ class PpoTrainer {
   std::vector<std::uint8_t> dones_;    // [T, E]
   std::vector<double> last_values_;
   UpdateStats stats_;
-  std::ofstream csv_;
 };
 
-PpoTrainer::PpoTrainer(const TrainOptions& options) : options_(options), hyper_(options.hyper) {
-  if (options.algorithm != "ppo" && options.algorithm != "mappo")
-    throw std::invalid_argument("unknown algorithm '" + options.algorithm + "'; allowed: " + kAlgorithms);
-  meta_ = describe(options.algorithm, options.encoder, options.scenario);
+PpoLearner::PpoLearner(const TrainOptions& options) : options_(options) {
   spec_.kind = parse_encoder(options.encoder);
   spec_.layout = agents::ObservationLayout::make(options.scenario.grid_size, options.scenario.features);
   uavs_ = options.scenario.uav_count;
-  const std::string latest = (fs::path(options.out) / "checkpoint.pt").string();
-  if (options.resume) {
-    if (!fs::exists(latest)) throw std::invalid_argument("--resume: no checkpoint at " + latest);
-    resume(latest);
-  } else {
-    if (fs::exists(latest))
-      throw std::invalid_argument(options.out + " already holds a run (checkpoint.pt); pass --resume to continue it or "
-                                  "choose another --out");
-    meta_.seed = options.seed;
-    meta_.envs = options.envs;
-    meta_.hyper = hyper_;
-    torch::manual_seed(options.seed);
-    nets_ = std::make_unique<ActorCriticSet>(options.algorithm, spec_, uavs_);
-    for (int g = 0; g < nets_->groups(); ++g)
-      optimizers_.push_back(std::make_unique<torch::optim::Adam>(
-          nets_->parameters(g), torch::optim::AdamOptions(hyper_.learning_rate).eps(1e-5)));
+  torch::serialize::InputArchive archive;
+  meta_ = start_or_resume(options, describe(options.algorithm, options.encoder, options.scenario), archive);
+  hyper_ = meta_.hyper;  // a resumed run keeps its own settings
+  torch::manual_seed(meta_.seed);
+  nets_ = std::make_unique<ActorCriticSet>(meta_.algorithm, spec_, uavs_);
+  if (options.resume) nets_->load(archive);
+  for (int g = 0; g < nets_->groups(); ++g) {
+    optimizers_.push_back(std::make_unique<torch::optim::Adam>(
+        nets_->parameters(g), torch::optim::AdamOptions(hyper_.learning_rate).eps(1e-5)));
+    if (!options.resume) continue;
+    torch::serialize::InputArchive state;
+    archive.read("optimizer_" + std::to_string(g), state);
+    optimizers_.back()->load(state);
   }
-  if (hyper_.rollout < 1 || hyper_.epochs < 1 || hyper_.batch < 1)
-    throw std::invalid_argument("rollout, epochs and batch must be at least 1");
   steps_ = hyper_.rollout;
   env_count_ = meta_.envs;
   floats_ = static_cast<std::int64_t>(spec_.layout.floats());
@@ -156,46 +145,24 @@ PpoTrainer::PpoTrainer(const TrainOptions& options) : options_(options), hyper_(
   envs_ = std::make_unique<VectorEnv>(options.scenario, env_count_, meta_.seed, meta_.started);
 }
 
-void PpoTrainer::resume(const std::string& path) {
-  torch::serialize::InputArchive archive;
-  archive.load_from(path);
-  CheckpointMeta saved;
-  if (!read_meta(archive, saved)) throw std::invalid_argument(path + " is not a swarm checkpoint");
-  std::string differences = misfit(saved, options_.scenario);
-  auto compare = [&](const char* what, const std::string& theirs, const std::string& ours) {
-    if (theirs != ours) differences += (differences.empty() ? "" : "; ") + std::string(what) + ": checkpoint " + theirs + ", now " + ours;
-  };
-  compare("algorithm", saved.algorithm, meta_.algorithm);
-  compare("encoder", saved.encoder, meta_.encoder);
-  compare("features", saved.features, meta_.features);
-  compare("UAVs", std::to_string(saved.uavs), std::to_string(meta_.uavs));
-  if (!differences.empty()) throw std::invalid_argument("--resume: " + path + " does not fit this run: " + differences);
-  meta_ = saved;
-  hyper_ = saved.hyper;  // a resumed run keeps its own settings
-  nets_ = std::make_unique<ActorCriticSet>(saved.algorithm, spec_, uavs_);
-  nets_->load(archive);
-  for (int g = 0; g < nets_->groups(); ++g) {
-    optimizers_.push_back(std::make_unique<torch::optim::Adam>(
-        nets_->parameters(g), torch::optim::AdamOptions(hyper_.learning_rate).eps(1e-5)));
-    torch::serialize::InputArchive state;
-    archive.read("optimizer_" + std::to_string(g), state);
-    optimizers_.back()->load(state);
-  }
-}
-
-void PpoTrainer::save(const std::string& path) {
-  torch::serialize::OutputArchive archive;
-  write_meta(archive, meta_);
+void PpoLearner::save(torch::serialize::OutputArchive& archive) {
   nets_->save(archive);
   for (int g = 0; g < nets_->groups(); ++g) {
     torch::serialize::OutputArchive state;
     optimizers_[g]->save(state);
     archive.write("optimizer_" + std::to_string(g), state);
   }
-  save_atomically(archive, path);
 }
 
-bool PpoTrainer::collect() {
+std::string PpoLearner::csv_values() const {
+  char line[256];
+  std::snprintf(line, sizeof line, "%.6g,%.6g,%.6g,%.6g,%.4f,%.6g", stats_.mean(stats_.policy_loss),
+                stats_.mean(stats_.value_loss), stats_.mean(stats_.entropy), stats_.mean(stats_.approx_kl),
+                stats_.mean(stats_.clip_fraction), stats_.mean(stats_.grad_norm));
+  return line;
+}
+
+bool PpoLearner::collect() {
   torch::NoGradGuard no_grad;
   core::Rng rng(core::derive_seed(meta_.seed, core::Stream::kPolicy, static_cast<std::uint64_t>(meta_.updates)));
   const std::int64_t c = spec_.layout.channels, l = spec_.layout.size;
@@ -249,7 +216,7 @@ bool PpoTrainer::collect() {
   return true;
 }
 
-void PpoTrainer::update() {
+void PpoLearner::update() {
   core::Rng rng(core::derive_seed(meta_.seed ^ 0x5348554646ULL, core::Stream::kPolicy,
                                   static_cast<std::uint64_t>(meta_.updates)));
   stats_ = {};
@@ -279,7 +246,7 @@ void PpoTrainer::update() {
 // Epochs of minibatch steps for one optimiser. MAPPO (group 0 of a shared
 // set): minibatches of joint steps, the actor on every UAV of each, the
 // central critic on their stacked observations. PPO: UAV `group` alone.
-void PpoTrainer::update_group(int group, const torch::Tensor& advantages, const torch::Tensor& returns, core::Rng& rng) {
+void PpoLearner::update_group(int group, const torch::Tensor& advantages, const torch::Tensor& returns, core::Rng& rng) {
   const std::int64_t c = spec_.layout.channels, l = spec_.layout.size;
   const std::int64_t samples = static_cast<std::int64_t>(steps_) * env_count_;
   const auto joint = observations_.view({samples, uavs_, c, l, l});
@@ -320,13 +287,60 @@ void PpoTrainer::update_group(int group, const torch::Tensor& advantages, const 
   }
 }
 
-TrainProgress PpoTrainer::progress_now(double session_seconds, long long session_steps) const {
+}  // namespace
+
+// A permutation of 0..n-1 from our own stream, so that runs reproduce.
+std::vector<std::int64_t> shuffled(std::int64_t n, core::Rng& rng) {
+  std::vector<std::int64_t> order(static_cast<std::size_t>(n));
+  std::iota(order.begin(), order.end(), 0);
+  for (std::int64_t i = n - 1; i > 0; --i) {
+    const auto j = static_cast<std::int64_t>(rng.next() % static_cast<std::uint64_t>(i + 1));
+    std::swap(order[i], order[j]);
+  }
+  return order;
+}
+
+CheckpointMeta start_or_resume(const TrainOptions& options, const CheckpointMeta& wanted,
+                               torch::serialize::InputArchive& archive) {
+  const std::string latest = (fs::path(options.out) / "checkpoint.pt").string();
+  if (!options.resume) {
+    if (fs::exists(latest))
+      throw std::invalid_argument(options.out + " already holds a run (checkpoint.pt); pass --resume to continue it or "
+                                  "choose another --out");
+    CheckpointMeta meta = wanted;
+    meta.seed = options.seed;
+    meta.envs = options.envs;
+    meta.hyper = options.hyper;
+    if (meta.hyper.rollout < 1 || meta.hyper.epochs < 1 || meta.hyper.batch < 1)
+      throw std::invalid_argument("rollout, epochs and batch must be at least 1");
+    return meta;
+  }
+  if (!fs::exists(latest)) throw std::invalid_argument("--resume: no checkpoint at " + latest);
+  archive.load_from(latest);
+  CheckpointMeta saved;
+  if (!read_meta(archive, saved)) throw std::invalid_argument(latest + " is not a swarm checkpoint");
+  std::string differences = misfit(saved, options.scenario);
+  auto compare = [&](const char* what, const std::string& theirs, const std::string& ours) {
+    if (theirs != ours)
+      differences += (differences.empty() ? "" : "; ") + std::string(what) + ": checkpoint " + theirs + ", now " + ours;
+  };
+  compare("algorithm", saved.algorithm, wanted.algorithm);
+  compare("encoder", saved.encoder, wanted.encoder);
+  compare("features", saved.features, wanted.features);
+  compare("UAVs", std::to_string(saved.uavs), std::to_string(wanted.uavs));
+  if (!differences.empty()) throw std::invalid_argument("--resume: " + latest + " does not fit this run: " + differences);
+  return saved;
+}
+
+namespace {
+
+TrainProgress progress_of(const Learner& learner, long long total, double session_seconds, long long session_steps) {
   TrainProgress p;
-  p.env_steps = meta_.env_steps;
-  p.total_steps = options_.steps;
-  p.episodes = meta_.episodes;
+  p.env_steps = learner.meta.env_steps;
+  p.total_steps = total;
+  p.episodes = learner.meta.episodes;
   p.steps_per_second = session_seconds > 0 ? static_cast<double>(session_steps) / session_seconds : 0.0;
-  const auto& recent = envs_->recent();
+  const auto& recent = learner.envs().recent();
   p.recent = static_cast<int>(recent.size());
   for (const auto& m : recent) {
     p.mean_return += m.episode_return / static_cast<double>(recent.size());
@@ -336,90 +350,100 @@ TrainProgress PpoTrainer::progress_now(double session_seconds, long long session
   return p;
 }
 
-void PpoTrainer::write_csv_row(double session_seconds, long long session_steps) {
-  const auto p = progress_now(session_seconds, session_steps);
-  char line[512];
-  std::snprintf(line, sizeof line, "%lld,%lld,%lld,%.1f,%.6g,%.2f,%.3f,%.1f,%d,%.6g,%.6g,%.6g,%.6g,%.4f,%.6g\n",
-                meta_.updates, meta_.env_steps, meta_.episodes, meta_.seconds, p.steps_per_second, p.mean_return,
-                p.success_rate, p.mean_length, p.recent, stats_.mean(stats_.policy_loss), stats_.mean(stats_.value_loss),
-                stats_.mean(stats_.entropy), stats_.mean(stats_.approx_kl), stats_.mean(stats_.clip_fraction),
-                stats_.mean(stats_.grad_norm));
-  csv_ << line << std::flush;
+void save_checkpoint(Learner& learner, const std::string& path) {
+  torch::serialize::OutputArchive archive;
+  write_meta(archive, learner.meta);
+  learner.save(archive);
+  save_atomically(archive, path);
 }
 
-TrainResult PpoTrainer::run(const ProgressCallback& progress) {
-  fs::create_directories(options_.out);
-  const fs::path out(options_.out);
+void log_start(const fs::path& out, const TrainOptions& options, const CheckpointMeta& meta) {
+  std::ofstream run(out / "run.txt", std::ios::app);
+  const std::time_t now = std::time(nullptr);
+  char stamp[64];
+  std::strftime(stamp, sizeof stamp, "%Y-%m-%d %H:%M:%S UTC", std::gmtime(&now));
+  const auto& h = meta.hyper;
+  run << stamp << (options.resume ? " resume" : " start") << " algorithm=" << meta.algorithm
+      << " encoder=" << meta.encoder << " scenario=" << meta.scenario << " features=" << meta.features
+      << " seed=" << meta.seed << " envs=" << meta.envs << " steps=" << options.steps << " threads=" << options.threads
+      << " lr=" << h.learning_rate << " rollout=" << h.rollout << " epochs=" << h.epochs << " batch=" << h.batch
+      << " from_step=" << meta.env_steps << "\n";
+}
+
+TrainResult run_training(Learner& learner, const TrainOptions& options, const ProgressCallback& progress) {
+  const fs::path out(options.out);
+  fs::create_directories(out);
   const fs::path csv_path = out / "metrics.csv";
   const bool fresh_csv = !fs::exists(csv_path);
-  csv_.open(csv_path, std::ios::app);
-  if (!csv_) throw std::runtime_error("cannot write " + csv_path.string());
+  std::ofstream csv(csv_path, std::ios::app);
+  if (!csv) throw std::runtime_error("cannot write " + csv_path.string());
   if (fresh_csv)
-    csv_ << "update,env_steps,episodes,wall_seconds,steps_per_second,mean_return,success_rate,mean_length,"
-            "recent_episodes,policy_loss,value_loss,entropy,approx_kl,clip_fraction,grad_norm\n";
-  {
-    std::ofstream run(out / "run.txt", std::ios::app);
-    const std::time_t now = std::time(nullptr);
-    char stamp[64];
-    std::strftime(stamp, sizeof stamp, "%Y-%m-%d %H:%M:%S UTC", std::gmtime(&now));
-    run << stamp << (options_.resume ? " resume" : " start") << " algorithm=" << meta_.algorithm
-        << " encoder=" << meta_.encoder << " scenario=" << meta_.scenario << " features=" << meta_.features
-        << " seed=" << meta_.seed << " envs=" << meta_.envs << " steps=" << options_.steps
-        << " threads=" << options_.threads << " lr=" << hyper_.learning_rate << " rollout=" << hyper_.rollout
-        << " epochs=" << hyper_.epochs << " batch=" << hyper_.batch << " from_step=" << meta_.env_steps << "\n";
-  }
-  configure_cpu(options_.threads);
+    csv << "update,env_steps,episodes,wall_seconds,steps_per_second,mean_return,success_rate,mean_length,"
+           "recent_episodes," << learner.csv_header() << "\n";
+  log_start(out, options, learner.meta);
+  auto& meta = learner.meta;
   const auto start = Clock::now();
-  const double seconds_before = meta_.seconds;
-  const long long steps_before = meta_.env_steps;
-  const long long per_update = static_cast<long long>(steps_) * env_count_;
-  TrainResult result;
+  const double seconds_before = meta.seconds;
+  const long long steps_before = meta.env_steps;
+  const long long per_iteration = learner.steps_per_iteration();
+  const long long interval = std::max(1LL, options.checkpoint_every);
   const std::string latest = (out / "checkpoint.pt").string();
-  while (meta_.env_steps < options_.steps) {
-    if (!collect()) {
+  TrainResult result;
+  while (meta.env_steps < options.steps) {
+    if (!learner.iterate()) {
       result.interrupted = true;
       break;
     }
-    update();
-    meta_.env_steps += per_update;
-    meta_.updates += 1;
-    meta_.episodes = envs_->finished();
-    meta_.started = envs_->started();
+    meta.env_steps += per_iteration;
+    meta.updates += 1;
+    meta.episodes = learner.envs().finished();
+    meta.started = learner.envs().started();
     const double session = std::chrono::duration<double>(Clock::now() - start).count();
-    meta_.seconds = seconds_before + session;
-    write_csv_row(session, meta_.env_steps - steps_before);
-    const bool numbered = meta_.env_steps / options_.checkpoint_every != (meta_.env_steps - per_update) / options_.checkpoint_every;
-    if (numbered) {
+    meta.seconds = seconds_before + session;
+    const auto p = progress_of(learner, options.steps, session, meta.env_steps - steps_before);
+    char row[256];
+    std::snprintf(row, sizeof row, "%lld,%lld,%lld,%.1f,%.6g,%.2f,%.3f,%.1f,%d,", meta.updates, meta.env_steps,
+                  meta.episodes, meta.seconds, p.steps_per_second, p.mean_return, p.success_rate, p.mean_length,
+                  p.recent);
+    csv << row << learner.csv_values() << "\n" << std::flush;
+    if (meta.env_steps / interval != (meta.env_steps - per_iteration) / interval) {
       char name[64];
-      std::snprintf(name, sizeof name, "checkpoint-%09lld.pt", meta_.env_steps);
-      save((out / name).string());
-      save(latest);
+      std::snprintf(name, sizeof name, "checkpoint-%09lld.pt", meta.env_steps);
+      save_checkpoint(learner, (out / name).string());
+      save_checkpoint(learner, latest);
     }
-    if (progress) progress(progress_now(session, meta_.env_steps - steps_before));
+    if (progress) progress(p);
     if (stop_requested()) {
       result.interrupted = true;
       break;
     }
-    if (options_.time_limit > 0 && session >= options_.time_limit) {
+    if (options.time_limit > 0 && session >= options.time_limit) {
       result.out_of_time = true;
       break;
     }
   }
-  save(latest);
-  result.env_steps = meta_.env_steps;
-  result.updates = meta_.updates;
+  save_checkpoint(learner, latest);
+  result.env_steps = meta.env_steps;
+  result.updates = meta.updates;
   result.checkpoint = latest;
   result.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return result;
 }
 
 }  // namespace
+
+std::unique_ptr<Learner> make_ppo_learner(const TrainOptions& options) { return std::make_unique<PpoLearner>(options); }
+
 }  // namespace learn
 
 TrainResult train(const TrainOptions& options, const ProgressCallback& progress) {
   g_stop.store(false);
-  learn::PpoTrainer trainer(options);
-  return trainer.run(progress);
+  learn::configure_cpu(options.threads);
+  std::unique_ptr<learn::Learner> learner;
+  if (options.algorithm == "ppo" || options.algorithm == "mappo") learner = learn::make_ppo_learner(options);
+  else if (options.algorithm == "qmix") learner = learn::make_qmix_learner(options);
+  else throw std::invalid_argument("unknown algorithm '" + options.algorithm + "'; allowed: " + kAlgorithms);
+  return learn::run_training(*learner, options, progress);
 }
 
 }  // namespace swarm::policies

@@ -13,6 +13,7 @@ constexpr std::size_t kRecentEpisodes = 20;
 VectorEnv::VectorEnv(const core::Scenario& scenario, int count, std::uint64_t seed, long long started)
     : seed_(seed), uavs_(scenario.uav_count), started_(started) {
   envs_.reserve(static_cast<std::size_t>(count));
+  seeds_.resize(static_cast<std::size_t>(count));
   for (int e = 0; e < count; ++e) {
     envs_.emplace_back(scenario);
     begin(e);
@@ -20,7 +21,8 @@ VectorEnv::VectorEnv(const core::Scenario& scenario, int count, std::uint64_t se
 }
 
 void VectorEnv::begin(int e) {
-  envs_[e].reset(core::derive_seed(seed_, core::Stream::kWorld, static_cast<std::uint64_t>(started_++)));
+  seeds_[e] = core::derive_seed(seed_, core::Stream::kWorld, static_cast<std::uint64_t>(started_++));
+  envs_[e].reset(seeds_[e]);
 }
 
 void VectorEnv::write_observations(float* out) const {

@@ -28,6 +28,7 @@ class VectorEnv {
   long long finished() const { return finished_; }
   long long started() const { return started_; }
   const sim::Env& env(int e) const { return envs_[e]; }
+  std::uint64_t seed(int e) const { return seeds_[e]; }  // of environment e's current episode
 
  private:
   void begin(int e);
@@ -35,6 +36,7 @@ class VectorEnv {
   std::uint64_t seed_;
   int uavs_;
   std::vector<sim::Env> envs_;
+  std::vector<std::uint64_t> seeds_;
   std::deque<sim::EpisodeMetrics> recent_;
   long long finished_ = 0;
   long long started_ = 0;

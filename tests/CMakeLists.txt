@@ -20,7 +20,7 @@ add_executable(swarm_tests
 target_link_libraries(swarm_tests PRIVATE swarm_cli swarm_policies swarm_idl Catch2::Catch2 swarm_warnings)
 target_compile_definitions(swarm_tests PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET swarm_learn)
-  target_sources(swarm_tests PRIVATE test_learning.cpp)
+  target_sources(swarm_tests PRIVATE test_learning.cpp test_qmix.cpp)
 endif()
 catch_discover_tests(swarm_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 

@@ -31,7 +31,7 @@ expect_error "features: checkpoint aoi_weighting,freshness_obs,freshness_penalty
   "$swarm" train --algo mappo "${small[@]}" --features no_aoi --steps 4096 --out "$out/a" --resume
 expect_error "algorithm: checkpoint mappo, now ppo" "$swarm" train --algo ppo "${small[@]}" --steps 4096 --out "$out/a" --resume
 expect_error "no checkpoint at" "$swarm" train --algo mappo "${small[@]}" --steps 4096 --out "$out/none" --resume
-expect_error "unknown algorithm 'dqn'; allowed: ppo, mappo" "$swarm" train --algo dqn "${small[@]}" --steps 64 --out "$out/x"
+expect_error "unknown algorithm 'dqn'; allowed: ppo, mappo, qmix" "$swarm" train --algo dqn "${small[@]}" --steps 64 --out "$out/x"
 expect_error "unknown encoder 'vit'; allowed: window, paper" \
   "$swarm" train --algo mappo "${small[@]}" --encoder vit --steps 64 --out "$out/y"
 

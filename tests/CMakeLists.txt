@@ -115,7 +115,7 @@ if(TARGET swarm_learn)
             -DOUT=${CMAKE_CURRENT_BINARY_DIR}/torchscript -P ${CMAKE_CURRENT_SOURCE_DIR}/torch_policy.cmake)
   set_tests_properties(policies.torchscript PROPERTIES LABELS "torch;dds;integration")
   add_test(NAME learning.train_cli
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/train_cli_test.sh ${SWARM} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/train_cli_test.sh ${SWARM} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR} 76)
   add_test(NAME learning.mappo_beats_random
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/learning_test.sh ${SWARM} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(learning.train_cli learning.mappo_beats_random PROPERTIES LABELS "torch;learning")

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # `swarm train` as a user meets it: checkpoints, metrics, resumption, Ctrl-C,
 # refusals with clear messages, and checkpoints as --policy torch:PATH.
-# Usage: train_cli_test.sh <swarm> <source-dir> <out-dir>
+# Usage: train_cli_test.sh <swarm> <source-dir> <out-dir> <dds-domain>
 set -uo pipefail
-swarm="$1" source="$2" out="$3/train_cli"
+swarm="$1" source="$2" out="$3/train_cli" domain="$4"
 rm -rf "$out" && mkdir -p "$out"
 tiny="$source/scenarios/tiny.yaml"
 fail() { echo "FAILED: $*"; exit 1; }
@@ -36,7 +36,12 @@ expect_error "unknown encoder 'vit'; allowed: window, paper" \
   "$swarm" train --algo mappo "${small[@]}" --encoder vit --steps 64 --out "$out/y"
 
 # A checkpoint is a policy; the wrong scenario is refused naming what differs.
-"$swarm" episode "$tiny" --policy "torch:$out/a" --episodes 3 --quiet >/dev/null || fail "episode with a checkpoint"
+in_process=$("$swarm" episode "$tiny" --policy "torch:$out/a" --episodes 3 --quiet | grep '^digest') ||
+  fail "episode with a checkpoint"
+# The same policy in the agent processes over DDS: the same episodes.
+over_dds=$("$swarm" run "$tiny" --policy "torch:$out/a" --episodes 3 --domain "$domain" --quiet | grep '^digest') ||
+  fail "swarm run with a checkpoint"
+[[ "$in_process" == "$over_dds" ]] || fail "swarm run gave '$over_dds', swarm episode '$in_process'"
 expect_error "grid size: checkpoint 12, scenario 50" \
   "$swarm" episode "$source/scenarios/default.yaml" --policy "torch:$out/a/checkpoint.pt" --quiet
 

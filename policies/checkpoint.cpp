@@ -19,6 +19,41 @@ c10::IValue get(torch::serialize::InputArchive& a, const std::string& key) {
   return value;
 }
 
+// Every hyperparameter, by its key in the archive.
+template <typename T>
+struct Field {
+  const char* key;
+  T Hyperparameters::*member;
+};
+constexpr Field<double> kReals[] = {
+    {"learning_rate", &Hyperparameters::learning_rate}, {"gamma", &Hyperparameters::gamma},
+    {"gae_lambda", &Hyperparameters::gae_lambda},       {"clip", &Hyperparameters::clip},
+    {"value_coef", &Hyperparameters::value_coef},       {"entropy_coef", &Hyperparameters::entropy_coef},
+    {"max_grad_norm", &Hyperparameters::max_grad_norm}, {"reward_scale", &Hyperparameters::reward_scale},
+    {"epsilon_start", &Hyperparameters::epsilon_start}, {"epsilon_end", &Hyperparameters::epsilon_end}};
+constexpr Field<int> kInts[] = {
+    {"rollout", &Hyperparameters::rollout},
+    {"epochs", &Hyperparameters::epochs},
+    {"batch", &Hyperparameters::batch},
+    {"replay_capacity", &Hyperparameters::replay_capacity},
+    {"replay_sample", &Hyperparameters::replay_sample},
+    {"target_interval", &Hyperparameters::target_interval},
+    {"mixer_hidden", &Hyperparameters::mixer_hidden},
+    {"n_step", &Hyperparameters::n_step}};
+constexpr Field<long long> kLongs[] = {{"epsilon_steps", &Hyperparameters::epsilon_steps}};
+constexpr Field<bool> kFlags[] = {{"double_q", &Hyperparameters::double_q}};
+
+// Hyperparameters only matter to a resumed run; ones an older checkpoint
+// lacks (the QMIX settings came later) read as today's defaults.
+double optional_real(torch::serialize::InputArchive& a, const std::string& key, double fallback) {
+  c10::IValue value;
+  return a.try_read(key, value) ? value.toDouble() : fallback;
+}
+std::int64_t optional_int(torch::serialize::InputArchive& a, const std::string& key, std::int64_t fallback) {
+  c10::IValue value;
+  return a.try_read(key, value) ? value.toInt() : fallback;
+}
+
 }  // namespace
 
 std::string channel_names(const agents::ObservationLayout& layout) {
@@ -93,27 +128,10 @@ void write_meta(torch::serialize::OutputArchive& archive, const CheckpointMeta& 
   put(m, "seed", static_cast<std::int64_t>(meta.seed));
   put(m, "envs", std::int64_t{meta.envs});
   put(m, "scenario", meta.scenario);
-  const auto& h = meta.hyper;
-  put(m, "learning_rate", h.learning_rate);
-  put(m, "gamma", h.gamma);
-  put(m, "gae_lambda", h.gae_lambda);
-  put(m, "clip", h.clip);
-  put(m, "value_coef", h.value_coef);
-  put(m, "entropy_coef", h.entropy_coef);
-  put(m, "max_grad_norm", h.max_grad_norm);
-  put(m, "reward_scale", h.reward_scale);
-  put(m, "rollout", std::int64_t{h.rollout});
-  put(m, "epochs", std::int64_t{h.epochs});
-  put(m, "batch", std::int64_t{h.batch});
-  put(m, "epsilon_start", h.epsilon_start);
-  put(m, "epsilon_end", h.epsilon_end);
-  put(m, "epsilon_steps", std::int64_t{h.epsilon_steps});
-  put(m, "replay_capacity", std::int64_t{h.replay_capacity});
-  put(m, "replay_sample", std::int64_t{h.replay_sample});
-  put(m, "target_interval", std::int64_t{h.target_interval});
-  put(m, "double_q", std::int64_t{h.double_q ? 1 : 0});
-  put(m, "mixer_hidden", std::int64_t{h.mixer_hidden});
-  put(m, "n_step", std::int64_t{h.n_step});
+  for (const auto& f : kReals) put(m, f.key, meta.hyper.*f.member);
+  for (const auto& f : kInts) put(m, f.key, std::int64_t{meta.hyper.*f.member});
+  for (const auto& f : kLongs) put(m, f.key, std::int64_t{meta.hyper.*f.member});
+  for (const auto& f : kFlags) put(m, f.key, std::int64_t{meta.hyper.*f.member ? 1 : 0});
   archive.write("swarm", m);
 }
 
@@ -138,27 +156,11 @@ bool read_meta(torch::serialize::InputArchive& archive, CheckpointMeta& meta) {
   meta.seed = static_cast<std::uint64_t>(get(m, "seed").toInt());
   meta.envs = static_cast<int>(get(m, "envs").toInt());
   meta.scenario = get(m, "scenario").toStringRef();
-  auto& h = meta.hyper;
-  h.learning_rate = get(m, "learning_rate").toDouble();
-  h.gamma = get(m, "gamma").toDouble();
-  h.gae_lambda = get(m, "gae_lambda").toDouble();
-  h.clip = get(m, "clip").toDouble();
-  h.value_coef = get(m, "value_coef").toDouble();
-  h.entropy_coef = get(m, "entropy_coef").toDouble();
-  h.max_grad_norm = get(m, "max_grad_norm").toDouble();
-  h.reward_scale = get(m, "reward_scale").toDouble();
-  h.rollout = static_cast<int>(get(m, "rollout").toInt());
-  h.epochs = static_cast<int>(get(m, "epochs").toInt());
-  h.batch = static_cast<int>(get(m, "batch").toInt());
-  h.epsilon_start = get(m, "epsilon_start").toDouble();
-  h.epsilon_end = get(m, "epsilon_end").toDouble();
-  h.epsilon_steps = get(m, "epsilon_steps").toInt();
-  h.replay_capacity = static_cast<int>(get(m, "replay_capacity").toInt());
-  h.replay_sample = static_cast<int>(get(m, "replay_sample").toInt());
-  h.target_interval = static_cast<int>(get(m, "target_interval").toInt());
-  h.double_q = get(m, "double_q").toInt() != 0;
-  h.mixer_hidden = static_cast<int>(get(m, "mixer_hidden").toInt());
-  h.n_step = static_cast<int>(get(m, "n_step").toInt());
+  const Hyperparameters defaults;
+  for (const auto& f : kReals) meta.hyper.*f.member = optional_real(m, f.key, defaults.*f.member);
+  for (const auto& f : kInts) meta.hyper.*f.member = static_cast<int>(optional_int(m, f.key, defaults.*f.member));
+  for (const auto& f : kLongs) meta.hyper.*f.member = optional_int(m, f.key, defaults.*f.member);
+  for (const auto& f : kFlags) meta.hyper.*f.member = optional_int(m, f.key, defaults.*f.member ? 1 : 0) != 0;
   return true;
 }
 

@@ -19,10 +19,10 @@ namespace {
 struct TrainArgs {
   std::string algorithm, scenario_path, features, steps, envs = "8", seed = "0", out, encoder = "window", threads = "1",
                                                                  checkpoint_every = "100000";
-  std::string time_limit;
+  std::string time_limit, imitate;
   std::string lr, rollout, epochs, batch, entropy, gamma, grad_norm;
   std::string replay, epsilon_steps, target_interval, n_step;
-  bool single_q = false;
+  bool single_q = false, plain_utilities = false;
   std::vector<std::string> overrides;
   bool resume = false, quiet = false;
 };
@@ -60,18 +60,22 @@ int train_command(const std::vector<std::string>& args) {
   parser.option("--checkpoint-every", "N", "environment steps between numbered checkpoints (default 100000)",
                 &a.checkpoint_every);
   parser.option("--time-limit", "MIN", "stop (with a checkpoint) after the first update past MIN minutes", &a.time_limit);
+  parser.option("--imitate", "N", "PPO/MAPPO: for the first N env steps act as greedy and clone it (default 0)",
+                &a.imitate);
   parser.option("--lr", "X", "Adam learning rate (default 5e-4)", &a.lr);
   parser.option("--rollout", "T", "steps per environment between updates (default 64)", &a.rollout);
   parser.option("--epochs", "N", "passes over each rollout (default 4)", &a.epochs);
   parser.option("--batch", "N", "transitions per minibatch (default 64)", &a.batch);
   parser.option("--entropy-coef", "X", "entropy bonus coefficient (default 0.01)", &a.entropy);
-  parser.option("--gamma", "X", "discount factor (default 0.99)", &a.gamma);
+  parser.option("--gamma", "X", "discount factor (default 0.99; QMIX 0.95)", &a.gamma);
   parser.option("--max-grad-norm", "X", "gradient clipping norm (default 0.5; QMIX 10)", &a.grad_norm);
   parser.option("--replay", "N", "QMIX: episodes the replay keeps (default 5000)", &a.replay);
   parser.option("--epsilon-steps", "N", "QMIX: env steps over which ε falls from 1 to 0.05 (default 200000)",
                 &a.epsilon_steps);
   parser.option("--target-interval", "N", "QMIX: gradient steps between target syncs (default 200)", &a.target_interval);
   parser.option("--n-step", "N", "QMIX: steps of reward before the TD target bootstraps (default 5)", &a.n_step);
+  parser.flag("--no-dueling", "QMIX: utilities from one head, not from a value and an advantage head",
+              &a.plain_utilities);
   parser.flag("--no-double-q", "QMIX: choose the next action with the target utilities, not the online ones",
               &a.single_q);
   parser.repeated("--set", "KEY=VALUE", "override a scenario key (repeatable)", &a.overrides);
@@ -96,13 +100,17 @@ int train_command(const std::vector<std::string>& args) {
   o.checkpoint_every = static_cast<long long>(to_unsigned("--checkpoint-every", a.checkpoint_every, 1, 1'000'000'000'000ULL));
   if (!a.time_limit.empty()) o.time_limit = 60.0 * to_real("--time-limit", a.time_limit, 0.01, 1e6);
   auto& h = o.hyper;
+  if (o.algorithm == "qmix") {  // QMIX's own defaults (docs/learning.md)
+    h.max_grad_norm = 10.0;
+    h.gamma = 0.95;
+    h.dueling = true;
+  }
   if (!a.lr.empty()) h.learning_rate = to_real("--lr", a.lr, 1e-8, 1.0);
   if (!a.rollout.empty()) h.rollout = static_cast<int>(to_unsigned("--rollout", a.rollout, 1, 100000));
   if (!a.epochs.empty()) h.epochs = static_cast<int>(to_unsigned("--epochs", a.epochs, 1, 1000));
   if (!a.batch.empty()) h.batch = static_cast<int>(to_unsigned("--batch", a.batch, 1, 1000000));
   if (!a.entropy.empty()) h.entropy_coef = to_real("--entropy-coef", a.entropy, 0.0, 10.0);
   if (!a.gamma.empty()) h.gamma = to_real("--gamma", a.gamma, 0.0, 1.0);
-  if (o.algorithm == "qmix") h.max_grad_norm = 10.0;
   if (!a.grad_norm.empty()) h.max_grad_norm = to_real("--max-grad-norm", a.grad_norm, 1e-6, 1e6);
   if (!a.replay.empty()) h.replay_capacity = static_cast<int>(to_unsigned("--replay", a.replay, 1, 10'000'000));
   if (!a.epsilon_steps.empty())
@@ -110,7 +118,10 @@ int train_command(const std::vector<std::string>& args) {
   if (!a.target_interval.empty())
     h.target_interval = static_cast<int>(to_unsigned("--target-interval", a.target_interval, 1, 100'000'000));
   if (!a.n_step.empty()) h.n_step = static_cast<int>(to_unsigned("--n-step", a.n_step, 1, 10000));
+  if (!a.imitate.empty())
+    h.imitation_steps = static_cast<long long>(to_unsigned("--imitate", a.imitate, 0, 1'000'000'000'000ULL));
   h.double_q = !a.single_q;
+  if (a.plain_utilities) h.dueling = false;
 
   std::signal(SIGINT, on_interrupt);
   std::signal(SIGTERM, on_interrupt);

@@ -1,10 +1,14 @@
-# The policy interface, the baseline policies and episode rollouts.
+# The baselines (greedy; random is header-only), the teachers of imitation.
+add_library(swarm_baselines STATIC greedy_policy.cpp)
+target_include_directories(swarm_baselines PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(swarm_baselines PUBLIC swarm_agents swarm_core PRIVATE swarm_warnings)
+
+# The policy interface and episode rollouts.
 add_library(swarm_policies STATIC
-  greedy_policy.cpp
   policy.cpp
   rollout.cpp)
 target_include_directories(swarm_policies PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(swarm_policies PUBLIC swarm_sim swarm_agents swarm_core PRIVATE swarm_warnings)
+target_link_libraries(swarm_policies PUBLIC swarm_baselines swarm_sim swarm_agents swarm_core PRIVATE swarm_warnings)
 
 # Learned policies, when libtorch is installed (scripts/setup.sh installs it):
 # the networks, PPO/MAPPO/QMIX training, checkpoints and TorchScript modules.
@@ -20,7 +24,7 @@ if(Torch_FOUND)
     trainer.cpp
     vector_env.cpp)
   target_include_directories(swarm_learn PUBLIC ${PROJECT_SOURCE_DIR})
-  target_link_libraries(swarm_learn PUBLIC swarm_sim swarm_agents ${TORCH_LIBRARIES} PRIVATE swarm_warnings)
+  target_link_libraries(swarm_learn PUBLIC swarm_baselines swarm_sim swarm_agents ${TORCH_LIBRARIES} PRIVATE swarm_warnings)
   target_link_libraries(swarm_policies PUBLIC swarm_learn)
   target_compile_definitions(swarm_policies PUBLIC SWARM_WITH_TORCH)
   message(STATUS "Learned policies: on (libtorch ${Torch_VERSION})")

@@ -32,24 +32,32 @@ inline torch::Tensor as_batch(const agents::ObservationView& observation, const 
                           torch::kFloat32);
 }
 
-// A PPO or MAPPO checkpoint's actor (UAV k's own for independent PPO).
+// The most likely action (ties to the lowest).
+inline int argmax_action(const torch::Tensor& logits) {
+  return static_cast<int>(logits.reshape({core::kActionCount}).argmax().item<std::int64_t>());
+}
+
+// A PPO or MAPPO checkpoint's actor (UAV k's own for independent PPO):
+// actions drawn from it, or its most likely one (`torch-argmax:`).
 class ActorPolicy final : public Policy {
  public:
-  ActorPolicy(learn::Actor actor, std::string path, const agents::ObservationLayout& layout)
-      : actor_(std::move(actor)), path_(std::move(path)), layout_(layout) {
+  ActorPolicy(learn::Actor actor, std::string path, const agents::ObservationLayout& layout, bool argmax = false)
+      : actor_(std::move(actor)), path_(std::move(path)), layout_(layout), argmax_(argmax) {
     actor_->eval();
   }
-  std::string name() const override { return "torch:" + path_; }
+  std::string name() const override { return (argmax_ ? "torch-argmax:" : "torch:") + path_; }
   void reset(std::uint64_t seed) override { rng_.reseed(seed); }
   int act(const agents::ObservationView& observation) override {
     torch::NoGradGuard no_grad;
-    return sample_action(actor_->forward(as_batch(observation, layout_, name())), rng_);
+    const auto logits = actor_->forward(as_batch(observation, layout_, name()));
+    return argmax_ ? argmax_action(logits) : sample_action(logits, rng_);
   }
 
  private:
   learn::Actor actor_;
   std::string path_;
   agents::ObservationLayout layout_;
+  bool argmax_;
   core::Rng rng_;
 };
 

@@ -40,8 +40,9 @@ constexpr Field<int> kInts[] = {
     {"target_interval", &Hyperparameters::target_interval},
     {"mixer_hidden", &Hyperparameters::mixer_hidden},
     {"n_step", &Hyperparameters::n_step}};
-constexpr Field<long long> kLongs[] = {{"epsilon_steps", &Hyperparameters::epsilon_steps}};
-constexpr Field<bool> kFlags[] = {{"double_q", &Hyperparameters::double_q}};
+constexpr Field<long long> kLongs[] = {{"epsilon_steps", &Hyperparameters::epsilon_steps},
+                                       {"imitation_steps", &Hyperparameters::imitation_steps}};
+constexpr Field<bool> kFlags[] = {{"double_q", &Hyperparameters::double_q}, {"dueling", &Hyperparameters::dueling}};
 
 // Hyperparameters only matter to a resumed run; ones an older checkpoint
 // lacks (the QMIX settings came later) read as today's defaults.

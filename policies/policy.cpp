@@ -8,7 +8,9 @@
 
 namespace swarm::policies {
 
-const char* const kPolicyNames = "random, greedy, torch:PATH (a swarm checkpoint, a training run's folder or a TorchScript module)";
+const char* const kPolicyNames =
+    "random, greedy, torch:PATH (a swarm checkpoint, a training run's folder or a TorchScript module; actions drawn "
+    "from its policy), torch-argmax:PATH (its most likely action)";
 
 std::unique_ptr<Policy> make_policy(const std::string& spec, const core::Scenario& scenario, int uav) {
   if (spec == "random") return std::make_unique<RandomPolicy>();
@@ -18,9 +20,10 @@ std::unique_ptr<Policy> make_policy(const std::string& spec, const core::Scenari
                                   scenario.source);
     return std::make_unique<GreedyPolicy>(scenario.sensor.radius);
   }
-  if (spec.rfind("torch:", 0) == 0) {
+  const bool argmax = spec.rfind("torch-argmax:", 0) == 0;
+  if (argmax || spec.rfind("torch:", 0) == 0) {
 #ifdef SWARM_WITH_TORCH
-    return load_torch_policy(spec.substr(6), scenario, uav);
+    return load_torch_policy(spec.substr(spec.find(':') + 1), scenario, uav, argmax);
 #else
     throw std::invalid_argument("policy '" + spec + "': this build has no libtorch (install libtorch-dev and rebuild)");
 #endif

@@ -32,6 +32,10 @@ torch::Tensor normalise_advantages(const torch::Tensor& advantages) {
   return (advantages - advantages.mean()) / (advantages.std(/*unbiased=*/false) + 1e-8);
 }
 
+torch::Tensor imitation_loss(const torch::Tensor& logits, const torch::Tensor& teacher_actions) {
+  return -log_probs(logits, teacher_actions).mean();
+}
+
 torch::Tensor log_probs(const torch::Tensor& logits, const torch::Tensor& actions) {
   return torch::log_softmax(logits, 1).gather(1, actions.unsqueeze(1)).squeeze(1);
 }

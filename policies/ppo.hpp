@@ -44,6 +44,9 @@ torch::Tensor total_loss(const PolicyTerms& policy, const torch::Tensor& value, 
 // max_norm; returns the norm before clipping.
 double clip_gradients(const std::vector<torch::Tensor>& parameters, double max_norm);
 
+// Behaviour cloning: mean −log π(a) of the teacher's actions.
+torch::Tensor imitation_loss(const torch::Tensor& logits, const torch::Tensor& teacher_actions);
+
 // log π(a) of the actions under the logits, [B, 5] and [B] → [B].
 torch::Tensor log_probs(const torch::Tensor& logits, const torch::Tensor& actions);
 

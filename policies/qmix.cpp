@@ -13,16 +13,20 @@ namespace swarm::policies::learn {
 
 namespace nn = torch::nn;
 
-UtilityImpl::UtilityImpl(const EncoderSpec& spec, int uavs) : uavs_(uavs) {
+UtilityImpl::UtilityImpl(const EncoderSpec& spec, int uavs, bool dueling) : uavs_(uavs) {
   encoder_ = register_module("encoder", Encoder(spec));
-  head_ = register_module("head", nn::Sequential(nn::Linear(encoder_->features() + uavs, 128), nn::ReLU(),
-                                                 nn::Linear(128, core::kActionCount)));
-  orthogonal_init(*head_, std::sqrt(2.0));
+  trunk_ = register_module("trunk", nn::Sequential(nn::Linear(encoder_->features() + uavs, 128), nn::ReLU()));
+  advantage_ = register_module("head", nn::Linear(128, core::kActionCount));
+  if (dueling) value_ = register_module("value", nn::Linear(128, 1));
+  orthogonal_init(*this, std::sqrt(2.0));
 }
 
 torch::Tensor UtilityImpl::forward(const torch::Tensor& observations, const torch::Tensor& ids) {
   const auto id = torch::one_hot(ids, uavs_).to(torch::kFloat32);
-  return head_->forward(torch::cat({encoder_->forward(observations), id}, 1));
+  const auto features = trunk_->forward(torch::cat({encoder_->forward(observations), id}, 1));
+  const auto advantage = advantage_->forward(features);
+  if (value_.is_empty()) return advantage;
+  return value_->forward(features) + advantage - advantage.mean(1, /*keepdim=*/true);
 }
 
 MixerImpl::MixerImpl(const EncoderSpec& spec, int uavs, int hidden) : uavs_(uavs), hidden_(hidden) {
@@ -230,8 +234,8 @@ QmixLearner::QmixLearner(const TrainOptions& options) {
   meta = start_or_resume(options, describe("qmix", options.encoder, options.scenario), archive);
   hyper_ = meta.hyper;
   torch::manual_seed(meta.seed);
-  online_ = Utility(spec_, uavs_);
-  target_ = Utility(spec_, uavs_);
+  online_ = Utility(spec_, uavs_, hyper_.dueling);
+  target_ = Utility(spec_, uavs_, hyper_.dueling);
   mixer_ = Mixer(spec_, uavs_, hyper_.mixer_hidden);
   target_mixer_ = Mixer(spec_, uavs_, hyper_.mixer_hidden);
   auto parameters = online_->parameters();
@@ -428,8 +432,8 @@ void QmixLearner::learn() {
 std::unique_ptr<Learner> make_qmix_learner(const TrainOptions& options) { return std::make_unique<QmixLearner>(options); }
 
 std::unique_ptr<Policy> make_qmix_policy(torch::serialize::InputArchive& archive, const EncoderSpec& spec, int uavs,
-                                         int uav, const std::string& path) {
-  Utility utility(spec, uavs);
+                                         bool dueling, int uav, const std::string& path) {
+  Utility utility(spec, uavs, dueling);
   torch::serialize::InputArchive sub;
   if (!archive.try_read("utility", sub)) throw std::invalid_argument("checkpoint '" + path + "' lacks the QMIX utilities");
   utility->load(sub);

@@ -19,10 +19,11 @@
 
 namespace swarm::policies::learn {
 
-// Q_k(o_k, ·): the encoder's features and a one-hot of the UAV's id → 5 utilities.
+// Q_k(o_k, ·): the encoder's features and a one-hot of the UAV's id → 5
+// utilities. Dueling: Q = V + A − mean_a A, from a value and an advantage head.
 class UtilityImpl : public torch::nn::Module {
  public:
-  UtilityImpl(const EncoderSpec& spec, int uavs);
+  UtilityImpl(const EncoderSpec& spec, int uavs, bool dueling = false);
   // observations [B, C, L, L], ids [B] (int64) → [B, 5]
   torch::Tensor forward(const torch::Tensor& observations, const torch::Tensor& ids);
   int uavs() const { return uavs_; }
@@ -30,7 +31,8 @@ class UtilityImpl : public torch::nn::Module {
  private:
   int uavs_;
   Encoder encoder_{nullptr};
-  torch::nn::Sequential head_{nullptr};
+  torch::nn::Sequential trunk_{nullptr};
+  torch::nn::Linear advantage_{nullptr}, value_{nullptr};  // value_ only when dueling
 };
 TORCH_MODULE(Utility);
 
@@ -108,6 +110,6 @@ class EpisodeReplay {
 // A QMIX checkpoint's utilities as UAV k's policy: the greedy action of
 // Q_k(o_k, ·), ties to the lowest action.
 std::unique_ptr<Policy> make_qmix_policy(torch::serialize::InputArchive& archive, const EncoderSpec& spec, int uavs,
-                                         int uav, const std::string& path);
+                                         bool dueling, int uav, const std::string& path);
 
 }  // namespace swarm::policies::learn

@@ -30,26 +30,29 @@ std::string describe(const c10::IValue& value) {
 
 class TorchScriptPolicy final : public Policy {
  public:
-  TorchScriptPolicy(torch::jit::Module module, std::string path, const agents::ObservationLayout& layout)
-      : module_(std::move(module)), path_(std::move(path)), layout_(layout) {}
+  TorchScriptPolicy(torch::jit::Module module, std::string path, const agents::ObservationLayout& layout, bool argmax)
+      : module_(std::move(module)), path_(std::move(path)), layout_(layout), argmax_(argmax) {}
 
-  std::string name() const override { return "torch:" + path_; }
+  std::string name() const override { return (argmax_ ? "torch-argmax:" : "torch:") + path_; }
   void reset(std::uint64_t seed) override { rng_.reseed(seed); }
 
   int act(const agents::ObservationView& observation) override {
     torch::NoGradGuard no_grad;
-    return sample_action(module_.forward({as_batch(observation, layout_, name())}).toTensor(), rng_);
+    const auto logits = module_.forward({as_batch(observation, layout_, name())}).toTensor();
+    return argmax_ ? argmax_action(logits) : sample_action(logits, rng_);
   }
 
  private:
   torch::jit::Module module_;
   std::string path_;
   agents::ObservationLayout layout_;
+  bool argmax_;
   core::Rng rng_;
 };
 
 std::unique_ptr<Policy> load_checkpoint_policy(torch::serialize::InputArchive& archive, const learn::CheckpointMeta& meta,
-                                               const std::string& path, const core::Scenario& scenario, int uav) {
+                                               const std::string& path, const core::Scenario& scenario, int uav,
+                                               bool argmax) {
   const std::string differences = learn::misfit(meta, scenario);
   if (!differences.empty())
     throw std::invalid_argument("checkpoint '" + path + "' (" + meta.algorithm + ", trained on " + meta.scenario +
@@ -57,18 +60,19 @@ std::unique_ptr<Policy> load_checkpoint_policy(torch::serialize::InputArchive& a
   learn::EncoderSpec spec;
   spec.kind = learn::parse_encoder(meta.encoder);
   spec.layout = agents::ObservationLayout::make(scenario.grid_size, scenario.features);
-  if (meta.algorithm == "qmix") return learn::make_qmix_policy(archive, spec, meta.uavs, uav, path);
+  if (meta.algorithm == "qmix") return learn::make_qmix_policy(archive, spec, meta.uavs, meta.hyper.dueling, uav, path);
   if (meta.algorithm != "ppo" && meta.algorithm != "mappo")
     throw std::invalid_argument("checkpoint '" + path + "' holds algorithm '" + meta.algorithm +
                                 "', which this build cannot run as a policy");
   learn::ActorCriticSet nets(meta.algorithm, spec, meta.uavs);
   nets.load_actors(archive);
-  return std::make_unique<ActorPolicy>(nets.actor(uav), path, spec.layout);
+  return std::make_unique<ActorPolicy>(nets.actor(uav), path, spec.layout, argmax);
 }
 
 }  // namespace
 
-std::unique_ptr<Policy> load_torch_policy(const std::string& given, const core::Scenario& scenario, int uav) {
+std::unique_ptr<Policy> load_torch_policy(const std::string& given, const core::Scenario& scenario, int uav,
+                                          bool argmax) {
   learn::configure_cpu(1);  // inference in agents and episodes runs on one thread
   // A run's folder stands for its latest checkpoint.
   const std::string path =
@@ -85,7 +89,7 @@ std::unique_ptr<Policy> load_torch_policy(const std::string& given, const core::
     } catch (const c10::Error&) {
       // not an archive of ours: try it as TorchScript below
     }
-    if (is_checkpoint) return load_checkpoint_policy(archive, meta, path, scenario, uav);
+    if (is_checkpoint) return load_checkpoint_policy(archive, meta, path, scenario, uav, argmax);
   }
   torch::jit::Module module;
   try {
@@ -110,7 +114,7 @@ std::unique_ptr<Policy> load_torch_policy(const std::string& given, const core::
   if (!fits)
     throw std::invalid_argument("TorchScript module '" + path + "' does not fit: " + expected.str() + " returned " +
                                 describe(out) + "; the contract is [B, C, L, L] -> [B, 5] logits");
-  return std::make_unique<TorchScriptPolicy>(std::move(module), path, layout);
+  return std::make_unique<TorchScriptPolicy>(std::move(module), path, layout, argmax);
 }
 
 }  // namespace swarm::policies

@@ -20,7 +20,9 @@ namespace swarm::policies {
 // checkpoint.pt) or a TorchScript module. A checkpoint is checked against the
 // scenario by its own description; a module by a forward pass of a batch of
 // two. Throws std::invalid_argument naming the file and what does not fit.
-// `uav` picks UAV k's actor from an independent-PPO checkpoint.
-std::unique_ptr<Policy> load_torch_policy(const std::string& path, const core::Scenario& scenario, int uav);
+// `uav` picks UAV k's actor from an independent-PPO checkpoint. `argmax`:
+// the most likely action instead of a draw (QMIX always takes its best).
+std::unique_ptr<Policy> load_torch_policy(const std::string& path, const core::Scenario& scenario, int uav,
+                                          bool argmax = false);
 
 }  // namespace swarm::policies

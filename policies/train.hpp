@@ -22,6 +22,7 @@ struct Hyperparameters {
   int rollout = 64;            // steps per environment between updates
   int epochs = 4;
   int batch = 64;              // transitions per minibatch (paper Table 3)
+  long long imitation_steps = 0;  // PPO/MAPPO: the first N env steps follow greedy; the actor clones it
   // QMIX
   double epsilon_start = 1.0;     // ε-greedy exploration, linear in env steps
   double epsilon_end = 0.05;
@@ -29,7 +30,8 @@ struct Hyperparameters {
   int replay_capacity = 5000;     // episodes kept (as seeds and actions: ~1 KB each at the default size)
   int replay_sample = 8;          // episodes rebuilt per gradient step, the batch drawn from them
   int target_interval = 200;      // gradient steps between target-network syncs
-  bool double_q = true;           // next action chosen by the online utilities, valued by the target
+  bool double_q = true;
+  bool dueling = false;           // utilities as V + A − mean A           // next action chosen by the online utilities, valued by the target
   int mixer_hidden = 32;
   int n_step = 5;                 // QMIX: the TD target bootstraps after n steps of reward
 };

@@ -15,6 +15,7 @@
 
 #include "core/rng.hpp"
 #include "policies/checkpoint.hpp"
+#include "policies/greedy_policy.hpp"
 #include "policies/learner.hpp"
 #include "policies/networks.hpp"
 #include "policies/ppo.hpp"
@@ -90,7 +91,7 @@ class PpoLearner final : public Learner {
   bool collect();
   void update();
   void update_group(int group, const torch::Tensor& advantages, const torch::Tensor& returns, core::Rng& rng);
-  void add_optimisers();
+  bool imitating_now() const { return meta_.env_steps < hyper_.imitation_steps; }
 
   TrainOptions options_;
   Hyperparameters hyper_;
@@ -110,6 +111,7 @@ class PpoLearner final : public Learner {
   std::vector<std::uint8_t> dones_;    // [T, E]
   std::vector<double> last_values_;
   UpdateStats stats_;
+  std::vector<GreedyPolicy> teachers_;  // one per UAV, for imitation
 };
 
 PpoLearner::PpoLearner(const TrainOptions& options) : options_(options) {
@@ -143,6 +145,11 @@ PpoLearner::PpoLearner(const TrainOptions& options) : options_(options) {
   rewards_.resize(samples);
   dones_.resize(samples);
   envs_ = std::make_unique<VectorEnv>(options.scenario, env_count_, meta_.seed, meta_.started);
+  if (hyper_.imitation_steps > 0) {
+    if (!options.scenario.features.belief_obs)
+      throw std::invalid_argument("--imitate follows greedy, which reads the belief channels; features.belief_obs is off");
+    teachers_.assign(static_cast<std::size_t>(uavs_), GreedyPolicy(options.scenario.sensor.radius));
+  }
 }
 
 void PpoLearner::save(torch::serialize::OutputArchive& archive) {
@@ -168,6 +175,10 @@ bool PpoLearner::collect() {
   const std::int64_t c = spec_.layout.channels, l = spec_.layout.size;
   const int agents = env_count_ * uavs_;
   std::vector<int> joint(static_cast<std::size_t>(uavs_));
+  // Imitation: the first imitation_steps follow greedy, the actor learns its choices.
+  const bool imitating = imitating_now();
+  for (std::size_t k = 0; k < teachers_.size(); ++k)
+    teachers_[k].reset(core::derive_seed(meta_.seed ^ 0x544541434845ULL, core::Stream::kPolicy, meta_.updates * 64 + k));
   for (int t = 0; t < steps_ + 1; ++t) {
     auto current = t < steps_ ? observations_[t] : bootstrap_;
     envs_->write_observations(current.data_ptr<float>());
@@ -201,7 +212,8 @@ bool PpoLearner::collect() {
     for (int e = 0; e < env_count_; ++e) {
       for (int k = 0; k < uavs_; ++k) {
         const int i = e * uavs_ + k;
-        const int a = draw(pp + i * core::kActionCount, rng.uniform());
+        const double u = rng.uniform();
+        const int a = imitating ? teachers_[k].act(envs_->env(e).observation(k)) : draw(pp + i * core::kActionCount, u);
         joint[k] = a;
         const std::size_t at = static_cast<std::size_t>(t) * agents + i;
         actions_[at] = a;
@@ -255,28 +267,31 @@ void PpoLearner::update_group(int group, const torch::Tensor& advantages, const 
   auto& optimizer = *optimizers_[group];
   const auto parameters = nets_->parameters(group);
   const bool shared = nets_->shared();
+  const bool imitating = imitating_now();
   for (int epoch = 0; epoch < hyper_.epochs; ++epoch) {
     const auto order = shuffled(samples, rng);
     for (std::int64_t start = 0; start < samples; start += hyper_.batch) {
       const std::int64_t end = std::min<std::int64_t>(start + hyper_.batch, samples);
       const auto index = torch::tensor(std::vector<std::int64_t>(order.begin() + start, order.begin() + end), torch::kInt64);
       const std::int64_t b = end - start;
-      PolicyTerms terms;
-      torch::Tensor value;
+      torch::Tensor logits, actions, old_log_probs, adv, value;
       if (shared) {
         const auto obs = joint.index_select(0, index);
-        const auto adv = advantages.index_select(0, index).unsqueeze(1).expand({b, uavs_}).reshape({-1});
-        terms = policy_terms(nets_->actors[0]->forward(obs.view({b * uavs_, c, l, l})),
-                             all_actions.index_select(0, index).view({-1}), all_log_probs.index_select(0, index).view({-1}),
-                             adv, hyper_.clip);
+        logits = nets_->actors[0]->forward(obs.view({b * uavs_, c, l, l}));
+        actions = all_actions.index_select(0, index).view({-1});
+        old_log_probs = all_log_probs.index_select(0, index).view({-1});
+        adv = advantages.index_select(0, index).unsqueeze(1).expand({b, uavs_}).reshape({-1});
         value = value_loss(nets_->central->forward(obs), returns.index_select(0, index));
       } else {
         const auto obs = joint.index_select(0, index).select(1, group);
-        terms = policy_terms(nets_->actors[group]->forward(obs), all_actions.index_select(0, index).select(1, group),
-                             all_log_probs.index_select(0, index).select(1, group), advantages.index_select(0, index),
-                             hyper_.clip);
+        logits = nets_->actors[group]->forward(obs);
+        actions = all_actions.index_select(0, index).select(1, group);
+        old_log_probs = all_log_probs.index_select(0, index).select(1, group);
+        adv = advantages.index_select(0, index);
         value = value_loss(nets_->critics[group]->forward(obs), returns.index_select(0, index));
       }
+      PolicyTerms terms = policy_terms(logits, actions, old_log_probs, adv, hyper_.clip);
+      if (imitating) terms.surrogate_loss = imitation_loss(logits, actions);
       const auto loss = total_loss(terms, value, hyper_.value_coef, hyper_.entropy_coef);
       optimizer.zero_grad();
       loss.backward();
@@ -366,7 +381,8 @@ void log_start(const fs::path& out, const TrainOptions& options, const Checkpoin
   run << stamp << (options.resume ? " resume" : " start") << " algorithm=" << meta.algorithm
       << " encoder=" << meta.encoder << " scenario=" << meta.scenario << " features=" << meta.features
       << " seed=" << meta.seed << " envs=" << meta.envs << " steps=" << options.steps << " threads=" << options.threads
-      << " lr=" << h.learning_rate << " rollout=" << h.rollout << " epochs=" << h.epochs << " batch=" << h.batch
+      << " lr=" << h.learning_rate << " gamma=" << h.gamma << " entropy_coef=" << h.entropy_coef
+      << " imitation_steps=" << h.imitation_steps << " rollout=" << h.rollout << " epochs=" << h.epochs << " batch=" << h.batch
       << " from_step=" << meta.env_steps << "\n";
 }
 

@@ -92,6 +92,15 @@ TEST_CASE("The clipped surrogate, the value loss and the entropy on hand-compute
   CHECK(total.item<double>() == Approx(-(1.2 - 1.6 + 3.0) / 3.0 + 0.5 * 4.25 / 3.0 - 0.01 * std::log(5.0)).epsilon(1e-6));
 }
 
+TEST_CASE("Imitation is the mean negative log-likelihood of the teacher's actions", "[learning][imitation]") {
+  CHECK(learn::imitation_loss(torch::zeros({2, 5}), torch::tensor({0, 4}, torch::kInt64)).item<double>() ==
+        Approx(std::log(5.0)).epsilon(1e-6));
+  const auto skewed = torch::log(torch::tensor({{0.5, 0.25, 0.125, 0.0625, 0.0625}})).to(torch::kFloat32).repeat({2, 1});
+  // −(ln 0.5 + ln 0.0625) / 2 = 2.5 ln 2
+  CHECK(learn::imitation_loss(skewed, torch::tensor({0, 3}, torch::kInt64)).item<double>() ==
+        Approx(2.5 * std::log(2.0)).epsilon(1e-6));
+}
+
 TEST_CASE("Advantage normalisation uses the population standard deviation", "[learning][ppo]") {
   const auto normal = values_of(learn::normalise_advantages(torch::tensor({1.0f, 2.0f, 3.0f, 4.0f})));
   const double sd = std::sqrt(1.25);
@@ -185,6 +194,18 @@ TEST_CASE("A checkpoint round trip gives identical actions, and a misfit is refu
       CHECK(a.digest == b.digest);
       CHECK(a.metrics.length == b.metrics.length);
     }
+    // torch-argmax: the most likely action, whatever the policy's seed.
+    auto argmax = swarm::policies::make_team("torch-argmax:" + path, s);
+    CHECK(argmax[0]->name() == "torch-argmax:" + path);
+    env_a.reset(5);
+    argmax[0]->reset(1);
+    const int first = argmax[0]->act(env_a.observation(0));
+    argmax[0]->reset(2);
+    CHECK(argmax[0]->act(env_a.observation(0)) == first);
+    torch::NoGradGuard no_grad;
+    const auto logits = nets.actor(0)->forward(
+        torch::from_blob(const_cast<float*>(env_a.observation(0).data), {1, spec.layout.channels, 12, 12}));
+    CHECK(first == logits.argmax(1).item<std::int64_t>());
     // Another grid: the message says what differs.
     const auto big = swarm::core::load_scenario_file(SWARM_SOURCE_DIR "/scenarios/default.yaml", {});
     CHECK_THROWS_WITH(swarm::policies::make_policy("torch:" + path, big),

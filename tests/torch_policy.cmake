@@ -28,7 +28,7 @@ if(NOT rc EQUAL 2 OR NOT err MATCHES "returned a Float tensor of shape \\[2, 3\\
   message(FATAL_ERROR "a wrongly shaped module was not refused clearly (${rc}): ${err}")
 endif()
 execute_process(COMMAND ${SWARM} episode ${SCENARIO} --policy torch:${OUT}/missing.pt RESULT_VARIABLE rc ERROR_VARIABLE err)
-if(NOT rc EQUAL 2 OR NOT err MATCHES "cannot load TorchScript module '.*missing.pt'")
+if(NOT rc EQUAL 2 OR NOT err MATCHES "no policy file '.*missing.pt'")
   message(FATAL_ERROR "a missing module was not refused clearly (${rc}): ${err}")
 endif()
 message(STATUS "TorchScript policy: identical in process and over DDS; bad modules refused")

@@ -263,7 +263,7 @@ QmixLearner::QmixLearner(const TrainOptions& options) {
     copy_parameters(*online_, *target_);
     copy_parameters(*mixer_, *target_mixer_);
   }
-  envs_ = std::make_unique<VectorEnv>(options.scenario, meta.envs, meta.seed, meta.started);
+  envs_ = std::make_unique<VectorEnv>(options.scenario, meta.envs, meta.seed, meta.started, meta.episodes);
   for (int e = 0; e < meta.envs; ++e) building_.push_back({envs_->seed(e), {}});
   rebuilder_ = std::make_unique<sim::Env>(options.scenario);
   const std::int64_t c = spec_.layout.channels, l = spec_.layout.size, b = hyper_.batch;

@@ -144,7 +144,7 @@ PpoLearner::PpoLearner(const TrainOptions& options) : options_(options) {
   values_.resize(nets_->shared() ? samples : samples * uavs_);
   rewards_.resize(samples);
   dones_.resize(samples);
-  envs_ = std::make_unique<VectorEnv>(options.scenario, env_count_, meta_.seed, meta_.started);
+  envs_ = std::make_unique<VectorEnv>(options.scenario, env_count_, meta_.seed, meta_.started, meta_.episodes);
   if (hyper_.imitation_steps > 0) {
     if (!options.scenario.features.belief_obs)
       throw std::invalid_argument("--imitate follows greedy, which reads the belief channels; features.belief_obs is off");

@@ -10,8 +10,9 @@ namespace {
 constexpr std::size_t kRecentEpisodes = 20;
 }
 
-VectorEnv::VectorEnv(const core::Scenario& scenario, int count, std::uint64_t seed, long long started)
-    : seed_(seed), uavs_(scenario.uav_count), started_(started) {
+VectorEnv::VectorEnv(const core::Scenario& scenario, int count, std::uint64_t seed, long long started,
+                     long long finished)
+    : seed_(seed), uavs_(scenario.uav_count), finished_(finished), started_(started) {
   envs_.reserve(static_cast<std::size_t>(count));
   seeds_.resize(static_cast<std::size_t>(count));
   for (int e = 0; e < count; ++e) {

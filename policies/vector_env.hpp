@@ -14,7 +14,8 @@ namespace swarm::policies::learn {
 
 class VectorEnv {
  public:
-  VectorEnv(const core::Scenario& scenario, int count, std::uint64_t seed, long long started);
+  // `started` and `finished` carry a resumed run's counts on.
+  VectorEnv(const core::Scenario& scenario, int count, std::uint64_t seed, long long started, long long finished = 0);
 
   int size() const { return static_cast<int>(envs_.size()); }
   int uavs() const { return uavs_; }

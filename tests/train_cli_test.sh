@@ -49,6 +49,15 @@ expect_error "grid size: checkpoint 12, scenario 50" \
 "$swarm" train --algo ppo "${small[@]}" --encoder paper --steps 256 --out "$out/p" >/dev/null || fail "a PPO run"
 "$swarm" episode "$tiny" --policy "torch:$out/p" --episodes 2 --quiet >/dev/null || fail "episode with PPO"
 
+# QMIX: the same loop, its replay saved with the checkpoint and restored on resume.
+"$swarm" train --algo qmix "${small[@]}" --steps 512 --out "$out/q" >/dev/null || fail "a QMIX run"
+"$swarm" train --algo qmix "${small[@]}" --steps 1024 --out "$out/q" --resume >/dev/null || fail "resuming QMIX"
+[[ $(rows "$out/q") -eq 16 && $(last "$out/q" 2) -eq 1024 ]] || fail "QMIX resume: $(tail -n 1 "$out/q/metrics.csv")"
+replayed=$(last "$out/q" 14) episodes=$(last "$out/q" 3)
+[[ $episodes -ge 12 && $replayed -eq $episodes ]] ||
+  fail "QMIX's replay should hold every episode finished in both sessions ($episodes), holds $replayed"
+"$swarm" episode "$tiny" --policy "torch:$out/q" --episodes 2 --quiet >/dev/null || fail "episode with QMIX"
+
 # Ctrl-C saves a checkpoint of the last update and exits 130.
 "$swarm" train --algo mappo "${small[@]}" --steps 10000000 --out "$out/c" >"$out/c.out" 2>&1 &
 pid=$!

@@ -125,4 +125,10 @@ if(TARGET swarm_learn)
             qmix 50 0.10 --epsilon-steps 20000)
   set_tests_properties(learning.train_cli learning.mappo_beats_random learning.qmix_beats_random
     PROPERTIES LABELS "torch;learning")
+  # Training keeps a core busy for minutes; the DDS tests that time agents out
+  # or tick in real time must not share the 2-core machine with it (an agent
+  # starved of CPU was once declared lost in dds.agent_fault).
+  set_tests_properties(learning.mappo_beats_random learning.qmix_beats_random dds.agent_fault
+    dds.realtime.on_time dds.realtime.slow_agents dds.ground_station_fault dds.hot_swap
+    PROPERTIES RESOURCE_LOCK cpu_timing)
 endif()

@@ -399,7 +399,8 @@ int main(int argc, char** argv) {
   return swarm::dds::guarded_main("swarm-agent", [&] {
     const std::vector<std::string> args(argv + 1, argv + argc);
     if (!args.empty() && args[0] == "--help") {
-      std::puts("usage: swarm-agent --uav K|A-B [--policy random|greedy] [--domain D] [--decision-delay-ms T]");
+      std::puts("usage: swarm-agent --uav K|A-B [--policy random|greedy|torch:PATH|torch-argmax:PATH] [--domain D] "
+                "[--decision-delay-ms T]");
       return 0;
     }
     const std::string uav = swarm::dds::option(args, "--uav", "");

@@ -12,17 +12,22 @@
 
 namespace swarm::policies {
 
-// Inverse-CDF draw from softmax(logits) with one uniform of the policy's own stream.
-inline int sample_action(const torch::Tensor& logits, core::Rng& rng) {
-  const auto probabilities = torch::softmax(logits.to(torch::kFloat64).reshape({core::kActionCount}), 0);
-  const double* p = probabilities.data_ptr<double>();
-  const double u = rng.uniform();
+// The action whose cumulative probability first exceeds u (inverse CDF):
+// training's draws and the deployed policies' are the same rule.
+template <typename Probability>
+int inverse_cdf(const Probability* p, double u) {
   double cumulative = 0.0;
   for (int a = 0; a < core::kActionCount - 1; ++a) {
     cumulative += p[a];
     if (u < cumulative) return a;
   }
   return core::kActionCount - 1;
+}
+
+// Inverse-CDF draw from softmax(logits) with one uniform of the policy's own stream.
+inline int sample_action(const torch::Tensor& logits, core::Rng& rng) {
+  const auto probabilities = torch::softmax(logits.to(torch::kFloat64).reshape({core::kActionCount}), 0);
+  return inverse_cdf(probabilities.data_ptr<double>(), rng.uniform());
 }
 
 inline torch::Tensor as_batch(const agents::ObservationView& observation, const agents::ObservationLayout& layout,

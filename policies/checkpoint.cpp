@@ -96,12 +96,17 @@ CheckpointMeta describe(const std::string& algorithm, const std::string& encoder
   return meta;
 }
 
+void note_difference(std::string& differences, const char* what, const std::string& theirs, const std::string& ours,
+                     const char* label) {
+  if (theirs == ours) return;
+  differences += (differences.empty() ? "" : "; ") + std::string(what) + ": checkpoint " + theirs + ", " + label + " " + ours;
+}
+
 std::string misfit(const CheckpointMeta& meta, const core::Scenario& scenario) {
   const CheckpointMeta here = describe(meta.algorithm, meta.encoder, scenario);
   std::string differences;
   auto compare = [&](const char* what, const std::string& theirs, const std::string& ours) {
-    if (theirs == ours) return;
-    differences += (differences.empty() ? "" : "; ") + std::string(what) + ": checkpoint " + theirs + ", scenario " + ours;
+    note_difference(differences, what, theirs, ours, "scenario");
   };
   compare("grid size", std::to_string(meta.grid_size), std::to_string(here.grid_size));
   compare("observation channels", meta.channels, here.channels);

@@ -37,6 +37,11 @@ std::string feature_names(const core::Features& features);
 // A meta describing training on `scenario` (counters zero).
 CheckpointMeta describe(const std::string& algorithm, const std::string& encoder, const core::Scenario& scenario);
 
+// Appends "<what>: checkpoint <theirs>, <label> <ours>" to `differences`
+// ("; "-separated) when the two differ.
+void note_difference(std::string& differences, const char* what, const std::string& theirs, const std::string& ours,
+                     const char* label);
+
 // Empty when a checkpoint with `meta` can act in `scenario`; else what differs,
 // each difference as "<what>: checkpoint <a>, scenario <b>".
 std::string misfit(const CheckpointMeta& meta, const core::Scenario& scenario);

@@ -7,6 +7,7 @@
 
 #include "policies/actor_policy.hpp"
 #include "policies/learner.hpp"
+#include "policies/ppo.hpp"
 #include "sim/env.hpp"
 
 namespace swarm::policies::learn {
@@ -208,12 +209,22 @@ class QmixLearner final : public Learner {
   torch::Tensor all_ids(std::int64_t batch) const {
     return torch::arange(uavs_, torch::kInt64).repeat({batch});
   }
+  // The networks a checkpoint holds, by their archive keys.
+  std::vector<std::pair<const char*, nn::Module*>> networks() {
+    return {{"utility", online_.get()}, {"mixer", mixer_.get()}, {"target_utility", target_.get()},
+            {"target_mixer", target_mixer_.get()}};
+  }
+  void sync_targets() {
+    copy_parameters(*online_, *target_);
+    copy_parameters(*mixer_, *target_mixer_);
+  }
 
   Hyperparameters hyper_;
   EncoderSpec spec_;
   int uavs_ = 0;
   Utility online_{nullptr}, target_{nullptr};
   Mixer mixer_{nullptr}, target_mixer_{nullptr};
+  std::vector<torch::Tensor> parameters_;  // the online utilities' and mixer's: what the optimiser moves
   std::unique_ptr<torch::optim::Adam> optimizer_;
   std::unique_ptr<EpisodeReplay> replay_;
   std::unique_ptr<VectorEnv> envs_;
@@ -223,7 +234,6 @@ class QmixLearner final : public Learner {
   long long gradient_steps_ = 0;
   core::Rng rng_;
   double td_loss_ = 0, q_total_ = 0, grad_norm_ = 0;
-  int steps_this_iteration_ = 0;
 };
 
 QmixLearner::QmixLearner(const TrainOptions& options) {
@@ -238,16 +248,13 @@ QmixLearner::QmixLearner(const TrainOptions& options) {
   target_ = Utility(spec_, uavs_, hyper_.dueling);
   mixer_ = Mixer(spec_, uavs_, hyper_.mixer_hidden);
   target_mixer_ = Mixer(spec_, uavs_, hyper_.mixer_hidden);
-  auto parameters = online_->parameters();
+  parameters_ = online_->parameters();
   const auto mixing = mixer_->parameters();
-  parameters.insert(parameters.end(), mixing.begin(), mixing.end());
-  optimizer_ = std::make_unique<torch::optim::Adam>(parameters, torch::optim::AdamOptions(hyper_.learning_rate).eps(1e-5));
+  parameters_.insert(parameters_.end(), mixing.begin(), mixing.end());
+  optimizer_ = std::make_unique<torch::optim::Adam>(parameters_, torch::optim::AdamOptions(hyper_.learning_rate).eps(1e-5));
   replay_ = std::make_unique<EpisodeReplay>(hyper_.replay_capacity, uavs_);
   if (options.resume) {
-    for (auto [name, module] : {std::pair<const char*, nn::Module*>{"utility", online_.get()},
-                                {"mixer", mixer_.get()},
-                                {"target_utility", target_.get()},
-                                {"target_mixer", target_mixer_.get()}}) {
+    for (auto [name, module] : networks()) {
       torch::serialize::InputArchive sub;
       archive.read(name, sub);
       module->load(sub);
@@ -260,8 +267,7 @@ QmixLearner::QmixLearner(const TrainOptions& options) {
     archive.read("gradient_steps", steps);
     gradient_steps_ = steps.toInt();
   } else {
-    copy_parameters(*online_, *target_);
-    copy_parameters(*mixer_, *target_mixer_);
+    sync_targets();
   }
   envs_ = std::make_unique<VectorEnv>(options.scenario, meta.envs, meta.seed, meta.started, meta.episodes);
   for (int e = 0; e < meta.envs; ++e) building_.push_back({envs_->seed(e), {}});
@@ -275,10 +281,7 @@ QmixLearner::QmixLearner(const TrainOptions& options) {
 }
 
 void QmixLearner::save(torch::serialize::OutputArchive& archive) {
-  for (auto [name, module] : {std::pair<const char*, nn::Module*>{"utility", online_.get()},
-                              {"mixer", mixer_.get()},
-                              {"target_utility", target_.get()},
-                              {"target_mixer", target_mixer_.get()}}) {
+  for (auto [name, module] : networks()) {
     torch::serialize::OutputArchive sub;
     module->save(sub);
     archive.write(name, sub);
@@ -338,12 +341,6 @@ void QmixLearner::rebuild(const std::vector<std::pair<int, int>>& picks) {
   auto* actions = batch_.actions.data_ptr<std::int64_t>();
   float* rewards = batch_.rewards.data_ptr<float>();
   float* dones = batch_.dones.data_ptr<float>();
-  auto copy_observations = [&](float* out) {
-    for (int k = 0; k < uavs_; ++k) {
-      const float* data = rebuilder_->observation(k).data;
-      out = std::copy(data, data + spec_.layout.floats(), out);
-    }
-  };
   std::vector<int> joint(static_cast<std::size_t>(uavs_));
   int episode = -1, t = 0;
   for (std::size_t slot = 0; slot < picks.size(); ++slot) {
@@ -368,7 +365,7 @@ void QmixLearner::rebuild(const std::vector<std::pair<int, int>>& picks) {
       return rebuilder_->step(joint);
     };
     while (t < step) advance();
-    copy_observations(before + slot * per_step);
+    write_uav_observations(*rebuilder_, before + slot * per_step);
     for (int k = 0; k < uavs_; ++k) actions[slot * uavs_ + k] = stored.actions[static_cast<std::size_t>(t) * uavs_ + k];
     double discounted = 0.0, discount = 1.0;
     bool done = false;
@@ -380,7 +377,7 @@ void QmixLearner::rebuild(const std::vector<std::pair<int, int>>& picks) {
     }
     rewards[slot] = static_cast<float>(discounted);
     dones[slot] = done ? 1.0f : 0.0f;
-    copy_observations(after + slot * per_step);
+    write_uav_observations(*rebuilder_, after + slot * per_step);
   }
 }
 
@@ -403,17 +400,11 @@ void QmixLearner::gradient_step() {
   const auto loss = torch::mse_loss(q_total, targets);
   optimizer_->zero_grad();
   loss.backward();
-  std::vector<torch::Tensor> parameters = online_->parameters();
-  const auto mixing = mixer_->parameters();
-  parameters.insert(parameters.end(), mixing.begin(), mixing.end());
-  grad_norm_ += torch::nn::utils::clip_grad_norm_(parameters, hyper_.max_grad_norm);
+  grad_norm_ += clip_gradients(parameters_, hyper_.max_grad_norm);
   optimizer_->step();
   td_loss_ += loss.item<double>();
   q_total_ += q_total.mean().item<double>();
-  if (++gradient_steps_ % hyper_.target_interval == 0) {
-    copy_parameters(*online_, *target_);
-    copy_parameters(*mixer_, *target_mixer_);
-  }
+  if (++gradient_steps_ % hyper_.target_interval == 0) sync_targets();
 }
 
 void QmixLearner::learn() {

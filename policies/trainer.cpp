@@ -1,12 +1,7 @@
 // PPO and MAPPO on vectorised in-process environments (docs/learning.md).
-#include <ATen/Parallel.h>
-
 #include <atomic>
 #include <chrono>
-#include <cmath>
-#include <cstring>
 #include <ctime>
-#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -14,6 +9,7 @@
 #include <stdexcept>
 
 #include "core/rng.hpp"
+#include "policies/actor_policy.hpp"
 #include "policies/checkpoint.hpp"
 #include "policies/greedy_policy.hpp"
 #include "policies/learner.hpp"
@@ -41,16 +37,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
-
-// Inverse-CDF draw of an action from a row of probabilities.
-int draw(const float* p, double u) {
-  double cumulative = 0.0;
-  for (int a = 0; a < core::kActionCount - 1; ++a) {
-    cumulative += p[a];
-    if (u < cumulative) return a;
-  }
-  return core::kActionCount - 1;
-}
 
 torch::Tensor to_tensor(const std::vector<double>& values) {
   return torch::tensor(std::vector<float>(values.begin(), values.end()), torch::kFloat32);
@@ -93,7 +79,6 @@ class PpoLearner final : public Learner {
   void update_group(int group, const torch::Tensor& advantages, const torch::Tensor& returns, core::Rng& rng);
   bool imitating_now() const { return meta_.env_steps < hyper_.imitation_steps; }
 
-  TrainOptions options_;
   Hyperparameters hyper_;
   CheckpointMeta& meta_ = meta;
   EncoderSpec spec_;
@@ -101,7 +86,6 @@ class PpoLearner final : public Learner {
   std::vector<std::unique_ptr<torch::optim::Adam>> optimizers_;
   std::unique_ptr<VectorEnv> envs_;
   int steps_ = 0, env_count_ = 0, uavs_ = 0;
-  std::int64_t floats_ = 0;
   torch::Tensor observations_;  // [T, E, K, C, L, L]
   torch::Tensor bootstrap_;     // [E, K, C, L, L]: the observations after the last step
   std::vector<std::int64_t> actions_;  // [T, E, K]
@@ -114,7 +98,7 @@ class PpoLearner final : public Learner {
   std::vector<GreedyPolicy> teachers_;  // one per UAV, for imitation
 };
 
-PpoLearner::PpoLearner(const TrainOptions& options) : options_(options) {
+PpoLearner::PpoLearner(const TrainOptions& options) {
   spec_.kind = parse_encoder(options.encoder);
   spec_.layout = agents::ObservationLayout::make(options.scenario.grid_size, options.scenario.features);
   uavs_ = options.scenario.uav_count;
@@ -134,7 +118,6 @@ PpoLearner::PpoLearner(const TrainOptions& options) : options_(options) {
   }
   steps_ = hyper_.rollout;
   env_count_ = meta_.envs;
-  floats_ = static_cast<std::int64_t>(spec_.layout.floats());
   const std::int64_t c = spec_.layout.channels, l = spec_.layout.size;
   observations_ = torch::zeros({steps_, env_count_, uavs_, c, l, l});
   bootstrap_ = torch::zeros({env_count_, uavs_, c, l, l});
@@ -212,8 +195,8 @@ bool PpoLearner::collect() {
     for (int e = 0; e < env_count_; ++e) {
       for (int k = 0; k < uavs_; ++k) {
         const int i = e * uavs_ + k;
-        const double u = rng.uniform();
-        const int a = imitating ? teachers_[k].act(envs_->env(e).observation(k)) : draw(pp + i * core::kActionCount, u);
+        const double u = rng.uniform();  // drawn while imitating too, so the stream does not depend on it
+        const int a = imitating ? teachers_[k].act(envs_->env(e).observation(k)) : inverse_cdf(pp + i * core::kActionCount, u);
         joint[k] = a;
         const std::size_t at = static_cast<std::size_t>(t) * agents + i;
         actions_[at] = a;
@@ -336,8 +319,7 @@ CheckpointMeta start_or_resume(const TrainOptions& options, const CheckpointMeta
   if (!read_meta(archive, saved)) throw std::invalid_argument(latest + " is not a swarm checkpoint");
   std::string differences = misfit(saved, options.scenario);
   auto compare = [&](const char* what, const std::string& theirs, const std::string& ours) {
-    if (theirs != ours)
-      differences += (differences.empty() ? "" : "; ") + std::string(what) + ": checkpoint " + theirs + ", now " + ours;
+    note_difference(differences, what, theirs, ours, "now");
   };
   compare("algorithm", saved.algorithm, wanted.algorithm);
   compare("encoder", saved.encoder, wanted.encoder);

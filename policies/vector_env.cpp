@@ -26,14 +26,17 @@ void VectorEnv::begin(int e) {
   envs_[e].reset(seeds_[e]);
 }
 
-void VectorEnv::write_observations(float* out) const {
-  for (const auto& env : envs_) {
-    const std::size_t floats = env.observation_layout().floats();
-    for (int k = 0; k < uavs_; ++k) {
-      const float* data = env.observation(k).data;
-      out = std::copy(data, data + floats, out);
-    }
+float* write_uav_observations(const sim::Env& env, float* out) {
+  const std::size_t floats = env.observation_layout().floats();
+  for (int k = 0; k < env.uav_count(); ++k) {
+    const float* data = env.observation(k).data;
+    out = std::copy(data, data + floats, out);
   }
+  return out;
+}
+
+void VectorEnv::write_observations(float* out) const {
+  for (const auto& env : envs_) out = write_uav_observations(env, out);
 }
 
 sim::StepResult VectorEnv::step(int e, const std::vector<int>& actions) {

@@ -43,6 +43,10 @@ class VectorEnv {
   long long started_ = 0;
 };
 
+// Copies every UAV's observation of `env` to `out` ([K, C, L, L] floats) and
+// returns the end of what it wrote.
+float* write_uav_observations(const sim::Env& env, float* out);
+
 // Set by request_stop() (SIGINT in `swarm train`).
 bool stop_requested() noexcept;
 

@@ -110,6 +110,12 @@ class AgentProcess {
     while (!(reported_ && episode_ == episodes_ - 1)) {
       waitset_.wait(milliseconds(100));
       pump();
+      // Nothing would ever come again: say so rather than wait forever.
+      if (action_writer_.matched() == 0 && !(reported_ && episode_ == episodes_ - 1)) {
+        std::fprintf(stderr, "swarm-agent: the simulator left before the run was over (in episode %d); exiting\n",
+                     episode_);
+        return 1;
+      }
     }
     dds_wait_for_acks(report_writer_.get(), DDS_SECS(5));
     return 0;

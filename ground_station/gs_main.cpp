@@ -52,6 +52,11 @@ class GroundStationProcess {
       // close; anything on the uplink topic itself is foreign: checked,
       // counted, never fused.
       foreign_reader_.take_each([&](const swarm_Uplink& u) { screen(u, false); });
+      if (claims_writer_.matched() == 0 && finished_episodes_ < episodes_) {  // nothing would ever come again
+        std::fprintf(stderr, "swarm-gs: the simulator left before the run was over (in episode %d); exiting\n",
+                     episode_);
+        return 1;
+      }
     }
     dds_wait_for_acks(report_writer_.get(), DDS_SECS(5));
     return 0;

@@ -1,5 +1,8 @@
 #include "idl/dds.hpp"
 
+#include <algorithm>
+#include <iterator>
+
 namespace swarm::dds {
 
 Error::Error(const std::string& call, dds_return_t code)
@@ -34,8 +37,46 @@ Qos& Qos::liveliness_lease(std::chrono::milliseconds lease) {
   return *this;
 }
 
+namespace {
+ParticipantKey key_of(const dds_guid_t& guid) {
+  ParticipantKey key;
+  std::copy(std::begin(guid.v), std::end(guid.v), key.begin());
+  return key;
+}
+}  // namespace
+
+bool reaches(dds_entity_t writer, const ParticipantKey& participant) {
+  const dds_return_t count = check(dds_get_matched_subscriptions(writer, nullptr, 0), "dds_get_matched_subscriptions");
+  std::vector<dds_instance_handle_t> readers(static_cast<std::size_t>(count));
+  const dds_return_t filled =
+      check(dds_get_matched_subscriptions(writer, readers.data(), readers.size()), "dds_get_matched_subscriptions");
+  readers.resize(std::min(readers.size(), static_cast<std::size_t>(filled)));  // some may have gone meanwhile
+  for (const dds_instance_handle_t reader : readers) {
+    dds_builtintopic_endpoint_t* endpoint = dds_get_matched_subscription_data(writer, reader);
+    if (endpoint == nullptr) continue;
+    const bool same = key_of(endpoint->participant_key) == participant;
+    dds_builtintopic_free_endpoint(endpoint);
+    if (same) return true;
+  }
+  return false;
+}
+
+std::optional<ParticipantKey> participant_of(dds_entity_t reader, dds_instance_handle_t publication) {
+  dds_builtintopic_endpoint_t* endpoint = dds_get_matched_publication_data(reader, publication);
+  if (endpoint == nullptr) return std::nullopt;
+  const ParticipantKey key = key_of(endpoint->participant_key);
+  dds_builtintopic_free_endpoint(endpoint);
+  return key;
+}
+
 Participant::Participant(dds_domainid_t domain)
     : Entity(check(dds_create_participant(domain, nullptr, nullptr), "dds_create_participant")) {}
+
+ParticipantKey Participant::key() const {
+  dds_guid_t guid;
+  check(dds_get_guid(get(), &guid), "dds_get_guid");
+  return key_of(guid);
+}
 
 WaitSet::WaitSet(const Participant& participant)
     : waitset_(check(dds_create_waitset(participant.get()), "dds_create_waitset")) {}

@@ -5,8 +5,12 @@
 // dds/dds.h.
 #include <dds/dds.h>
 
+#include <array>
 #include <chrono>
+#include <cstdint>
+#include <optional>
 #include <stdexcept>
+#include <type_traits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -28,6 +32,16 @@ Rc check(Rc rc, const char* call) {
   if (rc < 0) throw Error(call, static_cast<dds_return_t>(rc));
   return rc;
 }
+
+// The GUID prefix of a participant: which process an endpoint belongs to.
+using ParticipantKey = std::array<std::uint8_t, 16>;
+
+// Whether `writer` has matched a reader of `participant`. A reader's match is
+// seen by the writer only once discovery has run that way too, so a reader
+// that matched the writer on its own side may not be reached yet.
+bool reaches(dds_entity_t writer, const ParticipantKey& participant);
+// The participant of the matched writer `publication` of `reader`, if known.
+std::optional<ParticipantKey> participant_of(dds_entity_t reader, dds_instance_handle_t publication);
 
 // An owned entity; deleting it deletes its children too.
 class Entity {
@@ -83,6 +97,7 @@ class Qos {
 class Participant : public Entity {
  public:
   explicit Participant(dds_domainid_t domain);
+  ParticipantKey key() const;
 };
 
 template <class T>
@@ -119,6 +134,7 @@ class Writer : public Entity {
     check(dds_get_publication_matched_status(get(), &status), "dds_get_publication_matched_status");
     return static_cast<int>(status.current_count);
   }
+  bool reaches(const ParticipantKey& participant) const { return dds::reaches(get(), participant); }
 };
 
 template <class T>
@@ -128,8 +144,9 @@ class Reader : public Entity {
   Reader(const Subscriber& subscriber, const Topic<T>& topic, const Qos& qos)
       : Entity(check(dds_create_reader(subscriber.get(), topic.get(), qos.get(), nullptr), "dds_create_reader")) {}
 
-  // Takes every available sample and hands each valid one to visit(const T&)
-  // while it is on loan from Cyclone. Returns how many were visited.
+  // Takes every available sample and hands each valid one to visit(const T&),
+  // or to visit(const T&, const dds_sample_info_t&), while it is on loan from
+  // Cyclone. Returns how many were visited.
   template <class Visit>
   int take_each(Visit&& visit) const {
     constexpr int kBatch = 64;
@@ -141,12 +158,20 @@ class Reader : public Entity {
       if (n == 0) return visited;
       for (dds_return_t i = 0; i < n; ++i)
         if (infos[i].valid_data) {
-          visit(*static_cast<const T*>(samples[i]));
+          if constexpr (std::is_invocable_v<Visit, const T&, const dds_sample_info_t&>)
+            visit(*static_cast<const T*>(samples[i]), infos[i]);
+          else
+            visit(*static_cast<const T*>(samples[i]));
           ++visited;
         }
       check(dds_return_loan(get(), samples, n), "dds_return_loan");
       if (n < kBatch) return visited;
     }
+  }
+  // The participant that wrote a sample, from its info; empty when that
+  // writer is no longer matched.
+  std::optional<ParticipantKey> sender(const dds_sample_info_t& info) const {
+    return participant_of(get(), info.publication_handle);
   }
   int matched() const {
     dds_subscription_matched_status_t status;

@@ -6,6 +6,7 @@
 //             [--agent-timeout-ms T] [--mode lockstep|realtime]
 #include <algorithm>
 #include <cstdio>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -33,7 +34,7 @@ class SimProcess {
                        : std::chrono::steady_clock::duration::zero();
     last_heard_.assign(scenario.uav_count, std::chrono::steady_clock::now());
     alive_.assign(scenario.uav_count, 1);
-    rejoining_.assign(scenario.uav_count, 0);
+    rejoiner_.assign(scenario.uav_count, std::nullopt);
     const auto& t = node_.topics();
     scenario_writer_ = node_.writer(t.scenario, "", dds::durable_qos());
     start_writer_ = node_.writer(t.episode_start, "", dds::durable_qos());
@@ -215,8 +216,9 @@ class SimProcess {
     take_hellos();
     for (int k = 0; k < scenario_.uav_count; ++k) {
       actions[k] = core::kStay;
-      if (!alive_[k] && rejoining_[k] && sensor_writers_[k].matched() >= 1) {
-        alive_[k] = 1, rejoining_[k] = 0, have[k] = 1;  // it acts from the next step
+      if (!alive_[k] && reaches_rejoiner(k)) {
+        alive_[k] = 1, have[k] = 1;  // it acts from the next step
+        rejoiner_[k].reset();
         last_heard_[k] = std::chrono::steady_clock::now();
         note("UAV " + std::to_string(k) + " rejoined at step " + std::to_string(t));
       }
@@ -231,10 +233,10 @@ class SimProcess {
         waitset_,
         [&] {
           pump_downlink();
-          action_reader_.take_each([&](const swarm_Action& a) {
+          action_reader_.take_each([&](const swarm_Action& a, const dds_sample_info_t& info) {
             if (!valid_uav(a.uav) || a.episode != episode) return;
             last_heard_[a.uav] = std::chrono::steady_clock::now();
-            if (!alive_[a.uav]) rejoining_[a.uav] = 1;  // declared lost, yet it speaks: back from the next step
+            if (!alive_[a.uav]) rejoiner_[a.uav] = action_reader_.sender(info);  // declared lost, yet it speaks
             if (a.t != t || have[a.uav]) return;
             actions[a.uav] = (a.move >= 0 && a.move < core::kActionCount) ? a.move : core::kStay;
             have[a.uav] = 1;
@@ -254,11 +256,21 @@ class SimProcess {
   }
 
   void take_hellos() {
-    hello_reader_.take_each([&](const swarm_Hello& h) {
+    hello_reader_.take_each([&](const swarm_Hello& h, const dds_sample_info_t& info) {
       if (h.role != dds::kAgentRole) return;
       for (int k = std::max(0, h.uav); k < std::min(scenario_.uav_count, h.uav + h.uav_count); ++k)
-        if (!alive_[k]) rejoining_[k] = 1;
+        if (!alive_[k]) rejoiner_[k] = hello_reader_.sender(info);
     });
+  }
+
+  // A lost UAV comes back once the process that spoke for it can hear us: our
+  // frame, downlink and snapshot writers have matched its readers. Counting
+  // matches is not enough: a killed agent's readers stay matched until its
+  // lease runs out, and a frame sent before the new reader is matched is lost.
+  bool reaches_rejoiner(int k) const {
+    const auto& key = rejoiner_[k];
+    return key && sensor_writers_[k].reaches(*key) && downlink_writers_[k].reaches(*key) &&
+           snapshot_relays_[k].reaches(*key);
   }
 
   void note(const std::string& event) {
@@ -297,10 +309,11 @@ class SimProcess {
         waitset_,
         [&] {
           pump_downlink();
-          uplink_reader_.take_each([&](const swarm_Uplink& u) {
+          uplink_reader_.take_each([&](const swarm_Uplink& u, const dds_sample_info_t& info) {
             // The link that counts is the one the UAV had when it sent (a late
             // uplink may arrive while the UAV is already in a blocked zone).
             if (!valid_uav(u.uav) || u.episode != episode || u.t < 1 || u.t > t || !link_history_[u.uav][u.t]) return;
+            if (!alive_[u.uav]) rejoiner_[u.uav] = uplink_reader_.sender(info);  // lost for being late, yet it speaks
             bundle_.push_back({u.uav, u.t, {u.records._buffer, u.records._buffer + u.records._length}});
             if (u.t == t) have[u.uav] = 1;
             else ++late_uplinks_;
@@ -410,7 +423,8 @@ class SimProcess {
   std::uint64_t seed_;
   int episodes_;
   milliseconds agent_timeout_;
-  std::vector<std::uint8_t> alive_, rejoining_;
+  std::vector<std::uint8_t> alive_;
+  std::vector<std::optional<dds::ParticipantKey>> rejoiner_;  // who spoke for a lost UAV
   std::vector<std::chrono::steady_clock::time_point> last_heard_;
   bool realtime_;
   std::chrono::steady_clock::duration period_;

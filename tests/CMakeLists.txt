@@ -100,6 +100,10 @@ add_test(NAME dds.ground_station_fault
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gs_fault_test.sh ${SWARM} ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 69
           ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(dds.ground_station_fault PROPERTIES LABELS "dds;integration")
+add_test(NAME dds.simulator_fault
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sim_fault_test.sh $<TARGET_FILE_DIR:swarm> ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 78
+          ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(dds.simulator_fault PROPERTIES LABELS "dds;integration")
 add_test(NAME dds.hot_swap
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hot_swap_test.sh ${SWARM} ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 74
           ${CMAKE_CURRENT_BINARY_DIR})
@@ -128,7 +132,7 @@ if(TARGET swarm_learn)
   # Training keeps a core busy for minutes; the DDS tests that time agents out
   # or tick in real time must not share the 2-core machine with it (an agent
   # starved of CPU was once declared lost in dds.agent_fault).
-  set_tests_properties(learning.mappo_beats_random learning.qmix_beats_random dds.agent_fault
+  set_tests_properties(learning.train_cli learning.mappo_beats_random learning.qmix_beats_random dds.agent_fault
     dds.realtime.on_time dds.realtime.slow_agents dds.ground_station_fault dds.hot_swap
     PROPERTIES RESOURCE_LOCK cpu_timing)
 endif()

@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 #include <chrono>
 #include <cstdlib>
+#include <optional>
 #include <thread>
 
 #include "idl/process.hpp"
@@ -61,6 +62,27 @@ TEST_CASE("A sample written on a partition is taken on it, and only on it", "[dd
       [&] { return taken == 1; }, std::chrono::seconds(10), "the sample");
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   REQUIRE(other.take_each([](const swarm_StepReport&) {}) == 0);
+}
+
+TEST_CASE("A writer tells which participants it reaches; a sample names its sender", "[dds]") {
+  loopback_only();
+  Node sender(77), receiver(77), bystander(77);
+  auto writer = sender.writer(sender.topics().step_report, "uav/1", step_qos());
+  auto reader = receiver.reader(receiver.topics().step_report, "uav/1", step_qos());
+  REQUIRE(sender.participant().key() != receiver.participant().key());
+  WaitSet waitset(receiver.participant());
+  waitset.attach(reader);
+  wait_for(waitset, [] {}, [&] { return writer.reaches(receiver.participant().key()); }, std::chrono::seconds(10),
+           "the writer to reach the receiver");
+  REQUIRE_FALSE(writer.reaches(bystander.participant().key()));  // it has no reader
+  REQUIRE_FALSE(writer.reaches(sender.participant().key()));
+  writer.write(swarm_StepReport{0, 1, 0.0, 0, 0, false, false});
+  std::optional<ParticipantKey> from;
+  wait_for(
+      waitset,
+      [&] { reader.take_each([&](const swarm_StepReport&, const dds_sample_info_t& info) { from = reader.sender(info); }); },
+      [&] { return from.has_value(); }, std::chrono::seconds(10), "the sample");
+  REQUIRE(*from == sender.participant().key());
 }
 
 TEST_CASE("Waiting past a deadline names what was awaited", "[dds]") {

@@ -95,7 +95,8 @@ std::unique_ptr<Policy> load_torch_policy(const std::string& given, const core::
   try {
     module = torch::jit::load(path);
   } catch (const c10::Error& e) {
-    throw std::invalid_argument("cannot load TorchScript module '" + path + "': " + first_line(e.what_without_backtrace()));
+    throw std::invalid_argument("'" + path + "' is neither a swarm checkpoint nor a TorchScript module (" +
+                                first_line(e.what_without_backtrace()) + ")");
   }
   module.eval();
   // The contract, checked once: a batch of two observations gives [2, 5] logits.

@@ -104,9 +104,13 @@ add_test(NAME dds.simulator_fault
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sim_fault_test.sh $<TARGET_FILE_DIR:swarm> ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 78
           ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(dds.simulator_fault PROPERTIES LABELS "dds;integration")
+# With libtorch, the swaps include the shipped checkpoint.
+if(TARGET swarm_learn)
+  set(HOT_SWAP_CHECKPOINT ${PROJECT_SOURCE_DIR}/policies/trained/aoi_ds_mappo.pt)
+endif()
 add_test(NAME dds.hot_swap
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hot_swap_test.sh ${SWARM} ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 74
-          ${CMAKE_CURRENT_BINARY_DIR})
+          ${CMAKE_CURRENT_BINARY_DIR} ${HOT_SWAP_CHECKPOINT})
 set_tests_properties(dds.hot_swap PROPERTIES LABELS "dds;integration")
 
 # TorchScript policies (when built with libtorch). Debian's python3-torch is

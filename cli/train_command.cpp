@@ -19,7 +19,7 @@ namespace {
 struct TrainArgs {
   std::string algorithm, scenario_path, features, steps, envs = "8", seed = "0", out, encoder = "window", threads = "1",
                                                                  checkpoint_every = "100000";
-  std::string time_limit, imitate;
+  std::string time_limit, imitate, init;
   std::string lr, rollout, epochs, batch, entropy, gamma, grad_norm;
   std::string replay, epsilon_steps, target_interval, n_step;
   bool single_q = false, plain_utilities = false;
@@ -54,6 +54,10 @@ int train_command(const std::vector<std::string>& args) {
   parser.option("--seed", "S", "seed of the networks, the episodes and the sampling (default 0)", &a.seed);
   parser.option("--out", "DIR", "the run's folder", &a.out);
   parser.flag("--resume", "continue the run in --out from its checkpoint.pt, with its own settings", &a.resume);
+  parser.option("--init", "PATH",
+                "start a new run from the networks of this checkpoint (or run folder), trained with the same algorithm, "
+                "encoder, features, grid and UAVs; the optimiser, counters and settings are this run's",
+                &a.init);
   parser.option("--encoder", "NAME", "window (default: a window around the UAV plus a pooled map) or paper (a CNN over the map)",
                 &a.encoder);
   parser.option("--threads", "N", "libtorch threads (default 1)", &a.threads);
@@ -96,6 +100,7 @@ int train_command(const std::vector<std::string>& args) {
   o.seed = to_unsigned("--seed", a.seed, 0, INT64_MAX);
   o.out = a.out;
   o.resume = a.resume;
+  o.init = a.init;
   o.threads = static_cast<int>(to_unsigned("--threads", a.threads, 1, 256));
   o.checkpoint_every = static_cast<long long>(to_unsigned("--checkpoint-every", a.checkpoint_every, 1, 1'000'000'000'000ULL));
   if (!a.time_limit.empty()) o.time_limit = 60.0 * to_real("--time-limit", a.time_limit, 0.01, 1e6);

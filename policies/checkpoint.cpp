@@ -134,6 +134,7 @@ void write_meta(torch::serialize::OutputArchive& archive, const CheckpointMeta& 
   put(m, "seed", static_cast<std::int64_t>(meta.seed));
   put(m, "envs", std::int64_t{meta.envs});
   put(m, "scenario", meta.scenario);
+  put(m, "init", meta.init);
   for (const auto& f : kReals) put(m, f.key, meta.hyper.*f.member);
   for (const auto& f : kInts) put(m, f.key, std::int64_t{meta.hyper.*f.member});
   for (const auto& f : kLongs) put(m, f.key, std::int64_t{meta.hyper.*f.member});
@@ -162,6 +163,8 @@ bool read_meta(torch::serialize::InputArchive& archive, CheckpointMeta& meta) {
   meta.seed = static_cast<std::uint64_t>(get(m, "seed").toInt());
   meta.envs = static_cast<int>(get(m, "envs").toInt());
   meta.scenario = get(m, "scenario").toStringRef();
+  c10::IValue init;  // absent from checkpoints written before --init
+  meta.init = m.try_read("init", init) ? init.toStringRef() : std::string();
   const Hyperparameters defaults;
   for (const auto& f : kReals) meta.hyper.*f.member = optional_real(m, f.key, defaults.*f.member);
   for (const auto& f : kInts) meta.hyper.*f.member = static_cast<int>(optional_int(m, f.key, defaults.*f.member));

@@ -28,6 +28,7 @@ struct CheckpointMeta {
   std::uint64_t seed = 0;
   int envs = 0;
   std::string scenario;  // where the training scenario came from
+  std::string init;      // the checkpoint the networks started from (--init), or empty
   Hyperparameters hyper;
 };
 

@@ -38,6 +38,11 @@ class Learner {
 CheckpointMeta start_or_resume(const TrainOptions& options, const CheckpointMeta& wanted,
                                torch::serialize::InputArchive& archive);
 
+// For --init: loads that checkpoint into `archive`, after checking it was
+// trained as `wanted` will be (algorithm, encoder, features, grid, UAVs);
+// false when the run has no --init.
+bool open_init(const TrainOptions& options, const CheckpointMeta& wanted, torch::serialize::InputArchive& archive);
+
 // A permutation of 0..n-1 from our own stream, so that runs reproduce.
 std::vector<std::int64_t> shuffled(std::int64_t n, core::Rng& rng);
 

@@ -267,6 +267,13 @@ QmixLearner::QmixLearner(const TrainOptions& options) {
     archive.read("gradient_steps", steps);
     gradient_steps_ = steps.toInt();
   } else {
+    torch::serialize::InputArchive initial;
+    if (open_init(options, meta, initial))  // a fresh optimiser, replay and counters
+      for (auto [name, module] : networks()) {
+        torch::serialize::InputArchive sub;
+        initial.read(name, sub);
+        module->load(sub);
+      }
     sync_targets();
   }
   envs_ = std::make_unique<VectorEnv>(options.scenario, meta.envs, meta.seed, meta.started, meta.episodes);

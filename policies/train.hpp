@@ -45,6 +45,7 @@ struct TrainOptions {
   std::uint64_t seed = 0;
   std::string out;              // the run's folder
   bool resume = false;
+  std::string init;             // a checkpoint (or run folder) whose networks a new run starts from
   int threads = 1;              // libtorch intra-op threads
   long long checkpoint_every = 100000;  // environment steps between numbered checkpoints
   double time_limit = 0.0;              // seconds of this session; 0 for none. Stops after an update.

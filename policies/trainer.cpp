@@ -108,6 +108,8 @@ PpoLearner::PpoLearner(const TrainOptions& options) {
   torch::manual_seed(meta_.seed);
   nets_ = std::make_unique<ActorCriticSet>(meta_.algorithm, spec_, uavs_);
   if (options.resume) nets_->load(archive);
+  torch::serialize::InputArchive initial;
+  if (open_init(options, meta_, initial)) nets_->load(initial);  // a fresh optimiser and counters
   for (int g = 0; g < nets_->groups(); ++g) {
     optimizers_.push_back(std::make_unique<torch::optim::Adam>(
         nets_->parameters(g), torch::optim::AdamOptions(hyper_.learning_rate).eps(1e-5)));
@@ -298,9 +300,43 @@ std::vector<std::int64_t> shuffled(std::int64_t n, core::Rng& rng) {
   return order;
 }
 
+namespace {
+// Appends how `saved` differs from `wanted` in what the networks depend on.
+void note_kind_differences(std::string& differences, const CheckpointMeta& saved, const CheckpointMeta& wanted) {
+  auto compare = [&](const char* what, const std::string& theirs, const std::string& ours) {
+    note_difference(differences, what, theirs, ours, "now");
+  };
+  compare("algorithm", saved.algorithm, wanted.algorithm);
+  compare("encoder", saved.encoder, wanted.encoder);
+  compare("features", saved.features, wanted.features);
+  compare("UAVs", std::to_string(saved.uavs), std::to_string(wanted.uavs));
+}
+}  // namespace
+
+bool open_init(const TrainOptions& options, const CheckpointMeta& wanted, torch::serialize::InputArchive& archive) {
+  if (options.init.empty()) return false;
+  const std::string path =
+      fs::is_directory(options.init) ? (fs::path(options.init) / "checkpoint.pt").string() : options.init;
+  if (!fs::exists(path)) throw std::invalid_argument("--init: no checkpoint at " + path);
+  try {
+    archive.load_from(path);
+  } catch (const c10::Error&) {
+    throw std::invalid_argument("--init: " + path + " is not a swarm checkpoint");
+  }
+  CheckpointMeta saved;
+  if (!read_meta(archive, saved)) throw std::invalid_argument("--init: " + path + " is not a swarm checkpoint");
+  std::string differences = misfit(saved, options.scenario);
+  note_kind_differences(differences, saved, wanted);
+  if (!differences.empty()) throw std::invalid_argument("--init: " + path + " does not fit this run: " + differences);
+  return true;
+}
+
 CheckpointMeta start_or_resume(const TrainOptions& options, const CheckpointMeta& wanted,
                                torch::serialize::InputArchive& archive) {
   const std::string latest = (fs::path(options.out) / "checkpoint.pt").string();
+  if (options.resume && !options.init.empty())
+    throw std::invalid_argument("--init starts a new run from a checkpoint's networks and --resume continues a run: "
+                                "give one of them");
   if (!options.resume) {
     if (fs::exists(latest))
       throw std::invalid_argument(options.out + " already holds a run (checkpoint.pt); pass --resume to continue it or "
@@ -309,6 +345,7 @@ CheckpointMeta start_or_resume(const TrainOptions& options, const CheckpointMeta
     meta.seed = options.seed;
     meta.envs = options.envs;
     meta.hyper = options.hyper;
+    meta.init = options.init;
     if (meta.hyper.rollout < 1 || meta.hyper.epochs < 1 || meta.hyper.batch < 1)
       throw std::invalid_argument("rollout, epochs and batch must be at least 1");
     return meta;
@@ -318,13 +355,7 @@ CheckpointMeta start_or_resume(const TrainOptions& options, const CheckpointMeta
   CheckpointMeta saved;
   if (!read_meta(archive, saved)) throw std::invalid_argument(latest + " is not a swarm checkpoint");
   std::string differences = misfit(saved, options.scenario);
-  auto compare = [&](const char* what, const std::string& theirs, const std::string& ours) {
-    note_difference(differences, what, theirs, ours, "now");
-  };
-  compare("algorithm", saved.algorithm, wanted.algorithm);
-  compare("encoder", saved.encoder, wanted.encoder);
-  compare("features", saved.features, wanted.features);
-  compare("UAVs", std::to_string(saved.uavs), std::to_string(wanted.uavs));
+  note_kind_differences(differences, saved, wanted);
   if (!differences.empty()) throw std::invalid_argument("--resume: " + latest + " does not fit this run: " + differences);
   return saved;
 }
@@ -365,7 +396,7 @@ void log_start(const fs::path& out, const TrainOptions& options, const Checkpoin
       << " seed=" << meta.seed << " envs=" << meta.envs << " steps=" << options.steps << " threads=" << options.threads
       << " lr=" << h.learning_rate << " gamma=" << h.gamma << " entropy_coef=" << h.entropy_coef
       << " imitation_steps=" << h.imitation_steps << " rollout=" << h.rollout << " epochs=" << h.epochs << " batch=" << h.batch
-      << " from_step=" << meta.env_steps << "\n";
+      << " from_step=" << meta.env_steps << (meta.init.empty() ? "" : " init=" + meta.init) << "\n";
 }
 
 TrainResult run_training(Learner& learner, const TrainOptions& options, const ProgressCallback& progress) {

@@ -58,6 +58,24 @@ replayed=$(last "$out/q" 14) episodes=$(last "$out/q" 3)
   fail "QMIX's replay should hold every episode finished in both sessions ($episodes), holds $replayed"
 "$swarm" episode "$tiny" --policy "torch:$out/q" --episodes 2 --quiet >/dev/null || fail "episode with QMIX"
 
+# --init: a new run starts from another's networks with settings of its own.
+# At a learning rate of 1e-8 its one update moves no decision, so it acts as
+# the run it started from.
+"$swarm" train --algo mappo "${small[@]}" --steps 64 --lr 1e-8 --init "$out/a" --out "$out/i" >/dev/null || fail "--init"
+grep -q " start .* lr=1e-08 .* init=$out/a\$" "$out/i/run.txt" || fail "run.txt does not record --init: $(cat "$out/i/run.txt")"
+from_a=$("$swarm" episode "$tiny" --policy "torch-argmax:$out/a" --episodes 3 --quiet | grep '^digest')
+from_i=$("$swarm" episode "$tiny" --policy "torch-argmax:$out/i" --episodes 3 --quiet | grep '^digest')
+[[ -n "$from_a" && "$from_a" == "$from_i" ]] || fail "--init did not start from $out/a's networks: '$from_i', not '$from_a'"
+"$swarm" train --algo qmix "${small[@]}" --steps 64 --lr 1e-8 --init "$out/q" --out "$out/qi" >/dev/null || fail "--init for QMIX"
+from_q=$("$swarm" episode "$tiny" --policy "torch:$out/q" --episodes 3 --quiet | grep '^digest')
+from_qi=$("$swarm" episode "$tiny" --policy "torch:$out/qi" --episodes 3 --quiet | grep '^digest')
+[[ "$from_q" == "$from_qi" ]] || fail "QMIX --init did not start from $out/q's networks: '$from_qi', not '$from_q'"
+expect_error "--init: $out/a/checkpoint.pt does not fit this run: grid size: checkpoint 12, scenario 50" \
+  "$swarm" train --algo mappo --scenario "$source/scenarios/default.yaml" --quiet --steps 64 --init "$out/a" --out "$out/j"
+expect_error "algorithm: checkpoint mappo, now ppo" "$swarm" train --algo ppo "${small[@]}" --steps 64 --init "$out/a" --out "$out/k"
+expect_error "--init: $tiny is not a swarm checkpoint" "$swarm" train --algo mappo "${small[@]}" --steps 64 --init "$tiny" --out "$out/l"
+expect_error "give one of them" "$swarm" train --algo mappo "${small[@]}" --steps 4096 --init "$out/i" --out "$out/a" --resume
+
 # Ctrl-C saves a checkpoint of the last update and exits 130.
 "$swarm" train --algo mappo "${small[@]}" --steps 10000000 --out "$out/c" >"$out/c.out" 2>&1 &
 pid=$!

@@ -222,6 +222,39 @@ TEST_CASE("A checkpoint round trip gives identical actions, and a misfit is refu
   CHECK_THROWS_WITH(swarm::policies::make_policy("torch:" + path, s), Catch::Contains("no policy file"));
 }
 
+TEST_CASE("A checkpoint's swarm record reads back as written, init included", "[learning][checkpoint]") {
+  auto meta = learn::describe("mappo", "paper", tiny());
+  meta.env_steps = 123456, meta.updates = 241, meta.episodes = 77, meta.started = 85, meta.seconds = 61.5;
+  meta.seed = 9, meta.envs = 4, meta.init = "runs/teacher/checkpoint.pt";
+  meta.hyper.learning_rate = 3e-5, meta.hyper.rollout = 256, meta.hyper.dueling = false;
+  torch::serialize::OutputArchive out;
+  learn::write_meta(out, meta);
+  const std::string path = (std::filesystem::temp_directory_path() / "swarm_meta.pt").string();
+  learn::save_atomically(out, path);
+  torch::serialize::InputArchive in;
+  in.load_from(path);
+  learn::CheckpointMeta back;
+  REQUIRE(learn::read_meta(in, back));
+  std::filesystem::remove(path);
+  CHECK(back.algorithm == "mappo");
+  CHECK(back.encoder == "paper");
+  CHECK(back.channels == meta.channels);
+  CHECK(back.features == meta.features);
+  CHECK(back.grid_size == 12);
+  CHECK(back.uavs == 2);
+  CHECK(back.env_steps == 123456);
+  CHECK(back.updates == 241);
+  CHECK(back.episodes == 77);
+  CHECK(back.started == 85);
+  CHECK(back.seconds == 61.5);
+  CHECK(back.seed == 9u);
+  CHECK(back.envs == 4);
+  CHECK(back.init == "runs/teacher/checkpoint.pt");
+  CHECK(back.hyper.learning_rate == 3e-5);
+  CHECK(back.hyper.rollout == 256);
+  CHECK_FALSE(back.hyper.dueling);
+}
+
 TEST_CASE("Vectorised environments draw episode k's world from the run seed", "[learning][determinism]") {
   const auto s = tiny();
   learn::VectorEnv a(s, 3, 42, 0), b(s, 3, 42, 0), resumed(s, 1, 42, 2);

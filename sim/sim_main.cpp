@@ -236,7 +236,7 @@ class SimProcess {
           action_reader_.take_each([&](const swarm_Action& a, const dds_sample_info_t& info) {
             if (!valid_uav(a.uav) || a.episode != episode) return;
             last_heard_[a.uav] = std::chrono::steady_clock::now();
-            if (!alive_[a.uav]) rejoiner_[a.uav] = action_reader_.sender(info);  // declared lost, yet it speaks
+            if (!alive_[a.uav]) heard_from_lost(a.uav, action_reader_.sender(info));  // declared lost, yet it speaks
             if (a.t != t || have[a.uav]) return;
             actions[a.uav] = (a.move >= 0 && a.move < core::kActionCount) ? a.move : core::kStay;
             have[a.uav] = 1;
@@ -259,8 +259,13 @@ class SimProcess {
     hello_reader_.take_each([&](const swarm_Hello& h, const dds_sample_info_t& info) {
       if (h.role != dds::kAgentRole) return;
       for (int k = std::max(0, h.uav); k < std::min(scenario_.uav_count, h.uav + h.uav_count); ++k)
-        if (!alive_[k]) rejoiner_[k] = hello_reader_.sender(info);
+        if (!alive_[k]) heard_from_lost(k, hello_reader_.sender(info));
     });
+  }
+
+  // A writer already gone (unknown sender) cannot take the UAV back.
+  void heard_from_lost(int k, const std::optional<dds::ParticipantKey>& sender) {
+    if (sender) rejoiner_[k] = sender;
   }
 
   // A lost UAV comes back once the process that spoke for it can hear us: our
@@ -313,7 +318,7 @@ class SimProcess {
             // The link that counts is the one the UAV had when it sent (a late
             // uplink may arrive while the UAV is already in a blocked zone).
             if (!valid_uav(u.uav) || u.episode != episode || u.t < 1 || u.t > t || !link_history_[u.uav][u.t]) return;
-            if (!alive_[u.uav]) rejoiner_[u.uav] = uplink_reader_.sender(info);  // lost for being late, yet it speaks
+            if (!alive_[u.uav]) heard_from_lost(u.uav, uplink_reader_.sender(info));  // lost for being late, yet it speaks
             bundle_.push_back({u.uav, u.t, {u.records._buffer, u.records._buffer + u.records._length}});
             if (u.t == t) have[u.uav] = 1;
             else ++late_uplinks_;

@@ -107,11 +107,11 @@ class AgentProcess {
         },
         milliseconds(30000), "swarm-sim to subscribe");
     hello_writer_.write(swarm_Hello{dds::kAgentRole, first_, count_, static_cast<std::int32_t>(getpid())});
-    while (!(reported_ && episode_ == episodes_ - 1)) {
+    while (!run_over()) {
       waitset_.wait(milliseconds(100));
       pump();
       // Nothing would ever come again: say so rather than wait forever.
-      if (action_writer_.matched() == 0 && !(reported_ && episode_ == episodes_ - 1)) {
+      if (action_writer_.matched() == 0 && !run_over()) {
         std::fprintf(stderr, "swarm-agent: the simulator left before the run was over (in episode %d); exiting\n",
                      episode_);
         return 1;
@@ -342,6 +342,9 @@ class AgentProcess {
     if (decision_delay_.count() > 0) std::this_thread::sleep_for(decision_delay_);  // a slow on-board computer
     action_writer_.write(swarm_Action{episode_, u.id, t, move});
   }
+
+  // The last episode is finished and reported on board.
+  bool run_over() const { return reported_ && episode_ == episodes_ - 1; }
 
   bool all_done() const {
     for (const auto& u : uavs_)

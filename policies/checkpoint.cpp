@@ -1,6 +1,7 @@
 #include "policies/checkpoint.hpp"
 
 #include <cstdio>
+#include <filesystem>
 #include <stdexcept>
 
 namespace swarm::policies::learn {
@@ -53,6 +54,10 @@ double optional_real(torch::serialize::InputArchive& a, const std::string& key, 
 std::int64_t optional_int(torch::serialize::InputArchive& a, const std::string& key, std::int64_t fallback) {
   c10::IValue value;
   return a.try_read(key, value) ? value.toInt() : fallback;
+}
+std::string optional_string(torch::serialize::InputArchive& a, const std::string& key) {
+  c10::IValue value;
+  return a.try_read(key, value) ? value.toStringRef() : std::string();
 }
 
 }  // namespace
@@ -163,14 +168,17 @@ bool read_meta(torch::serialize::InputArchive& archive, CheckpointMeta& meta) {
   meta.seed = static_cast<std::uint64_t>(get(m, "seed").toInt());
   meta.envs = static_cast<int>(get(m, "envs").toInt());
   meta.scenario = get(m, "scenario").toStringRef();
-  c10::IValue init;  // absent from checkpoints written before --init
-  meta.init = m.try_read("init", init) ? init.toStringRef() : std::string();
+  meta.init = optional_string(m, "init");  // absent from checkpoints written before --init
   const Hyperparameters defaults;
   for (const auto& f : kReals) meta.hyper.*f.member = optional_real(m, f.key, defaults.*f.member);
   for (const auto& f : kInts) meta.hyper.*f.member = static_cast<int>(optional_int(m, f.key, defaults.*f.member));
   for (const auto& f : kLongs) meta.hyper.*f.member = optional_int(m, f.key, defaults.*f.member);
   for (const auto& f : kFlags) meta.hyper.*f.member = optional_int(m, f.key, defaults.*f.member ? 1 : 0) != 0;
   return true;
+}
+
+std::string checkpoint_file(const std::string& path) {
+  return std::filesystem::is_directory(path) ? (std::filesystem::path(path) / "checkpoint.pt").string() : path;
 }
 
 void save_atomically(torch::serialize::OutputArchive& archive, const std::string& path) {

@@ -51,6 +51,10 @@ void write_meta(torch::serialize::OutputArchive& archive, const CheckpointMeta& 
 // False when the archive has no swarm record (e.g. a TorchScript module).
 bool read_meta(torch::serialize::InputArchive& archive, CheckpointMeta& meta);
 
+// A run's folder stands for its latest checkpoint, FOLDER/checkpoint.pt; any
+// other path is itself.
+std::string checkpoint_file(const std::string& path);
+
 // Writes to PATH.tmp and renames, so a reader never sees half a file.
 void save_atomically(torch::serialize::OutputArchive& archive, const std::string& path);
 

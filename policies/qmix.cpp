@@ -214,6 +214,13 @@ class QmixLearner final : public Learner {
     return {{"utility", online_.get()}, {"mixer", mixer_.get()}, {"target_utility", target_.get()},
             {"target_mixer", target_mixer_.get()}};
   }
+  void load_networks(torch::serialize::InputArchive& archive) {
+    for (auto [name, module] : networks()) {
+      torch::serialize::InputArchive sub;
+      archive.read(name, sub);
+      module->load(sub);
+    }
+  }
   void sync_targets() {
     copy_parameters(*online_, *target_);
     copy_parameters(*mixer_, *target_mixer_);
@@ -254,11 +261,7 @@ QmixLearner::QmixLearner(const TrainOptions& options) {
   optimizer_ = std::make_unique<torch::optim::Adam>(parameters_, torch::optim::AdamOptions(hyper_.learning_rate).eps(1e-5));
   replay_ = std::make_unique<EpisodeReplay>(hyper_.replay_capacity, uavs_);
   if (options.resume) {
-    for (auto [name, module] : networks()) {
-      torch::serialize::InputArchive sub;
-      archive.read(name, sub);
-      module->load(sub);
-    }
+    load_networks(archive);
     torch::serialize::InputArchive state;
     archive.read("optimizer", state);
     optimizer_->load(state);
@@ -268,12 +271,7 @@ QmixLearner::QmixLearner(const TrainOptions& options) {
     gradient_steps_ = steps.toInt();
   } else {
     torch::serialize::InputArchive initial;
-    if (open_init(options, meta, initial))  // a fresh optimiser, replay and counters
-      for (auto [name, module] : networks()) {
-        torch::serialize::InputArchive sub;
-        initial.read(name, sub);
-        module->load(sub);
-      }
+    if (open_init(options, meta, initial)) load_networks(initial);  // a fresh optimiser, replay and counters
     sync_targets();
   }
   envs_ = std::make_unique<VectorEnv>(options.scenario, meta.envs, meta.seed, meta.started, meta.episodes);

@@ -74,9 +74,7 @@ std::unique_ptr<Policy> load_checkpoint_policy(torch::serialize::InputArchive& a
 std::unique_ptr<Policy> load_torch_policy(const std::string& given, const core::Scenario& scenario, int uav,
                                           bool argmax) {
   learn::configure_cpu(1);  // inference in agents and episodes runs on one thread
-  // A run's folder stands for its latest checkpoint.
-  const std::string path =
-      std::filesystem::is_directory(given) ? (std::filesystem::path(given) / "checkpoint.pt").string() : given;
+  const std::string path = learn::checkpoint_file(given);
   if (!std::filesystem::exists(path)) throw std::invalid_argument("no policy file '" + path + "'");
   const auto layout = agents::ObservationLayout::make(scenario.grid_size, scenario.features);
   {

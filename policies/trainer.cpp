@@ -315,8 +315,7 @@ void note_kind_differences(std::string& differences, const CheckpointMeta& saved
 
 bool open_init(const TrainOptions& options, const CheckpointMeta& wanted, torch::serialize::InputArchive& archive) {
   if (options.init.empty()) return false;
-  const std::string path =
-      fs::is_directory(options.init) ? (fs::path(options.init) / "checkpoint.pt").string() : options.init;
+  const std::string path = checkpoint_file(options.init);
   if (!fs::exists(path)) throw std::invalid_argument("--init: no checkpoint at " + path);
   try {
     archive.load_from(path);

@@ -1,6 +1,7 @@
 # On-board state of a UAV: evidence buffer, observation.
 add_library(swarm_agents STATIC
   agent.cpp
+  compact_input.cpp
   evidence_buffer.cpp
   observation.cpp)
 target_include_directories(swarm_agents PUBLIC ${PROJECT_SOURCE_DIR})

@@ -9,6 +9,7 @@ namespace swarm::agents {
 Agent::Agent(const core::Scenario& scenario, bool with_observation)
     : gated_(scenario.downlink == core::Downlink::kGated),
       aoi_max_(scenario.aoi_max),
+      horizon_(scenario.horizon),
       has_belief_planes_(with_observation && scenario.features.belief_obs) {
   const int cells = scenario.grid_size * scenario.grid_size;
   // A UAV can buffer at most one coverage zone per step of the horizon.

@@ -35,11 +35,12 @@ class Agent {
   // §5.6: while blocked the own copy decays like the global map.
   void end_step(double decay);
 
-  // §5.9. `global_planes()` returns the global map as planes (m_T, m_N, m_U);
-  // it is called only when this UAV holds the global map.
+  // §5.9 after step `t` (0 at reset). `global_planes()` returns the global map
+  // as planes (m_T, m_N, m_U); it is called only when this UAV holds it.
   template <class GlobalPlanes>
-  void observe(int cell, GlobalPlanes&& global_planes) {
+  void observe(int cell, int t, GlobalPlanes&& global_planes) {
     observation_.set_position(cell);
+    observation_.set_time_left(static_cast<float>(horizon_ - t) / static_cast<float>(horizon_));
     observation_.set_freshness(static_cast<float>(state_.staleness(aoi_max_)));
     if (!has_belief_planes_) return;
     const std::size_t plane = observation_.view().layout->plane();
@@ -60,6 +61,7 @@ class Agent {
  private:
   bool gated_;
   double aoi_max_;
+  int horizon_;
   bool has_belief_planes_;
   OnboardState state_;
   Observation observation_;

@@ -334,7 +334,7 @@ class AgentProcess {
   void act(Uav& u, int t) {
     if (!u.commands.empty()) apply_commands(u, t);
     const std::size_t plane = static_cast<std::size_t>(scenario_.grid_size) * scenario_.grid_size;
-    u.agent.observe(u.cell, [&] {
+    u.agent.observe(u.cell, t - 1, [&] {
       u.replica.write_planes(u.planes.data(), u.planes.data() + plane, u.planes.data() + 2 * plane);
       return u.planes.data();
     });

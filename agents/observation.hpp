@@ -27,6 +27,9 @@ struct ObservationLayout {
 struct ObservationView {
   const float* data = nullptr;
   const ObservationLayout* layout = nullptr;
+  // (T_max − t) / T_max: what is left of the episode. Not one of MODEL.md
+  // §6's planes; the compact network input carries it (docs/learning.md).
+  float time_left = 1.0f;
   const float* channel(int c) const { return data + layout->plane() * c; }
   // The UAV's own cell, read off the one-hot plane.
   int own_cell() const;
@@ -40,8 +43,9 @@ class Observation {
   void set_blockage(const std::vector<std::uint8_t>& blocked);
   void set_position(int cell);
   void set_freshness(float value);
+  void set_time_left(float value) { time_left_ = value; }
   float* belief_planes() { return data_.data() + layout_.plane() * layout_.belief; }
-  ObservationView view() const { return {data_.data(), &layout_}; }
+  ObservationView view() const { return {data_.data(), &layout_, time_left_}; }
   const std::vector<float>& data() const { return data_; }
 
  private:
@@ -49,6 +53,7 @@ class Observation {
   std::vector<float> data_;
   int position_ = -1;
   float freshness_ = -1.0f;
+  float time_left_ = 1.0f;
 };
 
 }  // namespace swarm::agents

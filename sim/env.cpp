@@ -66,7 +66,7 @@ void Env::observe() {
     }
     return global_planes_.data();
   };
-  for (int k = 0; k < uav_count(); ++k) agents_[k].observe(world().grid.flat(sim_.position(k)), global_planes);
+  for (int k = 0; k < uav_count(); ++k) agents_[k].observe(world().grid.flat(sim_.position(k)), sim_.time(), global_planes);
 }
 
 const EpisodeMetrics& Env::metrics() const {

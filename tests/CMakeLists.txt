@@ -16,7 +16,8 @@ add_executable(swarm_tests
   test_ablation.cpp
   test_allocation.cpp
   test_policies.cpp
-  test_summary.cpp)
+  test_summary.cpp
+  test_compact_input.cpp)
 target_link_libraries(swarm_tests PRIVATE swarm_cli swarm_policies swarm_idl Catch2::Catch2 swarm_warnings)
 target_compile_definitions(swarm_tests PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET swarm_learn)

@@ -1,0 +1,95 @@
+#include "agents/compact_input.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace swarm::agents {
+
+CompactLayout CompactLayout::make(const ObservationLayout& observation, int window_radius, int pooled) {
+  if (window_radius < 0) throw std::invalid_argument("the compact window radius must be ≥ 0");
+  if (pooled < 1) throw std::invalid_argument("the compact pooled map needs ≥ 1 block a side");
+  CompactLayout layout;
+  layout.size = observation.size;
+  layout.window_radius = window_radius;
+  layout.pooled = std::min(pooled, observation.size);
+  layout.belief = observation.belief >= 0;
+  layout.freshness = observation.freshness >= 0;
+  return layout;
+}
+
+namespace {
+
+void write_window(const ObservationView& view, const CompactLayout& layout, int row, int col, float* out) {
+  const int side = layout.size, r = layout.window_radius, w = layout.window_side();
+  const std::size_t cells = static_cast<std::size_t>(layout.window_cells());
+  const ObservationLayout& planes = *view.layout;
+  const float* blocked = view.channel(planes.blockage);
+  const float* m_t = layout.belief ? view.channel(planes.belief) : nullptr;
+  const float* m_u = layout.belief ? view.channel(planes.belief + 2) : nullptr;
+  float* terrain = out + (layout.belief ? 2 * cells : 0);
+  for (int dy = 0; dy < w; ++dy) {
+    const int y = row - r + dy;
+    for (int dx = 0; dx < w; ++dx) {
+      const int x = col - r + dx;
+      const std::size_t at = static_cast<std::size_t>(dy) * w + dx;
+      const bool inside = y >= 0 && y < side && x >= 0 && x < side;
+      const std::size_t cell = inside ? static_cast<std::size_t>(y) * side + x : 0;
+      terrain[at] = inside ? blocked[cell] : -1.0f;
+      if (!layout.belief) continue;
+      out[at] = inside ? m_t[cell] : 0.0f;
+      out[cells + at] = inside ? m_u[cell] : 0.0f;
+    }
+  }
+}
+
+// Block means of one plane over the P × P disjoint blocks.
+void write_pooled(const float* plane, const CompactLayout& layout, float* out) {
+  const int side = layout.size, p = layout.pooled;
+  std::vector<double> sums(static_cast<std::size_t>(p) * p, 0.0);
+  std::vector<int> block_of(static_cast<std::size_t>(side));
+  for (int i = 0; i < p; ++i)
+    for (int c = i * side / p; c < (i + 1) * side / p; ++c) block_of[c] = i;
+  for (int y = 0; y < side; ++y) {
+    double* row = sums.data() + static_cast<std::size_t>(block_of[y]) * p;
+    const float* values = plane + static_cast<std::size_t>(y) * side;
+    for (int x = 0; x < side; ++x) row[block_of[x]] += values[x];
+  }
+  for (int i = 0; i < p; ++i) {
+    const int rows = (i + 1) * side / p - i * side / p;
+    for (int j = 0; j < p; ++j) {
+      const int cols = (j + 1) * side / p - j * side / p;
+      out[static_cast<std::size_t>(i) * p + j] = static_cast<float>(sums[static_cast<std::size_t>(i) * p + j] / (rows * cols));
+    }
+  }
+}
+
+}  // namespace
+
+void write_compact_input(const ObservationView& view, const CompactLayout& layout, float* out) {
+  const ObservationLayout& planes = *view.layout;
+  if (!view.data) throw std::invalid_argument("the compact input needs observations, but none are built");
+  if (planes.size != layout.size || (planes.belief >= 0) != layout.belief || (planes.freshness >= 0) != layout.freshness)
+    throw std::invalid_argument("the compact input's layout (L = " + std::to_string(layout.size) +
+                                ") does not match the observation's (L = " + std::to_string(planes.size) + ")");
+  const int cell = view.own_cell();
+  const int row = cell / layout.size, col = cell % layout.size;
+  write_window(view, layout, row, col, out + layout.window_offset());
+  float* pooled = out + layout.pooled_offset();
+  const std::size_t blocks = static_cast<std::size_t>(layout.pooled) * layout.pooled;
+  if (layout.belief) {
+    write_pooled(view.channel(planes.belief), layout, pooled);
+    write_pooled(view.channel(planes.belief + 2), layout, pooled + blocks);
+    pooled += 2 * blocks;
+  }
+  write_pooled(view.channel(planes.blockage), layout, pooled);
+  float* scalars = out + layout.scalar_offset();
+  const float scale = static_cast<float>(std::max(layout.size - 1, 1));
+  scalars[0] = static_cast<float>(row) / scale;
+  scalars[1] = static_cast<float>(col) / scale;
+  scalars[2] = view.time_left;
+  if (layout.freshness) scalars[3] = view.channel(planes.freshness)[0];
+}
+
+}  // namespace swarm::agents

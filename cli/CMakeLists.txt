@@ -10,7 +10,7 @@ add_library(swarm_cli STATIC
   run_command.cpp
   summary.cpp)
 if(TARGET swarm_learn)
-  target_sources(swarm_cli PRIVATE train_command.cpp)
+  target_sources(swarm_cli PRIVATE train_command.cpp export_command.cpp)
 endif()
 target_include_directories(swarm_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_cli PUBLIC swarm_policies swarm_idl PRIVATE swarm_warnings PkgConfig::CAIRO)

@@ -10,6 +10,7 @@ int bench_command(const std::vector<std::string>& args);
 int keys_command(const std::vector<std::string>& args);
 int run_command(const std::vector<std::string>& args);
 int policy_command(const std::vector<std::string>& args);
-int train_command(const std::vector<std::string>& args);  // built with libtorch only
+int train_command(const std::vector<std::string>& args);   // built with libtorch only
+int export_command(const std::vector<std::string>& args);  // built with libtorch only
 
 }  // namespace swarm::cli

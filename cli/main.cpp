@@ -20,9 +20,10 @@ constexpr const char* kUsage =
     "commands:\n"
     "  episode   run episodes of a scenario under a policy and summarise them\n"
     "  run       run a scenario as separate processes over Cyclone DDS\n"
-    "  train     train a PPO or MAPPO policy on a scenario\n"
+    "  train     train a PPO, MAPPO or QMIX policy on a scenario\n"
+    "  export    write the small policy file of a training checkpoint\n"
     "  policy    hot-swap the policy of a UAV in a running `swarm run`\n"
-    "  bench     measure env steps/s and Dempster fusions/s on one core\n"
+    "  bench     measure env steps/s, Dempster fusions/s, decisions and training throughput\n"
     "  keys      list every scenario key, what it allows and its default\n"
     "\n"
     "Run 'swarm <command> --help' for a command's options.\n";
@@ -48,9 +49,17 @@ int main(int argc, char** argv) {
       return 2;
 #endif
     }
+    if (command == "export") {
+#ifdef SWARM_WITH_TORCH
+      return swarm::cli::export_command(args);
+#else
+      std::fprintf(stderr, "swarm export: this build has no libtorch (install libtorch-dev and rebuild)\n");
+      return 2;
+#endif
+    }
     if (command == "bench") return swarm::cli::bench_command(args);
     if (command == "keys") return swarm::cli::keys_command(args);
-    std::fprintf(stderr, "swarm: unknown command '%s'; allowed: episode, run, train, policy, bench, keys (see swarm --help)\n",
+    std::fprintf(stderr, "swarm: unknown command '%s'; allowed: episode, run, train, export, policy, bench, keys (see swarm --help)\n",
                  command.c_str());
     return 2;
   } catch (const swarm::cli::UsageError& e) {

@@ -17,7 +17,7 @@ namespace swarm::cli {
 namespace {
 
 struct TrainArgs {
-  std::string algorithm, scenario_path, features, steps, envs = "8", seed = "0", out, encoder = "window", threads = "1",
+  std::string algorithm, scenario_path, features, steps, envs = "8", seed = "0", out, encoder = "compact", threads = "1",
                                                                  checkpoint_every = "100000";
   std::string time_limit, imitate, init;
   std::string lr, rollout, epochs, batch, entropy, gamma, grad_norm;

@@ -17,6 +17,7 @@ target_link_libraries(swarm_policies PUBLIC swarm_baselines swarm_sim swarm_agen
 if(Torch_FOUND)
   add_library(swarm_learn STATIC
     checkpoint.cpp
+    network_input.cpp
     networks.cpp
     ppo.cpp
     qmix.cpp

@@ -37,6 +37,15 @@ inline torch::Tensor as_batch(const agents::ObservationView& observation, const 
                           torch::kFloat32);
 }
 
+// A batch of one network input, written into `buffer`.
+inline torch::Tensor input_batch(const agents::ObservationView& observation, const learn::InputSpec& spec,
+                                 std::vector<float>& buffer, const std::string& name) {
+  if (!observation.data) throw std::invalid_argument("policy " + name + " needs observations, but none are built");
+  buffer.resize(spec.floats());
+  spec.write(observation, buffer.data());
+  return torch::from_blob(buffer.data(), learn::batch_shape({1}, spec), torch::kFloat32);
+}
+
 // The most likely action (ties to the lowest).
 inline int argmax_action(const torch::Tensor& logits) {
   return static_cast<int>(logits.reshape({core::kActionCount}).argmax().item<std::int64_t>());
@@ -46,24 +55,25 @@ inline int argmax_action(const torch::Tensor& logits) {
 // actions drawn from it, or its most likely one (`torch-argmax:`).
 class ActorPolicy final : public Policy {
  public:
-  ActorPolicy(learn::Actor actor, std::string path, const agents::ObservationLayout& layout, bool argmax = false)
-      : actor_(std::move(actor)), path_(std::move(path)), layout_(layout), argmax_(argmax) {
+  ActorPolicy(learn::Actor actor, std::string path, const learn::InputSpec& input, bool argmax = false)
+      : actor_(std::move(actor)), path_(std::move(path)), input_(input), argmax_(argmax) {
     actor_->eval();
   }
   std::string name() const override { return (argmax_ ? "torch-argmax:" : "torch:") + path_; }
   void reset(std::uint64_t seed) override { rng_.reseed(seed); }
   int act(const agents::ObservationView& observation) override {
     torch::NoGradGuard no_grad;
-    const auto logits = actor_->forward(as_batch(observation, layout_, name()));
+    const auto logits = actor_->forward(input_batch(observation, input_, buffer_, name()));
     return argmax_ ? argmax_action(logits) : sample_action(logits, rng_);
   }
 
  private:
   learn::Actor actor_;
   std::string path_;
-  agents::ObservationLayout layout_;
+  learn::InputSpec input_;
   bool argmax_;
   core::Rng rng_;
+  std::vector<float> buffer_;
 };
 
 }  // namespace swarm::policies

@@ -8,7 +8,10 @@ namespace swarm::policies::learn {
 
 namespace {
 
-constexpr std::int64_t kFormat = 1;
+// Format 1: the `window` and `paper` encoders, full checkpoints only.
+// Format 2: adds the compact encoder's sizes and `contents` (full | policy).
+constexpr std::int64_t kFormat = 2;
+constexpr std::int64_t kOldestFormat = 1;
 
 void put(torch::serialize::OutputArchive& a, const std::string& key, const std::string& value) { a.write(key, c10::IValue(value)); }
 void put(torch::serialize::OutputArchive& a, const std::string& key, std::int64_t value) { a.write(key, c10::IValue(value)); }
@@ -37,10 +40,13 @@ constexpr Field<int> kInts[] = {
     {"epochs", &Hyperparameters::epochs},
     {"batch", &Hyperparameters::batch},
     {"replay_capacity", &Hyperparameters::replay_capacity},
-    {"replay_sample", &Hyperparameters::replay_sample},
     {"target_interval", &Hyperparameters::target_interval},
     {"mixer_hidden", &Hyperparameters::mixer_hidden},
-    {"n_step", &Hyperparameters::n_step}};
+    {"n_step", &Hyperparameters::n_step},
+    {"compact_window", &Hyperparameters::compact_window},
+    {"compact_pooled", &Hyperparameters::compact_pooled},
+    {"hidden", &Hyperparameters::hidden},
+    {"hidden2", &Hyperparameters::hidden2}};
 constexpr Field<long long> kLongs[] = {{"epsilon_steps", &Hyperparameters::epsilon_steps},
                                        {"imitation_steps", &Hyperparameters::imitation_steps}};
 constexpr Field<bool> kFlags[] = {{"double_q", &Hyperparameters::double_q}, {"dueling", &Hyperparameters::dueling}};
@@ -87,6 +93,17 @@ std::string feature_names(const core::Features& f) {
   add(f.belief_obs, "belief_obs");
   add(f.evidence_reward, "evidence_reward");
   return names.empty() ? "none" : names;
+}
+
+core::Features features_from_names(const std::string& names) {
+  core::Features f;
+  auto on = [&](const char* name) { return ("," + names + ",").find("," + std::string(name) + ",") != std::string::npos; };
+  f.aoi_weighting = on("aoi_weighting");
+  f.freshness_obs = on("freshness_obs");
+  f.freshness_penalty = on("freshness_penalty");
+  f.belief_obs = on("belief_obs");
+  f.evidence_reward = on("evidence_reward");
+  return f;
 }
 
 CheckpointMeta describe(const std::string& algorithm, const std::string& encoder, const core::Scenario& scenario) {
@@ -140,6 +157,7 @@ void write_meta(torch::serialize::OutputArchive& archive, const CheckpointMeta& 
   put(m, "envs", std::int64_t{meta.envs});
   put(m, "scenario", meta.scenario);
   put(m, "init", meta.init);
+  put(m, "contents", meta.contents);
   for (const auto& f : kReals) put(m, f.key, meta.hyper.*f.member);
   for (const auto& f : kInts) put(m, f.key, std::int64_t{meta.hyper.*f.member});
   for (const auto& f : kLongs) put(m, f.key, std::int64_t{meta.hyper.*f.member});
@@ -151,9 +169,10 @@ bool read_meta(torch::serialize::InputArchive& archive, CheckpointMeta& meta) {
   torch::serialize::InputArchive m;
   if (!archive.try_read("swarm", m)) return false;
   const auto format = get(m, "format").toInt();
-  if (format != kFormat)
-    throw std::invalid_argument("checkpoint format " + std::to_string(format) + " is not the one this build reads (" +
-                                std::to_string(kFormat) + ")");
+  if (format < kOldestFormat || format > kFormat)
+    throw std::invalid_argument("checkpoint format " + std::to_string(format) + " is not one this build reads (" +
+                                std::to_string(kOldestFormat) + " to " + std::to_string(kFormat) + ")");
+  meta.format = static_cast<int>(format);
   meta.algorithm = get(m, "algorithm").toStringRef();
   meta.encoder = get(m, "encoder").toStringRef();
   meta.channels = get(m, "channels").toStringRef();
@@ -169,6 +188,8 @@ bool read_meta(torch::serialize::InputArchive& archive, CheckpointMeta& meta) {
   meta.envs = static_cast<int>(get(m, "envs").toInt());
   meta.scenario = get(m, "scenario").toStringRef();
   meta.init = optional_string(m, "init");  // absent from checkpoints written before --init
+  meta.contents = optional_string(m, "contents");  // absent from format 1: full checkpoints
+  if (meta.contents.empty()) meta.contents = "full";
   const Hyperparameters defaults;
   for (const auto& f : kReals) meta.hyper.*f.member = optional_real(m, f.key, defaults.*f.member);
   for (const auto& f : kInts) meta.hyper.*f.member = static_cast<int>(optional_int(m, f.key, defaults.*f.member));

@@ -29,11 +29,17 @@ struct CheckpointMeta {
   int envs = 0;
   std::string scenario;  // where the training scenario came from
   std::string init;      // the checkpoint the networks started from (--init), or empty
+  // "full": networks, optimisers (and QMIX's replay), for --resume and --init;
+  // "policy": what acting needs alone (`swarm export`).
+  std::string contents = "full";
+  int format = 0;  // as read; written files carry the newest
   Hyperparameters hyper;
 };
 
 std::string channel_names(const agents::ObservationLayout& layout);
 std::string feature_names(const core::Features& features);
+// The inverse of feature_names ("none" for every flag off).
+core::Features features_from_names(const std::string& names);
 
 // A meta describing training on `scenario` (counters zero).
 CheckpointMeta describe(const std::string& algorithm, const std::string& encoder, const core::Scenario& scenario);

@@ -4,6 +4,7 @@
 // checkpoint, and its own metrics columns. Internal to policies/.
 #include <torch/torch.h>
 
+#include <chrono>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -14,6 +15,19 @@
 #include "policies/vector_env.hpp"
 
 namespace swarm::policies::learn {
+
+// Seconds spent in a phase, added to a TrainTimes field when it ends.
+class PhaseTimer {
+ public:
+  explicit PhaseTimer(double& total) : total_(total), start_(std::chrono::steady_clock::now()) {}
+  ~PhaseTimer() { total_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+  PhaseTimer(const PhaseTimer&) = delete;
+  PhaseTimer& operator=(const PhaseTimer&) = delete;
+
+ private:
+  double& total_;
+  std::chrono::steady_clock::time_point start_;
+};
 
 class Learner {
  public:
@@ -27,8 +41,11 @@ class Learner {
   virtual std::string csv_header() const = 0;  // the algorithm's columns, comma-separated
   virtual std::string csv_values() const = 0;  // this iteration's, in that order
   virtual const VectorEnv& envs() const = 0;
+  // Estimated FLOPs of the networks per environment step (0 when not counted).
+  virtual double flops_per_env_step() const { return 0.0; }
 
   CheckpointMeta meta;  // counters are kept by the loop
+  TrainTimes times;     // where this session's time went
 };
 
 // For --resume: loads OUT/checkpoint.pt into `archive` and returns its meta,

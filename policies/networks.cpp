@@ -13,13 +13,16 @@ namespace swarm::policies::learn {
 
 namespace nn = torch::nn;
 
-EncoderKind parse_encoder(const std::string& name) {
-  if (name == "window") return EncoderKind::kWindow;
-  if (name == "paper") return EncoderKind::kPaper;
-  throw std::invalid_argument("unknown encoder '" + name + "'; allowed: window, paper");
+EncoderSpec make_encoder_spec(const std::string& encoder, const core::Scenario& scenario, const Hyperparameters& hyper) {
+  EncoderSpec spec;
+  spec.kind = parse_encoder(encoder);
+  spec.layout = agents::ObservationLayout::make(scenario.grid_size, scenario.features);
+  spec.compact_window = hyper.compact_window;
+  spec.compact_pooled = hyper.compact_pooled;
+  spec.hidden = hyper.hidden;
+  spec.hidden2 = hyper.hidden2;
+  return spec;
 }
-
-std::string encoder_name(EncoderKind kind) { return kind == EncoderKind::kWindow ? "window" : "paper"; }
 
 namespace {
 
@@ -62,10 +65,26 @@ void orthogonal_init(nn::Module& module, double gain) {
   for (auto& sub : module.modules(/*include_self=*/false)) orthogonal_init_one(*sub, gain);
 }
 
-EncoderImpl::EncoderImpl(const EncoderSpec& spec) : spec_(spec) {
+std::vector<std::int64_t> batch_shape(std::initializer_list<std::int64_t> lead, const InputSpec& input) {
+  std::vector<std::int64_t> shape(lead);
+  const auto one = input.shape();
+  shape.insert(shape.end(), one.begin(), one.end());
+  return shape;
+}
+
+namespace {
+nn::Sequential mlp(std::int64_t inputs, int hidden, int hidden2) {
+  return nn::Sequential(nn::Linear(inputs, hidden), nn::ReLU(), nn::Linear(hidden, hidden2), nn::ReLU());
+}
+}  // namespace
+
+EncoderImpl::EncoderImpl(const EncoderSpec& spec) : spec_(spec), input_(spec.input()) {
   const int c = spec.layout.channels;
   const int side = spec.layout.size;
-  if (spec.kind == EncoderKind::kWindow) {
+  if (spec.kind == EncoderKind::kCompact) {
+    trunk_ = register_module("mlp", mlp(static_cast<std::int64_t>(input_.floats()), spec.hidden, spec.hidden2));
+    features_ = spec.hidden2;
+  } else if (spec.kind == EncoderKind::kWindow) {
     const int w = 2 * spec.window_radius + 1;
     const int pooled = std::min(spec.pooled, side);
     spec_.pooled = pooled;
@@ -86,13 +105,32 @@ EncoderImpl::EncoderImpl(const EncoderSpec& spec) : spec_(spec) {
   orthogonal_init(*this, std::sqrt(2.0));
 }
 
-torch::Tensor EncoderImpl::forward(const torch::Tensor& observations) {
-  const auto& layout = spec_.layout;
-  if (observations.dim() != 4 || observations.size(1) != layout.channels || observations.size(2) != layout.size ||
-      observations.size(3) != layout.size)
-    throw std::invalid_argument("encoder expects observations [B, " + std::to_string(layout.channels) + ", " +
-                                std::to_string(layout.size) + ", " + std::to_string(layout.size) + "]");
-  return spec_.kind == EncoderKind::kWindow ? forward_window(observations) : forward_paper(observations);
+namespace {
+std::string shape_text(const std::vector<std::int64_t>& shape) {
+  std::string text = "[B";
+  for (auto n : shape) text += ", " + std::to_string(n);
+  return text + "]";
+}
+
+// Whether `inputs` is [B, shape...], from dimension `first` on.
+bool has_shape(const torch::Tensor& inputs, const std::vector<std::int64_t>& shape, std::int64_t first) {
+  if (inputs.dim() != first + static_cast<std::int64_t>(shape.size())) return false;
+  for (std::size_t i = 0; i < shape.size(); ++i)
+    if (inputs.size(first + static_cast<std::int64_t>(i)) != shape[i]) return false;
+  return true;
+}
+}  // namespace
+
+torch::Tensor EncoderImpl::forward(const torch::Tensor& inputs) {
+  const auto shape = input_.shape();
+  if (!has_shape(inputs, shape, 1))
+    throw std::invalid_argument("the " + encoder_name(spec_.kind) + " encoder expects inputs " + shape_text(shape));
+  switch (spec_.kind) {
+    case EncoderKind::kCompact: return trunk_->forward(inputs);
+    case EncoderKind::kWindow: return forward_window(inputs);
+    case EncoderKind::kPaper: return forward_paper(inputs);
+  }
+  return {};
 }
 
 torch::Tensor EncoderImpl::window(const torch::Tensor& observations) const {
@@ -148,20 +186,30 @@ torch::Tensor LocalCriticImpl::forward(const torch::Tensor& observations) {
   return head_->forward(encoder_->forward(observations)).squeeze(1);
 }
 
-CentralCriticImpl::CentralCriticImpl(const EncoderSpec& spec, int uavs) : uavs_(uavs) {
+CentralCriticImpl::CentralCriticImpl(const EncoderSpec& spec, int uavs) : uavs_(uavs), input_shape_(spec.input().shape()) {
+  input_shape_.insert(input_shape_.begin(), uavs);
+  if (spec.kind == EncoderKind::kCompact) {
+    const auto state = static_cast<std::int64_t>(uavs * spec.input().floats());
+    head_ = register_module("state_mlp", nn::Sequential(nn::Linear(state, spec.hidden), nn::ReLU(),
+                                                        nn::Linear(spec.hidden, spec.hidden2), nn::ReLU(),
+                                                        nn::Linear(spec.hidden2, 1)));
+    orthogonal_init(*head_, std::sqrt(2.0));
+    orthogonal_init(*head_[4], 1.0);
+    return;
+  }
   encoder_ = register_module("encoder", Encoder(spec));
   head_ = register_module("head", nn::Sequential(nn::Linear(uavs * encoder_->features(), 128), nn::ReLU(), nn::Linear(128, 1)));
   orthogonal_init(*head_, std::sqrt(2.0));
   orthogonal_init(*head_[2], 1.0);
 }
 
-torch::Tensor CentralCriticImpl::forward(const torch::Tensor& joint_observations) {
-  if (joint_observations.dim() != 5 || joint_observations.size(1) != uavs_)
-    throw std::invalid_argument("the central critic expects the stacked observations [B, " + std::to_string(uavs_) +
-                                ", C, L, L]");
-  const std::int64_t batch = joint_observations.size(0);
-  const auto features = encoder_->forward(joint_observations.flatten(0, 1)).view({batch, -1});
-  return head_->forward(features).squeeze(1);
+torch::Tensor CentralCriticImpl::forward(const torch::Tensor& joint_inputs) {
+  if (!has_shape(joint_inputs, input_shape_, 1))
+    throw std::invalid_argument("the central critic expects the stacked inputs " + shape_text(input_shape_));
+  const std::int64_t batch = joint_inputs.size(0);
+  const auto state = per_uav_encoder() ? encoder_->forward(joint_inputs.flatten(0, 1)).view({batch, -1})
+                                       : joint_inputs.reshape({batch, -1});
+  return head_->forward(state).squeeze(1);
 }
 
 ActorCriticSet::ActorCriticSet(const std::string& algorithm, const EncoderSpec& spec, int uavs) {
@@ -179,10 +227,16 @@ ActorCriticSet::ActorCriticSet(const std::string& algorithm, const EncoderSpec& 
 }
 
 std::vector<torch::Tensor> ActorCriticSet::parameters(int group) const {
-  auto params = actors[group]->parameters();
-  const auto critic = shared() ? central->parameters() : critics[group]->parameters();
+  auto params = actor_parameters(group);
+  const auto critic = critic_parameters(group);
   params.insert(params.end(), critic.begin(), critic.end());
   return params;
+}
+
+std::vector<torch::Tensor> ActorCriticSet::actor_parameters(int group) const { return actors[group]->parameters(); }
+
+std::vector<torch::Tensor> ActorCriticSet::critic_parameters(int group) const {
+  return shared() ? central->parameters() : critics[group]->parameters();
 }
 
 namespace {
@@ -207,6 +261,14 @@ void ActorCriticSet::save(torch::serialize::OutputArchive& archive) const {
     archive.write(key("actor", *this, k), actor);
     if (shared()) central->save(critic); else critics[k]->save(critic);
     archive.write(key("critic", *this, k), critic);
+  }
+}
+
+void ActorCriticSet::save_actors(torch::serialize::OutputArchive& archive) const {
+  for (std::size_t k = 0; k < actors.size(); ++k) {
+    torch::serialize::OutputArchive actor;
+    actors[k]->save(actor);
+    archive.write(key("actor", *this, k), actor);
   }
 }
 

@@ -2,31 +2,43 @@
 // The learners' networks (docs/learning.md). Internal to policies/: this
 // header pulls in libtorch, so only the learning sources include it.
 //
-// Every network reads observations as float32 [B, C, L, L] in
+// Every network reads one UAV's input as InputSpec describes it: the compact
+// vector [B, D] (default) or the observation planes [B, C, L, L] in
 // ObservationLayout's channel order (MODEL.md §6).
 #include <torch/torch.h>
 
 #include <string>
 
 #include "agents/observation.hpp"
+#include "core/scenario.hpp"
+#include "policies/network_input.hpp"
+#include "policies/train.hpp"
 
 namespace swarm::policies::learn {
 
-enum class EncoderKind {
-  kWindow,  // default: a full-resolution window around the UAV plus a pooled global map
-  kPaper,   // the paper's CNN over the whole L×L observation
-};
-EncoderKind parse_encoder(const std::string& name);  // "window" | "paper"; throws std::invalid_argument
-std::string encoder_name(EncoderKind kind);
-
 struct EncoderSpec {
-  EncoderKind kind = EncoderKind::kWindow;
-  agents::ObservationLayout layout;
-  int window_radius = 7;  // window side 2r+1, centred on the UAV's cell
-  int pooled = 10;        // global map average-pooled to pooled × pooled
+  EncoderKind kind = EncoderKind::kCompact;
+  agents::ObservationLayout layout;  // the observation planes (MODEL.md §6)
+  // `compact`: the input's window radius and pooled side, the MLP's widths.
+  int compact_window = 5;
+  int compact_pooled = 8;
+  int hidden = 128;
+  int hidden2 = 64;
+  // `window`: the CNN's window radius (side 2r+1) and pooled side.
+  int window_radius = 7;
+  int pooled = 10;
+
+  InputSpec input() const { return make_input_spec(kind, layout, compact_window, compact_pooled); }
 };
 
-// [B, C, L, L] → [B, features()].
+// The spec of `encoder` ("compact" | "window" | "paper") on a scenario's
+// observations, with the compact sizes of `hyper`.
+EncoderSpec make_encoder_spec(const std::string& encoder, const core::Scenario& scenario, const Hyperparameters& hyper);
+
+// The shape of a batch of inputs: the leading dimensions, then one input's.
+std::vector<std::int64_t> batch_shape(std::initializer_list<std::int64_t> lead, const InputSpec& input);
+
+// One UAV's input [B, D] (compact) or [B, C, L, L] (planes) → [B, features()].
 class EncoderImpl : public torch::nn::Module {
  public:
   explicit EncoderImpl(const EncoderSpec& spec);
@@ -42,12 +54,13 @@ class EncoderImpl : public torch::nn::Module {
   torch::Tensor forward_paper(const torch::Tensor& observations);
 
   EncoderSpec spec_;
+  InputSpec input_;
   int features_ = 0;
   torch::nn::Sequential local_{nullptr}, global_{nullptr}, trunk_{nullptr};
 };
 TORCH_MODULE(Encoder);
 
-// A policy head over an encoder: [B, C, L, L] → [B, 5] logits.
+// A policy head over an encoder: one UAV's input → [B, 5] logits.
 class ActorImpl : public torch::nn::Module {
  public:
   explicit ActorImpl(const EncoderSpec& spec);
@@ -59,7 +72,7 @@ class ActorImpl : public torch::nn::Module {
 };
 TORCH_MODULE(Actor);
 
-// A value head over one UAV's observation (independent PPO): [B, C, L, L] → [B].
+// A value head over one UAV's input (independent PPO) → [B].
 class LocalCriticImpl : public torch::nn::Module {
  public:
   explicit LocalCriticImpl(const EncoderSpec& spec);
@@ -71,20 +84,24 @@ class LocalCriticImpl : public torch::nn::Module {
 };
 TORCH_MODULE(LocalCritic);
 
-// MAPPO's centralised critic: the stacked observations of all K UAVs,
-// [B, K, C, L, L] → [B]. One encoder, shared over the UAVs, whose features are
-// concatenated in UAV order before the value layers.
+// MAPPO's centralised critic over the stacked inputs of all K UAVs,
+// [B, K, ...] → [B]. Compact: the global state, the K inputs side by side in
+// UAV order, is encoded once per joint step by one MLP (K·D → hidden →
+// hidden2 → 1). Planes: one encoder, shared over the UAVs, whose features are
+// concatenated in UAV order before the value layers (K·F → 128 → 1).
 class CentralCriticImpl : public torch::nn::Module {
  public:
   CentralCriticImpl(const EncoderSpec& spec, int uavs);
-  torch::Tensor forward(const torch::Tensor& joint_observations);
+  torch::Tensor forward(const torch::Tensor& joint_inputs);
   int uavs() const { return uavs_; }
+  bool per_uav_encoder() const { return !encoder_.is_empty(); }
   Encoder& encoder() { return encoder_; }
   torch::nn::Sequential& head() { return head_; }
 
  private:
   int uavs_;
-  Encoder encoder_{nullptr};
+  std::vector<std::int64_t> input_shape_;
+  Encoder encoder_{nullptr};        // planes only
   torch::nn::Sequential head_{nullptr};
 };
 TORCH_MODULE(CentralCritic);
@@ -98,8 +115,11 @@ struct ActorCriticSet {
   Actor& actor(int uav) { return actors[shared() ? 0 : uav]; }
   // Every parameter UAV k's loss reaches (all of them for MAPPO).
   std::vector<torch::Tensor> parameters(int group) const;
+  std::vector<torch::Tensor> actor_parameters(int group) const;
+  std::vector<torch::Tensor> critic_parameters(int group) const;
   int groups() const { return static_cast<int>(actors.size()); }
   void save(torch::serialize::OutputArchive& archive) const;
+  void save_actors(torch::serialize::OutputArchive& archive) const;
   void load_actors(torch::serialize::InputArchive& archive);
   void load(torch::serialize::InputArchive& archive);
 

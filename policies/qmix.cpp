@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <stdexcept>
+
+#include <unistd.h>
 
 #include "policies/actor_policy.hpp"
 #include "policies/learner.hpp"
@@ -22,28 +25,36 @@ UtilityImpl::UtilityImpl(const EncoderSpec& spec, int uavs, bool dueling) : uavs
   orthogonal_init(*this, std::sqrt(2.0));
 }
 
-torch::Tensor UtilityImpl::forward(const torch::Tensor& observations, const torch::Tensor& ids) {
+torch::Tensor UtilityImpl::forward(const torch::Tensor& inputs, const torch::Tensor& ids) {
   const auto id = torch::one_hot(ids, uavs_).to(torch::kFloat32);
-  const auto features = trunk_->forward(torch::cat({encoder_->forward(observations), id}, 1));
+  const auto features = trunk_->forward(torch::cat({encoder_->forward(inputs), id}, 1));
   const auto advantage = advantage_->forward(features);
   if (value_.is_empty()) return advantage;
   return value_->forward(features) + advantage - advantage.mean(1, /*keepdim=*/true);
 }
 
 MixerImpl::MixerImpl(const EncoderSpec& spec, int uavs, int hidden) : uavs_(uavs), hidden_(hidden) {
-  encoder_ = register_module("encoder", Encoder(spec));
-  state_size_ = uavs * encoder_->features();
+  if (spec.kind == EncoderKind::kCompact) {
+    const auto joint = static_cast<std::int64_t>(uavs * spec.input().floats());
+    state_mlp_ = register_module("state_mlp", nn::Sequential(nn::Linear(joint, spec.hidden), nn::ReLU()));
+    orthogonal_init(*state_mlp_, std::sqrt(2.0));
+    state_size_ = spec.hidden;
+  } else {
+    encoder_ = register_module("encoder", Encoder(spec));
+    state_size_ = uavs * encoder_->features();
+  }
   hyper_w1_ = register_module("hyper_w1", nn::Linear(state_size_, uavs * hidden));
   hyper_b1_ = register_module("hyper_b1", nn::Linear(state_size_, hidden));
   hyper_w2_ = register_module("hyper_w2", nn::Linear(state_size_, hidden));
   hyper_b2_ = register_module("hyper_b2", nn::Sequential(nn::Linear(state_size_, hidden), nn::ReLU(), nn::Linear(hidden, 1)));
 }
 
-torch::Tensor MixerImpl::state(const torch::Tensor& joint_observations) {
-  if (joint_observations.dim() != 5 || joint_observations.size(1) != uavs_)
-    throw std::invalid_argument("the mixer expects the stacked observations [B, " + std::to_string(uavs_) + ", C, L, L]");
-  const std::int64_t batch = joint_observations.size(0);
-  return encoder_->forward(joint_observations.flatten(0, 1)).view({batch, -1});
+torch::Tensor MixerImpl::state(const torch::Tensor& joint_inputs) {
+  if (joint_inputs.dim() < 3 || joint_inputs.size(1) != uavs_)
+    throw std::invalid_argument("the mixer expects the stacked inputs [B, " + std::to_string(uavs_) + ", ...]");
+  const std::int64_t batch = joint_inputs.size(0);
+  if (!state_mlp_.is_empty()) return state_mlp_->forward(joint_inputs.reshape({batch, -1}));
+  return encoder_->forward(joint_inputs.flatten(0, 1)).view({batch, -1});
 }
 
 std::pair<torch::Tensor, torch::Tensor> MixerImpl::weights(const torch::Tensor& state) {
@@ -84,46 +95,108 @@ void copy_parameters(const nn::Module& from, nn::Module& to) {
   for (auto& item : to.named_buffers()) item.value().copy_(source_buffers[item.key()]);
 }
 
-EpisodeReplay::EpisodeReplay(int capacity, int uavs) : capacity_(capacity), uavs_(uavs) {
-  if (capacity < 1) throw std::invalid_argument("the replay needs room for at least one episode");
+void check_replay_memory(long long capacity, int uavs, std::size_t input_floats) {
+  const double bytes = TransitionReplay::estimate_bytes(capacity, uavs, input_floats);
+  const double memory = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGESIZE));
+  if (bytes > 0.5 * memory) {
+    char text[256];
+    std::snprintf(text, sizeof text,
+                  "--replay %lld steps would take %.1f GiB (%zu floats a UAV's input, %d UAVs), more than half of this "
+                  "machine's %.1f GiB; give a smaller --replay",
+                  capacity, bytes / (1 << 30), input_floats, uavs, memory / (1 << 30));
+    throw std::invalid_argument(text);
+  }
 }
 
-void EpisodeReplay::add(StoredEpisode episode) {
-  if (episode.actions.empty() || episode.actions.size() % uavs_ != 0)
-    throw std::invalid_argument("a stored episode needs whole steps of " + std::to_string(uavs_) + " actions");
-  episodes_.push_back(std::move(episode));
-  if (size() > capacity_) episodes_.pop_front();
+TransitionReplay::TransitionReplay(int capacity, int uavs, std::size_t input_floats)
+    : capacity_(capacity), uavs_(uavs), input_floats_(input_floats) {
+  if (capacity < 1) throw std::invalid_argument("the replay needs room for at least one step");
+  const auto slots = static_cast<std::size_t>(capacity);
+  inputs_.resize(slots * uavs * input_floats);
+  actions_.resize(slots * uavs);
+  rewards_.resize(slots);
+  last_.resize(slots);
 }
 
-std::size_t EpisodeReplay::bytes() const {
-  std::size_t total = sizeof(*this);
+double TransitionReplay::estimate_bytes(long long capacity, int uavs, std::size_t input_floats) {
+  return static_cast<double>(capacity) * (static_cast<double>(uavs) * (4.0 * static_cast<double>(input_floats) + 1.0) + 5.0);
+}
+
+std::size_t TransitionReplay::bytes() const {
+  std::size_t total = sizeof(*this) + inputs_.capacity() * sizeof(float) + actions_.capacity() + rewards_.capacity() * 4 +
+                      last_.capacity();
   for (const auto& e : episodes_) total += sizeof(e) + e.actions.capacity();
   return total;
 }
 
-std::vector<std::pair<int, int>> EpisodeReplay::sample(int episodes, int count, core::Rng& rng) const {
-  if (episodes_.empty()) throw std::logic_error("sampling an empty replay");
-  std::vector<int> chosen;
-  if (episodes >= size()) {
-    for (int i = 0; i < size(); ++i) chosen.push_back(i);
-  } else {
-    // Floyd's algorithm: `episodes` distinct indices, uniformly.
-    for (int j = size() - episodes; j < size(); ++j) {
-      const int t = static_cast<int>(rng.next() % static_cast<std::uint64_t>(j + 1));
-      chosen.push_back(std::find(chosen.begin(), chosen.end(), t) == chosen.end() ? t : j);
-    }
+void TransitionReplay::add(StoredEpisode episode, const float* inputs, const float* rewards) {
+  const std::size_t k = static_cast<std::size_t>(uavs_);
+  if (episode.actions.empty() || episode.actions.size() % k != 0)
+    throw std::invalid_argument("a stored episode needs whole steps of " + std::to_string(uavs_) + " actions");
+  const int length = static_cast<int>(episode.actions.size() / k);
+  if (length > capacity_)
+    throw std::invalid_argument("an episode of " + std::to_string(length) + " steps does not fit a replay of " +
+                                std::to_string(capacity_) + " steps");
+  const std::size_t per_step = k * input_floats_;
+  for (int t = 0; t < length; ++t) {
+    if (size_ == capacity_) evict_oldest();
+    const auto at = static_cast<std::size_t>(slot(size_));
+    std::copy(inputs + t * per_step, inputs + (t + 1) * per_step, inputs_.begin() + static_cast<std::ptrdiff_t>(at * per_step));
+    std::copy(episode.actions.begin() + static_cast<std::ptrdiff_t>(t * k),
+              episode.actions.begin() + static_cast<std::ptrdiff_t>((t + 1) * k),
+              actions_.begin() + static_cast<std::ptrdiff_t>(at * k));
+    rewards_[at] = rewards[t];
+    last_[at] = t == length - 1 ? 1 : 0;
+    ++size_;
   }
-  std::vector<std::pair<int, int>> picks;
-  picks.reserve(static_cast<std::size_t>(count));
-  for (int n = 0; n < count; ++n) {
-    const int i = chosen[rng.next() % chosen.size()];
-    picks.emplace_back(i, static_cast<int>(rng.next() % static_cast<std::uint64_t>(length(i))));
+  episodes_.push_back(std::move(episode));
+}
+
+void TransitionReplay::evict_oldest() {
+  head_ = (head_ + 1) % capacity_;
+  --size_;
+  ++evicted_of_oldest_;
+  drop_evicted_episodes();
+}
+
+void TransitionReplay::drop_evicted_episodes() {
+  while (!episodes_.empty() &&
+         evicted_of_oldest_ >= static_cast<int>(episodes_.front().actions.size() / static_cast<std::size_t>(uavs_))) {
+    evicted_of_oldest_ -= static_cast<int>(episodes_.front().actions.size() / static_cast<std::size_t>(uavs_));
+    episodes_.pop_front();
   }
-  std::sort(picks.begin(), picks.end());
+}
+
+TransitionView TransitionReplay::at(int i) const {
+  const auto s = static_cast<std::size_t>(slot(i));
+  const std::size_t k = static_cast<std::size_t>(uavs_);
+  return {inputs_.data() + s * k * input_floats_, actions_.data() + s * k, rewards_[s], last_[s] != 0};
+}
+
+std::vector<int> TransitionReplay::sample(int count, core::Rng& rng) const {
+  if (size_ == 0) throw std::logic_error("sampling an empty replay");
+  std::vector<int> picks(static_cast<std::size_t>(count));
+  for (auto& i : picks) i = static_cast<int>(rng.next() % static_cast<std::uint64_t>(size_));
   return picks;
 }
 
-void EpisodeReplay::save(torch::serialize::OutputArchive& archive) const {
+TransitionReplay::NStep TransitionReplay::n_step(int i, int n, double gamma) const {
+  NStep piece{0.0, false, i};
+  double discount = 1.0;
+  for (int j = 0; j < n; ++j) {
+    const auto s = static_cast<std::size_t>(slot(i + j));
+    piece.reward += discount * rewards_[s];
+    discount *= gamma;
+    if (last_[s]) {
+      piece.done = true;
+      return piece;
+    }
+  }
+  piece.next = i + n;  // stored: episodes go in whole, and a step is evicted only after all older ones
+  return piece;
+}
+
+void TransitionReplay::save(torch::serialize::OutputArchive& archive) const {
   std::vector<std::int64_t> seeds, lengths;
   std::vector<std::uint8_t> actions;
   for (const auto& e : episodes_) {
@@ -135,56 +208,76 @@ void EpisodeReplay::save(torch::serialize::OutputArchive& archive) const {
   replay.write("seeds", torch::tensor(seeds, torch::kInt64));
   replay.write("lengths", torch::tensor(lengths, torch::kInt64));
   replay.write("actions", torch::from_blob(actions.data(), {static_cast<std::int64_t>(actions.size())}, torch::kUInt8).clone());
-  archive.write("replay", replay);
+  replay.write("evicted_of_oldest", torch::tensor(std::vector<std::int64_t>{evicted_of_oldest_}, torch::kInt64));
+  archive.write("transition_replay", replay);
 }
 
-void EpisodeReplay::load(torch::serialize::InputArchive& archive) {
+void TransitionReplay::load(torch::serialize::InputArchive& archive, sim::Env& env, const InputSpec& spec,
+                            double reward_scale) {
   torch::serialize::InputArchive replay;
-  archive.read("replay", replay);
-  torch::Tensor seeds, lengths, actions;
+  if (!archive.try_read("transition_replay", replay))
+    throw std::invalid_argument("the checkpoint holds no transition replay (an older QMIX format); start a new run");
+  torch::Tensor seeds, lengths, actions, evicted;
   replay.read("seeds", seeds);
   replay.read("lengths", lengths);
   replay.read("actions", actions);
+  replay.read("evicted_of_oldest", evicted);
+  head_ = size_ = 0;
   episodes_.clear();
-  std::int64_t at = 0;
+  evicted_of_oldest_ = 0;
+  const std::int64_t skip_first = evicted.numel() ? evicted[0].item<std::int64_t>() : 0;
   const auto* bytes = actions.data_ptr<std::uint8_t>();
-  for (std::int64_t i = 0; i < seeds.numel(); ++i) {
-    StoredEpisode e;
-    e.seed = static_cast<std::uint64_t>(seeds[i].item<std::int64_t>());
-    const auto n = lengths[i].item<std::int64_t>();
-    e.actions.assign(bytes + at, bytes + at + n);
+  const std::size_t k = static_cast<std::size_t>(uavs_), per_step = k * spec.floats();
+  std::int64_t at = 0;
+  std::vector<int> joint(k);
+  for (std::int64_t e = 0; e < seeds.numel(); ++e) {
+    StoredEpisode episode{static_cast<std::uint64_t>(seeds[e].item<std::int64_t>()), {}};
+    const auto n = lengths[e].item<std::int64_t>();
+    episode.actions.assign(bytes + at, bytes + at + n);
     at += n;
-    add(std::move(e));
+    const int length = static_cast<int>(static_cast<std::size_t>(n) / k);
+    std::vector<float> inputs(static_cast<std::size_t>(length) * per_step), rewards(static_cast<std::size_t>(length));
+    env.reset(episode.seed);
+    for (int t = 0; t < length; ++t) {
+      write_uav_inputs(env, spec, inputs.data() + t * per_step);
+      for (std::size_t u = 0; u < k; ++u) joint[u] = episode.actions[t * k + u];
+      rewards[static_cast<std::size_t>(t)] = static_cast<float>(env.step(joint).reward * reward_scale);
+    }
+    add(std::move(episode), inputs.data(), rewards.data());
   }
+  // The oldest episode's first steps had already gone: drop them again.
+  while (evicted_of_oldest_ < skip_first && size_ > 0) evict_oldest();
 }
 
 namespace {
 
 class QmixPolicy final : public Policy {
  public:
-  QmixPolicy(Utility utility, int uav, std::string path, const agents::ObservationLayout& layout)
-      : utility_(std::move(utility)), id_(torch::tensor({std::int64_t{uav}})), path_(std::move(path)), layout_(layout) {
+  QmixPolicy(Utility utility, int uav, std::string path, const InputSpec& input)
+      : utility_(std::move(utility)), id_(torch::tensor({std::int64_t{uav}})), path_(std::move(path)), input_(input) {
     utility_->eval();
   }
   std::string name() const override { return "torch:" + path_; }
   void reset(std::uint64_t) override {}
   int act(const agents::ObservationView& observation) override {
     torch::NoGradGuard no_grad;
-    return static_cast<int>(utility_->forward(as_batch(observation, layout_, name()), id_).argmax(1).item<std::int64_t>());
+    const auto input = input_batch(observation, input_, buffer_, name());
+    return static_cast<int>(utility_->forward(input, id_).argmax(1).item<std::int64_t>());
   }
 
  private:
   Utility utility_;
   torch::Tensor id_;
   std::string path_;
-  agents::ObservationLayout layout_;
+  InputSpec input_;
+  std::vector<float> buffer_;
 };
 
-// The training batch rebuilt from the replay.
+// The training batch gathered from the replay.
 struct Batch {
-  torch::Tensor observations, next_observations;  // [B, K, C, L, L]
-  torch::Tensor actions;                          // [B, K] int64
-  torch::Tensor rewards, dones;                   // [B]
+  torch::Tensor inputs, next_inputs;  // [B, K, input...]
+  torch::Tensor actions;              // [B, K] int64
+  torch::Tensor rewards, dones;       // [B]: n-step discounted rewards, ended within n steps
 };
 
 class QmixLearner final : public Learner {
@@ -197,14 +290,15 @@ class QmixLearner final : public Learner {
   }
   long long steps_per_iteration() const override { return static_cast<long long>(hyper_.rollout) * meta.envs; }
   void save(torch::serialize::OutputArchive& archive) override;
-  std::string csv_header() const override { return "td_loss,q_total,epsilon,grad_norm,replay_episodes,gradient_steps"; }
+  std::string csv_header() const override { return "td_loss,q_total,epsilon,grad_norm,replay_steps,gradient_steps"; }
   std::string csv_values() const override;
   const VectorEnv& envs() const override { return *envs_; }
+  double flops_per_env_step() const override;
 
  private:
   bool collect();
   void learn();
-  void rebuild(const std::vector<std::pair<int, int>>& picks);
+  void gather(const std::vector<int>& picks);
   void gradient_step();
   torch::Tensor all_ids(std::int64_t batch) const {
     return torch::arange(uavs_, torch::kInt64).repeat({batch});
@@ -226,17 +320,24 @@ class QmixLearner final : public Learner {
     copy_parameters(*mixer_, *target_mixer_);
   }
 
+  // Each environment's episode so far: its seed and actions, the inputs
+  // before each step and the scaled rewards.
+  struct Building {
+    StoredEpisode episode;
+    std::vector<float> inputs, rewards;
+  };
+
   Hyperparameters hyper_;
   EncoderSpec spec_;
+  InputSpec input_;
   int uavs_ = 0;
   Utility online_{nullptr}, target_{nullptr};
   Mixer mixer_{nullptr}, target_mixer_{nullptr};
   std::vector<torch::Tensor> parameters_;  // the online utilities' and mixer's: what the optimiser moves
   std::unique_ptr<torch::optim::Adam> optimizer_;
-  std::unique_ptr<EpisodeReplay> replay_;
+  std::unique_ptr<TransitionReplay> replay_;
   std::unique_ptr<VectorEnv> envs_;
-  std::vector<StoredEpisode> building_;  // each environment's episode so far
-  std::unique_ptr<sim::Env> rebuilder_;
+  std::vector<Building> building_;
   Batch batch_;
   long long gradient_steps_ = 0;
   core::Rng rng_;
@@ -244,12 +345,17 @@ class QmixLearner final : public Learner {
 };
 
 QmixLearner::QmixLearner(const TrainOptions& options) {
-  spec_.kind = parse_encoder(options.encoder);
-  spec_.layout = agents::ObservationLayout::make(options.scenario.grid_size, options.scenario.features);
   uavs_ = options.scenario.uav_count;
   torch::serialize::InputArchive archive;
   meta = start_or_resume(options, describe("qmix", options.encoder, options.scenario), archive);
   hyper_ = meta.hyper;
+  spec_ = make_encoder_spec(meta.encoder, options.scenario, hyper_);
+  input_ = spec_.input();
+  if (hyper_.replay_capacity < options.scenario.horizon)
+    throw std::invalid_argument("--replay " + std::to_string(hyper_.replay_capacity) +
+                                " steps cannot hold one episode of the horizon (" +
+                                std::to_string(options.scenario.horizon) + " steps)");
+  check_replay_memory(hyper_.replay_capacity, uavs_, input_.floats());
   torch::manual_seed(meta.seed);
   online_ = Utility(spec_, uavs_, hyper_.dueling);
   target_ = Utility(spec_, uavs_, hyper_.dueling);
@@ -259,13 +365,14 @@ QmixLearner::QmixLearner(const TrainOptions& options) {
   const auto mixing = mixer_->parameters();
   parameters_.insert(parameters_.end(), mixing.begin(), mixing.end());
   optimizer_ = std::make_unique<torch::optim::Adam>(parameters_, torch::optim::AdamOptions(hyper_.learning_rate).eps(1e-5));
-  replay_ = std::make_unique<EpisodeReplay>(hyper_.replay_capacity, uavs_);
+  replay_ = std::make_unique<TransitionReplay>(hyper_.replay_capacity, uavs_, input_.floats());
   if (options.resume) {
     load_networks(archive);
     torch::serialize::InputArchive state;
     archive.read("optimizer", state);
     optimizer_->load(state);
-    replay_->load(archive);
+    sim::Env rebuilder(options.scenario);
+    replay_->load(archive, rebuilder, input_, hyper_.reward_scale);
     c10::IValue steps;
     archive.read("gradient_steps", steps);
     gradient_steps_ = steps.toInt();
@@ -275,11 +382,10 @@ QmixLearner::QmixLearner(const TrainOptions& options) {
     sync_targets();
   }
   envs_ = std::make_unique<VectorEnv>(options.scenario, meta.envs, meta.seed, meta.started, meta.episodes);
-  for (int e = 0; e < meta.envs; ++e) building_.push_back({envs_->seed(e), {}});
-  rebuilder_ = std::make_unique<sim::Env>(options.scenario);
-  const std::int64_t c = spec_.layout.channels, l = spec_.layout.size, b = hyper_.batch;
-  batch_.observations = torch::zeros({b, uavs_, c, l, l});
-  batch_.next_observations = torch::zeros({b, uavs_, c, l, l});
+  for (int e = 0; e < meta.envs; ++e) building_.push_back({{envs_->seed(e), {}}, {}, {}});
+  const std::int64_t b = hyper_.batch;
+  batch_.inputs = torch::zeros(batch_shape({b, uavs_}, input_));
+  batch_.next_inputs = torch::zeros(batch_shape({b, uavs_}, input_));
   batch_.actions = torch::zeros({b, uavs_}, torch::kInt64);
   batch_.rewards = torch::zeros({b});
   batch_.dones = torch::zeros({b});
@@ -305,29 +411,62 @@ std::string QmixLearner::csv_values() const {
   return line;
 }
 
+// Linear layers' FLOPs (the compact networks are all linear): per env step
+// the utilities act on K inputs, and each of the epochs/batch gradient steps
+// per env step... amortised: epochs transitions per env step, each with the
+// utilities and mixer forward and backward (≈ 3 forwards) on now, and the
+// online and target utilities and the target mixer on next.
+double QmixLearner::flops_per_env_step() const {
+  if (!input_.is_compact()) return 0.0;
+  auto linear_flops = [](const nn::Module& module) {
+    double flops = 0;
+    for (const auto& p : module.named_parameters())
+      if (p.value().dim() == 2) flops += 2.0 * static_cast<double>(p.value().numel());
+    return flops;
+  };
+  const double utility = linear_flops(*online_) * uavs_, mixer = linear_flops(*mixer_);
+  const double per_transition = 3.0 * (utility + mixer) + (hyper_.double_q ? 2.0 : 1.0) * utility + mixer;
+  return utility + hyper_.epochs * per_transition;
+}
+
 // ε-greedy steps of every environment; finished episodes go to the replay.
 bool QmixLearner::collect() {
   torch::NoGradGuard no_grad;
   rng_.reseed(core::derive_seed(meta.seed, core::Stream::kPolicy, static_cast<std::uint64_t>(meta.updates)));
-  const std::int64_t c = spec_.layout.channels, l = spec_.layout.size;
   const int agents = meta.envs * uavs_;
-  auto current = torch::zeros({meta.envs, uavs_, c, l, l});
+  const std::size_t per_step = static_cast<std::size_t>(uavs_) * input_.floats();
+  auto current = torch::zeros(batch_shape({meta.envs, uavs_}, input_));
   const auto ids = all_ids(meta.envs);
   std::vector<int> joint(static_cast<std::size_t>(uavs_));
   for (int t = 0; t < hyper_.rollout; ++t) {
-    envs_->write_observations(current.data_ptr<float>());
-    const auto greedy = online_->forward(current.view({agents, c, l, l}), ids).argmax(1).contiguous();
+    {
+      PhaseTimer timer(times.collect_env);
+      envs_->write_inputs(input_, current.data_ptr<float>());
+    }
+    torch::Tensor greedy;
+    {
+      PhaseTimer timer(times.collect_inference);
+      greedy = online_->forward(current.view(batch_shape({agents}, input_)), ids).argmax(1).contiguous();
+    }
+    PhaseTimer timer(times.collect_env);
     const auto* best = greedy.data_ptr<std::int64_t>();
+    const float* inputs = current.data_ptr<float>();
     for (int e = 0; e < meta.envs; ++e) {
       const double epsilon = epsilon_at(hyper_, meta.env_steps + static_cast<long long>(t) * meta.envs + e);
+      auto& building = building_[e];
       for (int k = 0; k < uavs_; ++k) {
         const bool explore = rng_.uniform() < epsilon;
         joint[k] = explore ? static_cast<int>(rng_.next() % core::kActionCount) : static_cast<int>(best[e * uavs_ + k]);
-        building_[e].actions.push_back(static_cast<std::uint8_t>(joint[k]));
+        building.episode.actions.push_back(static_cast<std::uint8_t>(joint[k]));
       }
-      if (envs_->step(e, joint).done) {
-        replay_->add(std::move(building_[e]));
-        building_[e] = {envs_->seed(e), {}};
+      building.inputs.insert(building.inputs.end(), inputs + e * per_step, inputs + (e + 1) * per_step);
+      const auto& step = envs_->step(e, joint);
+      building.rewards.push_back(static_cast<float>(step.reward * hyper_.reward_scale));
+      if (step.done) {
+        replay_->add(std::move(building.episode), building.inputs.data(), building.rewards.data());
+        building.episode = {envs_->seed(e), {}};
+        building.inputs.clear();
+        building.rewards.clear();
       }
     }
     if (stop_requested()) return false;
@@ -335,76 +474,57 @@ bool QmixLearner::collect() {
   return true;
 }
 
-// Replays the picked episodes in the environment and copies out, for each
-// picked step t, the observations at t and at t + n (or at the episode's
-// end), the joint action at t, the discounted reward of steps t..t+n-1 and
-// whether the episode ended within them.
-void QmixLearner::rebuild(const std::vector<std::pair<int, int>>& picks) {
-  const std::size_t per_step = static_cast<std::size_t>(uavs_) * spec_.layout.floats();
-  float* before = batch_.observations.data_ptr<float>();
-  float* after = batch_.next_observations.data_ptr<float>();
+// Copies the picked transitions out of the replay: the inputs at t and at
+// t + n (any stored step when the episode ended within n steps: masked), the
+// joint action at t, the discounted reward of steps t..t+n-1 and whether the
+// episode ended within them.
+void QmixLearner::gather(const std::vector<int>& picks) {
+  const std::size_t per_step = static_cast<std::size_t>(uavs_) * input_.floats();
+  float* before = batch_.inputs.data_ptr<float>();
+  float* after = batch_.next_inputs.data_ptr<float>();
   auto* actions = batch_.actions.data_ptr<std::int64_t>();
   float* rewards = batch_.rewards.data_ptr<float>();
   float* dones = batch_.dones.data_ptr<float>();
-  std::vector<int> joint(static_cast<std::size_t>(uavs_));
-  int episode = -1, t = 0;
   for (std::size_t slot = 0; slot < picks.size(); ++slot) {
-    const auto [i, step] = picks[slot];
-    const auto& stored = replay_->at(i);
-    if (slot > 0 && picks[slot - 1] == picks[slot]) {  // the same transition twice
-      std::copy(before + (slot - 1) * per_step, before + slot * per_step, before + slot * per_step);
-      std::copy(after + (slot - 1) * per_step, after + slot * per_step, after + slot * per_step);
-      for (int k = 0; k < uavs_; ++k) actions[slot * uavs_ + k] = actions[(slot - 1) * uavs_ + k];
-      rewards[slot] = rewards[slot - 1];
-      dones[slot] = dones[slot - 1];
-      continue;
-    }
-    if (i != episode || t > step) {  // a new episode, or the last n steps ran past this one
-      rebuilder_->reset(stored.seed);
-      episode = i;
-      t = 0;
-    }
-    auto advance = [&]() -> const sim::StepResult& {
-      for (int k = 0; k < uavs_; ++k) joint[k] = stored.actions[static_cast<std::size_t>(t) * uavs_ + k];
-      ++t;
-      return rebuilder_->step(joint);
-    };
-    while (t < step) advance();
-    write_uav_observations(*rebuilder_, before + slot * per_step);
-    for (int k = 0; k < uavs_; ++k) actions[slot * uavs_ + k] = stored.actions[static_cast<std::size_t>(t) * uavs_ + k];
-    double discounted = 0.0, discount = 1.0;
-    bool done = false;
-    for (int n = 0; n < hyper_.n_step && !done; ++n) {
-      const auto& result = advance();
-      discounted += discount * result.reward * hyper_.reward_scale;
-      discount *= hyper_.gamma;
-      done = result.done;
-    }
-    rewards[slot] = static_cast<float>(discounted);
-    dones[slot] = done ? 1.0f : 0.0f;
-    write_uav_observations(*rebuilder_, after + slot * per_step);
+    const TransitionView now = replay_->at(picks[slot]);
+    const auto piece = replay_->n_step(picks[slot], hyper_.n_step, hyper_.gamma);
+    const TransitionView next = replay_->at(piece.next);
+    std::copy(now.inputs, now.inputs + per_step, before + slot * per_step);
+    std::copy(next.inputs, next.inputs + per_step, after + slot * per_step);
+    for (int k = 0; k < uavs_; ++k) actions[slot * uavs_ + k] = now.actions[k];
+    rewards[slot] = static_cast<float>(piece.reward);
+    dones[slot] = piece.done ? 1.0f : 0.0f;
   }
 }
 
 void QmixLearner::gradient_step() {
-  rebuild(replay_->sample(hyper_.replay_sample, hyper_.batch, rng_));
-  const std::int64_t b = hyper_.batch, c = spec_.layout.channels, l = spec_.layout.size;
+  {
+    PhaseTimer timer(times.replay);
+    gather(replay_->sample(hyper_.batch, rng_));
+  }
+  const std::int64_t b = hyper_.batch;
+  std::optional<PhaseTimer> forward_timer(times.forward);
   const auto ids = all_ids(b);
-  const auto flat = batch_.observations.view({b * uavs_, c, l, l});
-  const auto next_flat = batch_.next_observations.view({b * uavs_, c, l, l});
+  const auto flat = batch_.inputs.view(batch_shape({b * uavs_}, input_));
+  const auto next_flat = batch_.next_inputs.view(batch_shape({b * uavs_}, input_));
   const auto chosen = online_->forward(flat, ids).view({b, uavs_, core::kActionCount}).gather(2, batch_.actions.unsqueeze(2)).squeeze(2);
-  const auto q_total = mixer_->forward(chosen, batch_.observations);
+  const auto q_total = mixer_->forward(chosen, batch_.inputs);
   torch::Tensor targets;
   {
     torch::NoGradGuard no_grad;
     const auto target_next = target_->forward(next_flat, ids).view({b, uavs_, core::kActionCount});
     const auto online_next = hyper_.double_q ? online_->forward(next_flat, ids).view({b, uavs_, core::kActionCount}) : target_next;
-    const auto next_total = target_mixer_->forward(next_utilities(online_next, target_next, hyper_.double_q), batch_.next_observations);
+    const auto next_total = target_mixer_->forward(next_utilities(online_next, target_next, hyper_.double_q), batch_.next_inputs);
     targets = td_targets(batch_.rewards, batch_.dones, next_total, std::pow(hyper_.gamma, hyper_.n_step));
   }
   const auto loss = torch::mse_loss(q_total, targets);
-  optimizer_->zero_grad();
-  loss.backward();
+  forward_timer.reset();
+  {
+    PhaseTimer timer(times.backward);
+    optimizer_->zero_grad();
+    loss.backward();
+  }
+  PhaseTimer timer(times.optimiser);
   grad_norm_ += clip_gradients(parameters_, hyper_.max_grad_norm);
   optimizer_->step();
   td_loss_ += loss.item<double>();
@@ -433,7 +553,7 @@ std::unique_ptr<Policy> make_qmix_policy(torch::serialize::InputArchive& archive
   torch::serialize::InputArchive sub;
   if (!archive.try_read("utility", sub)) throw std::invalid_argument("checkpoint '" + path + "' lacks the QMIX utilities");
   utility->load(sub);
-  return std::make_unique<QmixPolicy>(std::move(utility), uav, path, spec.layout);
+  return std::make_unique<QmixPolicy>(std::move(utility), uav, path, spec.input());
 }
 
 }  // namespace swarm::policies::learn

@@ -14,6 +14,7 @@
 #include "policies/actor_policy.hpp"
 #include "policies/networks.hpp"
 #include "policies/qmix.hpp"
+#include "policies/train.hpp"
 
 namespace swarm::policies {
 
@@ -57,16 +58,14 @@ std::unique_ptr<Policy> load_checkpoint_policy(torch::serialize::InputArchive& a
   if (!differences.empty())
     throw std::invalid_argument("checkpoint '" + path + "' (" + meta.algorithm + ", trained on " + meta.scenario +
                                 ") does not fit " + scenario.source + ": " + differences);
-  learn::EncoderSpec spec;
-  spec.kind = learn::parse_encoder(meta.encoder);
-  spec.layout = agents::ObservationLayout::make(scenario.grid_size, scenario.features);
+  const learn::EncoderSpec spec = learn::make_encoder_spec(meta.encoder, scenario, meta.hyper);
   if (meta.algorithm == "qmix") return learn::make_qmix_policy(archive, spec, meta.uavs, meta.hyper.dueling, uav, path);
   if (meta.algorithm != "ppo" && meta.algorithm != "mappo")
     throw std::invalid_argument("checkpoint '" + path + "' holds algorithm '" + meta.algorithm +
                                 "', which this build cannot run as a policy");
   learn::ActorCriticSet nets(meta.algorithm, spec, meta.uavs);
   nets.load_actors(archive);
-  return std::make_unique<ActorPolicy>(nets.actor(uav), path, spec.layout, argmax);
+  return std::make_unique<ActorPolicy>(nets.actor(uav), path, spec.input(), argmax);
 }
 
 }  // namespace
@@ -114,6 +113,47 @@ std::unique_ptr<Policy> load_torch_policy(const std::string& given, const core::
     throw std::invalid_argument("TorchScript module '" + path + "' does not fit: " + expected.str() + " returned " +
                                 describe(out) + "; the contract is [B, C, L, L] -> [B, 5] logits");
   return std::make_unique<TorchScriptPolicy>(std::move(module), path, layout, argmax);
+}
+
+ExportResult export_policy(const std::string& given, const std::string& out) {
+  namespace fs = std::filesystem;
+  const std::string path = learn::checkpoint_file(given);
+  if (!fs::exists(path)) throw std::invalid_argument("no checkpoint '" + path + "'");
+  torch::serialize::InputArchive archive;
+  learn::CheckpointMeta meta;
+  bool is_checkpoint = false;
+  try {
+    archive.load_from(path);
+    is_checkpoint = learn::read_meta(archive, meta);
+  } catch (const c10::Error&) {
+  }
+  if (!is_checkpoint) throw std::invalid_argument("'" + path + "' is not a swarm checkpoint");
+  // The networks are rebuilt on the grid and features they were trained on.
+  core::Scenario scenario;
+  scenario.grid_size = meta.grid_size;
+  scenario.uav_count = meta.uavs;
+  scenario.features = learn::features_from_names(meta.features);
+  const learn::EncoderSpec spec = learn::make_encoder_spec(meta.encoder, scenario, meta.hyper);
+  torch::serialize::OutputArchive policy;
+  meta.contents = "policy";
+  learn::write_meta(policy, meta);
+  if (meta.algorithm == "qmix") {
+    learn::Utility utility(spec, meta.uavs, meta.hyper.dueling);
+    torch::serialize::InputArchive sub;
+    if (!archive.try_read("utility", sub)) throw std::invalid_argument("checkpoint '" + path + "' lacks the QMIX utilities");
+    utility->load(sub);
+    torch::serialize::OutputArchive saved;
+    utility->save(saved);
+    policy.write("utility", saved);
+  } else {
+    learn::ActorCriticSet nets(meta.algorithm, spec, meta.uavs);
+    nets.load_actors(archive);
+    nets.save_actors(policy);
+  }
+  fs::create_directories(fs::absolute(out).parent_path());
+  learn::save_atomically(policy, out);
+  return {meta.algorithm, meta.encoder, path, static_cast<long long>(fs::file_size(path)),
+          static_cast<long long>(fs::file_size(out))};
 }
 
 }  // namespace swarm::policies

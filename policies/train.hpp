@@ -27,26 +27,30 @@ struct Hyperparameters {
   double epsilon_start = 1.0;     // ε-greedy exploration, linear in env steps
   double epsilon_end = 0.05;
   long long epsilon_steps = 200000;
-  int replay_capacity = 5000;     // episodes kept (as seeds and actions: ~1 KB each at the default size)
-  int replay_sample = 8;          // episodes rebuilt per gradient step, the batch drawn from them
+  int replay_capacity = 100000;   // joint steps kept, as network inputs (the oldest go first)
   int target_interval = 200;      // gradient steps between target-network syncs
-  bool double_q = true;
-  bool dueling = false;           // utilities as V + A − mean A           // next action chosen by the online utilities, valued by the target
+  bool double_q = true;           // next action chosen by the online utilities, valued by the target
+  bool dueling = false;           // utilities as V + A − mean A
   int mixer_hidden = 32;
   int n_step = 5;                 // QMIX: the TD target bootstraps after n steps of reward
+  // The compact encoder: input window radius and pooled side, MLP widths.
+  int compact_window = 5;
+  int compact_pooled = 8;
+  int hidden = 128;
+  int hidden2 = 64;
 };
 
 struct TrainOptions {
   std::string algorithm;        // ppo | mappo | qmix
   core::Scenario scenario;      // features already applied
-  std::string encoder = "window";
+  std::string encoder = "compact";
   long long steps = 0;          // environment steps in total (a resumed run counts on)
   int envs = 8;
   std::uint64_t seed = 0;
   std::string out;              // the run's folder
   bool resume = false;
   std::string init;             // a checkpoint (or run folder) whose networks a new run starts from
-  int threads = 1;              // libtorch intra-op threads
+  int threads = 2;              // workers of the update (libtorch itself runs one thread each)
   long long checkpoint_every = 100000;  // environment steps between numbered checkpoints
   double time_limit = 0.0;              // seconds of this session; 0 for none. Stops after an update.
   Hyperparameters hyper;
@@ -65,6 +69,19 @@ struct TrainProgress {
 };
 using ProgressCallback = std::function<void(const TrainProgress&)>;
 
+// Where training time goes, in seconds (summed over threads where phases run
+// side by side): stepping the environments and writing inputs, inference
+// while collecting (and the critics' values), and the update's forward
+// passes, backward passes, optimiser steps (clipping included) and replay
+// gathering.
+struct TrainTimes {
+  double collect_env = 0, collect_inference = 0, forward = 0, backward = 0, optimiser = 0, replay = 0;
+  void add(const TrainTimes& o) {
+    collect_env += o.collect_env, collect_inference += o.collect_inference, forward += o.forward;
+    backward += o.backward, optimiser += o.optimiser, replay += o.replay;
+  }
+};
+
 struct TrainResult {
   long long env_steps = 0;
   long long updates = 0;
@@ -72,6 +89,8 @@ struct TrainResult {
   bool out_of_time = false;  // by time_limit
   std::string checkpoint;  // the last one written
   double seconds = 0.0;
+  TrainTimes times;
+  double flops_per_env_step = 0.0;  // estimated, compact networks only
 };
 
 // Trains, writing OUT/metrics.csv (a row per update), OUT/checkpoint.pt (the
@@ -83,6 +102,17 @@ TrainResult train(const TrainOptions& options, const ProgressCallback& progress)
 // Async-signal-safe: the run stops after the current environment step and
 // saves a checkpoint of the last update (the partial rollout is dropped).
 void request_stop() noexcept;
+
+// `swarm export`: writes to `out` what acting needs from a checkpoint (or run
+// folder): its self-description, marked contents "policy", and the actors
+// (PPO, MAPPO) or the online utilities (QMIX), without critics, mixers,
+// optimiser state or replay. Throws std::invalid_argument for a file that is
+// no swarm checkpoint.
+struct ExportResult {
+  std::string algorithm, encoder, source;
+  long long bytes_before = 0, bytes_after = 0;
+};
+ExportResult export_policy(const std::string& checkpoint, const std::string& out);
 
 extern const char* const kAlgorithms;  // "ppo, mappo, qmix"
 

@@ -7,6 +7,7 @@
 #include <memory>
 #include <numeric>
 #include <stdexcept>
+#include <thread>
 
 #include "core/rng.hpp"
 #include "policies/actor_policy.hpp"
@@ -43,18 +44,35 @@ torch::Tensor to_tensor(const std::vector<double>& values) {
 }
 
 struct UpdateStats {
-  double policy_loss = 0, value_loss = 0, entropy = 0, approx_kl = 0, clip_fraction = 0, grad_norm = 0;
-  int minibatches = 0;
-  void add(const PolicyTerms& p, const torch::Tensor& v, double norm) {
+  double policy_loss = 0, value_loss = 0, entropy = 0, approx_kl = 0, clip_fraction = 0, grad_norm = 0, value_grad_norm = 0;
+  int actor_steps = 0, critic_steps = 0;
+  void add_actor(const PolicyTerms& p, double norm) {
     policy_loss += p.surrogate_loss.item<double>();
-    value_loss += v.item<double>();
     entropy += p.entropy.item<double>();
     approx_kl += p.approx_kl;
     clip_fraction += p.clip_fraction;
     grad_norm += norm;
-    ++minibatches;
+    ++actor_steps;
   }
-  double mean(double sum) const { return minibatches ? sum / minibatches : 0.0; }
+  void add_critic(const torch::Tensor& v, double norm) {
+    value_loss += v.item<double>();
+    value_grad_norm += norm;
+    ++critic_steps;
+  }
+  void merge(const UpdateStats& o) {
+    policy_loss += o.policy_loss, value_loss += o.value_loss, entropy += o.entropy, approx_kl += o.approx_kl;
+    clip_fraction += o.clip_fraction, grad_norm += o.grad_norm, value_grad_norm += o.value_grad_norm;
+    actor_steps += o.actor_steps, critic_steps += o.critic_steps;
+  }
+  static double mean(double sum, int n) { return n ? sum / n : 0.0; }
+};
+
+// One optimiser's share of an update: the actor or the critic of a group.
+// Tasks share no parameters, so they run on any thread in any order and
+// give the same result.
+struct UpdateTask {
+  int group;
+  bool actor;
 };
 
 class PpoLearner final : public Learner {
@@ -68,26 +86,34 @@ class PpoLearner final : public Learner {
   long long steps_per_iteration() const override { return static_cast<long long>(steps_) * env_count_; }
   void save(torch::serialize::OutputArchive& archive) override;
   std::string csv_header() const override {
-    return "policy_loss,value_loss,entropy,approx_kl,clip_fraction,grad_norm";
+    return "policy_loss,value_loss,entropy,approx_kl,clip_fraction,grad_norm,value_grad_norm";
   }
   std::string csv_values() const override;
   const VectorEnv& envs() const override { return *envs_; }
+  double flops_per_env_step() const override;
 
  private:
   bool collect();
+  void evaluate_values();
   void update();
-  void update_group(int group, const torch::Tensor& advantages, const torch::Tensor& returns, core::Rng& rng);
+  void run_task(const UpdateTask& task, const torch::Tensor& advantages, const torch::Tensor& returns,
+                UpdateStats& stats, TrainTimes& times);
   bool imitating_now() const { return meta_.env_steps < hyper_.imitation_steps; }
+  torch::optim::Adam& optimizer(const UpdateTask& task) { return *optimizers_[2 * task.group + (task.actor ? 0 : 1)]; }
 
   Hyperparameters hyper_;
   CheckpointMeta& meta_ = meta;
   EncoderSpec spec_;
+  InputSpec input_;
+  int threads_ = 1;
   std::unique_ptr<ActorCriticSet> nets_;
+  // Per group, the actor's optimiser then the critic's (Adam is per
+  // parameter, so this is the joint optimiser split in two).
   std::vector<std::unique_ptr<torch::optim::Adam>> optimizers_;
   std::unique_ptr<VectorEnv> envs_;
   int steps_ = 0, env_count_ = 0, uavs_ = 0;
-  torch::Tensor observations_;  // [T, E, K, C, L, L]
-  torch::Tensor bootstrap_;     // [E, K, C, L, L]: the observations after the last step
+  torch::Tensor inputs_;     // [T, E, K, input...]
+  torch::Tensor bootstrap_;  // [E, K, input...]: the inputs after the last step
   std::vector<std::int64_t> actions_;  // [T, E, K]
   std::vector<float> log_probs_;       // [T, E, K]
   std::vector<double> values_;         // [T, E] (MAPPO) or [T, E, K] (PPO)
@@ -99,30 +125,36 @@ class PpoLearner final : public Learner {
 };
 
 PpoLearner::PpoLearner(const TrainOptions& options) {
-  spec_.kind = parse_encoder(options.encoder);
-  spec_.layout = agents::ObservationLayout::make(options.scenario.grid_size, options.scenario.features);
   uavs_ = options.scenario.uav_count;
+  threads_ = options.threads;
   torch::serialize::InputArchive archive;
   meta_ = start_or_resume(options, describe(options.algorithm, options.encoder, options.scenario), archive);
   hyper_ = meta_.hyper;  // a resumed run keeps its own settings
+  spec_ = make_encoder_spec(meta_.encoder, options.scenario, hyper_);
+  input_ = spec_.input();
   torch::manual_seed(meta_.seed);
   nets_ = std::make_unique<ActorCriticSet>(meta_.algorithm, spec_, uavs_);
   if (options.resume) nets_->load(archive);
   torch::serialize::InputArchive initial;
   if (open_init(options, meta_, initial)) nets_->load(initial);  // a fresh optimiser and counters
   for (int g = 0; g < nets_->groups(); ++g) {
-    optimizers_.push_back(std::make_unique<torch::optim::Adam>(
-        nets_->parameters(g), torch::optim::AdamOptions(hyper_.learning_rate).eps(1e-5)));
-    if (!options.resume) continue;
-    torch::serialize::InputArchive state;
-    archive.read("optimizer_" + std::to_string(g), state);
-    optimizers_.back()->load(state);
+    for (const bool actor : {true, false}) {
+      const auto parameters = actor ? nets_->actor_parameters(g) : nets_->critic_parameters(g);
+      optimizers_.push_back(
+          std::make_unique<torch::optim::Adam>(parameters, torch::optim::AdamOptions(hyper_.learning_rate).eps(1e-5)));
+      if (!options.resume) continue;
+      const std::string key = std::string(actor ? "actor_optimizer_" : "critic_optimizer_") + std::to_string(g);
+      torch::serialize::InputArchive state;
+      if (!archive.try_read(key, state))
+        throw std::invalid_argument("--resume: the checkpoint's optimiser state is of an older format (one optimiser "
+                                    "for actor and critic); start a new run from its networks with --init");
+      optimizers_.back()->load(state);
+    }
   }
   steps_ = hyper_.rollout;
   env_count_ = meta_.envs;
-  const std::int64_t c = spec_.layout.channels, l = spec_.layout.size;
-  observations_ = torch::zeros({steps_, env_count_, uavs_, c, l, l});
-  bootstrap_ = torch::zeros({env_count_, uavs_, c, l, l});
+  inputs_ = torch::zeros(batch_shape({steps_, env_count_, uavs_}, input_));
+  bootstrap_ = torch::zeros(batch_shape({env_count_, uavs_}, input_));
   const std::size_t samples = static_cast<std::size_t>(steps_) * env_count_;
   actions_.resize(samples * uavs_);
   log_probs_.resize(samples * uavs_);
@@ -139,25 +171,47 @@ PpoLearner::PpoLearner(const TrainOptions& options) {
 
 void PpoLearner::save(torch::serialize::OutputArchive& archive) {
   nets_->save(archive);
-  for (int g = 0; g < nets_->groups(); ++g) {
-    torch::serialize::OutputArchive state;
-    optimizers_[g]->save(state);
-    archive.write("optimizer_" + std::to_string(g), state);
-  }
+  for (int g = 0; g < nets_->groups(); ++g)
+    for (const bool actor : {true, false}) {
+      torch::serialize::OutputArchive state;
+      optimizer({g, actor}).save(state);
+      archive.write(std::string(actor ? "actor_optimizer_" : "critic_optimizer_") + std::to_string(g), state);
+    }
 }
 
 std::string PpoLearner::csv_values() const {
   char line[256];
-  std::snprintf(line, sizeof line, "%.6g,%.6g,%.6g,%.6g,%.4f,%.6g", stats_.mean(stats_.policy_loss),
-                stats_.mean(stats_.value_loss), stats_.mean(stats_.entropy), stats_.mean(stats_.approx_kl),
-                stats_.mean(stats_.clip_fraction), stats_.mean(stats_.grad_norm));
+  const int a = stats_.actor_steps, c = stats_.critic_steps;
+  std::snprintf(line, sizeof line, "%.6g,%.6g,%.6g,%.6g,%.4f,%.6g,%.6g", UpdateStats::mean(stats_.policy_loss, a),
+                UpdateStats::mean(stats_.value_loss, c), UpdateStats::mean(stats_.entropy, a),
+                UpdateStats::mean(stats_.approx_kl, a), UpdateStats::mean(stats_.clip_fraction, a),
+                UpdateStats::mean(stats_.grad_norm, a), UpdateStats::mean(stats_.value_grad_norm, c));
   return line;
 }
 
+// Multiply-adds of the linear layers per sample, ×2 for FLOPs: the compact
+// networks are all linear layers (the plane encoders are not counted).
+double PpoLearner::flops_per_env_step() const {
+  if (!input_.is_compact()) return 0.0;
+  auto linear_flops = [](const torch::nn::Module& module) {
+    double flops = 0;
+    for (const auto& p : module.named_parameters())
+      if (p.value().dim() == 2) flops += 2.0 * static_cast<double>(p.value().numel());
+    return flops;
+  };
+  // Per joint step: the actor on each UAV (collection, then per epoch
+  // forward and backward ≈ 3 forwards), the critic once per joint step
+  // (MAPPO) or per UAV (PPO), likewise.
+  const double actor = linear_flops(*nets_->actors[0]) * uavs_;
+  const double critic = nets_->shared() ? linear_flops(*nets_->central) : linear_flops(*nets_->critics[0]) * uavs_;
+  return actor * (1 + 3.0 * hyper_.epochs) + critic * (1 + 3.0 * hyper_.epochs);
+}
+
+// Collection: the actors act on every environment; the critics' values wait
+// for evaluate_values(), one batched pass over the whole rollout.
 bool PpoLearner::collect() {
   torch::NoGradGuard no_grad;
   core::Rng rng(core::derive_seed(meta_.seed, core::Stream::kPolicy, static_cast<std::uint64_t>(meta_.updates)));
-  const std::int64_t c = spec_.layout.channels, l = spec_.layout.size;
   const int agents = env_count_ * uavs_;
   std::vector<int> joint(static_cast<std::size_t>(uavs_));
   // Imitation: the first imitation_steps follow greedy, the actor learns its choices.
@@ -165,35 +219,28 @@ bool PpoLearner::collect() {
   for (std::size_t k = 0; k < teachers_.size(); ++k)
     teachers_[k].reset(core::derive_seed(meta_.seed ^ 0x544541434845ULL, core::Stream::kPolicy, meta_.updates * 64 + k));
   for (int t = 0; t < steps_ + 1; ++t) {
-    auto current = t < steps_ ? observations_[t] : bootstrap_;
-    envs_->write_observations(current.data_ptr<float>());
-    torch::Tensor values;
-    if (nets_->shared()) {
-      values = nets_->central->forward(current);
-    } else {
-      std::vector<torch::Tensor> columns;
-      for (int k = 0; k < uavs_; ++k) columns.push_back(nets_->critics[k]->forward(current.select(1, k)));
-      values = torch::stack(columns, 1);
+    auto current = t < steps_ ? inputs_[t] : bootstrap_;
+    {
+      PhaseTimer timer(times.collect_env);
+      envs_->write_inputs(input_, current.data_ptr<float>());
     }
-    values = values.contiguous();
-    const float* v = values.data_ptr<float>();
-    if (t == steps_) {
-      last_values_.assign(v, v + values.numel());
-      break;
-    }
-    std::copy(v, v + values.numel(), values_.begin() + static_cast<std::ptrdiff_t>(t) * values.numel());
+    if (t == steps_) break;
     torch::Tensor logits;
-    if (nets_->shared()) {
-      logits = nets_->actors[0]->forward(current.view({agents, c, l, l}));
-    } else {
-      std::vector<torch::Tensor> rows;
-      for (int k = 0; k < uavs_; ++k) rows.push_back(nets_->actors[k]->forward(current.select(1, k)));
-      logits = torch::stack(rows, 1).view({agents, core::kActionCount});
+    {
+      PhaseTimer timer(times.collect_inference);
+      if (nets_->shared()) {
+        logits = nets_->actors[0]->forward(current.view(batch_shape({agents}, input_)));
+      } else {
+        std::vector<torch::Tensor> rows;
+        for (int k = 0; k < uavs_; ++k) rows.push_back(nets_->actors[k]->forward(current.select(1, k)));
+        logits = torch::stack(rows, 1).view({agents, core::kActionCount});
+      }
     }
     const auto log_p = torch::log_softmax(logits, 1).contiguous();
     const auto p = log_p.exp().contiguous();
     const float* lp = log_p.data_ptr<float>();
     const float* pp = p.data_ptr<float>();
+    PhaseTimer timer(times.collect_env);
     for (int e = 0; e < env_count_; ++e) {
       for (int k = 0; k < uavs_; ++k) {
         const int i = e * uavs_ + k;
@@ -213,76 +260,137 @@ bool PpoLearner::collect() {
   return true;
 }
 
+// The critics' values of every collected step and of the inputs after the last.
+void PpoLearner::evaluate_values() {
+  torch::NoGradGuard no_grad;
+  PhaseTimer timer(times.collect_inference);
+  const std::int64_t samples = static_cast<std::int64_t>(steps_) * env_count_;
+  auto values_of = [&](const torch::Tensor& joint) {  // [N, K, input...] → [N] or [N, K]
+    if (nets_->shared()) return nets_->central->forward(joint).contiguous();
+    std::vector<torch::Tensor> columns;
+    for (int k = 0; k < uavs_; ++k) columns.push_back(nets_->critics[k]->forward(joint.select(1, k)));
+    return torch::stack(columns, 1).contiguous();
+  };
+  const auto values = values_of(inputs_.view(batch_shape({samples, uavs_}, input_)));
+  const float* v = values.data_ptr<float>();
+  values_.assign(v, v + values.numel());
+  const auto last = values_of(bootstrap_);
+  const float* l = last.data_ptr<float>();
+  last_values_.assign(l, l + last.numel());
+}
+
 void PpoLearner::update() {
-  core::Rng rng(core::derive_seed(meta_.seed ^ 0x5348554646ULL, core::Stream::kPolicy,
-                                  static_cast<std::uint64_t>(meta_.updates)));
+  evaluate_values();
   stats_ = {};
+  torch::Tensor advantages, returns;  // [T·E, groups]
   if (nets_->shared()) {
     // One critic value per joint step; every UAV of a step shares its advantage.
     const auto gae = compute_gae(rewards_, values_, dones_, last_values_, steps_, env_count_, hyper_.gamma,
                                  hyper_.gae_lambda);
-    update_group(0, normalise_advantages(to_tensor(gae.advantages)), to_tensor(gae.returns), rng);
-    return;
+    advantages = normalise_advantages(to_tensor(gae.advantages)).unsqueeze(1);
+    returns = to_tensor(gae.returns).unsqueeze(1);
+  } else {
+    // Independent learners: each UAV's own values, the team reward and dones.
+    const int columns = env_count_ * uavs_;
+    std::vector<double> rewards(values_.size());
+    std::vector<std::uint8_t> dones(values_.size());
+    for (int t = 0; t < steps_; ++t)
+      for (int i = 0; i < columns; ++i) {
+        rewards[static_cast<std::size_t>(t) * columns + i] = rewards_[static_cast<std::size_t>(t) * env_count_ + i / uavs_];
+        dones[static_cast<std::size_t>(t) * columns + i] = dones_[static_cast<std::size_t>(t) * env_count_ + i / uavs_];
+      }
+    const auto gae = compute_gae(rewards, values_, dones, last_values_, steps_, columns, hyper_.gamma, hyper_.gae_lambda);
+    const auto raw = to_tensor(gae.advantages).view({steps_ * env_count_, uavs_});
+    std::vector<torch::Tensor> normalised;
+    for (int k = 0; k < uavs_; ++k) normalised.push_back(normalise_advantages(raw.select(1, k).contiguous()));
+    advantages = torch::stack(normalised, 1);
+    returns = to_tensor(gae.returns).view({steps_ * env_count_, uavs_});
   }
-  // Independent learners: each UAV's own values, the team reward and dones.
-  const int columns = env_count_ * uavs_;
-  std::vector<double> rewards(values_.size());
-  std::vector<std::uint8_t> dones(values_.size());
-  for (int t = 0; t < steps_; ++t)
-    for (int i = 0; i < columns; ++i) {
-      rewards[static_cast<std::size_t>(t) * columns + i] = rewards_[static_cast<std::size_t>(t) * env_count_ + i / uavs_];
-      dones[static_cast<std::size_t>(t) * columns + i] = dones_[static_cast<std::size_t>(t) * env_count_ + i / uavs_];
-    }
-  const auto gae = compute_gae(rewards, values_, dones, last_values_, steps_, columns, hyper_.gamma, hyper_.gae_lambda);
-  const auto advantages = to_tensor(gae.advantages).view({steps_ * env_count_, uavs_});
-  const auto returns = to_tensor(gae.returns).view({steps_ * env_count_, uavs_});
-  for (int k = 0; k < uavs_; ++k)
-    update_group(k, normalise_advantages(advantages.select(1, k).contiguous()), returns.select(1, k).contiguous(), rng);
+  std::vector<UpdateTask> tasks;
+  for (int g = 0; g < nets_->groups(); ++g) tasks.push_back({g, true}), tasks.push_back({g, false});
+  // Tasks are dealt round-robin to the workers; each keeps its own stats and
+  // times, merged in task order so the figures do not depend on the threads.
+  std::vector<UpdateStats> task_stats(tasks.size());
+  std::vector<TrainTimes> task_times(tasks.size());
+  auto work = [&](std::size_t worker, std::size_t workers) {
+    for (std::size_t i = worker; i < tasks.size(); i += workers)
+      run_task(tasks[i], advantages.select(1, tasks[i].group).contiguous(),
+               returns.select(1, tasks[i].group).contiguous(), task_stats[i], task_times[i]);
+  };
+  const std::size_t workers = std::min<std::size_t>(static_cast<std::size_t>(std::max(threads_, 1)), tasks.size());
+  std::vector<std::thread> pool;
+  for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(work, w, workers);
+  work(0, workers);
+  for (auto& thread : pool) thread.join();
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    stats_.merge(task_stats[i]);
+    times.add(task_times[i]);
+  }
 }
 
 // Epochs of minibatch steps for one optimiser. MAPPO (group 0 of a shared
 // set): minibatches of joint steps, the actor on every UAV of each, the
-// central critic on their stacked observations. PPO: UAV `group` alone.
-void PpoLearner::update_group(int group, const torch::Tensor& advantages, const torch::Tensor& returns, core::Rng& rng) {
-  const std::int64_t c = spec_.layout.channels, l = spec_.layout.size;
+// central critic on their stacked inputs. PPO: UAV `group` alone. The actor
+// and the critic of a group walk the same minibatches: the shuffle's stream
+// depends on the update and the group only.
+void PpoLearner::run_task(const UpdateTask& task, const torch::Tensor& advantages, const torch::Tensor& returns,
+                          UpdateStats& stats, TrainTimes& task_times) {
+  core::Rng rng(core::derive_seed(meta_.seed ^ 0x5348554646ULL, core::Stream::kPolicy,
+                                  static_cast<std::uint64_t>(meta_.updates) * 64 + static_cast<std::uint64_t>(task.group)));
   const std::int64_t samples = static_cast<std::int64_t>(steps_) * env_count_;
-  const auto joint = observations_.view({samples, uavs_, c, l, l});
-  const auto all_actions = torch::tensor(actions_, torch::kInt64).view({samples, uavs_});
-  const auto all_log_probs = torch::tensor(log_probs_, torch::kFloat32).view({samples, uavs_});
-  auto& optimizer = *optimizers_[group];
-  const auto parameters = nets_->parameters(group);
+  const auto joint = inputs_.view(batch_shape({samples, uavs_}, input_));
+  const auto all_actions = torch::from_blob(actions_.data(), {samples, uavs_}, torch::kInt64);
+  const auto all_log_probs = torch::from_blob(log_probs_.data(), {samples, uavs_}, torch::kFloat32);
+  auto& adam = optimizer(task);
+  const auto parameters = task.actor ? nets_->actor_parameters(task.group) : nets_->critic_parameters(task.group);
   const bool shared = nets_->shared();
   const bool imitating = imitating_now();
+  const int g = task.group;
   for (int epoch = 0; epoch < hyper_.epochs; ++epoch) {
     const auto order = shuffled(samples, rng);
     for (std::int64_t start = 0; start < samples; start += hyper_.batch) {
       const std::int64_t end = std::min<std::int64_t>(start + hyper_.batch, samples);
-      const auto index = torch::tensor(std::vector<std::int64_t>(order.begin() + start, order.begin() + end), torch::kInt64);
+      const auto index = torch::from_blob(const_cast<std::int64_t*>(order.data()) + start, {end - start}, torch::kInt64);
       const std::int64_t b = end - start;
-      torch::Tensor logits, actions, old_log_probs, adv, value;
-      if (shared) {
+      torch::Tensor loss;
+      PolicyTerms terms;
+      torch::Tensor value;
+      {
+        PhaseTimer timer(task_times.forward);
         const auto obs = joint.index_select(0, index);
-        logits = nets_->actors[0]->forward(obs.view({b * uavs_, c, l, l}));
-        actions = all_actions.index_select(0, index).view({-1});
-        old_log_probs = all_log_probs.index_select(0, index).view({-1});
-        adv = advantages.index_select(0, index).unsqueeze(1).expand({b, uavs_}).reshape({-1});
-        value = value_loss(nets_->central->forward(obs), returns.index_select(0, index));
-      } else {
-        const auto obs = joint.index_select(0, index).select(1, group);
-        logits = nets_->actors[group]->forward(obs);
-        actions = all_actions.index_select(0, index).select(1, group);
-        old_log_probs = all_log_probs.index_select(0, index).select(1, group);
-        adv = advantages.index_select(0, index);
-        value = value_loss(nets_->critics[group]->forward(obs), returns.index_select(0, index));
+        if (task.actor) {
+          torch::Tensor logits, actions, old_log_probs, adv;
+          if (shared) {
+            logits = nets_->actors[0]->forward(obs.view(batch_shape({b * uavs_}, input_)));
+            actions = all_actions.index_select(0, index).view({-1});
+            old_log_probs = all_log_probs.index_select(0, index).view({-1});
+            adv = advantages.index_select(0, index).unsqueeze(1).expand({b, uavs_}).reshape({-1});
+          } else {
+            logits = nets_->actors[g]->forward(obs.select(1, g));
+            actions = all_actions.index_select(0, index).select(1, g);
+            old_log_probs = all_log_probs.index_select(0, index).select(1, g);
+            adv = advantages.index_select(0, index);
+          }
+          terms = policy_terms(logits, actions, old_log_probs, adv, hyper_.clip);
+          if (imitating) terms.surrogate_loss = imitation_loss(logits, actions);
+          loss = terms.surrogate_loss - hyper_.entropy_coef * terms.entropy;
+        } else {
+          const auto predicted = shared ? nets_->central->forward(obs) : nets_->critics[g]->forward(obs.select(1, g));
+          value = value_loss(predicted, returns.index_select(0, index));
+          loss = hyper_.value_coef * value;
+        }
       }
-      PolicyTerms terms = policy_terms(logits, actions, old_log_probs, adv, hyper_.clip);
-      if (imitating) terms.surrogate_loss = imitation_loss(logits, actions);
-      const auto loss = total_loss(terms, value, hyper_.value_coef, hyper_.entropy_coef);
-      optimizer.zero_grad();
-      loss.backward();
+      {
+        PhaseTimer timer(task_times.backward);
+        adam.zero_grad();
+        loss.backward();
+      }
+      PhaseTimer timer(task_times.optimiser);
+      // Clipped apart: the critic's error (targets of ~10) must not shrink the actor's step.
       const double norm = clip_gradients(parameters, hyper_.max_grad_norm);
-      optimizer.step();
-      stats_.add(terms, value, norm);
+      adam.step();
+      if (task.actor) stats.add_actor(terms, norm);
+      else stats.add_critic(value, norm);
     }
   }
 }
@@ -324,6 +432,9 @@ bool open_init(const TrainOptions& options, const CheckpointMeta& wanted, torch:
   }
   CheckpointMeta saved;
   if (!read_meta(archive, saved)) throw std::invalid_argument("--init: " + path + " is not a swarm checkpoint");
+  if (saved.contents != "full")
+    throw std::invalid_argument("--init: " + path + " holds a policy only (swarm export: no critic or optimiser); give "
+                                "the full checkpoint it was exported from");
   std::string differences = misfit(saved, options.scenario);
   note_kind_differences(differences, saved, wanted);
   if (!differences.empty()) throw std::invalid_argument("--init: " + path + " does not fit this run: " + differences);
@@ -353,6 +464,12 @@ CheckpointMeta start_or_resume(const TrainOptions& options, const CheckpointMeta
   archive.load_from(latest);
   CheckpointMeta saved;
   if (!read_meta(archive, saved)) throw std::invalid_argument(latest + " is not a swarm checkpoint");
+  if (saved.contents != "full")
+    throw std::invalid_argument("--resume: " + latest + " holds a policy only (swarm export); it cannot be resumed");
+  if (saved.format < 2)
+    throw std::invalid_argument("--resume: " + latest + " is of checkpoint format " + std::to_string(saved.format) +
+                                ", whose optimiser state and replay this build does not continue; start a new run "
+                                "from its networks with --init");
   std::string differences = misfit(saved, options.scenario);
   note_kind_differences(differences, saved, wanted);
   if (!differences.empty()) throw std::invalid_argument("--resume: " + latest + " does not fit this run: " + differences);
@@ -455,6 +572,8 @@ TrainResult run_training(Learner& learner, const TrainOptions& options, const Pr
   result.updates = meta.updates;
   result.checkpoint = latest;
   result.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  result.times = learner.times;
+  result.flops_per_env_step = learner.flops_per_env_step();
   return result;
 }
 
@@ -466,7 +585,7 @@ std::unique_ptr<Learner> make_ppo_learner(const TrainOptions& options) { return 
 
 TrainResult train(const TrainOptions& options, const ProgressCallback& progress) {
   g_stop.store(false);
-  learn::configure_cpu(options.threads);
+  learn::configure_cpu(1);  // intra-op threads made these small networks slower; the update has workers
   std::unique_ptr<learn::Learner> learner;
   if (options.algorithm == "ppo" || options.algorithm == "mappo") learner = learn::make_ppo_learner(options);
   else if (options.algorithm == "qmix") learner = learn::make_qmix_learner(options);

@@ -26,17 +26,14 @@ void VectorEnv::begin(int e) {
   envs_[e].reset(seeds_[e]);
 }
 
-float* write_uav_observations(const sim::Env& env, float* out) {
-  const std::size_t floats = env.observation_layout().floats();
-  for (int k = 0; k < env.uav_count(); ++k) {
-    const float* data = env.observation(k).data;
-    out = std::copy(data, data + floats, out);
-  }
+float* write_uav_inputs(const sim::Env& env, const InputSpec& spec, float* out) {
+  const std::size_t floats = spec.floats();
+  for (int k = 0; k < env.uav_count(); ++k, out += floats) spec.write(env.observation(k), out);
   return out;
 }
 
-void VectorEnv::write_observations(float* out) const {
-  for (const auto& env : envs_) out = write_uav_observations(env, out);
+void VectorEnv::write_inputs(const InputSpec& spec, float* out) const {
+  for (const auto& env : envs_) out = write_uav_inputs(env, spec, out);
 }
 
 sim::StepResult VectorEnv::step(int e, const std::vector<int>& actions) {

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/scenario.hpp"
+#include "policies/network_input.hpp"
 #include "sim/env.hpp"
 
 namespace swarm::policies::learn {
@@ -19,8 +20,8 @@ class VectorEnv {
 
   int size() const { return static_cast<int>(envs_.size()); }
   int uavs() const { return uavs_; }
-  // Every UAV's observation, as [E, K, C, L, L] floats.
-  void write_observations(float* out) const;
+  // Every UAV's network input, as [E, K, spec.floats()] floats.
+  void write_inputs(const InputSpec& spec, float* out) const;
   // Steps environment e; when its episode ends, records it and begins the next.
   sim::StepResult step(int e, const std::vector<int>& actions);
 
@@ -43,9 +44,9 @@ class VectorEnv {
   long long started_ = 0;
 };
 
-// Copies every UAV's observation of `env` to `out` ([K, C, L, L] floats) and
-// returns the end of what it wrote.
-float* write_uav_observations(const sim::Env& env, float* out);
+// Writes every UAV's network input of `env` to `out` ([K, spec.floats()]
+// floats) and returns the end of what it wrote.
+float* write_uav_inputs(const sim::Env& env, const InputSpec& spec, float* out);
 
 // Set by request_stop() (SIGINT in `swarm train`).
 bool stop_requested() noexcept;

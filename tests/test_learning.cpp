@@ -23,7 +23,7 @@ namespace {
 
 swarm::core::Scenario tiny() { return swarm::core::load_scenario_file(SWARM_SOURCE_DIR "/scenarios/tiny.yaml", {}); }
 
-learn::EncoderSpec spec_for(const swarm::core::Scenario& s, learn::EncoderKind kind = learn::EncoderKind::kWindow) {
+learn::EncoderSpec spec_for(const swarm::core::Scenario& s, learn::EncoderKind kind = learn::EncoderKind::kCompact) {
   learn::EncoderSpec spec;
   spec.kind = kind;
   spec.layout = swarm::agents::ObservationLayout::make(s.grid_size, s.features);
@@ -122,7 +122,7 @@ TEST_CASE("Gradient clipping takes effect above the limit and only there", "[lea
 
 TEST_CASE("The window encoder sees the UAV's surroundings, zero beyond the border", "[learning][networks]") {
   const auto s = tiny();
-  learn::Encoder encoder(spec_for(s));
+  learn::Encoder encoder(spec_for(s, learn::EncoderKind::kWindow));
   const auto& layout = spec_for(s).layout;
   auto obs = torch::zeros({1, layout.channels, layout.size, layout.size});
   obs[0][layout.position][0][1] = 1.0f;  // row 0, column 1
@@ -140,35 +140,51 @@ TEST_CASE("The window encoder sees the UAV's surroundings, zero beyond the borde
   CHECK(encoder->forward(obs).sizes() == std::vector<std::int64_t>{1, encoder->features()});
   learn::Encoder paper(spec_for(s, learn::EncoderKind::kPaper));
   CHECK(paper->forward(obs).sizes() == std::vector<std::int64_t>{1, 256});
-  CHECK_THROWS_WITH(encoder->forward(torch::zeros({1, 2, 12, 12})), Catch::Contains("expects observations [B, 6, 12, 12]"));
+  CHECK_THROWS_WITH(encoder->forward(torch::zeros({1, 2, 12, 12})), Catch::Contains("expects inputs [B, 6, 12, 12]"));
+  learn::Encoder compact(spec_for(s));
+  const auto d = static_cast<std::int64_t>(spec_for(s).input().floats());
+  CHECK(compact->forward(torch::zeros({3, d})).sizes() == std::vector<std::int64_t>{3, 64});
+  CHECK_THROWS_WITH(compact->forward(obs), Catch::Contains("compact encoder expects inputs [B, " + std::to_string(d) + "]"));
 }
 
-TEST_CASE("The central critic's input is the UAVs' observations stacked in UAV order", "[learning][mappo]") {
+TEST_CASE("The central critic reads the UAVs' inputs stacked in UAV order, the global state once", "[learning][mappo]") {
   const auto s = tiny();
-  // The trainer's layout [E, K, C, L, L], straight from the environments.
+  // The trainer's layout [E, K, D], straight from the environments.
   learn::VectorEnv envs(s, 2, 7, 0);
-  const auto& layout = envs.env(0).observation_layout();
-  auto joint = torch::zeros({2, s.uav_count, layout.channels, layout.size, layout.size});
-  envs.write_observations(joint.data_ptr<float>());
+  const auto input = spec_for(s).input();
+  const auto d = static_cast<std::int64_t>(input.floats());
+  auto joint = torch::zeros({2, s.uav_count, d});
+  envs.write_inputs(input, joint.data_ptr<float>());
+  std::vector<float> own(input.floats());
   for (int e = 0; e < 2; ++e)
     for (int k = 0; k < s.uav_count; ++k) {
-      const auto own = torch::from_blob(const_cast<float*>(envs.env(e).observation(k).data),
-                                        {layout.channels, layout.size, layout.size});
-      CHECK(torch::equal(joint[e][k], own));
+      swarm::agents::write_compact_input(envs.env(e).observation(k), input.compact, own.data());
+      CHECK(torch::equal(joint[e][k], torch::from_blob(own.data(), {d})));
     }
   torch::manual_seed(3);
   learn::CentralCritic critic(spec_for(s), s.uav_count);
+  CHECK_FALSE(critic->per_uav_encoder());
   torch::NoGradGuard no_grad;
   const auto value = critic->forward(joint);
   REQUIRE(value.sizes() == std::vector<std::int64_t>{2});
-  // The same as the value layers on the UAVs' encodings side by side.
-  const auto by_hand = critic->head()->forward(
-      torch::cat({critic->encoder()->forward(joint.select(1, 0)), critic->encoder()->forward(joint.select(1, 1))}, 1));
+  // One MLP over the K inputs side by side.
+  const auto by_hand = critic->head()->forward(torch::cat({joint.select(1, 0), joint.select(1, 1)}, 1));
   CHECK(torch::allclose(value, by_hand.squeeze(1)));
   // Order matters: swapping the UAVs gives another input.
   const auto swapped = torch::stack({joint.select(1, 1), joint.select(1, 0)}, 1);
   CHECK_FALSE(torch::allclose(critic->forward(swapped), value));
-  CHECK_THROWS_WITH(critic->forward(joint.select(1, 0)), Catch::Contains("stacked observations [B, 2, C, L, L]"));
+  CHECK_THROWS_WITH(critic->forward(joint.select(1, 0)),
+                    Catch::Contains("stacked inputs [B, 2, " + std::to_string(d) + "]"));
+  // The plane encoders keep a per-UAV encoder whose features go side by side.
+  const auto planes = spec_for(s, learn::EncoderKind::kWindow);
+  const auto& layout = planes.layout;
+  auto observations = torch::zeros({2, s.uav_count, layout.channels, layout.size, layout.size});
+  envs.write_inputs(planes.input(), observations.data_ptr<float>());
+  learn::CentralCritic window(planes, s.uav_count);
+  const auto plane_value = window->forward(observations);
+  const auto plane_by_hand = window->head()->forward(torch::cat(
+      {window->encoder()->forward(observations.select(1, 0)), window->encoder()->forward(observations.select(1, 1))}, 1));
+  CHECK(torch::allclose(plane_value, plane_by_hand.squeeze(1)));
 }
 
 TEST_CASE("A checkpoint round trip gives identical actions, and a misfit is refused", "[learning][checkpoint]") {
@@ -179,14 +195,14 @@ TEST_CASE("A checkpoint round trip gives identical actions, and a misfit is refu
     torch::manual_seed(11);
     learn::ActorCriticSet nets(algorithm, spec, s.uav_count);
     torch::serialize::OutputArchive archive;
-    learn::write_meta(archive, learn::describe(algorithm, "window", s));
+    learn::write_meta(archive, learn::describe(algorithm, "compact", s));
     nets.save(archive);
     learn::save_atomically(archive, path);
 
     swarm::sim::Env env_a(s), env_b(s);
     std::vector<std::unique_ptr<swarm::policies::Policy>> in_memory;
     for (int k = 0; k < s.uav_count; ++k)
-      in_memory.push_back(std::make_unique<swarm::policies::ActorPolicy>(nets.actor(k), "memory", spec.layout));
+      in_memory.push_back(std::make_unique<swarm::policies::ActorPolicy>(nets.actor(k), "memory", spec.input()));
     auto loaded = swarm::policies::make_team("torch:" + path, s);
     for (std::uint64_t seed : {1u, 2u, 3u}) {
       const auto a = swarm::policies::run_episode(env_a, in_memory, seed);
@@ -203,8 +219,8 @@ TEST_CASE("A checkpoint round trip gives identical actions, and a misfit is refu
     argmax[0]->reset(2);
     CHECK(argmax[0]->act(env_a.observation(0)) == first);
     torch::NoGradGuard no_grad;
-    const auto logits = nets.actor(0)->forward(
-        torch::from_blob(const_cast<float*>(env_a.observation(0).data), {1, spec.layout.channels, 12, 12}));
+    std::vector<float> buffer;
+    const auto logits = nets.actor(0)->forward(swarm::policies::input_batch(env_a.observation(0), spec.input(), buffer, "test"));
     CHECK(first == logits.argmax(1).item<std::int64_t>());
     // Another grid: the message says what differs.
     const auto big = swarm::core::load_scenario_file(SWARM_SOURCE_DIR "/scenarios/default.yaml", {});

@@ -12,6 +12,7 @@
 #include "policies/policy.hpp"
 #include "policies/random_policy.hpp"
 #include "policies/train.hpp"
+#include "policies/vector_env.hpp"
 #include "sim/env.hpp"
 
 namespace learn = swarm::policies::learn;
@@ -76,7 +77,7 @@ TEST_CASE("Target sync copies the online networks exactly", "[qmix][target]") {
   torch::manual_seed(1);
   learn::Utility online(spec_for(s), 2);
   learn::Utility target(spec_for(s), 2);
-  const auto obs = torch::rand({4, 6, 12, 12});
+  const auto obs = torch::rand({4, static_cast<std::int64_t>(spec_for(s).input().floats())});
   const auto ids = torch::tensor({0, 1, 0, 1}, torch::kInt64);
   CHECK_FALSE(torch::equal(online->forward(obs, ids), target->forward(obs, ids)));
   learn::copy_parameters(*online, *target);
@@ -102,40 +103,108 @@ TEST_CASE("ε falls linearly over epsilon_steps and then stays", "[qmix][epsilon
   CHECK(learn::epsilon_at(h, 0) == 0.05);
 }
 
-TEST_CASE("The replay keeps the newest episodes and samples within them", "[qmix][replay]") {
-  learn::EpisodeReplay replay(3, 2);
-  for (std::uint64_t seed = 0; seed < 5; ++seed) replay.add(episode(seed, 10 + static_cast<int>(seed), 2));
-  REQUIRE(replay.size() == 3);
-  CHECK(replay.at(0).seed == 2);  // 0 and 1 went first
-  CHECK(replay.length(2) == 14);
-  swarm::core::Rng rng(9);
-  for (int round = 0; round < 50; ++round) {
-    const auto picks = replay.sample(2, 64, rng);
-    REQUIRE(picks.size() == 64);
-    std::set<int> episodes;
-    for (const auto& [i, t] : picks) {
-      episodes.insert(i);
-      CHECK(i >= 0);
-      CHECK(i < replay.size());
-      CHECK(t >= 0);
-      CHECK(t < replay.length(i));
+TEST_CASE("The replay keeps the newest steps, draws them uniformly and cuts n-step returns at episode ends",
+          "[qmix][replay]") {
+  // Inputs of 1 float a UAV, 2 UAVs: step t of episode e holds 100e + t and −(100e + t).
+  learn::TransitionReplay replay(25, 2, 1);
+  auto add = [&](std::uint64_t e, int length) {
+    std::vector<float> inputs, rewards;
+    for (int t = 0; t < length; ++t) {
+      const auto value = static_cast<float>(100 * e + static_cast<std::uint64_t>(t));
+      inputs.push_back(value), inputs.push_back(-value);
+      rewards.push_back(static_cast<float>(1 + t));
     }
-    CHECK(episodes.size() <= 2);
-    CHECK(std::is_sorted(picks.begin(), picks.end()));
+    replay.add(episode(e, length, 2), inputs.data(), rewards.data());
+  };
+  add(0, 10), add(1, 11), add(2, 4);
+  REQUIRE(replay.size() == 25);
+  CHECK(replay.at(0).inputs[0] == 0.0f);  // nothing went yet
+  add(3, 3);                              // 28 steps: episode 0's first 3 go
+  REQUIRE(replay.size() == 25);
+  CHECK(replay.at(0).inputs[0] == 3.0f);
+  CHECK(replay.at(0).inputs[1] == -3.0f);
+  CHECK(replay.at(6).last);                // episode 0's step 9
+  CHECK(replay.at(24).inputs[0] == 302.0f);
+  // n-step: from episode 1's step 0 (index 7), five rewards 1..5 and the state five on.
+  const auto inside = replay.n_step(7, 5, 0.5);
+  CHECK(inside.reward == Approx(1 + 0.5 * 2 + 0.25 * 3 + 0.125 * 4 + 0.0625 * 5));
+  CHECK_FALSE(inside.done);
+  CHECK(replay.at(inside.next).inputs[0] == 105.0f);
+  // From episode 2's step 1 (index 19): rewards 2, 3, 4 and the end.
+  const auto ending = replay.n_step(19, 5, 0.5);
+  CHECK(ending.reward == Approx(2 + 0.5 * 3 + 0.25 * 4));
+  CHECK(ending.done);
+  // Uniform over steps: the 3-step episode's steps are drawn as often as the 11-step one's.
+  swarm::core::Rng rng(9);
+  std::vector<int> counts(25, 0);
+  for (int round = 0; round < 4000; ++round)
+    for (int i : replay.sample(25, rng)) ++counts[static_cast<std::size_t>(i)];
+  for (int c : counts) {
+    CHECK(c > 3700);
+    CHECK(c < 4300);
   }
-  // Asking for more episodes than are kept draws from all of them; every step is reachable.
-  std::set<std::pair<int, int>> seen;
-  for (int round = 0; round < 200; ++round)
-    for (const auto& pick : replay.sample(10, 64, rng)) seen.insert(pick);
-  CHECK(seen.size() == 12 + 13 + 14);
-  CHECK_THROWS_WITH(replay.add(episode(9, 0, 2)), Catch::Contains("whole steps of 2 actions"));
-  CHECK_THROWS(learn::EpisodeReplay(0, 2));
-  learn::EpisodeReplay empty(4, 2);
-  CHECK_THROWS_WITH(empty.sample(1, 1, rng), Catch::Contains("empty replay"));
-  // The default size: 5000 episodes of 300 steps × 3 UAVs stay under 6 MB.
-  learn::EpisodeReplay full(5000, 3);
-  for (std::uint64_t seed = 0; seed < 5000; ++seed) full.add(episode(seed, 300, 3));
-  CHECK(full.bytes() < 6u * 1024 * 1024);
+  CHECK_THROWS_WITH(replay.add(episode(9, 0, 2), nullptr, nullptr), Catch::Contains("whole steps of 2 actions"));
+  CHECK_THROWS_WITH(replay.add(episode(9, 26, 2), nullptr, nullptr), Catch::Contains("does not fit a replay of 25"));
+  CHECK_THROWS(learn::TransitionReplay(0, 2, 1));
+  learn::TransitionReplay empty(4, 2, 1);
+  CHECK_THROWS_WITH(empty.sample(1, rng), Catch::Contains("empty replay"));
+}
+
+TEST_CASE("The replay's memory is what it estimates, and an oversized one is refused naming it", "[qmix][replay]") {
+  const learn::TransitionReplay replay(1000, 3, 559);
+  const double estimate = learn::TransitionReplay::estimate_bytes(1000, 3, 559);
+  CHECK(estimate == Approx(1000.0 * (3 * (4 * 559 + 1) + 5)));
+  CHECK(static_cast<double>(replay.bytes()) >= estimate);
+  CHECK(static_cast<double>(replay.bytes()) < estimate * 1.01);
+  // The default, 100,000 joint steps of the default compact input: 671 MB.
+  CHECK(learn::TransitionReplay::estimate_bytes(100000, 3, 559) == Approx(6.713e8).epsilon(1e-3));
+  CHECK_THROWS_WITH(learn::check_replay_memory(100'000'000, 3, 559), Catch::Contains("would take") &&
+                                                                          Catch::Contains("GiB") &&
+                                                                          Catch::Contains("smaller --replay"));
+  CHECK_NOTHROW(learn::check_replay_memory(100000, 3, 559));
+}
+
+TEST_CASE("A saved replay is rebuilt exactly from its seeds and actions", "[qmix][replay]") {
+  const auto s = tiny();
+  learn::EncoderSpec spec = spec_for(s);
+  const auto input = spec.input();
+  const std::size_t per_step = 2 * input.floats();
+  learn::TransitionReplay replay(150, 2, input.floats());
+  swarm::sim::Env env(s);
+  std::vector<swarm::policies::RandomPolicy> team(2);
+  for (std::uint64_t seed : {11u, 12u, 13u}) {  // three episodes of ≤ 80 steps: the first is partly evicted
+    env.reset(seed);
+    for (std::size_t k = 0; k < 2; ++k) team[k].reset(seed * 10 + k);
+    learn::StoredEpisode stored{seed, {}};
+    std::vector<float> inputs, rewards;
+    std::vector<int> joint(2);
+    while (!env.done()) {
+      inputs.resize(inputs.size() + per_step);
+      learn::write_uav_inputs(env, input, inputs.data() + inputs.size() - per_step);
+      for (int k = 0; k < 2; ++k) joint[k] = team[k].act(env.observation(k)), stored.actions.push_back(static_cast<std::uint8_t>(joint[k]));
+      rewards.push_back(static_cast<float>(env.step(joint).reward * 0.01));
+    }
+    replay.add(std::move(stored), inputs.data(), rewards.data());
+  }
+  torch::serialize::OutputArchive out;
+  replay.save(out);
+  const std::string path = (std::filesystem::temp_directory_path() / "swarm_replay.pt").string();
+  out.save_to(path);
+  torch::serialize::InputArchive in;
+  in.load_from(path);
+  std::filesystem::remove(path);
+  learn::TransitionReplay back(150, 2, input.floats());
+  swarm::sim::Env rebuilder(s);
+  back.load(in, rebuilder, input, 0.01);
+  REQUIRE(back.size() == replay.size());
+  for (int i = 0; i < replay.size(); ++i) {
+    const auto a = replay.at(i), b = back.at(i);
+    REQUIRE(std::equal(a.inputs, a.inputs + per_step, b.inputs));
+    CHECK(a.actions[0] == b.actions[0]);
+    CHECK(a.actions[1] == b.actions[1]);
+    CHECK(a.reward == b.reward);
+    CHECK(a.last == b.last);
+  }
 }
 
 TEST_CASE("A seed and the joint actions rebuild every observation and reward exactly", "[qmix][replay]") {

@@ -32,7 +32,7 @@ expect_error "features: checkpoint aoi_weighting,freshness_obs,freshness_penalty
 expect_error "algorithm: checkpoint mappo, now ppo" "$swarm" train --algo ppo "${small[@]}" --steps 4096 --out "$out/a" --resume
 expect_error "no checkpoint at" "$swarm" train --algo mappo "${small[@]}" --steps 4096 --out "$out/none" --resume
 expect_error "unknown algorithm 'dqn'; allowed: ppo, mappo, qmix" "$swarm" train --algo dqn "${small[@]}" --steps 64 --out "$out/x"
-expect_error "unknown encoder 'vit'; allowed: window, paper" \
+expect_error "unknown encoder 'vit'; allowed: compact, window, paper" \
   "$swarm" train --algo mappo "${small[@]}" --encoder vit --steps 64 --out "$out/y"
 
 # A checkpoint is a policy; the wrong scenario is refused naming what differs.
@@ -51,11 +51,14 @@ expect_error "grid size: checkpoint 12, scenario 50" \
 
 # QMIX: the same loop, its replay saved with the checkpoint and restored on resume.
 "$swarm" train --algo qmix "${small[@]}" --steps 512 --out "$out/q" >/dev/null || fail "a QMIX run"
+kept=$(last "$out/q" 14)
 "$swarm" train --algo qmix "${small[@]}" --steps 1024 --out "$out/q" --resume >/dev/null || fail "resuming QMIX"
 [[ $(rows "$out/q") -eq 16 && $(last "$out/q" 2) -eq 1024 ]] || fail "QMIX resume: $(tail -n 1 "$out/q/metrics.csv")"
-replayed=$(last "$out/q" 14) episodes=$(last "$out/q" 3)
-[[ $episodes -ge 12 && $replayed -eq $episodes ]] ||
-  fail "QMIX's replay should hold every episode finished in both sessions ($episodes), holds $replayed"
+# The first resumed update holds the saved steps (rebuilt from seeds and
+# actions) and at most the 64 it collected; one that had lost them would hold ≤ 64.
+resumed=$(sed -n 10p "$out/q/metrics.csv" | cut -d, -f14)
+[[ $kept -gt 64 && $resumed -ge $kept && $resumed -le $((kept + 64)) ]] ||
+  fail "QMIX's replay held $kept steps at the stop and $resumed after the first resumed update"
 "$swarm" episode "$tiny" --policy "torch:$out/q" --episodes 2 --quiet >/dev/null || fail "episode with QMIX"
 
 # --init: a new run starts from another's networks with settings of its own.
@@ -75,6 +78,29 @@ expect_error "--init: $out/a/checkpoint.pt does not fit this run: grid size: che
 expect_error "algorithm: checkpoint mappo, now ppo" "$swarm" train --algo ppo "${small[@]}" --steps 64 --init "$out/a" --out "$out/k"
 expect_error "--init: $tiny is not a swarm checkpoint" "$swarm" train --algo mappo "${small[@]}" --steps 64 --init "$tiny" --out "$out/l"
 expect_error "give one of them" "$swarm" train --algo mappo "${small[@]}" --steps 4096 --init "$out/i" --out "$out/a" --resume
+
+# Deterministic for a seed whatever the update's workers: two runs, 1 and 2
+# workers, write the same metrics (all but the wall time and speed columns).
+for algo in mappo ppo; do
+  for threads in 1 2; do
+    "$swarm" train --algo $algo "${small[@]}" --steps 512 --threads $threads --out "$out/d_${algo}_$threads" >/dev/null ||
+      fail "$algo with $threads workers"
+  done
+  diff <(cut -d, -f1-3,6- "$out/d_${algo}_1/metrics.csv") <(cut -d, -f1-3,6- "$out/d_${algo}_2/metrics.csv") >/dev/null ||
+    fail "$algo: 1 and 2 update workers gave different metrics"
+done
+
+# swarm export: a small policy file that acts as its checkpoint, refused where a full one is needed.
+for run in a p q; do
+  "$swarm" export "$out/$run" --out "$out/$run.policy.pt" >/dev/null || fail "export $run"
+  [[ $(stat -c %s "$out/$run.policy.pt") -lt $(stat -c %s "$out/$run/checkpoint.pt") ]] || fail "export $run is no smaller"
+  full=$("$swarm" episode "$tiny" --policy "torch:$out/$run" --episodes 2 --quiet | grep '^digest')
+  small_file=$("$swarm" episode "$tiny" --policy "torch:$out/$run.policy.pt" --episodes 2 --quiet | grep '^digest')
+  [[ -n "$full" && "$full" == "$small_file" ]] || fail "exported $run acts otherwise: '$small_file', not '$full'"
+done
+expect_error "holds a policy only" "$swarm" train --algo mappo "${small[@]}" --steps 64 --init "$out/a.policy.pt" --out "$out/m"
+expect_error "is not a swarm checkpoint" "$swarm" export "$tiny" --out "$out/n.pt"
+expect_error "no checkpoint" "$swarm" export "$out/none" --out "$out/n.pt"
 
 # Ctrl-C saves a checkpoint of the last update and exits 130.
 "$swarm" train --algo mappo "${small[@]}" --steps 10000000 --out "$out/c" >"$out/c.out" 2>&1 &

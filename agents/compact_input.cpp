@@ -7,7 +7,7 @@
 
 namespace swarm::agents {
 
-CompactLayout CompactLayout::make(const ObservationLayout& observation, int window_radius, int pooled) {
+CompactLayout CompactLayout::make(const ObservationLayout& observation, int window_radius, int pooled, bool time_left) {
   if (window_radius < 0) throw std::invalid_argument("the compact window radius must be ≥ 0");
   if (pooled < 1) throw std::invalid_argument("the compact pooled map needs ≥ 1 block a side");
   CompactLayout layout;
@@ -16,6 +16,7 @@ CompactLayout CompactLayout::make(const ObservationLayout& observation, int wind
   layout.pooled = std::min(pooled, observation.size);
   layout.belief = observation.belief >= 0;
   layout.freshness = observation.freshness >= 0;
+  layout.time_left = time_left;
   return layout;
 }
 
@@ -88,7 +89,7 @@ void write_compact_input(const ObservationView& view, const CompactLayout& layou
   const float scale = static_cast<float>(std::max(layout.size - 1, 1));
   scalars[0] = static_cast<float>(row) / scale;
   scalars[1] = static_cast<float>(col) / scale;
-  scalars[2] = view.time_left;
+  scalars[2] = layout.time_left ? view.time_left : 1.0f;
   if (layout.freshness) scalars[3] = view.channel(planes.freshness)[0];
 }
 

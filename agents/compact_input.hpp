@@ -24,8 +24,10 @@ struct CompactLayout {
   int pooled = 8;          // P (at most L)
   bool belief = true;      // m_T and m_U blocks
   bool freshness = true;   // the freshness scalar
+  bool time_left = true;   // off: the time-left scalar is held at 1 (an ablation)
 
-  static CompactLayout make(const ObservationLayout& observation, int window_radius, int pooled);
+  static CompactLayout make(const ObservationLayout& observation, int window_radius, int pooled,
+                            bool time_left = true);
   int window_side() const { return 2 * window_radius + 1; }
   int window_cells() const { return window_side() * window_side(); }
   int window_channels() const { return belief ? 3 : 1; }

@@ -125,6 +125,7 @@ int train_benchmark(const std::string& algorithm, const core::Scenario& scenario
   policies::TrainOptions options;
   options.algorithm = algorithm;
   options.scenario = scenario;
+  options.hyper = policies::default_hyperparameters(algorithm);
   options.steps = 1LL << 40;
   options.out = scratch.string();
   options.threads = threads;

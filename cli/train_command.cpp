@@ -17,12 +17,12 @@ namespace swarm::cli {
 namespace {
 
 struct TrainArgs {
-  std::string algorithm, scenario_path, features, steps, envs = "8", seed = "0", out, encoder = "compact", threads = "1",
+  std::string algorithm, scenario_path, features, steps, envs = "8", seed = "0", out, encoder = "compact", threads = "2",
                                                                  checkpoint_every = "100000";
   std::string time_limit, imitate, init;
   std::string lr, rollout, epochs, batch, entropy, gamma, grad_norm;
   std::string replay, epsilon_steps, target_interval, n_step;
-  bool single_q = false, plain_utilities = false;
+  bool single_q = false, plain_utilities = false, joint_clip = false, no_time_left = false, replay_by_episode = false;
   std::vector<std::string> overrides;
   bool resume = false, quiet = false;
 };
@@ -58,28 +58,33 @@ int train_command(const std::vector<std::string>& args) {
                 "start a new run from the networks of this checkpoint (or run folder), trained with the same algorithm, "
                 "encoder, features, grid and UAVs; the optimiser, counters and settings are this run's",
                 &a.init);
-  parser.option("--encoder", "NAME", "window (default: a window around the UAV plus a pooled map) or paper (a CNN over the map)",
+  parser.option("--encoder", "NAME", "compact (default: an MLP over a window, a pooled map and scalars built in C++), window (a CNN over a window and a pooled map) or paper (a CNN over the map)",
                 &a.encoder);
-  parser.option("--threads", "N", "libtorch threads (default 1)", &a.threads);
+  parser.option("--threads", "N", "update workers, each on one libtorch thread (default 2; results are the same for any N)", &a.threads);
   parser.option("--checkpoint-every", "N", "environment steps between numbered checkpoints (default 100000)",
                 &a.checkpoint_every);
   parser.option("--time-limit", "MIN", "stop (with a checkpoint) after the first update past MIN minutes", &a.time_limit);
   parser.option("--imitate", "N", "PPO/MAPPO: for the first N env steps act as greedy and clone it (default 0)",
                 &a.imitate);
   parser.option("--lr", "X", "Adam learning rate (default 5e-4)", &a.lr);
-  parser.option("--rollout", "T", "steps per environment between updates (default 64)", &a.rollout);
+  parser.option("--rollout", "T", "steps per environment between updates (default 128; QMIX 64)", &a.rollout);
   parser.option("--epochs", "N", "passes over each rollout (default 4)", &a.epochs);
-  parser.option("--batch", "N", "transitions per minibatch (default 64)", &a.batch);
+  parser.option("--batch", "N", "transitions per minibatch (default 256: joint steps for MAPPO; QMIX 64)", &a.batch);
   parser.option("--entropy-coef", "X", "entropy bonus coefficient (default 0.01)", &a.entropy);
   parser.option("--gamma", "X", "discount factor (default 0.99; QMIX 0.95)", &a.gamma);
   parser.option("--max-grad-norm", "X", "gradient clipping norm (default 0.5; QMIX 10)", &a.grad_norm);
-  parser.option("--replay", "N", "QMIX: episodes the replay keeps (default 5000)", &a.replay);
+  parser.option("--replay", "N", "QMIX: joint steps the replay keeps as network inputs (default 100000)", &a.replay);
   parser.option("--epsilon-steps", "N", "QMIX: env steps over which ε falls from 1 to 0.05 (default 200000)",
                 &a.epsilon_steps);
   parser.option("--target-interval", "N", "QMIX: gradient steps between target syncs (default 200)", &a.target_interval);
   parser.option("--n-step", "N", "QMIX: steps of reward before the TD target bootstraps (default 5)", &a.n_step);
   parser.flag("--no-dueling", "QMIX: utilities from one head, not from a value and an advantage head",
               &a.plain_utilities);
+  parser.flag("--joint-clip", "ablation: one gradient clip over actor and critic together (the rule before the fix)",
+              &a.joint_clip);
+  parser.flag("--no-time-left", "ablation: hold the compact input's time-left scalar at 1", &a.no_time_left);
+  parser.flag("--replay-by-episode", "ablation, QMIX: draw an episode uniformly, then a step (the rule before the fix)",
+              &a.replay_by_episode);
   parser.flag("--no-double-q", "QMIX: choose the next action with the target utilities, not the online ones",
               &a.single_q);
   parser.repeated("--set", "KEY=VALUE", "override a scenario key (repeatable)", &a.overrides);
@@ -105,11 +110,7 @@ int train_command(const std::vector<std::string>& args) {
   o.checkpoint_every = static_cast<long long>(to_unsigned("--checkpoint-every", a.checkpoint_every, 1, 1'000'000'000'000ULL));
   if (!a.time_limit.empty()) o.time_limit = 60.0 * to_real("--time-limit", a.time_limit, 0.01, 1e6);
   auto& h = o.hyper;
-  if (o.algorithm == "qmix") {  // QMIX's own defaults (docs/learning.md)
-    h.max_grad_norm = 10.0;
-    h.gamma = 0.95;
-    h.dueling = true;
-  }
+  h = policies::default_hyperparameters(o.algorithm);
   if (!a.lr.empty()) h.learning_rate = to_real("--lr", a.lr, 1e-8, 1.0);
   if (!a.rollout.empty()) h.rollout = static_cast<int>(to_unsigned("--rollout", a.rollout, 1, 100000));
   if (!a.epochs.empty()) h.epochs = static_cast<int>(to_unsigned("--epochs", a.epochs, 1, 1000));
@@ -126,6 +127,9 @@ int train_command(const std::vector<std::string>& args) {
   if (!a.imitate.empty())
     h.imitation_steps = static_cast<long long>(to_unsigned("--imitate", a.imitate, 0, 1'000'000'000'000ULL));
   h.double_q = !a.single_q;
+  h.joint_clip = a.joint_clip;
+  h.no_time_left = a.no_time_left;
+  h.replay_by_episode = a.replay_by_episode;
   if (a.plain_utilities) h.dueling = false;
 
   std::signal(SIGINT, on_interrupt);

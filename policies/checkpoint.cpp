@@ -49,7 +49,11 @@ constexpr Field<int> kInts[] = {
     {"hidden2", &Hyperparameters::hidden2}};
 constexpr Field<long long> kLongs[] = {{"epsilon_steps", &Hyperparameters::epsilon_steps},
                                        {"imitation_steps", &Hyperparameters::imitation_steps}};
-constexpr Field<bool> kFlags[] = {{"double_q", &Hyperparameters::double_q}, {"dueling", &Hyperparameters::dueling}};
+constexpr Field<bool> kFlags[] = {{"double_q", &Hyperparameters::double_q},
+                                  {"dueling", &Hyperparameters::dueling},
+                                  {"joint_clip", &Hyperparameters::joint_clip},
+                                  {"no_time_left", &Hyperparameters::no_time_left},
+                                  {"replay_by_episode", &Hyperparameters::replay_by_episode}};
 
 // Hyperparameters only matter to a resumed run; ones an older checkpoint
 // lacks (the QMIX settings came later) read as today's defaults.

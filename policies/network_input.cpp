@@ -37,11 +37,12 @@ void InputSpec::write(const agents::ObservationView& view, float* out) const {
   std::copy(view.data, view.data + planes.floats(), out);
 }
 
-InputSpec make_input_spec(EncoderKind kind, const agents::ObservationLayout& planes, int window_radius, int pooled) {
+InputSpec make_input_spec(EncoderKind kind, const agents::ObservationLayout& planes, int window_radius, int pooled,
+                          bool time_left) {
   InputSpec spec;
   spec.kind = kind;
   spec.planes = planes;
-  if (spec.is_compact()) spec.compact = agents::CompactLayout::make(planes, window_radius, pooled);
+  if (spec.is_compact()) spec.compact = agents::CompactLayout::make(planes, window_radius, pooled, time_left);
   return spec;
 }
 

@@ -36,6 +36,7 @@ struct InputSpec {
 };
 
 // The input spec of an encoder on a scenario's observations.
-InputSpec make_input_spec(EncoderKind kind, const agents::ObservationLayout& planes, int window_radius, int pooled);
+InputSpec make_input_spec(EncoderKind kind, const agents::ObservationLayout& planes, int window_radius, int pooled,
+                          bool time_left = true);
 
 }  // namespace swarm::policies::learn

@@ -21,6 +21,7 @@ EncoderSpec make_encoder_spec(const std::string& encoder, const core::Scenario& 
   spec.compact_pooled = hyper.compact_pooled;
   spec.hidden = hyper.hidden;
   spec.hidden2 = hyper.hidden2;
+  spec.time_left = !hyper.no_time_left;
   return spec;
 }
 

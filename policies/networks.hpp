@@ -24,11 +24,12 @@ struct EncoderSpec {
   int compact_pooled = 8;
   int hidden = 128;
   int hidden2 = 64;
+  bool time_left = true;  // off: the time-left scalar held at 1 (an ablation)
   // `window`: the CNN's window radius (side 2r+1) and pooled side.
   int window_radius = 7;
   int pooled = 10;
 
-  InputSpec input() const { return make_input_spec(kind, layout, compact_window, compact_pooled); }
+  InputSpec input() const { return make_input_spec(kind, layout, compact_window, compact_pooled, time_left); }
 };
 
 // The spec of `encoder` ("compact" | "window" | "paper") on a scenario's

@@ -173,10 +173,23 @@ TransitionView TransitionReplay::at(int i) const {
   return {inputs_.data() + s * k * input_floats_, actions_.data() + s * k, rewards_[s], last_[s] != 0};
 }
 
-std::vector<int> TransitionReplay::sample(int count, core::Rng& rng) const {
+std::vector<int> TransitionReplay::sample(int count, core::Rng& rng, bool by_episode) const {
   if (size_ == 0) throw std::logic_error("sampling an empty replay");
   std::vector<int> picks(static_cast<std::size_t>(count));
-  for (auto& i : picks) i = static_cast<int>(rng.next() % static_cast<std::uint64_t>(size_));
+  if (!by_episode) {
+    for (auto& i : picks) i = static_cast<int>(rng.next() % static_cast<std::uint64_t>(size_));
+    return picks;
+  }
+  std::vector<int> first{0}, kept;  // each stored episode's first index and kept steps
+  for (std::size_t e = 0; e < episodes_.size(); ++e) {
+    const int length = static_cast<int>(episodes_[e].actions.size() / static_cast<std::size_t>(uavs_));
+    kept.push_back(e == 0 ? length - evicted_of_oldest_ : length);
+    first.push_back(first.back() + kept.back());
+  }
+  for (auto& i : picks) {
+    const auto e = static_cast<std::size_t>(rng.next() % kept.size());
+    i = first[e] + static_cast<int>(rng.next() % static_cast<std::uint64_t>(kept[e]));
+  }
   return picks;
 }
 
@@ -500,7 +513,7 @@ void QmixLearner::gather(const std::vector<int>& picks) {
 void QmixLearner::gradient_step() {
   {
     PhaseTimer timer(times.replay);
-    gather(replay_->sample(hyper_.batch, rng_));
+    gather(replay_->sample(hyper_.batch, rng_, hyper_.replay_by_episode));
   }
   const std::int64_t b = hyper_.batch;
   std::optional<PhaseTimer> forward_timer(times.forward);

@@ -112,8 +112,9 @@ class TransitionReplay {
   int capacity() const { return capacity_; }
   std::size_t bytes() const;  // held in memory
   TransitionView at(int i) const;  // 0 = the oldest stored step
-  // `count` indices drawn uniformly over the stored steps.
-  std::vector<int> sample(int count, core::Rng& rng) const;
+  // `count` indices drawn uniformly over the stored steps; `by_episode`: an
+  // episode first, uniformly, then a step in it (the old rule, an ablation).
+  std::vector<int> sample(int count, core::Rng& rng, bool by_episode = false) const;
   // The n-step piece of transition i: Σ_{j<n} γ^j r_{i+j} up to the
   // episode's end, whether it ended within those steps, and (when it did
   // not) the index of the step n on.

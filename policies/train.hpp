@@ -38,7 +38,18 @@ struct Hyperparameters {
   int compact_pooled = 8;
   int hidden = 128;
   int hidden2 = 64;
+  // The rules before the learning fixes, kept to measure what each fix buys
+  // (docs/learning.md, "Ablations of the fixes"); all off by default.
+  bool joint_clip = false;         // PPO/MAPPO: one gradient clip over actor and critic together
+  bool no_time_left = false;       // the compact input's time-left scalar held at 1
+  bool replay_by_episode = false;  // QMIX: draw an episode uniformly, then a step in it
 };
+
+// The defaults of each learner (docs/learning.md): PPO and MAPPO collect 128
+// steps of each environment per update in minibatches of 256; QMIX keeps
+// 64 / 64 with γ 0.95, gradient norm 10 and dueling utilities. Throws
+// std::invalid_argument for an unknown algorithm.
+Hyperparameters default_hyperparameters(const std::string& algorithm);
 
 struct TrainOptions {
   std::string algorithm;        // ppo | mappo | qmix

@@ -30,6 +30,24 @@ std::atomic<bool> g_stop{false};
 
 void request_stop() noexcept { g_stop.store(true); }
 
+Hyperparameters default_hyperparameters(const std::string& algorithm) {
+  Hyperparameters h;
+  if (algorithm == "ppo" || algorithm == "mappo") {
+    // Minibatches of 64 joint steps at 5e-4 made MAPPO's success fall back
+    // from 0.7 to 0.3–0.5 within 2M steps; 1,024 steps an update in 4
+    // minibatches of 256 held 0.9 (docs/learning.md).
+    h.rollout = 128;
+    h.batch = 256;
+  } else if (algorithm == "qmix") {
+    h.max_grad_norm = 10.0;
+    h.gamma = 0.95;
+    h.dueling = true;
+  } else {
+    throw std::invalid_argument("unknown algorithm '" + algorithm + "'; allowed: " + kAlgorithms);
+  }
+  return h;
+}
+
 namespace learn {
 
 bool stop_requested() noexcept { return g_stop.load(); }
@@ -72,7 +90,7 @@ struct UpdateStats {
 // give the same result.
 struct UpdateTask {
   int group;
-  bool actor;
+  bool actor, critic;  // both with --joint-clip (an ablation: one clip over the two)
 };
 
 class PpoLearner final : public Learner {
@@ -99,7 +117,7 @@ class PpoLearner final : public Learner {
   void run_task(const UpdateTask& task, const torch::Tensor& advantages, const torch::Tensor& returns,
                 UpdateStats& stats, TrainTimes& times);
   bool imitating_now() const { return meta_.env_steps < hyper_.imitation_steps; }
-  torch::optim::Adam& optimizer(const UpdateTask& task) { return *optimizers_[2 * task.group + (task.actor ? 0 : 1)]; }
+  torch::optim::Adam& optimizer(int group, bool actor) { return *optimizers_[2 * group + (actor ? 0 : 1)]; }
 
   Hyperparameters hyper_;
   CheckpointMeta& meta_ = meta;
@@ -174,7 +192,7 @@ void PpoLearner::save(torch::serialize::OutputArchive& archive) {
   for (int g = 0; g < nets_->groups(); ++g)
     for (const bool actor : {true, false}) {
       torch::serialize::OutputArchive state;
-      optimizer({g, actor}).save(state);
+      optimizer(g, actor).save(state);
       archive.write(std::string(actor ? "actor_optimizer_" : "critic_optimizer_") + std::to_string(g), state);
     }
 }
@@ -307,7 +325,10 @@ void PpoLearner::update() {
     returns = to_tensor(gae.returns).view({steps_ * env_count_, uavs_});
   }
   std::vector<UpdateTask> tasks;
-  for (int g = 0; g < nets_->groups(); ++g) tasks.push_back({g, true}), tasks.push_back({g, false});
+  for (int g = 0; g < nets_->groups(); ++g) {
+    if (hyper_.joint_clip) tasks.push_back({g, true, true});
+    else tasks.push_back({g, true, false}), tasks.push_back({g, false, true});
+  }
   // Tasks are dealt round-robin to the workers; each keeps its own stats and
   // times, merged in task order so the figures do not depend on the threads.
   std::vector<UpdateStats> task_stats(tasks.size());
@@ -341,8 +362,12 @@ void PpoLearner::run_task(const UpdateTask& task, const torch::Tensor& advantage
   const auto joint = inputs_.view(batch_shape({samples, uavs_}, input_));
   const auto all_actions = torch::from_blob(actions_.data(), {samples, uavs_}, torch::kInt64);
   const auto all_log_probs = torch::from_blob(log_probs_.data(), {samples, uavs_}, torch::kFloat32);
-  auto& adam = optimizer(task);
-  const auto parameters = task.actor ? nets_->actor_parameters(task.group) : nets_->critic_parameters(task.group);
+  std::vector<torch::Tensor> parameters;
+  if (task.actor) parameters = nets_->actor_parameters(task.group);
+  if (task.critic) {
+    const auto critic = nets_->critic_parameters(task.group);
+    parameters.insert(parameters.end(), critic.begin(), critic.end());
+  }
   const bool shared = nets_->shared();
   const bool imitating = imitating_now();
   const int g = task.group;
@@ -352,7 +377,7 @@ void PpoLearner::run_task(const UpdateTask& task, const torch::Tensor& advantage
       const std::int64_t end = std::min<std::int64_t>(start + hyper_.batch, samples);
       const auto index = torch::from_blob(const_cast<std::int64_t*>(order.data()) + start, {end - start}, torch::kInt64);
       const std::int64_t b = end - start;
-      torch::Tensor loss;
+      torch::Tensor loss = torch::zeros({});
       PolicyTerms terms;
       torch::Tensor value;
       {
@@ -373,24 +398,26 @@ void PpoLearner::run_task(const UpdateTask& task, const torch::Tensor& advantage
           }
           terms = policy_terms(logits, actions, old_log_probs, adv, hyper_.clip);
           if (imitating) terms.surrogate_loss = imitation_loss(logits, actions);
-          loss = terms.surrogate_loss - hyper_.entropy_coef * terms.entropy;
-        } else {
+          loss = loss + terms.surrogate_loss - hyper_.entropy_coef * terms.entropy;
+        }
+        if (task.critic) {
           const auto predicted = shared ? nets_->central->forward(obs) : nets_->critics[g]->forward(obs.select(1, g));
           value = value_loss(predicted, returns.index_select(0, index));
-          loss = hyper_.value_coef * value;
+          loss = loss + hyper_.value_coef * value;
         }
       }
       {
         PhaseTimer timer(task_times.backward);
-        adam.zero_grad();
+        if (task.actor) optimizer(g, true).zero_grad();
+        if (task.critic) optimizer(g, false).zero_grad();
         loss.backward();
       }
       PhaseTimer timer(task_times.optimiser);
-      // Clipped apart: the critic's error (targets of ~10) must not shrink the actor's step.
+      // Clipped apart (a task is the actor or the critic): the critic's error
+      // (targets of ~10) must not shrink the actor's step.
       const double norm = clip_gradients(parameters, hyper_.max_grad_norm);
-      adam.step();
-      if (task.actor) stats.add_actor(terms, norm);
-      else stats.add_critic(value, norm);
+      if (task.actor) optimizer(g, true).step(), stats.add_actor(terms, norm);
+      if (task.critic) optimizer(g, false).step(), stats.add_critic(value, norm);
     }
   }
 }

@@ -125,13 +125,15 @@ if(TARGET swarm_learn)
   set_tests_properties(policies.torchscript PROPERTIES LABELS "torch;dds;integration")
   add_test(NAME learning.train_cli
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/train_cli_test.sh ${SWARM} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR} 76)
-  # Random on tiny.yaml (seeds 1000..1099): return ~480, success 0.43.
+  # Random on tiny.yaml (seeds 1000..1099): return ~480, success 0.43. Measured
+  # (docs/learning.md): MAPPO 695.8 / 0.86 after 49,152 steps, QMIX 660.0 / 0.75
+  # after 98,304; the thresholds sit at about half those margins.
   add_test(NAME learning.mappo_beats_random
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/learning_test.sh ${SWARM} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}
-            mappo 80 0.15)
+            mappo 120 0.25 --steps 49152)
   add_test(NAME learning.qmix_beats_random
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/learning_test.sh ${SWARM} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}
-            qmix 50 0.10 --epsilon-steps 20000)
+            qmix 100 0.20 --steps 98304 --epsilon-steps 20000)
   set_tests_properties(learning.train_cli learning.mappo_beats_random learning.qmix_beats_random
     PROPERTIES LABELS "torch;learning")
   # Training keeps a core busy for minutes; the DDS tests that time agents out

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# A small fixed-seed learning test: a learner trained for 49,152 steps on
+# A small fixed-seed learning test: a learner trained (for the --steps given) on
 # scenarios/tiny.yaml beats the random policy on 100 held-out episodes by at
 # least MIN_RETURN return and MIN_SUCCESS success rate.
 # Usage: learning_test.sh <swarm> <source-dir> <out-dir> <algorithm> <min-return> <min-success> [train options]
@@ -8,7 +8,7 @@ swarm="$1" source="$2" out="$3/learning_$4" algorithm="$4" min_return="$5" min_s
 shift 6
 rm -rf "$out" && mkdir -p "$out"
 scenario="$source/scenarios/tiny.yaml"
-"$swarm" train --algo "$algorithm" --scenario "$scenario" --steps 49152 --seed 3 --out "$out/run" --quiet "$@" ||
+"$swarm" train --algo "$algorithm" --scenario "$scenario" --seed 3 --out "$out/run" --quiet "$@" ||
   { echo "FAILED: training"; exit 1; }
 # Evaluation seeds 1000.. are not among training's (derived from the run seed).
 evaluate() { "$swarm" episode "$scenario" --policy "$1" --episodes 100 --seed 1000 --quiet; }

@@ -65,6 +65,10 @@ TEST_CASE("The compact input's window, pooled map and scalars match the planes e
   CHECK(out[124] == Approx(4.0 / 5));
   CHECK(out[125] == 0.4f);
   CHECK(out[126] == 0.25f);
+  // The ablation without the clock holds the time left at 1.
+  const auto no_clock = agents::CompactLayout::make(planes.layout, 2, 4, /*time_left=*/false);
+  agents::write_compact_input(planes.view(), no_clock, out.data());
+  CHECK(out[125] == 1.0f);
 }
 
 TEST_CASE("Hand-worked compact values: the UAV's own cell, a corner block and the edge of the grid", "[compact]") {

@@ -143,6 +143,16 @@ TEST_CASE("The replay keeps the newest steps, draws them uniformly and cuts n-st
     CHECK(c > 3700);
     CHECK(c < 4300);
   }
+  // The old rule (an ablation): an episode first. Episode 3's steps (3 of them)
+  // come 11/3 times as often as episode 1's (11): 1/12 against 1/44 of draws.
+  std::vector<int> by_episode(25, 0);
+  for (int round = 0; round < 4000; ++round)
+    for (int i : replay.sample(25, rng, /*by_episode=*/true)) ++by_episode[static_cast<std::size_t>(i)];
+  const double short_share = (by_episode[22] + by_episode[23] + by_episode[24]) / 3.0 / 100000.0;
+  double long_share = 0;
+  for (int i = 7; i < 18; ++i) long_share += by_episode[static_cast<std::size_t>(i)] / 11.0 / 100000.0;
+  CHECK(short_share == Approx(1.0 / 12).epsilon(0.05));
+  CHECK(long_share == Approx(1.0 / 44).epsilon(0.05));
   CHECK_THROWS_WITH(replay.add(episode(9, 0, 2), nullptr, nullptr), Catch::Contains("whole steps of 2 actions"));
   CHECK_THROWS_WITH(replay.add(episode(9, 26, 2), nullptr, nullptr), Catch::Contains("does not fit a replay of 25"));
   CHECK_THROWS(learn::TransitionReplay(0, 2, 1));

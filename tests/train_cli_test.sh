@@ -90,6 +90,14 @@ for algo in mappo ppo; do
     fail "$algo: 1 and 2 update workers gave different metrics"
 done
 
+# --lr-anneal N: the learning rate reaches 0 at N steps, so updates after it move nothing.
+"$swarm" train --algo mappo "${small[@]}" --steps 256 --lr-anneal 64 --checkpoint-every 64 --out "$out/an" >/dev/null ||
+  fail "--lr-anneal"
+grep -q "lr_anneal_steps=64" "$out/an/run.txt" || fail "run.txt does not record --lr-anneal"
+at_64=$("$swarm" episode "$tiny" --policy "torch-argmax:$out/an/checkpoint-000000064.pt" --episodes 3 --quiet | grep '^digest')
+at_256=$("$swarm" episode "$tiny" --policy "torch-argmax:$out/an/checkpoint-000000256.pt" --episodes 3 --quiet | grep '^digest')
+[[ -n "$at_64" && "$at_64" == "$at_256" ]] || fail "updates after the annealing ended moved the policy"
+
 # swarm export: a small policy file that acts as its checkpoint, refused where a full one is needed.
 for run in a p q; do
   "$swarm" export "$out/$run" --out "$out/$run.policy.pt" >/dev/null || fail "export $run"

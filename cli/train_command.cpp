@@ -19,7 +19,7 @@ namespace {
 struct TrainArgs {
   std::string algorithm, scenario_path, features, steps, envs = "8", seed = "0", out, encoder = "compact", threads = "2",
                                                                  checkpoint_every = "100000";
-  std::string time_limit, imitate, init;
+  std::string time_limit, imitate, init, lr_anneal;
   std::string lr, rollout, epochs, batch, entropy, gamma, grad_norm;
   std::string replay, epsilon_steps, target_interval, n_step;
   bool single_q = false, plain_utilities = false, joint_clip = false, no_time_left = false, replay_by_episode = false;
@@ -67,6 +67,8 @@ int train_command(const std::vector<std::string>& args) {
   parser.option("--imitate", "N", "PPO/MAPPO: for the first N env steps act as greedy and clone it (default 0)",
                 &a.imitate);
   parser.option("--lr", "X", "Adam learning rate (default 5e-4)", &a.lr);
+  parser.option("--lr-anneal", "N", "PPO/MAPPO: the learning rate falls linearly to 0 at N env steps (default: constant)",
+                &a.lr_anneal);
   parser.option("--rollout", "T", "steps per environment between updates (default 128; QMIX 64)", &a.rollout);
   parser.option("--epochs", "N", "passes over each rollout (default 4)", &a.epochs);
   parser.option("--batch", "N", "transitions per minibatch (default 256: joint steps for MAPPO; QMIX 64)", &a.batch);
@@ -112,6 +114,8 @@ int train_command(const std::vector<std::string>& args) {
   auto& h = o.hyper;
   h = policies::default_hyperparameters(o.algorithm);
   if (!a.lr.empty()) h.learning_rate = to_real("--lr", a.lr, 1e-8, 1.0);
+  if (!a.lr_anneal.empty())
+    h.lr_anneal_steps = static_cast<long long>(to_unsigned("--lr-anneal", a.lr_anneal, 1, 1'000'000'000'000ULL));
   if (!a.rollout.empty()) h.rollout = static_cast<int>(to_unsigned("--rollout", a.rollout, 1, 100000));
   if (!a.epochs.empty()) h.epochs = static_cast<int>(to_unsigned("--epochs", a.epochs, 1, 1000));
   if (!a.batch.empty()) h.batch = static_cast<int>(to_unsigned("--batch", a.batch, 1, 1000000));

@@ -51,6 +51,23 @@ class TorchScriptPolicy final : public Policy {
   core::Rng rng_;
 };
 
+// Loads `path` as a libtorch archive with a swarm record; false when it is
+// none (e.g. a TorchScript module). A record of a format this build does not
+// read throws, naming it.
+bool read_swarm_file(const std::string& path, torch::serialize::InputArchive& archive, learn::CheckpointMeta& meta) {
+  try {
+    archive.load_from(path);
+  } catch (const c10::Error&) {
+    return false;
+  }
+  try {
+    return learn::read_meta(archive, meta);
+  } catch (const c10::Error& e) {
+    throw std::invalid_argument("'" + path + "' has a malformed swarm record (" + first_line(e.what_without_backtrace()) +
+                                ")");
+  }
+}
+
 std::unique_ptr<Policy> load_checkpoint_policy(torch::serialize::InputArchive& archive, const learn::CheckpointMeta& meta,
                                                const std::string& path, const core::Scenario& scenario, int uav,
                                                bool argmax) {
@@ -79,15 +96,8 @@ std::unique_ptr<Policy> load_torch_policy(const std::string& given, const core::
   {
     torch::serialize::InputArchive archive;
     learn::CheckpointMeta meta;
-    bool is_checkpoint = false;
-    try {
-      archive.load_from(path);
-      is_checkpoint = learn::read_meta(archive, meta);
-    } catch (const c10::Error&) {
-      // not an archive of ours: try it as TorchScript below
-    }
-    if (is_checkpoint) return load_checkpoint_policy(archive, meta, path, scenario, uav, argmax);
-  }
+    if (read_swarm_file(path, archive, meta)) return load_checkpoint_policy(archive, meta, path, scenario, uav, argmax);
+  }  // not an archive of ours: try it as TorchScript below
   torch::jit::Module module;
   try {
     module = torch::jit::load(path);
@@ -121,13 +131,7 @@ ExportResult export_policy(const std::string& given, const std::string& out) {
   if (!fs::exists(path)) throw std::invalid_argument("no checkpoint '" + path + "'");
   torch::serialize::InputArchive archive;
   learn::CheckpointMeta meta;
-  bool is_checkpoint = false;
-  try {
-    archive.load_from(path);
-    is_checkpoint = learn::read_meta(archive, meta);
-  } catch (const c10::Error&) {
-  }
-  if (!is_checkpoint) throw std::invalid_argument("'" + path + "' is not a swarm checkpoint");
+  if (!read_swarm_file(path, archive, meta)) throw std::invalid_argument("'" + path + "' is not a swarm checkpoint");
   // The networks are rebuilt on the grid and features they were trained on.
   core::Scenario scenario;
   scenario.grid_size = meta.grid_size;

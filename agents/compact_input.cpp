@@ -45,17 +45,23 @@ void write_window(const ObservationView& view, const CompactLayout& layout, int 
   }
 }
 
-// Block means of one plane over the P × P disjoint blocks.
+// Block means of one plane over the P × P disjoint blocks. Runs on every
+// observed step: the sums live in a per-thread buffer, and a cell's block is
+// followed along the row and column instead of looked up.
 void write_pooled(const float* plane, const CompactLayout& layout, float* out) {
   const int side = layout.size, p = layout.pooled;
-  std::vector<double> sums(static_cast<std::size_t>(p) * p, 0.0);
-  std::vector<int> block_of(static_cast<std::size_t>(side));
-  for (int i = 0; i < p; ++i)
-    for (int c = i * side / p; c < (i + 1) * side / p; ++c) block_of[c] = i;
-  for (int y = 0; y < side; ++y) {
-    double* row = sums.data() + static_cast<std::size_t>(block_of[y]) * p;
+  thread_local std::vector<double> sums;
+  sums.assign(static_cast<std::size_t>(p) * p, 0.0);
+  // Block i ends where block i + 1 begins, at ⌊(i+1)·L/P⌋.
+  auto end_of = [side, p](int block) { return (block + 1) * side / p; };
+  for (int y = 0, i = 0, row_end = end_of(0); y < side; ++y) {
+    if (y == row_end) row_end = end_of(++i);
+    double* row = sums.data() + static_cast<std::size_t>(i) * p;
     const float* values = plane + static_cast<std::size_t>(y) * side;
-    for (int x = 0; x < side; ++x) row[block_of[x]] += values[x];
+    for (int x = 0, j = 0, col_end = end_of(0); x < side; ++x) {
+      if (x == col_end) col_end = end_of(++j);
+      row[j] += values[x];
+    }
   }
   for (int i = 0; i < p; ++i) {
     const int rows = (i + 1) * side / p - i * side / p;

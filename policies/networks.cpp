@@ -59,6 +59,13 @@ void configure_cpu(int threads) {
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
 }
 
+double linear_flops(const nn::Module& module) {
+  double flops = 0;
+  for (const auto& p : module.named_parameters())
+    if (p.value().dim() == 2) flops += 2.0 * static_cast<double>(p.value().numel());
+  return flops;
+}
+
 // Children by modules(include_self=false): a module under construction is not
 // yet held by a shared_ptr.
 void orthogonal_init(nn::Module& module, double gain) {
@@ -225,13 +232,6 @@ ActorCriticSet::ActorCriticSet(const std::string& algorithm, const EncoderSpec& 
   } else {
     throw std::invalid_argument("no actor-critic networks for algorithm '" + algorithm + "'; allowed: ppo, mappo");
   }
-}
-
-std::vector<torch::Tensor> ActorCriticSet::parameters(int group) const {
-  auto params = actor_parameters(group);
-  const auto critic = critic_parameters(group);
-  params.insert(params.end(), critic.begin(), critic.end());
-  return params;
 }
 
 std::vector<torch::Tensor> ActorCriticSet::actor_parameters(int group) const { return actors[group]->parameters(); }

@@ -114,8 +114,8 @@ struct ActorCriticSet {
   ActorCriticSet(const std::string& algorithm, const EncoderSpec& spec, int uavs);
   bool shared() const { return !central.is_empty(); }
   Actor& actor(int uav) { return actors[shared() ? 0 : uav]; }
-  // Every parameter UAV k's loss reaches (all of them for MAPPO).
-  std::vector<torch::Tensor> parameters(int group) const;
+  // The actor's and the critic's parameters of a group (UAV k for PPO; the
+  // one group of MAPPO).
   std::vector<torch::Tensor> actor_parameters(int group) const;
   std::vector<torch::Tensor> critic_parameters(int group) const;
   int groups() const { return static_cast<int>(actors.size()); }
@@ -134,6 +134,10 @@ struct ActorCriticSet {
 // sched_yield between the small products of these networks. Also keeps freed
 // tensors' memory in the heap, where glibc would unmap and fault it back in.
 void configure_cpu(int threads);
+
+// 2 × the weights of a module's linear layers (its 2-D parameters): the FLOPs
+// of one sample's forward pass through networks made of linear layers.
+double linear_flops(const torch::nn::Module& module);
 
 // Orthogonal weights with the given gain and zero biases, as PPO practice has it.
 void orthogonal_init(torch::nn::Module& module, double gain);

@@ -424,19 +424,14 @@ std::string QmixLearner::csv_values() const {
   return line;
 }
 
-// Linear layers' FLOPs (the compact networks are all linear): per env step
-// the utilities act on K inputs, and each of the epochs/batch gradient steps
-// per env step... amortised: epochs transitions per env step, each with the
-// utilities and mixer forward and backward (≈ 3 forwards) on now, and the
-// online and target utilities and the target mixer on next.
+// Linear layers' FLOPs (the compact networks are all linear). Per env step
+// the utilities act on K inputs, and `epochs` transitions are learned from
+// (epochs × rollout × envs / batch gradient steps of `batch` each): per
+// transition the utilities and mixer forward and backward (≈ 3 forwards) on
+// the step, and the online (double Q) and target utilities and the target
+// mixer on the step n on.
 double QmixLearner::flops_per_env_step() const {
   if (!input_.is_compact()) return 0.0;
-  auto linear_flops = [](const nn::Module& module) {
-    double flops = 0;
-    for (const auto& p : module.named_parameters())
-      if (p.value().dim() == 2) flops += 2.0 * static_cast<double>(p.value().numel());
-    return flops;
-  };
   const double utility = linear_flops(*online_) * uavs_, mixer = linear_flops(*mixer_);
   const double per_transition = 3.0 * (utility + mixer) + (hyper_.double_q ? 2.0 : 1.0) * utility + mixer;
   return utility + hyper_.epochs * per_transition;

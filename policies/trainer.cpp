@@ -118,6 +118,9 @@ class PpoLearner final : public Learner {
                 UpdateStats& stats, TrainTimes& times);
   bool imitating_now() const { return meta_.env_steps < hyper_.imitation_steps; }
   torch::optim::Adam& optimizer(int group, bool actor) { return *optimizers_[2 * group + (actor ? 0 : 1)]; }
+  static std::string optimizer_key(int group, bool actor) {
+    return std::string(actor ? "actor_optimizer_" : "critic_optimizer_") + std::to_string(group);
+  }
 
   Hyperparameters hyper_;
   CheckpointMeta& meta_ = meta;
@@ -161,9 +164,8 @@ PpoLearner::PpoLearner(const TrainOptions& options) {
       optimizers_.push_back(
           std::make_unique<torch::optim::Adam>(parameters, torch::optim::AdamOptions(hyper_.learning_rate).eps(1e-5)));
       if (!options.resume) continue;
-      const std::string key = std::string(actor ? "actor_optimizer_" : "critic_optimizer_") + std::to_string(g);
       torch::serialize::InputArchive state;
-      if (!archive.try_read(key, state))
+      if (!archive.try_read(optimizer_key(g, actor), state))
         throw std::invalid_argument("--resume: the checkpoint's optimiser state is of an older format (one optimiser "
                                     "for actor and critic); start a new run from its networks with --init");
       optimizers_.back()->load(state);
@@ -193,7 +195,7 @@ void PpoLearner::save(torch::serialize::OutputArchive& archive) {
     for (const bool actor : {true, false}) {
       torch::serialize::OutputArchive state;
       optimizer(g, actor).save(state);
-      archive.write(std::string(actor ? "actor_optimizer_" : "critic_optimizer_") + std::to_string(g), state);
+      archive.write(optimizer_key(g, actor), state);
     }
 }
 
@@ -211,12 +213,6 @@ std::string PpoLearner::csv_values() const {
 // networks are all linear layers (the plane encoders are not counted).
 double PpoLearner::flops_per_env_step() const {
   if (!input_.is_compact()) return 0.0;
-  auto linear_flops = [](const torch::nn::Module& module) {
-    double flops = 0;
-    for (const auto& p : module.named_parameters())
-      if (p.value().dim() == 2) flops += 2.0 * static_cast<double>(p.value().numel());
-    return flops;
-  };
   // Per joint step: the actor on each UAV (collection, then per epoch
   // forward and backward ≈ 3 forwards), the critic once per joint step
   // (MAPPO) or per UAV (PPO), likewise.

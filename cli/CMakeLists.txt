@@ -2,6 +2,8 @@
 add_library(swarm_cli STATIC
   args.cpp
   bench_command.cpp
+  compare.cpp
+  compare_command.cpp
   episode_command.cpp
   policy_command.cpp
   launcher.cpp

@@ -8,6 +8,7 @@ namespace swarm::cli {
 int episode_command(const std::vector<std::string>& args);
 int bench_command(const std::vector<std::string>& args);
 int keys_command(const std::vector<std::string>& args);
+int compare_command(const std::vector<std::string>& args);
 int run_command(const std::vector<std::string>& args);
 int policy_command(const std::vector<std::string>& args);
 int train_command(const std::vector<std::string>& args);   // built with libtorch only

@@ -19,6 +19,7 @@ constexpr const char* kUsage =
     "\n"
     "commands:\n"
     "  episode   run episodes of a scenario under a policy and summarise them\n"
+    "  compare   play policies on the same seeds: 95% intervals and paired differences\n"
     "  run       run a scenario as separate processes over Cyclone DDS\n"
     "  train     train a PPO, MAPPO or QMIX policy on a scenario\n"
     "  export    write the small policy file of a training checkpoint\n"
@@ -57,9 +58,10 @@ int main(int argc, char** argv) {
       return 2;
 #endif
     }
+    if (command == "compare") return swarm::cli::compare_command(args);
     if (command == "bench") return swarm::cli::bench_command(args);
     if (command == "keys") return swarm::cli::keys_command(args);
-    std::fprintf(stderr, "swarm: unknown command '%s'; allowed: episode, run, train, export, policy, bench, keys (see swarm --help)\n",
+    std::fprintf(stderr, "swarm: unknown command '%s'; allowed: episode, compare, run, train, export, policy, bench, keys (see swarm --help)\n",
                  command.c_str());
     return 2;
   } catch (const swarm::cli::UsageError& e) {

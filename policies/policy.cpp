@@ -31,4 +31,20 @@ std::unique_ptr<Policy> make_policy(const std::string& spec, const core::Scenari
   throw std::invalid_argument("unknown policy '" + spec + "'; allowed: " + kPolicyNames);
 }
 
+std::string describe_policy(const std::string& spec) {
+  if (spec == "random") return "Random: uniform over the five actions (MODEL.md §8)";
+  if (spec == "greedy")
+    return "Least-Visited Greedy: the move whose coverage zone holds the most undetermined mass (MODEL.md §8)";
+  const bool argmax = spec.rfind("torch-argmax:", 0) == 0;
+  if (argmax || spec.rfind("torch:", 0) == 0) {
+#ifdef SWARM_WITH_TORCH
+    return describe_torch_file(spec.substr(spec.find(':') + 1)) +
+           (argmax ? "; acting on its most likely action" : "; actions drawn from its policy");
+#else
+    throw std::invalid_argument("policy '" + spec + "': this build has no libtorch (install libtorch-dev and rebuild)");
+#endif
+  }
+  throw std::invalid_argument("unknown policy '" + spec + "'; allowed: " + kPolicyNames);
+}
+
 }  // namespace swarm::policies

@@ -25,4 +25,9 @@ class Policy {
 std::unique_ptr<Policy> make_policy(const std::string& spec, const core::Scenario& scenario, int uav = 0);
 extern const char* const kPolicyNames;
 
+// What a policy spec names, in a line: the baseline's rule, or a torch file's
+// own description (describe_torch_file). Throws like make_policy for a spec
+// it does not know or a file it cannot read.
+std::string describe_policy(const std::string& spec);
+
 }  // namespace swarm::policies

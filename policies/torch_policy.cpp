@@ -160,4 +160,29 @@ ExportResult export_policy(const std::string& given, const std::string& out) {
           static_cast<long long>(fs::file_size(out))};
 }
 
+std::string describe_torch_file(const std::string& given) {
+  const std::string path = learn::checkpoint_file(given);
+  if (!std::filesystem::exists(path)) throw std::invalid_argument("no policy file '" + path + "'");
+  torch::serialize::InputArchive archive;
+  learn::CheckpointMeta meta;
+  if (read_swarm_file(path, archive, meta)) {
+    std::ostringstream out;
+    out.setf(std::ios::fixed);
+    out.precision(1);
+    out << meta.algorithm << " " << (meta.contents == "policy" ? "policy file" : "full checkpoint") << ", format "
+        << meta.format << ", encoder " << meta.encoder << ", features " << meta.features << ", grid " << meta.grid_size
+        << ", " << meta.uavs << (meta.uavs == 1 ? " UAV" : " UAVs") << "; trained " << meta.env_steps << " env steps in "
+        << meta.seconds / 60.0 << " min, seed " << meta.seed << ", on " << meta.scenario
+        << (meta.init.empty() ? "" : ", from " + meta.init);
+    return out.str();
+  }
+  try {
+    torch::jit::load(path);
+  } catch (const c10::Error& e) {
+    throw std::invalid_argument("'" + path + "' is neither a swarm checkpoint nor a TorchScript module (" +
+                                first_line(e.what_without_backtrace()) + ")");
+  }
+  return "TorchScript module (forward: [B, C, L, L] observation planes -> [B, 5] logits)";
+}
+
 }  // namespace swarm::policies

@@ -25,4 +25,10 @@ namespace swarm::policies {
 std::unique_ptr<Policy> load_torch_policy(const std::string& path, const core::Scenario& scenario, int uav,
                                           bool argmax = false);
 
+// One line saying what PATH holds, from its own description: for a swarm file
+// the algorithm, contents, encoder, features, grid, UAVs and training (steps,
+// minutes, seed, scenario); for a TorchScript module, that it is one. Throws
+// std::invalid_argument when the file is missing or is neither.
+std::string describe_torch_file(const std::string& path);
+
 }  // namespace swarm::policies

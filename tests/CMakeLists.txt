@@ -17,7 +17,8 @@ add_executable(swarm_tests
   test_allocation.cpp
   test_policies.cpp
   test_summary.cpp
-  test_compact_input.cpp)
+  test_compact_input.cpp
+  test_compare.cpp)
 target_link_libraries(swarm_tests PRIVATE swarm_cli swarm_policies swarm_idl Catch2::Catch2 swarm_warnings)
 target_compile_definitions(swarm_tests PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET swarm_learn)
@@ -29,7 +30,7 @@ catch_discover_tests(swarm_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set(SWARM $<TARGET_FILE:swarm>)
 add_test(NAME cli.help COMMAND ${SWARM} --help)
 set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "episode.*bench.*keys")
-foreach(cmd episode bench keys)
+foreach(cmd episode compare bench keys)
   add_test(NAME cli.${cmd}_help COMMAND ${SWARM} ${cmd} --help)
   set_tests_properties(cli.${cmd}_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: swarm ${cmd}")
 endforeach()
@@ -41,6 +42,9 @@ set_tests_properties(cli.bad_scenario_key PROPERTIES WILL_FAIL FALSE
 add_test(NAME cli.episode_runs
   COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSOURCE=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_out
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_episode.cmake)
+add_test(NAME cli.compare
+  COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSOURCE=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_compare
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_compare.cmake)
 
 # Lockstep equivalence over DDS (each test on its own domain id, so that
 # ctest --parallel never lets two runs meet).

@@ -1,0 +1,215 @@
+#include "cli/compare.hpp"
+
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+#include "cli/summary.hpp"
+
+namespace swarm::cli {
+
+namespace {
+
+std::string letter(std::size_t index) {
+  std::string name;
+  for (std::size_t i = index + 1; i > 0; i = (i - 1) / 26) name.insert(name.begin(), static_cast<char>('A' + (i - 1) % 26));
+  return name;
+}
+
+std::string fixed(double value, int decimals, bool sign = false) {
+  char text[64];
+  std::snprintf(text, sizeof text, sign ? "%+.*f" : "%.*f", decimals, value);
+  return text;
+}
+
+std::string bracket(const core::Interval& interval, int decimals, bool sign = false) {
+  return "[" + fixed(interval.low, decimals, sign) + ", " + fixed(interval.high, decimals, sign) + "]";
+}
+
+std::string seeds_text(const ComparisonSetting& setting) {
+  return std::to_string(setting.first_seed) + ".." + std::to_string(setting.first_seed + setting.episodes - 1);
+}
+
+std::vector<double> values_of(const PolicyEpisodes& policy, const CompareMetric& metric) {
+  std::vector<double> values;
+  values.reserve(policy.episodes.size());
+  for (const auto& episode : policy.episodes) values.push_back(metric.of(episode.metrics));
+  return values;
+}
+
+core::Interval interval_of(const std::vector<double>& values, const CompareMetric& metric) {
+  if (!metric.rate) return core::mean_interval(values);
+  std::size_t successes = 0;
+  for (double v : values) successes += v > 0.5 ? 1 : 0;
+  return core::wilson_interval(successes, values.size());
+}
+
+void check_paired(const std::vector<PolicyEpisodes>& policies) {
+  if (policies.empty()) throw std::invalid_argument("a comparison needs at least one policy");
+  const auto& first = policies.front();
+  if (first.episodes.empty()) throw std::invalid_argument("policy '" + first.spec + "' has no episodes");
+  for (const auto& policy : policies) {
+    if (policy.episodes.size() != first.episodes.size())
+      throw std::invalid_argument("policy '" + policy.spec + "' has " + std::to_string(policy.episodes.size()) +
+                                  " episodes, '" + first.spec + "' " + std::to_string(first.episodes.size()));
+    for (std::size_t i = 0; i < policy.episodes.size(); ++i)
+      if (policy.episodes[i].seed != first.episodes[i].seed)
+        throw std::invalid_argument("policy '" + policy.spec + "' played seed " +
+                                    std::to_string(policy.episodes[i].seed) + " where '" + first.spec + "' played " +
+                                    std::to_string(first.episodes[i].seed) + ": the episodes are not paired");
+  }
+}
+
+std::string interval_json(const core::Interval& interval) {
+  std::ostringstream out;
+  out.precision(17);
+  out << "{\"mean\":" << interval.mean << ",\"low\":" << interval.low << ",\"high\":" << interval.high
+      << ",\"n\":" << interval.n << "}";
+  return out.str();
+}
+
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + "\"";
+}
+
+std::string joined(const std::vector<std::string>& items, const char* separator) {
+  std::string out;
+  for (const auto& item : items) out += (out.empty() ? "" : separator) + item;
+  return out;
+}
+
+}  // namespace
+
+const std::vector<CompareMetric>& compare_metrics() {
+  static const std::vector<CompareMetric> metrics = {
+      {"return", "return", 1, false, [](const sim::EpisodeMetrics& m) { return m.episode_return; }},
+      {"success", "success rate", 3, true, [](const sim::EpisodeMetrics& m) { return m.success ? 1.0 : 0.0; }},
+      {"verified", "targets found", 2, false, [](const sim::EpisodeMetrics& m) { return double(m.verified); }},
+      {"length", "length", 1, false, [](const sim::EpisodeMetrics& m) { return double(m.length); }},
+      {"false_claims", "false claims", 1, false, [](const sim::EpisodeMetrics& m) { return double(m.false_claims); }},
+  };
+  return metrics;
+}
+
+std::vector<std::vector<MetricResult>> compare(const std::vector<PolicyEpisodes>& policies) {
+  check_paired(policies);
+  const auto& metrics = compare_metrics();
+  std::vector<std::vector<MetricResult>> results(policies.size(), std::vector<MetricResult>(metrics.size()));
+  for (std::size_t m = 0; m < metrics.size(); ++m) {
+    const auto baseline = values_of(policies.front(), metrics[m]);
+    for (std::size_t p = 0; p < policies.size(); ++p) {
+      const auto values = values_of(policies[p], metrics[m]);
+      results[p][m].value = interval_of(values, metrics[m]);
+      if (p == 0) continue;
+      results[p][m].difference = core::paired_difference(baseline, values);
+      results[p][m].has_difference = true;
+    }
+  }
+  return results;
+}
+
+std::string comparison_table(const ComparisonSetting& setting, const std::vector<PolicyEpisodes>& policies,
+                             const std::vector<std::vector<MetricResult>>& results) {
+  std::ostringstream out;
+  out << "scenario " << setting.scenario << "  overrides " << (setting.overrides.empty() ? "none" : joined(setting.overrides, " "))
+      << "  episodes " << setting.episodes << "  seeds " << seeds_text(setting) << " (every policy the same)\n\n";
+  for (std::size_t p = 0; p < policies.size(); ++p)
+    out << "  " << letter(p) << "  " << policies[p].spec << "\n     " << policies[p].description << "\n";
+  out << "\n95% intervals: Student's t for means, Wilson's for the success rate; differences paired by seed.\n";
+  const auto& metrics = compare_metrics();
+  for (std::size_t m = 0; m < metrics.size(); ++m) {
+    char line[256];
+    std::snprintf(line, sizeof line, "%-16s %12s  %-26s %s", metrics[m].label, "mean", "95% interval",
+                  policies.size() > 1 ? ("− " + letter(0) + ", paired").c_str() : "");
+    std::string header = line;
+    header.erase(header.find_last_not_of(' ') + 1);
+    out << "\n" << header << "\n";
+    for (std::size_t p = 0; p < policies.size(); ++p) {
+      const auto& r = results[p][m];
+      const int d = metrics[m].decimals;
+      std::string difference;
+      if (r.has_difference) difference = fixed(r.difference.mean, d, true) + " " + bracket(r.difference, d, true);
+      std::snprintf(line, sizeof line, "  %-14s %12s  %-26s %s", letter(p).c_str(), fixed(r.value.mean, d).c_str(),
+                    bracket(r.value, d).c_str(), difference.c_str());
+      std::string text = line;
+      text.erase(text.find_last_not_of(' ') + 1);
+      out << text << "\n";
+    }
+  }
+  return out.str();
+}
+
+std::string comparison_json(const ComparisonSetting& setting, const std::vector<PolicyEpisodes>& policies,
+                            const std::vector<std::vector<MetricResult>>& results) {
+  std::ostringstream out;
+  out << "{\"scenario\":" << json_string(setting.scenario) << ",\"overrides\":[";
+  for (std::size_t i = 0; i < setting.overrides.size(); ++i) out << (i ? "," : "") << json_string(setting.overrides[i]);
+  out << "],\"first_seed\":" << setting.first_seed << ",\"episodes\":" << setting.episodes
+      << ",\"interval\":\"95%: Student's t for means, Wilson's for success; differences paired by seed against the "
+         "first policy\",\"policies\":[";
+  const auto& metrics = compare_metrics();
+  for (std::size_t p = 0; p < policies.size(); ++p) {
+    out << (p ? "," : "") << "{\"label\":\"" << letter(p) << "\",\"spec\":" << json_string(policies[p].spec)
+        << ",\"description\":" << json_string(policies[p].description) << ",\"metrics\":{";
+    for (std::size_t m = 0; m < metrics.size(); ++m) {
+      out << (m ? "," : "") << "\"" << metrics[m].key << "\":" << interval_json(results[p][m].value);
+    }
+    out << "},\"difference\":";
+    if (p == 0) {
+      out << "null";
+    } else {
+      out << "{";
+      for (std::size_t m = 0; m < metrics.size(); ++m)
+        out << (m ? "," : "") << "\"" << metrics[m].key << "\":" << interval_json(results[p][m].difference);
+      out << "}";
+    }
+    out << ",\"episodes\":[";
+    for (std::size_t e = 0; e < policies[p].episodes.size(); ++e)
+      out << (e ? "," : "") << episode_json(policies[p].episodes[e]);
+    out << "]}";
+  }
+  out << "]}\n";
+  return out.str();
+}
+
+std::string comparison_csv(const ComparisonSetting& setting, const std::vector<PolicyEpisodes>& policies,
+                           const std::vector<std::vector<MetricResult>>& results) {
+  std::ostringstream out;
+  out.precision(10);
+  out << "label,policy,metric,n,mean,low,high,difference,difference_low,difference_high,scenario,overrides,seeds\n";
+  const auto& metrics = compare_metrics();
+  for (std::size_t p = 0; p < policies.size(); ++p) {
+    for (std::size_t m = 0; m < metrics.size(); ++m) {
+      const auto& r = results[p][m];
+      out << letter(p) << "," << csv_field(policies[p].spec) << "," << metrics[m].key << "," << r.value.n << ","
+          << r.value.mean << "," << r.value.low << "," << r.value.high << ",";
+      if (r.has_difference) out << r.difference.mean << "," << r.difference.low << "," << r.difference.high;
+      else out << ",,";
+      out << "," << csv_field(setting.scenario) << "," << csv_field(joined(setting.overrides, ";")) << ","
+          << seeds_text(setting) << "\n";
+    }
+  }
+  return out.str();
+}
+
+std::string json_string(const std::string& text) {
+  std::string out = "\"";
+  for (unsigned char c : text) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += static_cast<char>(c);
+    } else if (c < 0x20) {
+      char escape[8];
+      std::snprintf(escape, sizeof escape, "\\u%04x", c);
+      out += escape;
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  return out + "\"";
+}
+
+}  // namespace swarm::cli

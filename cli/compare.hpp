@@ -1,0 +1,62 @@
+#pragma once
+// `swarm compare`: policies evaluated on the same seeds, with 95% intervals of
+// each metric and the paired differences against the first policy. The
+// functions here are pure (tested on hand-made episodes); compare_command.cpp
+// runs the episodes.
+#include <string>
+#include <vector>
+
+#include "core/stats.hpp"
+#include "policies/rollout.hpp"
+
+namespace swarm::cli {
+
+// One policy's episodes, seed by seed in the comparison's seed order.
+struct PolicyEpisodes {
+  std::string spec;         // as given, e.g. "torch:policies/trained/aoi_ds_mappo.pt"
+  std::string description;  // policies::describe_policy(spec)
+  std::vector<policies::EpisodeResult> episodes;
+};
+
+// What the comparison was run on, written into every output.
+struct ComparisonSetting {
+  std::string scenario;                // the scenario file
+  std::vector<std::string> overrides;  // --set KEY=VALUE, in order
+  std::uint64_t first_seed = 0;
+  std::size_t episodes = 0;
+};
+
+struct CompareMetric {
+  const char* key;    // JSON/CSV name
+  const char* label;  // table row
+  int decimals;
+  bool rate;          // a success rate: Wilson's interval
+  double (*of)(const sim::EpisodeMetrics&);
+};
+// return, success, verified (targets found), length, false_claims.
+const std::vector<CompareMetric>& compare_metrics();
+
+struct MetricResult {
+  core::Interval value;
+  core::Interval difference;  // this policy − the first, paired by seed (none for the first)
+  bool has_difference = false;
+};
+
+// result[p][m]: policy p, metric m of compare_metrics(). Throws
+// std::invalid_argument when the policies' seeds differ or are missing.
+std::vector<std::vector<MetricResult>> compare(const std::vector<PolicyEpisodes>& policies);
+
+std::string comparison_table(const ComparisonSetting& setting, const std::vector<PolicyEpisodes>& policies,
+                             const std::vector<std::vector<MetricResult>>& results);
+// One JSON object: the setting, each policy (spec, description, metrics with
+// intervals, differences, and every episode's record).
+std::string comparison_json(const ComparisonSetting& setting, const std::vector<PolicyEpisodes>& policies,
+                            const std::vector<std::vector<MetricResult>>& results);
+// A header and a row per policy and metric.
+std::string comparison_csv(const ComparisonSetting& setting, const std::vector<PolicyEpisodes>& policies,
+                           const std::vector<std::vector<MetricResult>>& results);
+
+// JSON string literal of `text`, quotes included.
+std::string json_string(const std::string& text);
+
+}  // namespace swarm::cli

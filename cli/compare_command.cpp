@@ -1,0 +1,152 @@
+// `swarm compare`: every policy on the same seeds, with 95% intervals and
+// paired differences against the first (cli/compare.hpp).
+#include <atomic>
+#include <chrono>
+#include <exception>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include "cli/args.hpp"
+#include "cli/commands.hpp"
+#include "cli/compare.hpp"
+#include "cli/progress.hpp"
+#include "policies/policy.hpp"
+
+namespace swarm::cli {
+
+namespace {
+
+struct CompareOptions {
+  std::string scenario_path, episodes = "200", seed, json, csv, jobs = "1";
+  std::vector<std::string> policies, overrides;
+  bool quiet = false;
+};
+
+// Episodes are played in chunks, each on a worker's own environment and team,
+// so the results do not depend on --jobs.
+constexpr std::size_t kChunk = 10;
+
+struct Chunk {
+  std::size_t policy, first, count;
+};
+
+class EpisodeRunner {
+ public:
+  EpisodeRunner(const core::Scenario& scenario, std::vector<PolicyEpisodes>& policies, std::uint64_t first_seed)
+      : scenario_(scenario), policies_(policies), first_seed_(first_seed) {
+    for (std::size_t p = 0; p < policies.size(); ++p)
+      for (std::size_t first = 0; first < policies[p].episodes.size(); first += kChunk)
+        chunks_.push_back({p, first, std::min(kChunk, policies[p].episodes.size() - first)});
+  }
+
+  void run(std::size_t workers, ProgressBar& progress) {
+    std::vector<std::thread> threads;
+    for (std::size_t w = 0; w < workers; ++w) threads.emplace_back([this] { work(); });
+    long long total = 0;
+    for (const auto& c : chunks_) total += static_cast<long long>(c.count);
+    while (finished_workers_.load() < workers) {
+      progress.update(done_.load());
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    for (auto& t : threads) t.join();
+    progress.update(total);
+    progress.finish();
+    if (failure_) std::rethrow_exception(failure_);
+  }
+
+ private:
+  void work() {
+    try {
+      sim::Env env(scenario_);
+      std::map<std::size_t, std::vector<std::unique_ptr<policies::Policy>>> teams;
+      for (std::size_t next; (next = next_chunk_++) < chunks_.size() && !failed_.load();) {
+        const Chunk& chunk = chunks_[next];
+        auto& team = teams[chunk.policy];
+        if (team.empty()) team = policies::make_team(policies_[chunk.policy].spec, scenario_);
+        for (std::size_t i = chunk.first; i < chunk.first + chunk.count; ++i) {
+          policies_[chunk.policy].episodes[i] = policies::run_episode(env, team, first_seed_ + i);
+          ++done_;
+        }
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!failure_) failure_ = std::current_exception();
+      failed_ = true;
+    }
+    ++finished_workers_;
+  }
+
+  const core::Scenario& scenario_;
+  std::vector<PolicyEpisodes>& policies_;
+  std::uint64_t first_seed_;
+  std::vector<Chunk> chunks_;
+  std::atomic<std::size_t> next_chunk_{0}, finished_workers_{0};
+  std::atomic<long long> done_{0};
+  std::atomic<bool> failed_{false};
+  std::mutex mutex_;
+  std::exception_ptr failure_;
+};
+
+void write_output(const std::string& target, const std::string& text, const char* what) {
+  if (target.empty()) return;
+  if (target == "-") {
+    std::cout << text << std::flush;
+    return;
+  }
+  std::ofstream file(target);
+  if (!(file << text)) throw std::runtime_error(std::string("cannot write the ") + what + " to '" + target + "'");
+}
+
+}  // namespace
+
+int compare_command(const std::vector<std::string>& args) {
+  CompareOptions o;
+  ArgParser parser("swarm compare <scenario.yaml> --policy A --policy B ... [options]",
+                   "Plays every policy on the same seeds S, S+1, ... and prints, per policy, the mean and 95%\n"
+                   "interval of return, success rate, targets found, length and false claims (Student's t;\n"
+                   "Wilson's for the success rate), and each policy's difference from the first, paired by seed.");
+  parser.positional("<scenario.yaml>", "the scenario file (see scenarios/)", &o.scenario_path);
+  parser.repeated("--policy", "SPEC",
+                  "a policy of every UAV (repeat, two or more to compare): " + std::string(policies::kPolicyNames),
+                  &o.policies);
+  parser.option("--episodes", "N", "episodes per policy (default 200)", &o.episodes);
+  parser.option("--seed", "S", "seed of the first episode (default: the scenario's seed key)", &o.seed);
+  parser.repeated("--set", "KEY=VALUE", "override a scenario key, e.g. --set zones.count=3 (repeatable)", &o.overrides);
+  parser.option("--json", "FILE", "write the comparison as one JSON object to FILE ('-': stdout, the table to stderr)",
+                &o.json);
+  parser.option("--csv", "FILE", "write a row per policy and metric to FILE ('-': stdout, the table to stderr)", &o.csv);
+  parser.option("--jobs", "N", "worker threads (default 1; the results are the same for any N)", &o.jobs);
+  parser.flag("--quiet", "print no progress bar", &o.quiet);
+  if (!parser.parse(args)) return 0;
+  if (o.policies.empty()) throw UsageError("name at least one --policy (allowed: " + std::string(policies::kPolicyNames) + ")");
+  if (o.json == "-" && o.csv == "-") throw UsageError("--json - and --csv - cannot both write to stdout");
+
+  const core::Scenario scenario = core::load_scenario_file(o.scenario_path, o.overrides);
+  ComparisonSetting setting;
+  setting.scenario = o.scenario_path;
+  setting.overrides = o.overrides;
+  setting.episodes = to_unsigned("--episodes", o.episodes, 1, 10000000);
+  setting.first_seed = o.seed.empty() ? scenario.seed : to_unsigned("--seed", o.seed, 0, UINT64_MAX - setting.episodes);
+  const auto jobs = to_unsigned("--jobs", o.jobs, 1, 256);
+
+  // Every policy is built and described before any episode runs, so a bad one fails at once.
+  std::vector<PolicyEpisodes> policies;
+  for (const auto& spec : o.policies) {
+    policies::make_team(spec, scenario);
+    policies.push_back({spec, policies::describe_policy(spec), std::vector<policies::EpisodeResult>(setting.episodes)});
+  }
+  ProgressBar progress("episodes", static_cast<long long>(setting.episodes * policies.size()), !o.quiet);
+  EpisodeRunner(scenario, policies, setting.first_seed).run(std::min<std::size_t>(jobs, policies.size() * setting.episodes), progress);
+
+  const auto results = compare(policies);
+  const bool table_to_stderr = o.json == "-" || o.csv == "-";
+  (table_to_stderr ? std::cerr : std::cout) << comparison_table(setting, policies, results);
+  write_output(o.json, comparison_json(setting, policies, results), "JSON");
+  write_output(o.csv, comparison_csv(setting, policies, results), "CSV");
+  return 0;
+}
+
+}  // namespace swarm::cli

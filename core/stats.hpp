@@ -1,0 +1,32 @@
+#pragma once
+// 95% confidence intervals for comparing policies on the same seeds
+// (`swarm compare`, `swarm experiment report`). No dependencies.
+#include <cstddef>
+#include <vector>
+
+namespace swarm::core {
+
+struct Interval {
+  double mean = 0, low = 0, high = 0;
+  std::size_t n = 0;
+};
+
+// The two-sided 95% quantile of Student's t with `df` degrees of freedom
+// (t_{0.975, df}): solved from the exact distribution function up to
+// df = 1000, a Cornish–Fisher expansion beyond; tends to 1.959964. Throws
+// for df = 0.
+double student_t95(std::size_t df);
+
+// mean ± t_{0.975, n−1} · s / √n with the sample standard deviation s;
+// [mean, mean] for one value. Throws std::invalid_argument when empty.
+Interval mean_interval(const std::vector<double>& values);
+
+// Wilson's score interval of a success rate (z = 1.959964), which stays
+// inside [0, 1] and is not degenerate at 0 or n successes.
+Interval wilson_interval(std::size_t successes, std::size_t n);
+
+// The paired difference `treatment − baseline`, seed by seed: mean_interval
+// of the differences. Throws unless both have the same, non-zero length.
+Interval paired_difference(const std::vector<double>& baseline, const std::vector<double>& treatment);
+
+}  // namespace swarm::core

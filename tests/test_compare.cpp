@@ -1,0 +1,146 @@
+// Confidence intervals and `swarm compare`'s paired comparison, on values
+// worked by hand (t quantiles from the exact t distribution).
+#include <catch2/catch.hpp>
+
+#include "cli/compare.hpp"
+#include "core/stats.hpp"
+
+using swarm::core::Interval;
+
+TEST_CASE("Student's t quantiles match the tables", "[stats]") {
+  CHECK(swarm::core::student_t95(1) == Approx(12.7062047362).epsilon(1e-10));
+  CHECK(swarm::core::student_t95(2) == Approx(4.3026527297).epsilon(1e-10));
+  CHECK(swarm::core::student_t95(3) == Approx(3.1824463053).epsilon(1e-10));
+  CHECK(swarm::core::student_t95(10) == Approx(2.2281388520).epsilon(1e-10));
+  CHECK(swarm::core::student_t95(30) == Approx(2.0422724563).epsilon(1e-10));
+  CHECK(swarm::core::student_t95(199) == Approx(1.9719565442).epsilon(1e-10));
+  CHECK(swarm::core::student_t95(1000) == Approx(1.9623390808).epsilon(1e-10));
+  // Past 1000 the expansion takes over: continuous at the seam, and tends to z.
+  CHECK(swarm::core::student_t95(1001) == Approx(1.9623367053).epsilon(1e-9));
+  CHECK(swarm::core::student_t95(1000000) == Approx(1.9599663568).epsilon(1e-9));
+  CHECK_THROWS_AS(swarm::core::student_t95(0), std::invalid_argument);
+}
+
+TEST_CASE("A mean's interval is mean ± t·s/√n", "[stats]") {
+  // {1, 2, 3, 6}: mean 3, s = √(14/3), t(3) = 3.1824463: half-width 3.4374349.
+  const Interval i = swarm::core::mean_interval({1.0, 2.0, 3.0, 6.0});
+  CHECK(i.mean == 3.0);
+  CHECK(i.low == Approx(3.0 - 3.4374348819).epsilon(1e-9));
+  CHECK(i.high == Approx(3.0 + 3.4374348819).epsilon(1e-9));
+  CHECK(i.n == 4);
+  const Interval one = swarm::core::mean_interval({7.5});
+  CHECK((one.low == 7.5 && one.high == 7.5));
+  const Interval same = swarm::core::mean_interval({2.0, 2.0, 2.0});
+  CHECK((same.low == 2.0 && same.high == 2.0));
+  CHECK_THROWS_AS(swarm::core::mean_interval({}), std::invalid_argument);
+}
+
+TEST_CASE("Wilson's interval of a success rate", "[stats]") {
+  const Interval i = swarm::core::wilson_interval(197, 200);
+  CHECK(i.mean == Approx(0.985));
+  CHECK(i.low == Approx(0.9568342712).epsilon(1e-9));
+  CHECK(i.high == Approx(0.9948857622).epsilon(1e-9));
+  // At 0 and n successes it is not degenerate, and stays inside [0, 1].
+  const Interval none = swarm::core::wilson_interval(0, 10);
+  CHECK(none.low == 0.0);
+  CHECK(none.high == Approx(0.2775327999).epsilon(1e-9));
+  const Interval all = swarm::core::wilson_interval(10, 10);
+  CHECK(all.low == Approx(0.7224672001).epsilon(1e-9));
+  CHECK(all.high <= 1.0);
+  CHECK(all.high == Approx(1.0));
+  CHECK_THROWS_AS(swarm::core::wilson_interval(3, 2), std::invalid_argument);
+  CHECK_THROWS_AS(swarm::core::wilson_interval(0, 0), std::invalid_argument);
+}
+
+TEST_CASE("A paired difference is the interval of the seed-by-seed differences", "[stats]") {
+  // Differences {2, −1, 5}: mean 2, s = 3, t(2) = 4.3026527: half-width 7.4524131.
+  const Interval d = swarm::core::paired_difference({10, 20, 30}, {12, 19, 35});
+  CHECK(d.mean == Approx(2.0));
+  CHECK(d.low == Approx(2.0 - 7.4524131353).epsilon(1e-9));
+  CHECK(d.high == Approx(2.0 + 7.4524131353).epsilon(1e-9));
+  // Pairing removes what the seeds share: a constant shift has a zero-width interval.
+  const Interval shift = swarm::core::paired_difference({100, 250, 175}, {90, 240, 165});
+  CHECK((shift.mean == -10.0 && shift.low == -10.0 && shift.high == -10.0));
+  CHECK_THROWS_AS(swarm::core::paired_difference({1, 2}, {1}), std::invalid_argument);
+}
+
+namespace {
+
+swarm::policies::EpisodeResult episode(std::uint64_t seed, double ret, bool success, int verified, int length) {
+  swarm::policies::EpisodeResult r;
+  r.seed = seed;
+  r.metrics.episode_return = ret;
+  r.metrics.success = success;
+  r.metrics.verified = verified;
+  r.metrics.length = length;
+  r.metrics.false_claims = length / 10;
+  return r;
+}
+
+std::vector<swarm::cli::PolicyEpisodes> two_policies() {
+  return {{"greedy", "the baseline",
+           {episode(5, 10, true, 12, 100), episode(6, 20, false, 9, 300), episode(7, 30, true, 12, 200),
+            episode(8, 40, true, 12, 150)}},
+          {"torch:x.pt", "a \"quoted\" file",
+           {episode(5, 12, true, 12, 90), episode(6, 19, true, 12, 250), episode(7, 35, false, 11, 300),
+            episode(8, 42, true, 12, 140)}}};
+}
+
+}  // namespace
+
+TEST_CASE("swarm compare: intervals per policy and paired differences against the first", "[cli][compare]") {
+  const auto policies = two_policies();
+  const auto results = swarm::cli::compare(policies);
+  REQUIRE(results.size() == 2);
+  const auto& metrics = swarm::cli::compare_metrics();
+  REQUIRE(metrics.size() == 5);
+  CHECK(std::string(metrics[0].key) == "return");
+  CHECK(std::string(metrics[1].key) == "success");
+  // Return of the first: {10, 20, 30, 40}, mean 25, s = √(500/3), t(3): half 20.5427.
+  CHECK(results[0][0].value.mean == 25.0);
+  CHECK(results[0][0].value.high - 25.0 == Approx(3.1824463053 * std::sqrt(500.0 / 3.0) / 2.0));
+  CHECK(!results[0][0].has_difference);
+  // Return differences {2, −1, 5, 2}: mean 2.
+  CHECK(results[1][0].has_difference);
+  CHECK(results[1][0].difference.mean == Approx(2.0));
+  // Success 3 of 4 for both (Wilson), differences {0, +1, −1, 0}: mean 0.
+  CHECK(results[0][1].value.mean == 0.75);
+  CHECK(results[0][1].value.low == Approx(0.3006418426).epsilon(1e-9));
+  CHECK(results[1][1].difference.mean == 0.0);
+  // Length differences {−10, −50, +100, −10}: mean 7.5.
+  CHECK(results[1][3].difference.mean == Approx(7.5));
+  CHECK(results[1][3].value.mean == Approx(195.0));
+}
+
+TEST_CASE("swarm compare refuses episodes that are not paired", "[cli][compare][errors]") {
+  auto policies = two_policies();
+  policies[1].episodes[2].seed = 99;
+  CHECK_THROWS_WITH(swarm::cli::compare(policies), Catch::Contains("played seed 99 where 'greedy' played 7"));
+  policies = two_policies();
+  policies[1].episodes.pop_back();
+  CHECK_THROWS_WITH(swarm::cli::compare(policies), Catch::Contains("has 3 episodes"));
+  CHECK_THROWS_AS(swarm::cli::compare({}), std::invalid_argument);
+}
+
+TEST_CASE("swarm compare writes its setting and every policy into JSON and CSV", "[cli][compare]") {
+  const auto policies = two_policies();
+  const auto results = swarm::cli::compare(policies);
+  const swarm::cli::ComparisonSetting setting{"scenarios/default.yaml", {"zones.count=3", "sensor.radius=5"}, 5, 4};
+  const std::string json = swarm::cli::comparison_json(setting, policies, results);
+  CHECK_THAT(json, Catch::StartsWith("{\"scenario\":\"scenarios/default.yaml\",\"overrides\":[\"zones.count=3\","
+                                     "\"sensor.radius=5\"],\"first_seed\":5,\"episodes\":4,"));
+  CHECK_THAT(json, Catch::Contains("\"description\":\"a \\\"quoted\\\" file\""));
+  CHECK_THAT(json, Catch::Contains("\"difference\":null"));
+  CHECK_THAT(json, Catch::Contains("\"return\":{\"mean\":25,"));
+  CHECK_THAT(json, Catch::Contains("{\"seed\":8,\"return\":42,"));
+  const std::string csv = swarm::cli::comparison_csv(setting, policies, results);
+  CHECK_THAT(csv, Catch::StartsWith("label,policy,metric,n,mean,low,high,difference,difference_low,difference_high,"
+                                    "scenario,overrides,seeds\n"));
+  CHECK_THAT(csv, Catch::Contains("\nA,greedy,return,4,25,"));
+  CHECK_THAT(csv, Catch::Contains(",,,scenarios/default.yaml,zones.count=3;sensor.radius=5,5..8\n"));
+  CHECK_THAT(csv, Catch::Contains("\nB,torch:x.pt,length,4,195,"));
+  const std::string table = swarm::cli::comparison_table(setting, policies, results);
+  CHECK_THAT(table, Catch::Contains("seeds 5..8"));
+  CHECK_THAT(table, Catch::Contains("B  torch:x.pt"));
+  CHECK(swarm::cli::json_string("a\\b\n") == "\"a\\\\b\\u000a\"");
+}

@@ -20,7 +20,7 @@ struct TrainArgs {
   std::string algorithm, scenario_path, features, steps, envs = "8", seed = "0", out, encoder = "compact", threads = "2",
                                                                  checkpoint_every = "100000";
   std::string time_limit, imitate, init, lr_anneal;
-  std::string lr, rollout, epochs, batch, entropy, gamma, grad_norm;
+  std::string lr, rollout, epochs, batch, entropy, gamma, gae_lambda, grad_norm, hidden;
   std::string replay, epsilon_steps, target_interval, n_step;
   bool single_q = false, plain_utilities = false, joint_clip = false, no_time_left = false, replay_by_episode = false;
   std::vector<std::string> overrides;
@@ -67,13 +67,15 @@ int train_command(const std::vector<std::string>& args) {
   parser.option("--imitate", "N", "PPO/MAPPO: for the first N env steps act as greedy and clone it (default 0)",
                 &a.imitate);
   parser.option("--lr", "X", "Adam learning rate (default 5e-4)", &a.lr);
-  parser.option("--lr-anneal", "N", "PPO/MAPPO: the learning rate falls linearly to 0 at N env steps (default: constant)",
+  parser.option("--lr-anneal", "N", "the learning rate falls linearly to 0 at N env steps (default: constant)",
                 &a.lr_anneal);
   parser.option("--rollout", "T", "steps per environment between updates (default 128; QMIX 64)", &a.rollout);
   parser.option("--epochs", "N", "passes over each rollout (default 4)", &a.epochs);
   parser.option("--batch", "N", "transitions per minibatch (default 256: joint steps for MAPPO; QMIX 64)", &a.batch);
   parser.option("--entropy-coef", "X", "entropy bonus coefficient (default 0.01)", &a.entropy);
   parser.option("--gamma", "X", "discount factor (default 0.99; QMIX 0.95)", &a.gamma);
+  parser.option("--gae-lambda", "X", "PPO/MAPPO: λ of the advantage estimate (default 0.95)", &a.gae_lambda);
+  parser.option("--hidden", "N,M", "the compact encoder's two layer widths (default 128,64)", &a.hidden);
   parser.option("--max-grad-norm", "X", "gradient clipping norm (default 0.5; QMIX 10)", &a.grad_norm);
   parser.option("--replay", "N", "QMIX: joint steps the replay keeps as network inputs (default 100000)", &a.replay);
   parser.option("--epsilon-steps", "N", "QMIX: env steps over which ε falls from 1 to 0.05 (default 200000)",
@@ -121,6 +123,13 @@ int train_command(const std::vector<std::string>& args) {
   if (!a.batch.empty()) h.batch = static_cast<int>(to_unsigned("--batch", a.batch, 1, 1000000));
   if (!a.entropy.empty()) h.entropy_coef = to_real("--entropy-coef", a.entropy, 0.0, 10.0);
   if (!a.gamma.empty()) h.gamma = to_real("--gamma", a.gamma, 0.0, 1.0);
+  if (!a.gae_lambda.empty()) h.gae_lambda = to_real("--gae-lambda", a.gae_lambda, 0.0, 1.0);
+  if (!a.hidden.empty()) {
+    const auto widths = to_int_list("--hidden", a.hidden, 1, 4096);
+    if (widths.size() != 2) throw UsageError("--hidden takes two widths, e.g. 128,64; got '" + a.hidden + "'");
+    h.hidden = widths[0];
+    h.hidden2 = widths[1];
+  }
   if (!a.grad_norm.empty()) h.max_grad_norm = to_real("--max-grad-norm", a.grad_norm, 1e-6, 1e6);
   if (!a.replay.empty()) h.replay_capacity = static_cast<int>(to_unsigned("--replay", a.replay, 1, 10'000'000));
   if (!a.epsilon_steps.empty())

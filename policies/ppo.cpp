@@ -1,5 +1,6 @@
 #include "policies/ppo.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace swarm::policies::learn {
@@ -67,6 +68,13 @@ torch::Tensor total_loss(const PolicyTerms& policy, const torch::Tensor& value, 
 
 double clip_gradients(const std::vector<torch::Tensor>& parameters, double max_norm) {
   return torch::nn::utils::clip_grad_norm_(parameters, max_norm);
+}
+
+void anneal_learning_rate(torch::optim::Adam& adam, const Hyperparameters& hyper, long long env_steps) {
+  if (hyper.lr_anneal_steps <= 0) return;
+  const double left = 1.0 - static_cast<double>(env_steps) / static_cast<double>(hyper.lr_anneal_steps);
+  const double rate = hyper.learning_rate * std::max(0.0, left);
+  for (auto& group : adam.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(rate);
 }
 
 }  // namespace swarm::policies::learn

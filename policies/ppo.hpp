@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "policies/train.hpp"
+
 namespace swarm::policies::learn {
 
 // Generalised advantage estimation over `steps` × `columns` samples stored
@@ -43,6 +45,10 @@ torch::Tensor total_loss(const PolicyTerms& policy, const torch::Tensor& value, 
 // Scales the gradients of `parameters` so that their joint L2 norm is at most
 // max_norm; returns the norm before clipping.
 double clip_gradients(const std::vector<torch::Tensor>& parameters, double max_norm);
+
+// --lr-anneal: sets the optimiser's rate to learning_rate falling linearly to 0
+// at lr_anneal_steps env steps; leaves it alone when the run does not anneal.
+void anneal_learning_rate(torch::optim::Adam& adam, const Hyperparameters& hyper, long long env_steps);
 
 // Behaviour cloning: mean −log π(a) of the teacher's actions.
 torch::Tensor imitation_loss(const torch::Tensor& logits, const torch::Tensor& teacher_actions);

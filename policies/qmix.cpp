@@ -543,6 +543,7 @@ void QmixLearner::gradient_step() {
 void QmixLearner::learn() {
   td_loss_ = q_total_ = grad_norm_ = 0;
   if (replay_->size() == 0) return;  // no episode has ended yet
+  anneal_learning_rate(*optimizer_, hyper_, meta.env_steps);
   // Each new transition is replayed `epochs` times on average.
   const long long steps = std::max(1LL, static_cast<long long>(hyper_.epochs) * steps_per_iteration() / hyper_.batch);
   for (long long s = 0; s < steps; ++s) gradient_step();

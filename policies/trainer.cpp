@@ -295,12 +295,7 @@ void PpoLearner::evaluate_values() {
 
 void PpoLearner::update() {
   evaluate_values();
-  if (hyper_.lr_anneal_steps > 0) {
-    const double left = 1.0 - static_cast<double>(meta_.env_steps) / static_cast<double>(hyper_.lr_anneal_steps);
-    const double rate = hyper_.learning_rate * std::max(0.0, left);
-    for (auto& adam : optimizers_)
-      for (auto& group : adam->param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(rate);
-  }
+  for (auto& adam : optimizers_) anneal_learning_rate(*adam, hyper_, meta_.env_steps);
   stats_ = {};
   torch::Tensor advantages, returns;  // [T·E, groups]
   if (nets_->shared()) {
@@ -540,7 +535,8 @@ void log_start(const fs::path& out, const TrainOptions& options, const Checkpoin
       << " encoder=" << meta.encoder << " scenario=" << meta.scenario << " features=" << meta.features
       << " seed=" << meta.seed << " envs=" << meta.envs << " steps=" << options.steps << " threads=" << options.threads
       << " lr=" << h.learning_rate << (h.lr_anneal_steps > 0 ? " lr_anneal_steps=" + std::to_string(h.lr_anneal_steps) : "")
-      << " gamma=" << h.gamma << " entropy_coef=" << h.entropy_coef
+      << " gamma=" << h.gamma << " gae_lambda=" << h.gae_lambda << " entropy_coef=" << h.entropy_coef
+      << " hidden=" << h.hidden << "," << h.hidden2
       << " imitation_steps=" << h.imitation_steps << " rollout=" << h.rollout << " epochs=" << h.epochs << " batch=" << h.batch
       << " from_step=" << meta.env_steps << (meta.init.empty() ? "" : " init=" + meta.init) << "\n";
 }

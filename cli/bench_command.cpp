@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "cli/args.hpp"
+#include "cli/launcher.hpp"
 #include "cli/commands.hpp"
 #include "core/rng.hpp"
 #include "ground_station/belief_map.hpp"
@@ -165,7 +166,7 @@ int train_benchmark(const std::string& algorithm, const core::Scenario& scenario
 }  // namespace
 
 int bench_command(const std::vector<std::string>& args) {
-  std::string scenario_path = "scenarios/default.yaml", seconds_text = "3", train_algorithm, threads_text = "2";
+  std::string scenario_path, seconds_text = "3", train_algorithm, threads_text = "2";
   std::vector<std::string> overrides, policy_specs;
   ArgParser parser("swarm bench [options]",
                    "Measures, on the calling thread (one core): env steps/s with the random policy with and\n"
@@ -182,6 +183,7 @@ int bench_command(const std::vector<std::string>& args) {
   parser.repeated("--set", "KEY=VALUE", "override a scenario key (repeatable)", &overrides);
   if (!parser.parse(args)) return 0;
   const double seconds = to_real("--seconds", seconds_text, 0.1, 3600);
+  if (scenario_path.empty()) scenario_path = default_scenario_path();
   const core::Scenario scenario = core::load_scenario_file(scenario_path, overrides);
   if (!train_algorithm.empty()) {
 #ifdef SWARM_WITH_TORCH

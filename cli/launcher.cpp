@@ -15,8 +15,7 @@ extern char** environ;
 
 namespace swarm::cli {
 
-namespace {
-std::string own_directory() {
+std::string executable_directory() {
   char path[4096];
   const ssize_t n = readlink("/proc/self/exe", path, sizeof path - 1);
   if (n <= 0) throw std::runtime_error(std::string("cannot find the swarm executable: ") + std::strerror(errno));
@@ -24,10 +23,19 @@ std::string own_directory() {
   std::string full(path);
   return full.substr(0, full.rfind('/'));
 }
-}  // namespace
+
+std::string default_scenario_path() {
+  const std::vector<std::string> places = {"scenarios/default.yaml", executable_directory() + "/../../scenarios/default.yaml",
+                                           std::string(SWARM_SOURCE_SCENARIOS) + "/default.yaml"};
+  for (const auto& place : places)
+    if (access(place.c_str(), R_OK) == 0) return place;
+  std::string looked;
+  for (const auto& place : places) looked += (looked.empty() ? "" : ", ") + place;
+  throw std::invalid_argument("no default scenario found (looked in " + looked + "); name one with --scenario FILE");
+}
 
 Launcher::Launcher(std::vector<std::pair<std::string, std::string>> environment)
-    : environment_(std::move(environment)), directory_(own_directory()) {}
+    : environment_(std::move(environment)), directory_(executable_directory()) {}
 
 Launcher::~Launcher() { stop_all(); }
 

@@ -7,6 +7,14 @@
 
 namespace swarm::cli {
 
+// The directory of the running executable (from /proc/self/exe).
+std::string executable_directory();
+
+// The project's scenarios/default.yaml: in the working directory, else beside
+// the build (bin/../../scenarios), else where this binary was built from.
+// Throws std::invalid_argument naming the places looked in.
+std::string default_scenario_path();
+
 struct Child {
   std::string label;  // e.g. "swarm-agent --uav 2"
   pid_t pid = -1;

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <limits>
@@ -46,6 +47,11 @@ struct Leaf {
 
 std::string format_number(double value) {
   char text[32];
+  // Whole numbers as written in a scenario: 20, 250, not 2e+01.
+  if (std::isfinite(value) && value == std::trunc(value) && std::fabs(value) < 1e15) {
+    std::snprintf(text, sizeof text, "%.0f", value);
+    return text;
+  }
   std::snprintf(text, sizeof text, "%.17g", value);
   // Prefer the shortest text that reads back exactly.
   for (int precision = 1; precision < 17; ++precision) {
@@ -209,19 +215,19 @@ const FieldSpec* find_field(const std::string& key) {
   return nullptr;
 }
 
+// Edits between two names: insertions, deletions, substitutions and swaps of
+// neighbours ("gird" is one edit from "grid"): the optimal string alignment distance.
 std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
   for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
     for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t above = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = above;
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
     }
   }
-  return row[b.size()];
+  return d[a.size()][b.size()];
 }
 
 std::vector<std::string> keys_under(const std::string& prefix) {
@@ -237,12 +243,36 @@ std::string join(const std::vector<std::string>& items) {
   return out;
 }
 
+// The names a key of `key`'s depth could have been: "sensr" is compared with
+// sections and top-level keys ("sensor", "seed"), "sensor.radus" with full keys.
+// "a.b.c" cut to its first `count` components ("a.b" for 2); the whole key when it has fewer.
+std::string first_components(const std::string& key, std::ptrdiff_t count) {
+  std::size_t end = 0;
+  for (std::ptrdiff_t i = 0; i < count; ++i) {
+    end = key.find('.', i == 0 ? 0 : end + 1);
+    if (end == std::string::npos) return key;
+  }
+  return key.substr(0, end);
+}
+
+std::vector<std::string> names_at_depth_of(const std::string& key) {
+  const auto dots = std::count(key.begin(), key.end(), '.');
+  std::vector<std::string> names;
+  for (const auto& field : schema()) {
+    const std::string name = first_components(field.key, dots + 1);
+    if (std::count(name.begin(), name.end(), '.') == dots && std::find(names.begin(), names.end(), name) == names.end())
+      names.push_back(name);
+  }
+  return names;
+}
+
 [[noreturn]] void fail_unknown(const std::string& where, const std::string& key) {
   std::string best;
-  std::size_t best_distance = 4;  // suggest only close matches
-  for (const auto& field : schema()) {
-    const std::size_t d = edit_distance(key, field.key);
-    if (d < best_distance) best_distance = d, best = field.key;
+  // Suggest only close matches: at most 3 edits, and at most a third of the name.
+  std::size_t best_distance = std::min<std::size_t>(4, key.size() / 3 + 1);
+  for (const auto& name : names_at_depth_of(key)) {
+    const std::size_t d = edit_distance(key, name);
+    if (d < best_distance) best_distance = d, best = name;
   }
   std::string message = where + ": unknown key '" + key + "'";
   if (!best.empty()) message += "; did you mean '" + best + "'?";
@@ -346,6 +376,18 @@ void validate(const Scenario& s) {
   }
 }
 
+namespace {
+
+bool holds_no_keys(const std::string& yaml_text) {
+  try {
+    return YAML::Load(yaml_text).IsNull();
+  } catch (const YAML::Exception&) {
+    return false;  // parse_scenario reports the syntax error with its line
+  }
+}
+
+}  // namespace
+
 Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
                         const std::vector<std::string>& overrides) {
   YAML::Node root;
@@ -363,11 +405,17 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source,
 }
 
 Scenario load_scenario_file(const std::string& path, const std::vector<std::string>& overrides) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error))
+    throw ScenarioError("'" + path + "' is a directory, not a scenario file (e.g. scenarios/default.yaml)");
   std::ifstream in(path);
   if (!in) throw ScenarioError("cannot read scenario file '" + path + "': " + std::strerror(errno));
   std::stringstream text;
   text << in.rdbuf();
   if (in.bad()) throw ScenarioError("cannot read scenario file '" + path + "': read error");
+  if (holds_no_keys(text.str()))
+    throw ScenarioError(path + ": the file sets no key (it is empty or only comments); a scenario names at least "
+                        "one key, e.g. 'grid: {size: 50}' (scenarios/default.yaml spells out every key)");
   return parse_scenario(text.str(), path, overrides);
 }
 

@@ -42,6 +42,12 @@ set_tests_properties(cli.bad_scenario_key PROPERTIES WILL_FAIL FALSE
 add_test(NAME cli.episode_runs
   COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSOURCE=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_out
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_episode.cmake)
+# bench finds the project's default scenario from any directory.
+add_test(NAME cli.bench_from_elsewhere COMMAND ${SWARM} bench --seconds 0.1 WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(cli.bench_from_elsewhere PROPERTIES PASS_REGULAR_EXPRESSION "scenario [^ ]*scenarios/default.yaml")
+# A directory as the scenario is refused, naming it.
+add_test(NAME cli.directory_scenario COMMAND ${SWARM} episode ${PROJECT_SOURCE_DIR}/scenarios)
+set_tests_properties(cli.directory_scenario PROPERTIES PASS_REGULAR_EXPRESSION "scenarios' is a directory, not a scenario file")
 add_test(NAME cli.compare
   COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSOURCE=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_compare
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_compare.cmake)

@@ -1,5 +1,10 @@
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
 #include "core/scenario.hpp"
 
 using swarm::core::parse_scenario;
@@ -86,6 +91,14 @@ TEST_CASE("Resolved YAML reads back to the same scenario", "[scenario]") {
   CHECK(back.features == s.features);
 }
 
+TEST_CASE("Defaults print as scenarios/default.yaml writes them", "[scenario]") {
+  const std::string text = swarm::core::to_yaml(Scenario{});
+  for (const char* line : {"  max: 20\n", "  verify: 250\n", "  tick_hz: 50\n", "  freshness: 1\n", "  decay: 0.995\n",
+                           "  rate: 0.05\n", "  p_hit: 0.9\n"})
+    CHECK_THAT(text, Catch::Contains(line));
+  CHECK_THAT(text, !Catch::Contains("e+"));
+}
+
 TEST_CASE("Bad input names the file, the key, the value and what is allowed", "[scenario][errors]") {
   CHECK_THAT(error_of("sensor:\n  p_hit: 1.5\n"),
              Contains("test.yaml:2: key 'sensor.p_hit': value 1.5 is out of range; allowed: a number in [0, 1]"));
@@ -110,7 +123,12 @@ TEST_CASE("Bad input names the file, the key, the value and what is allowed", "[
 TEST_CASE("Unknown keys are rejected with a suggestion", "[scenario][errors]") {
   CHECK_THAT(error_of("sensor: {p_hti: 0.5}\n"),
              Contains("test.yaml:1: unknown key 'sensor.p_hti'; did you mean 'sensor.p_hit'?"));
-  CHECK_THAT(error_of("gird: {size: 4}\n"), Contains("unknown key 'gird'"));
+  CHECK_THAT(error_of("gird: {size: 4}\n"), Contains("unknown key 'gird'; did you mean 'grid'?"));
+  // A section is compared with sections and top-level keys, not with full keys.
+  CHECK_THAT(error_of("sensr: {radius: 3}\n"), Contains("unknown key 'sensr'; did you mean 'sensor'?"));
+  CHECK_THAT(error_of("rewards: {step: 2}\n"), Contains("unknown key 'rewards'; did you mean 'reward'?"));
+  CHECK_THAT(error_of("sensor: {radus: 3}\n"), Contains("unknown key 'sensor.radus'; did you mean 'sensor.radius'?"));
+  CHECK_THAT(error_of("hrz: 30\n"), !Contains("did you mean"));
   CHECK_THAT(error_of("colour: blue\n"), Contains("allowed keys: grid.size"));
   CHECK_THAT(error_of("", {"uavs.cont=4"}), Contains("--set: unknown key 'uavs.cont'; did you mean 'uavs.count'?"));
   CHECK_THAT(error_of("", {"uavs.count"}), Contains("expected key=value"));
@@ -137,6 +155,23 @@ TEST_CASE("Files that cannot be read or parsed are reported", "[scenario][errors
     CHECK_THAT(e.what(), Contains("cannot read scenario file '/nonexistent/dir/none.yaml'"));
   }
   CHECK_THAT(error_of("grid: {size: 5\n"), Contains("not valid YAML"));
+  // A directory, an empty file and a file of comments are not scenarios.
+  const auto dir = std::filesystem::temp_directory_path() / ("swarm_scenario_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto load_error = [](const std::filesystem::path& path) {
+    try {
+      swarm::core::load_scenario_file(path.string());
+    } catch (const ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  CHECK_THAT(load_error(dir), Contains("is a directory, not a scenario file"));
+  std::ofstream(dir / "empty.yaml").flush();
+  std::ofstream(dir / "comments.yaml") << "# a scenario to come\n\n   # nothing yet\n";
+  CHECK_THAT(load_error(dir / "empty.yaml"), Contains("empty.yaml: the file sets no key (it is empty or only comments)"));
+  CHECK_THAT(load_error(dir / "comments.yaml"), Contains("comments.yaml: the file sets no key"));
+  std::filesystem::remove_all(dir);
   CHECK_THAT(error_of("- 1\n- 2\n"), Contains("must be a map of keys"));
   CHECK_THAT(error_of("grid: {size: 5}\ngrid: {size: 6}\n"), Contains("given twice"));
 }

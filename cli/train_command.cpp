@@ -17,8 +17,8 @@ namespace swarm::cli {
 namespace {
 
 struct TrainArgs {
-  std::string algorithm, scenario_path, features, steps, envs = "8", seed = "0", out, encoder = "compact", threads = "2",
-                                                                 checkpoint_every = "100000";
+  std::string algorithm, scenario_path, features, steps, envs, seed, out, encoder, threads = "2",
+                                                         checkpoint_every = "100000";
   std::string time_limit, imitate, init, lr_anneal;
   std::string lr, rollout, epochs, batch, entropy, gamma, gae_lambda, grad_norm, hidden;
   std::string replay, epsilon_steps, target_interval, n_step;
@@ -28,6 +28,40 @@ struct TrainArgs {
 };
 
 extern "C" void on_interrupt(int) { policies::request_stop(); }
+
+// Training runs whole updates: say so when --steps is not a multiple of one.
+void note_rounding(const policies::TrainOptions& o) {
+  const long long per_update = static_cast<long long>(o.hyper.rollout) * o.envs;
+  if (o.resume || o.steps % per_update == 0) return;
+  const long long rounded = (o.steps / per_update + 1) * per_update;
+  std::fprintf(stderr, "note: --steps %lld is not a whole number of updates (%d steps × %d environments each): the run "
+                       "stops at %lld\n", o.steps, o.hyper.rollout, o.envs, rounded);
+}
+
+struct GivenFlag {
+  const char* flag;
+  bool given;
+};
+
+// A learner's own flags are refused with the other learners, which would
+// ignore them. (Settings changed under --resume are refused by the trainer,
+// against the run's own: TrainOptions::given_settings.)
+void refuse_ignored_flags(const TrainArgs& a) {
+  const std::vector<GivenFlag> qmix_only = {
+      {"--replay", !a.replay.empty()},           {"--epsilon-steps", !a.epsilon_steps.empty()},
+      {"--target-interval", !a.target_interval.empty()}, {"--n-step", !a.n_step.empty()},
+      {"--no-dueling", a.plain_utilities},         {"--no-double-q", a.single_q},
+      {"--replay-by-episode", a.replay_by_episode}};
+  const std::vector<GivenFlag> ppo_only = {{"--imitate", !a.imitate.empty()},
+                                           {"--gae-lambda", !a.gae_lambda.empty()},
+                                           {"--entropy-coef", !a.entropy.empty()},
+                                           {"--joint-clip", a.joint_clip}};
+  const bool qmix = a.algorithm == "qmix";
+  for (const auto& f : qmix ? ppo_only : qmix_only)
+    if (f.given)
+      throw UsageError(std::string(f.flag) + (qmix ? " is for PPO and MAPPO; QMIX has no use for it"
+                                                   : " is for QMIX; " + a.algorithm + " has no use for it"));
+}
 
 std::string describe(const policies::TrainProgress& p) {
   char note[160];
@@ -98,15 +132,16 @@ int train_command(const std::vector<std::string>& args) {
   if (a.scenario_path.empty()) throw UsageError("--scenario FILE is required");
   if (a.steps.empty()) throw UsageError("--steps N is required");
   if (a.out.empty()) throw UsageError("--out DIR is required");
+  refuse_ignored_flags(a);
 
   policies::TrainOptions o;
   o.algorithm = a.algorithm;
   o.scenario = core::load_scenario_file(a.scenario_path, a.overrides);
   if (!a.features.empty()) o.scenario.features = core::features_preset(a.features);
-  o.encoder = a.encoder;
+  o.encoder = a.encoder.empty() ? "compact" : a.encoder;
   o.steps = static_cast<long long>(to_unsigned("--steps", a.steps, 1, 1'000'000'000'000ULL));
-  o.envs = static_cast<int>(to_unsigned("--envs", a.envs, 1, 1024));
-  o.seed = to_unsigned("--seed", a.seed, 0, INT64_MAX);
+  o.envs = a.envs.empty() ? 8 : static_cast<int>(to_unsigned("--envs", a.envs, 1, 1024));
+  o.seed = a.seed.empty() ? 0 : to_unsigned("--seed", a.seed, 0, INT64_MAX);
   o.out = a.out;
   o.resume = a.resume;
   o.init = a.init;
@@ -144,6 +179,35 @@ int train_command(const std::vector<std::string>& args) {
   h.no_time_left = a.no_time_left;
   h.replay_by_episode = a.replay_by_episode;
   if (a.plain_utilities) h.dueling = false;
+
+  const std::vector<std::pair<std::string, std::pair<std::string, bool>>> settings = {
+      {"--envs", {"envs", !a.envs.empty()}},
+      {"--seed", {"seed", !a.seed.empty()}},
+      {"--encoder", {"encoder", !a.encoder.empty()}},
+      {"--lr", {"learning_rate", !a.lr.empty()}},
+      {"--lr-anneal", {"lr_anneal_steps", !a.lr_anneal.empty()}},
+      {"--rollout", {"rollout", !a.rollout.empty()}},
+      {"--epochs", {"epochs", !a.epochs.empty()}},
+      {"--batch", {"batch", !a.batch.empty()}},
+      {"--entropy-coef", {"entropy_coef", !a.entropy.empty()}},
+      {"--gamma", {"gamma", !a.gamma.empty()}},
+      {"--gae-lambda", {"gae_lambda", !a.gae_lambda.empty()}},
+      {"--hidden", {"hidden", !a.hidden.empty()}},
+      {"--hidden", {"hidden2", !a.hidden.empty()}},
+      {"--max-grad-norm", {"max_grad_norm", !a.grad_norm.empty()}},
+      {"--replay", {"replay_capacity", !a.replay.empty()}},
+      {"--epsilon-steps", {"epsilon_steps", !a.epsilon_steps.empty()}},
+      {"--target-interval", {"target_interval", !a.target_interval.empty()}},
+      {"--n-step", {"n_step", !a.n_step.empty()}},
+      {"--imitate", {"imitation_steps", !a.imitate.empty()}},
+      {"--no-dueling", {"dueling", a.plain_utilities}},
+      {"--no-double-q", {"double_q", a.single_q}},
+      {"--joint-clip", {"joint_clip", a.joint_clip}},
+      {"--no-time-left", {"no_time_left", a.no_time_left}},
+      {"--replay-by-episode", {"replay_by_episode", a.replay_by_episode}}};
+  for (const auto& [flag, setting] : settings)
+    if (setting.second) o.given_settings.emplace_back(flag, setting.first);
+  note_rounding(o);
 
   std::signal(SIGINT, on_interrupt);
   std::signal(SIGTERM, on_interrupt);

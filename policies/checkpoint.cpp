@@ -1,5 +1,7 @@
 #include "policies/checkpoint.hpp"
 
+#include <sstream>
+
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
@@ -72,6 +74,23 @@ std::string optional_string(torch::serialize::InputArchive& a, const std::string
 }
 
 }  // namespace
+
+std::string hyperparameter_text(const Hyperparameters& hyper, const std::string& key) {
+  for (const auto& f : kReals)
+    if (key == f.key) {
+      std::ostringstream text;
+      text.precision(17);
+      text << hyper.*f.member;
+      return text.str();
+    }
+  for (const auto& f : kInts)
+    if (key == f.key) return std::to_string(hyper.*f.member);
+  for (const auto& f : kLongs)
+    if (key == f.key) return std::to_string(hyper.*f.member);
+  for (const auto& f : kFlags)
+    if (key == f.key) return hyper.*f.member ? "true" : "false";
+  throw std::invalid_argument("no hyperparameter '" + key + "'");
+}
 
 std::string channel_names(const agents::ObservationLayout& layout) {
   std::string names;

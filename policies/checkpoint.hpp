@@ -53,6 +53,10 @@ void note_difference(std::string& differences, const char* what, const std::stri
 // each difference as "<what>: checkpoint <a>, scenario <b>".
 std::string misfit(const CheckpointMeta& meta, const core::Scenario& scenario);
 
+// A hyperparameter as text, by its checkpoint key ("rollout", "gamma", …).
+// Throws std::invalid_argument for a key that names none.
+std::string hyperparameter_text(const Hyperparameters& hyper, const std::string& key);
+
 void write_meta(torch::serialize::OutputArchive& archive, const CheckpointMeta& meta);
 // False when the archive has no swarm record (e.g. a TorchScript module).
 bool read_meta(torch::serialize::InputArchive& archive, CheckpointMeta& meta);

@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "core/scenario.hpp"
 
@@ -66,6 +68,10 @@ struct TrainOptions {
   long long checkpoint_every = 100000;  // environment steps between numbered checkpoints
   double time_limit = 0.0;              // seconds of this session; 0 for none. Stops after an update.
   Hyperparameters hyper;
+  // The settings the command line gave: with --resume each must equal the
+  // run's own, since a resumed run goes on with those. Pairs of the flag as
+  // given and its hyperparameter key (or "envs", "seed", "encoder").
+  std::vector<std::pair<std::string, std::string>> given_settings;
 };
 
 // What the progress bar shows after every update.

@@ -465,6 +465,27 @@ bool open_init(const TrainOptions& options, const CheckpointMeta& wanted, torch:
   return true;
 }
 
+namespace {
+
+// --resume goes on with the run's own settings: a setting given that differs
+// from the run's would be ignored, so it is refused.
+void refuse_changed_settings(const TrainOptions& options, const CheckpointMeta& saved) {
+  std::string differences;
+  for (const auto& [flag, key] : options.given_settings) {
+    std::string run, given;
+    if (key == "envs") run = std::to_string(saved.envs), given = std::to_string(options.envs);
+    else if (key == "seed") run = std::to_string(saved.seed), given = std::to_string(options.seed);
+    else if (key == "encoder") run = saved.encoder, given = options.encoder;
+    else run = hyperparameter_text(saved.hyper, key), given = hyperparameter_text(options.hyper, key);
+    if (run != given) differences += (differences.empty() ? "" : "; ") + flag + " gives " + given + ", the run has " + run;
+  }
+  if (!differences.empty())
+    throw std::invalid_argument("--resume goes on with the run's own settings (its run.txt), so these would be ignored: " +
+                                differences + "; to change them, start a new run, e.g. with --init " + options.out);
+}
+
+}  // namespace
+
 CheckpointMeta start_or_resume(const TrainOptions& options, const CheckpointMeta& wanted,
                                torch::serialize::InputArchive& archive) {
   const std::string latest = (fs::path(options.out) / "checkpoint.pt").string();
@@ -497,6 +518,7 @@ CheckpointMeta start_or_resume(const TrainOptions& options, const CheckpointMeta
   std::string differences = misfit(saved, options.scenario);
   note_kind_differences(differences, saved, wanted);
   if (!differences.empty()) throw std::invalid_argument("--resume: " + latest + " does not fit this run: " + differences);
+  refuse_changed_settings(options, saved);
   return saved;
 }
 
@@ -535,10 +557,19 @@ void log_start(const fs::path& out, const TrainOptions& options, const Checkpoin
       << " encoder=" << meta.encoder << " scenario=" << meta.scenario << " features=" << meta.features
       << " seed=" << meta.seed << " envs=" << meta.envs << " steps=" << options.steps << " threads=" << options.threads
       << " lr=" << h.learning_rate << (h.lr_anneal_steps > 0 ? " lr_anneal_steps=" + std::to_string(h.lr_anneal_steps) : "")
-      << " gamma=" << h.gamma << " gae_lambda=" << h.gae_lambda << " entropy_coef=" << h.entropy_coef
-      << " hidden=" << h.hidden << "," << h.hidden2
-      << " imitation_steps=" << h.imitation_steps << " rollout=" << h.rollout << " epochs=" << h.epochs << " batch=" << h.batch
-      << " from_step=" << meta.env_steps << (meta.init.empty() ? "" : " init=" + meta.init) << "\n";
+      << " gamma=" << h.gamma << " hidden=" << h.hidden << "," << h.hidden2 << " rollout=" << h.rollout
+      << " epochs=" << h.epochs << " batch=" << h.batch << " max_grad_norm=" << h.max_grad_norm
+      << (h.no_time_left ? " no_time_left=1" : "");
+  if (meta.algorithm == "qmix")
+    run << " epsilon=" << h.epsilon_start << "->" << h.epsilon_end << "/" << h.epsilon_steps
+        << " replay=" << h.replay_capacity << " target_interval=" << h.target_interval << " n_step=" << h.n_step
+        << " dueling=" << h.dueling << " double_q=" << h.double_q << " mixer_hidden=" << h.mixer_hidden
+        << (h.replay_by_episode ? " replay_by_episode=1" : "");
+  else
+    run << " gae_lambda=" << h.gae_lambda << " entropy_coef=" << h.entropy_coef << " clip=" << h.clip
+        << " value_coef=" << h.value_coef << " imitation_steps=" << h.imitation_steps
+        << (h.joint_clip ? " joint_clip=1" : "");
+  run << " from_step=" << meta.env_steps << (meta.init.empty() ? "" : " init=" + meta.init) << "\n";
 }
 
 TrainResult run_training(Learner& learner, const TrainOptions& options, const ProgressCallback& progress) {
@@ -573,9 +604,14 @@ TrainResult run_training(Learner& learner, const TrainOptions& options, const Pr
     meta.seconds = seconds_before + session;
     const auto p = progress_of(learner, options.steps, session, meta.env_steps - steps_before);
     char row[256];
-    std::snprintf(row, sizeof row, "%lld,%lld,%lld,%.1f,%.6g,%.2f,%.3f,%.1f,%d,", meta.updates, meta.env_steps,
-                  meta.episodes, meta.seconds, p.steps_per_second, p.mean_return, p.success_rate, p.mean_length,
-                  p.recent);
+    std::snprintf(row, sizeof row, "%lld,%lld,%lld,%.1f,%.6g,", meta.updates, meta.env_steps, meta.episodes,
+                  meta.seconds, p.steps_per_second);
+    csv << row;
+    // Blank, not 0, while no episode has finished: there is nothing to average yet.
+    if (p.recent > 0)
+      std::snprintf(row, sizeof row, "%.2f,%.3f,%.1f,%d,", p.mean_return, p.success_rate, p.mean_length, p.recent);
+    else
+      std::snprintf(row, sizeof row, ",,,0,");
     csv << row << learner.csv_values() << "\n" << std::flush;
     if (meta.env_steps / interval != (meta.env_steps - per_iteration) / interval) {
       char name[64];

@@ -22,6 +22,27 @@ small=(--scenario "$tiny" --envs 4 --rollout 16 --quiet)
 [[ -f "$out/a/checkpoint.pt" && -f "$out/a/checkpoint-000000512.pt" && -f "$out/a/checkpoint-000001024.pt" ]] ||
   fail "checkpoints missing: $(ls "$out/a")"
 expect_error "already holds a run" "$swarm" train --algo mappo "${small[@]}" --steps 2048 --out "$out/a"
+# Before any episode has ended the episode metrics are blank, not 0: after one
+# step no target can be verified (one hit leaves m_U = 1/9 > 0.1), so none has.
+"$swarm" train --algo mappo --scenario "$tiny" --envs 4 --rollout 1 --batch 4 --quiet --steps 4 --out "$out/b" >/dev/null ||
+  fail "a one-step MAPPO run"
+[[ "$(sed -n 2p "$out/b/metrics.csv" | cut -d, -f6-9)" == ",,,0" ]] ||
+  fail "the first update's episode metrics should be blank: $(sed -n 2p "$out/b/metrics.csv")"
+[[ -n "$(last "$out/a" 6)" ]] || fail "later updates should carry the episode metrics"
+grep -q " gae_lambda=0.95 entropy_coef=0.01 clip=0.2 " "$out/a/run.txt" || fail "run.txt lacks PPO's settings"
+# Settings that a resumed run would ignore, and a learner's flags given to another, are refused.
+expect_error "--rollout gives 32, the run has 16" \
+  "$swarm" train --algo mappo --scenario "$tiny" --envs 4 --rollout 32 --quiet --steps 2048 --out "$out/a" --resume
+expect_error "--lr gives 0.001, the run has 0.0005" \
+  "$swarm" train --algo mappo "${small[@]}" --lr 1e-3 --steps 2048 --out "$out/a" --resume
+expect_error "--replay is for QMIX; mappo has no use for it" \
+  "$swarm" train --algo mappo "${small[@]}" --replay 1000 --steps 64 --out "$out/r1"
+expect_error "--imitate is for PPO and MAPPO; QMIX has no use for it" \
+  "$swarm" train --algo qmix "${small[@]}" --imitate 1000 --steps 64 --out "$out/r2"
+# --steps that is not a whole number of updates says where the run stops, and stops there.
+note=$("$swarm" train --algo mappo "${small[@]}" --steps 100 --out "$out/r3" 2>&1 >/dev/null)
+[[ "$note" == *"--steps 100 is not a whole number of updates (16 steps × 4 environments each): the run stops at 128"* &&
+   $(last "$out/r3" 2) -eq 128 ]] || fail "--steps 100: '$note', last row $(tail -n 1 "$out/r3/metrics.csv")"
 # Resumption continues the same run: counters, CSV and run log go on.
 "$swarm" train --algo mappo "${small[@]}" --steps 2048 --out "$out/a" --resume >/dev/null || fail "resume"
 [[ $(rows "$out/a") -eq 32 && $(last "$out/a" 1) -eq 32 && $(last "$out/a" 2) -eq 2048 ]] ||
@@ -52,6 +73,8 @@ expect_error "grid size: checkpoint 12, scenario 50" \
 # QMIX: the same loop, its replay saved with the checkpoint and restored on resume.
 "$swarm" train --algo qmix "${small[@]}" --steps 512 --out "$out/q" >/dev/null || fail "a QMIX run"
 kept=$(last "$out/q" 14)
+grep -q " epsilon=1->0.05/200000 replay=100000 target_interval=200 n_step=5 dueling=1 double_q=1 " "$out/q/run.txt" ||
+  fail "run.txt lacks QMIX's settings: $(cat "$out/q/run.txt")"
 "$swarm" train --algo qmix "${small[@]}" --steps 1024 --out "$out/q" --resume >/dev/null || fail "resuming QMIX"
 [[ $(rows "$out/q") -eq 16 && $(last "$out/q" 2) -eq 1024 ]] || fail "QMIX resume: $(tail -n 1 "$out/q/metrics.csv")"
 # The first resumed update holds the saved steps (rebuilt from seeds and

@@ -105,9 +105,9 @@ int train_command(const std::vector<std::string>& args) {
                 &a.lr_anneal);
   parser.option("--rollout", "T", "steps per environment between updates (default 128; QMIX 64)", &a.rollout);
   parser.option("--epochs", "N", "passes over each rollout (default 4)", &a.epochs);
-  parser.option("--batch", "N", "transitions per minibatch (default 256: joint steps for MAPPO; QMIX 64)", &a.batch);
+  parser.option("--batch", "N", "transitions per minibatch (default 256; joint steps for MAPPO and QMIX)", &a.batch);
   parser.option("--entropy-coef", "X", "entropy bonus coefficient (default 0.01)", &a.entropy);
-  parser.option("--gamma", "X", "discount factor (default 0.99; QMIX 0.95)", &a.gamma);
+  parser.option("--gamma", "X", "discount factor (default 0.9; QMIX 0.95)", &a.gamma);
   parser.option("--gae-lambda", "X", "PPO/MAPPO: λ of the advantage estimate (default 0.95)", &a.gae_lambda);
   parser.option("--hidden", "N,M", "the compact encoder's two layer widths (default 128,64)", &a.hidden);
   parser.option("--max-grad-norm", "X", "gradient clipping norm (default 0.5; QMIX 10)", &a.grad_norm);

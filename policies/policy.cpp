@@ -38,8 +38,9 @@ std::string describe_policy(const std::string& spec) {
   const bool argmax = spec.rfind("torch-argmax:", 0) == 0;
   if (argmax || spec.rfind("torch:", 0) == 0) {
 #ifdef SWARM_WITH_TORCH
-    return describe_torch_file(spec.substr(spec.find(':') + 1)) +
-           (argmax ? "; acting on its most likely action" : "; actions drawn from its policy");
+    const std::string description = describe_torch_file(spec.substr(spec.find(':') + 1));
+    if (description.rfind("qmix", 0) == 0) return description + "; acting on its best utility (QMIX never draws)";
+    return description + (argmax ? "; acting on its most likely action" : "; actions drawn from its policy");
 #else
     throw std::invalid_argument("policy '" + spec + "': this build has no libtorch (install libtorch-dev and rebuild)");
 #endif

@@ -49,8 +49,9 @@ struct Hyperparameters {
 };
 
 // The defaults of each learner (docs/learning.md): PPO and MAPPO collect 128
-// steps of each environment per update in minibatches of 256; QMIX keeps
-// 64 / 64 with γ 0.95, gradient norm 10 and dueling utilities. Throws
+// steps of each environment per update in minibatches of 256 with γ 0.9;
+// QMIX collects 64 in minibatches of 256 with γ 0.95, gradient norm 10 and
+// dueling utilities. Throws
 // std::invalid_argument for an unknown algorithm.
 Hyperparameters default_hyperparameters(const std::string& algorithm);
 

@@ -38,10 +38,20 @@ Hyperparameters default_hyperparameters(const std::string& algorithm) {
     // minibatches of 256 held 0.9 (docs/learning.md).
     h.rollout = 128;
     h.batch = 256;
+    // The evidence reward pays ~+3 a step net of the step cost for as long as
+    // an episode lasts, so at γ = 0.99 the discounted worth of going on
+    // (~3 / (1 − γ) = 300) outbids the last target's 250: the learner is paid
+    // to linger. At 0.9 (~30) finishing wins; MAPPO's length fell from ~168 to
+    // ~154 (docs/learning.md, "Discount").
+    h.gamma = 0.9;
   } else if (algorithm == "qmix") {
     h.max_grad_norm = 10.0;
     h.gamma = 0.95;
     h.dueling = true;
+    // Minibatches of 256 (8 gradient steps an update instead of 32 of 64):
+    // the same replay ratio, 1.4× the env steps/s, and a validation success of
+    // 0.86–0.93 against 0.87 at the end of an annealed run (docs/learning.md).
+    h.batch = 256;
   } else {
     throw std::invalid_argument("unknown algorithm '" + algorithm + "'; allowed: " + kAlgorithms);
   }

@@ -136,8 +136,9 @@ if(TARGET swarm_learn)
   add_test(NAME learning.train_cli
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/train_cli_test.sh ${SWARM} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR} 76)
   # Random on tiny.yaml (seeds 1000..1099): return ~480, success 0.43. Measured
-  # (docs/learning.md): MAPPO 695.8 / 0.86 after 49,152 steps, QMIX 660.0 / 0.75
-  # after 98,304; the thresholds sit at about half those margins.
+  # at today's defaults (docs/learning.md): MAPPO 736.6 / 0.96 after 49,152
+  # steps, QMIX 623.4 / 0.73 after 98,304; the thresholds sit at about half to
+  # two thirds of those margins.
   add_test(NAME learning.mappo_beats_random
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/learning_test.sh ${SWARM} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}
             mappo 120 0.25 --steps 49152)

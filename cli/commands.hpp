@@ -13,5 +13,6 @@ int run_command(const std::vector<std::string>& args);
 int policy_command(const std::vector<std::string>& args);
 int train_command(const std::vector<std::string>& args);   // built with libtorch only
 int export_command(const std::vector<std::string>& args);  // built with libtorch only
+int info_command(const std::vector<std::string>& args);    // built with libtorch only
 
 }  // namespace swarm::cli

@@ -23,6 +23,7 @@ constexpr const char* kUsage =
     "  run       run a scenario as separate processes over Cyclone DDS\n"
     "  train     train a PPO, MAPPO or QMIX policy on a scenario\n"
     "  export    write the small policy file of a training checkpoint\n"
+    "  info      print what a checkpoint or policy file holds: its self-description and settings\n"
     "  policy    hot-swap the policy of a UAV in a running `swarm run`\n"
     "  bench     measure env steps/s, Dempster fusions/s, decisions and training throughput\n"
     "  keys      list every scenario key, what it allows and its default\n"
@@ -59,9 +60,17 @@ int main(int argc, char** argv) {
 #endif
     }
     if (command == "compare") return swarm::cli::compare_command(args);
+    if (command == "info") {
+#ifdef SWARM_WITH_TORCH
+      return swarm::cli::info_command(args);
+#else
+      std::fprintf(stderr, "swarm info: this build has no libtorch (install libtorch-dev and rebuild)\n");
+      return 2;
+#endif
+    }
     if (command == "bench") return swarm::cli::bench_command(args);
     if (command == "keys") return swarm::cli::keys_command(args);
-    std::fprintf(stderr, "swarm: unknown command '%s'; allowed: episode, compare, run, train, export, policy, bench, keys (see swarm --help)\n",
+    std::fprintf(stderr, "swarm: unknown command '%s'; allowed: episode, compare, run, train, export, info, policy, bench, keys (see swarm --help)\n",
                  command.c_str());
     return 2;
   } catch (const swarm::cli::UsageError& e) {

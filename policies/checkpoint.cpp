@@ -75,13 +75,26 @@ std::string optional_string(torch::serialize::InputArchive& a, const std::string
 
 }  // namespace
 
+std::vector<std::string> hyperparameter_keys() {
+  std::vector<std::string> keys;
+  for (const auto& f : kReals) keys.emplace_back(f.key);
+  for (const auto& f : kInts) keys.emplace_back(f.key);
+  for (const auto& f : kLongs) keys.emplace_back(f.key);
+  for (const auto& f : kFlags) keys.emplace_back(f.key);
+  return keys;
+}
+
 std::string hyperparameter_text(const Hyperparameters& hyper, const std::string& key) {
   for (const auto& f : kReals)
     if (key == f.key) {
-      std::ostringstream text;
-      text.precision(17);
-      text << hyper.*f.member;
-      return text.str();
+      // The shortest text that reads back exactly: 0.9, not 0.90000000000000002.
+      const double value = hyper.*f.member;
+      char text[32];
+      for (int precision = 1; precision <= 17; ++precision) {
+        std::snprintf(text, sizeof text, "%.*g", precision, value);
+        if (std::strtod(text, nullptr) == value) break;
+      }
+      return text;
     }
   for (const auto& f : kInts)
     if (key == f.key) return std::to_string(hyper.*f.member);

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "agents/observation.hpp"
 #include "core/scenario.hpp"
@@ -56,6 +57,8 @@ std::string misfit(const CheckpointMeta& meta, const core::Scenario& scenario);
 // A hyperparameter as text, by its checkpoint key ("rollout", "gamma", …).
 // Throws std::invalid_argument for a key that names none.
 std::string hyperparameter_text(const Hyperparameters& hyper, const std::string& key);
+// Every hyperparameter's key, in the order a checkpoint stores them.
+std::vector<std::string> hyperparameter_keys();
 
 void write_meta(torch::serialize::OutputArchive& archive, const CheckpointMeta& meta);
 // False when the archive has no swarm record (e.g. a TorchScript module).

@@ -185,4 +185,19 @@ std::string describe_torch_file(const std::string& given) {
   return "TorchScript module (forward: [B, C, L, L] observation planes -> [B, 5] logits)";
 }
 
+std::string torch_file_report(const std::string& given) {
+  const std::string path = learn::checkpoint_file(given);
+  std::string report = path + "\n  " + describe_torch_file(path) + "\n";
+  torch::serialize::InputArchive archive;
+  learn::CheckpointMeta meta;
+  if (!read_swarm_file(path, archive, meta)) return report;
+  std::ostringstream out;
+  out << "training:\n  env_steps = " << meta.env_steps << "\n  updates = " << meta.updates << "\n  episodes = "
+      << meta.episodes << "\n  seconds = " << meta.seconds << "\n  envs = " << meta.envs << "\n  seed = " << meta.seed
+      << "\n  scenario = " << meta.scenario << "\n  channels = " << meta.channels
+      << (meta.init.empty() ? "" : "\n  init = " + meta.init) << "\nhyperparameters:\n";
+  for (const auto& key : learn::hyperparameter_keys()) out << "  " << key << " = " << learn::hyperparameter_text(meta.hyper, key) << "\n";
+  return report + out.str();
+}
+
 }  // namespace swarm::policies

@@ -31,4 +31,8 @@ std::unique_ptr<Policy> load_torch_policy(const std::string& path, const core::S
 // std::invalid_argument when the file is missing or is neither.
 std::string describe_torch_file(const std::string& path);
 
+// `swarm info`: describe_torch_file's line, then for a swarm file its
+// training counters and every hyperparameter, a "key = value" line each.
+std::string torch_file_report(const std::string& path);
+
 }  // namespace swarm::policies

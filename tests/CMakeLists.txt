@@ -133,6 +133,13 @@ if(TARGET swarm_learn)
             -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/default.yaml -DDOMAIN=75
             -DOUT=${CMAKE_CURRENT_BINARY_DIR}/torchscript -P ${CMAKE_CURRENT_SOURCE_DIR}/torch_policy.cmake)
   set_tests_properties(policies.torchscript PROPERTIES LABELS "torch;dds;integration")
+  # swarm info prints a policy file's self-description and settings.
+  add_test(NAME cli.info COMMAND ${SWARM} info ${PROJECT_SOURCE_DIR}/policies/trained/aoi_ds_mappo.pt)
+  set_tests_properties(cli.info PROPERTIES PASS_REGULAR_EXPRESSION
+    "mappo policy file, format 2, encoder compact.*env_steps = 5500928.*gamma = 0.9\n.*hidden = 128")
+  add_test(NAME cli.info_not_a_policy COMMAND ${SWARM} info ${PROJECT_SOURCE_DIR}/scenarios/default.yaml)
+  set_tests_properties(cli.info_not_a_policy PROPERTIES PASS_REGULAR_EXPRESSION
+    "default.yaml' is neither a swarm checkpoint nor a TorchScript module")
   add_test(NAME learning.train_cli
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/train_cli_test.sh ${SWARM} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR} 76)
   # Random on tiny.yaml (seeds 1000..1099): return ~480, success 0.43. Measured

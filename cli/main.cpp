@@ -30,6 +30,27 @@ constexpr const char* kUsage =
     "\n"
     "Run 'swarm <command> --help' for a command's options.\n";
 
+using Command = int (*)(const std::vector<std::string>&);
+
+// Commands that need libtorch have no function in a build without it.
+#ifdef SWARM_WITH_TORCH
+constexpr Command kTrain = swarm::cli::train_command, kExport = swarm::cli::export_command,
+                  kInfo = swarm::cli::info_command;
+#else
+constexpr Command kTrain = nullptr, kExport = nullptr, kInfo = nullptr;
+#endif
+
+struct NamedCommand {
+  const char* name;
+  Command run;
+};
+const NamedCommand kCommands[] = {
+    {"episode", swarm::cli::episode_command}, {"compare", swarm::cli::compare_command},
+    {"run", swarm::cli::run_command},         {"train", kTrain},
+    {"export", kExport},                      {"info", kInfo},
+    {"policy", swarm::cli::policy_command},   {"bench", swarm::cli::bench_command},
+    {"keys", swarm::cli::keys_command}};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -40,38 +61,17 @@ int main(int argc, char** argv) {
   const std::string command = argv[1];
   const std::vector<std::string> args(argv + 2, argv + argc);
   try {
-    if (command == "episode") return swarm::cli::episode_command(args);
-    if (command == "run") return swarm::cli::run_command(args);
-    if (command == "policy") return swarm::cli::policy_command(args);
-    if (command == "train") {
-#ifdef SWARM_WITH_TORCH
-      return swarm::cli::train_command(args);
-#else
-      std::fprintf(stderr, "swarm train: this build has no libtorch (install libtorch-dev and rebuild)\n");
-      return 2;
-#endif
+    for (const auto& c : kCommands) {
+      if (command != c.name) continue;
+      if (!c.run) {
+        std::fprintf(stderr, "swarm %s: this build has no libtorch (install libtorch-dev and rebuild)\n", c.name);
+        return 2;
+      }
+      return c.run(args);
     }
-    if (command == "export") {
-#ifdef SWARM_WITH_TORCH
-      return swarm::cli::export_command(args);
-#else
-      std::fprintf(stderr, "swarm export: this build has no libtorch (install libtorch-dev and rebuild)\n");
-      return 2;
-#endif
-    }
-    if (command == "compare") return swarm::cli::compare_command(args);
-    if (command == "info") {
-#ifdef SWARM_WITH_TORCH
-      return swarm::cli::info_command(args);
-#else
-      std::fprintf(stderr, "swarm info: this build has no libtorch (install libtorch-dev and rebuild)\n");
-      return 2;
-#endif
-    }
-    if (command == "bench") return swarm::cli::bench_command(args);
-    if (command == "keys") return swarm::cli::keys_command(args);
-    std::fprintf(stderr, "swarm: unknown command '%s'; allowed: episode, compare, run, train, export, info, policy, bench, keys (see swarm --help)\n",
-                 command.c_str());
+    std::string allowed;
+    for (const auto& c : kCommands) allowed += (allowed.empty() ? "" : ", ") + std::string(c.name);
+    std::fprintf(stderr, "swarm: unknown command '%s'; allowed: %s (see swarm --help)\n", command.c_str(), allowed.c_str());
     return 2;
   } catch (const swarm::cli::UsageError& e) {
     std::fprintf(stderr, "swarm %s: %s\n", command.c_str(), e.what());

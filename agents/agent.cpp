@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "core/grid.hpp"
+#include "ground_station/ground_station.hpp"
 
 namespace swarm::agents {
 
@@ -16,8 +17,8 @@ Agent::Agent(const core::Scenario& scenario, bool with_observation)
   const std::size_t coverage = core::manhattan_ball(scenario.sensor.radius).size();
   const std::size_t peak = std::min<std::size_t>(coverage * scenario.horizon, std::size_t{1} << 20);
   state_.buffer.configure(static_cast<std::size_t>(scenario.buffer_limit), peak);
-  if (gated_) state_.local = gs::BeliefMap(cells);
-  if (with_observation) observation_.configure(ObservationLayout::make(scenario.grid_size, scenario.features));
+  if (gated_) state_.local = gs::BeliefMap(cells, gs::belief_model(scenario));
+  if (with_observation) observation_.configure(ObservationLayout::make(scenario));
 }
 
 void Agent::reset(int start_cell, const std::vector<std::uint8_t>& blocked) {

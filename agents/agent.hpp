@@ -36,17 +36,18 @@ class Agent {
   void end_step(double decay);
 
   // §5.9 after step `t` (0 at reset). `global_planes()` returns the global map
-  // as planes (m_T, m_N, m_U); it is called only when this UAV holds it.
+  // as its belief planes (m_T, m_N, m_U, or p); it is called only when this
+  // UAV holds it.
   template <class GlobalPlanes>
   void observe(int cell, int t, GlobalPlanes&& global_planes) {
     observation_.set_position(cell);
     observation_.set_time_left(static_cast<float>(horizon_ - t) / static_cast<float>(horizon_));
     observation_.set_freshness(static_cast<float>(state_.staleness(aoi_max_)));
     if (!has_belief_planes_) return;
-    const std::size_t plane = observation_.view().layout->plane();
+    const auto& layout = *observation_.view().layout;
     float* planes = observation_.belief_planes();
-    if (state_.belief_is_global) std::memcpy(planes, global_planes(), 3 * plane * sizeof(float));
-    else state_.local.write_planes(planes, planes + plane, planes + 2 * plane);
+    if (state_.belief_is_global) std::memcpy(planes, global_planes(), layout.belief_channels * layout.plane() * sizeof(float));
+    else state_.local.write_planes(planes);
   }
 
   const OnboardState& state() const { return state_; }

@@ -15,6 +15,7 @@ CompactLayout CompactLayout::make(const ObservationLayout& observation, int wind
   layout.window_radius = window_radius;
   layout.pooled = std::min(pooled, observation.size);
   layout.belief = observation.belief >= 0;
+  if (layout.belief && observation.belief_channels == 1) layout.bayes_prior = observation.prior;
   layout.freshness = observation.freshness >= 0;
   layout.time_left = time_left;
   return layout;
@@ -22,13 +23,19 @@ CompactLayout CompactLayout::make(const ObservationLayout& observation, int wind
 
 namespace {
 
+// A Bayesian p's share of its prior left, min(p / p0, 1).
+float prior_left(float p, double prior) {
+  return prior > 0.0 ? std::min(static_cast<float>(p / prior), 1.0f) : 1.0f;
+}
+
 void write_window(const ObservationView& view, const CompactLayout& layout, int row, int col, float* out) {
   const int side = layout.size, r = layout.window_radius, w = layout.window_side();
   const std::size_t cells = static_cast<std::size_t>(layout.window_cells());
   const ObservationLayout& planes = *view.layout;
   const float* blocked = view.channel(planes.blockage);
   const float* m_t = layout.belief ? view.channel(planes.belief) : nullptr;
-  const float* m_u = layout.belief ? view.channel(planes.belief + 2) : nullptr;
+  const bool bayes = layout.bayes_prior >= 0;
+  const float* m_u = layout.belief && !bayes ? view.channel(planes.belief + 2) : nullptr;
   float* terrain = out + (layout.belief ? 2 * cells : 0);
   for (int dy = 0; dy < w; ++dy) {
     const int y = row - r + dy;
@@ -40,7 +47,7 @@ void write_window(const ObservationView& view, const CompactLayout& layout, int 
       terrain[at] = inside ? blocked[cell] : -1.0f;
       if (!layout.belief) continue;
       out[at] = inside ? m_t[cell] : 0.0f;
-      out[cells + at] = inside ? m_u[cell] : 0.0f;
+      out[cells + at] = !inside ? 0.0f : bayes ? prior_left(m_t[cell], layout.bayes_prior) : m_u[cell];
     }
   }
 }
@@ -87,7 +94,15 @@ void write_compact_input(const ObservationView& view, const CompactLayout& layou
   const std::size_t blocks = static_cast<std::size_t>(layout.pooled) * layout.pooled;
   if (layout.belief) {
     write_pooled(view.channel(planes.belief), layout, pooled);
-    write_pooled(view.channel(planes.belief + 2), layout, pooled + blocks);
+    if (layout.bayes_prior >= 0) {
+      thread_local std::vector<float> left;
+      const float* p = view.channel(planes.belief);
+      left.resize(planes.plane());
+      for (std::size_t c = 0; c < left.size(); ++c) left[c] = prior_left(p[c], layout.bayes_prior);
+      write_pooled(left.data(), layout, pooled + blocks);
+    } else {
+      write_pooled(view.channel(planes.belief + 2), layout, pooled + blocks);
+    }
     pooled += 2 * blocks;
   }
   write_pooled(view.channel(planes.blockage), layout, pooled);

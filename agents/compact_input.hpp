@@ -11,7 +11,10 @@
 //      mean of its cells, one block per channel: m_T, m_U (belief_obs), B;
 //   3. scalars: the UAV's row / (L − 1), column / (L − 1), the time left
 //      (T_max − t) / T_max and the freshness min(Δ/Δmax, 1) (freshness_obs).
-// m_N is left out: it is 1 − m_T − m_U in every cell.
+// m_N is left out: it is 1 − m_T − m_U in every cell. On a Bayesian map
+// (MARL-DSC) the two belief blocks are p and min(p / p0, 1), what is left of
+// the prior p0 (1 where no reading has lowered it): the search signal m_U
+// gives a Dempster–Shafer learner, from the one plane p.
 #include <cstddef>
 
 #include "agents/observation.hpp"
@@ -23,6 +26,7 @@ struct CompactLayout {
   int window_radius = 5;   // r: the window side is 2r + 1
   int pooled = 8;          // P (at most L)
   bool belief = true;      // m_T and m_U blocks
+  double bayes_prior = -1; // ≥ 0: the belief plane is a Bayesian p with this prior
   bool freshness = true;   // the freshness scalar
   bool time_left = true;   // off: the time-left scalar is held at 1 (an ablation)
 

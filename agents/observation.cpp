@@ -4,11 +4,19 @@
 
 namespace swarm::agents {
 
-ObservationLayout ObservationLayout::make(int size, const core::Features& features) {
+ObservationLayout ObservationLayout::make(const core::Scenario& scenario) {
+  const bool bayes = scenario.belief_model == core::BeliefModel::kBayes;
+  ObservationLayout layout = make(scenario.grid_size, scenario.features, bayes ? 1 : 3);
+  if (bayes) layout.prior = scenario.target_prior();
+  return layout;
+}
+
+ObservationLayout ObservationLayout::make(int size, const core::Features& features, int belief_channels) {
   ObservationLayout layout;
   layout.size = size;
+  layout.belief_channels = belief_channels;
   int next = 0;
-  if (features.belief_obs) layout.belief = next, next += 3;
+  if (features.belief_obs) layout.belief = next, next += belief_channels;
   layout.blockage = next++;
   layout.position = next++;
   if (features.freshness_obs) layout.freshness = next++;

@@ -1,7 +1,8 @@
 #pragma once
-// The observation of one UAV (MODEL.md §6): L×L float planes, channel-major.
-// Order: m_T, m_N, m_U (feature belief_obs), blockage B, own-cell one-hot,
-// freshness min(Δ/Δmax, 1) (feature freshness_obs).
+// The observation of one UAV (docs/model.md §6): L×L float planes, channel-major.
+// Order: m_T, m_N, m_U (feature belief_obs; p alone with belief.model bayes),
+// blockage B, own-cell one-hot, freshness min(Δ/Δmax, 1) (feature
+// freshness_obs).
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -13,12 +14,17 @@ namespace swarm::agents {
 struct ObservationLayout {
   int size = 0;       // L
   int channels = 0;   // C
-  int belief = -1;    // first of the three belief planes, or −1 when absent
+  int belief = -1;    // first of the belief planes, or −1 when absent
+  int belief_channels = 3;  // m_T, m_N, m_U; 1 (p) for a Bayesian map
+  double prior = 0.0;       // a Bayesian map's p before any reading
   int blockage = -1;
   int position = -1;
   int freshness = -1;  // −1 when absent
 
-  static ObservationLayout make(int size, const core::Features& features);
+  // The scenario's layout: its features and belief model.
+  static ObservationLayout make(const core::Scenario& scenario);
+  // A Dempster–Shafer layout (belief_channels 1 for a Bayesian map's p).
+  static ObservationLayout make(int size, const core::Features& features, int belief_channels = 3);
   std::size_t plane() const { return static_cast<std::size_t>(size) * size; }
   std::size_t floats() const { return plane() * channels; }
 };

@@ -23,6 +23,8 @@ const char* to_string(Downlink downlink) {
   return downlink == Downlink::kGated ? "gated" : "ideal";
 }
 
+const char* to_string(BeliefModel model) { return model == BeliefModel::kBayes ? "bayes" : "ds"; }
+
 Features features_preset(const std::string& name) {
   // Columns of MODEL.md §7.
   if (name == "aoi_ds") return Features{true, true, true, true, true};
@@ -171,9 +173,17 @@ const std::vector<FieldSpec>& schema() {
       real_field("sensor.p_hit", [](Scenario& s) -> double& { return s.sensor.p_hit; }, 0, 1),
       real_field("sensor.p_false", [](Scenario& s) -> double& { return s.sensor.p_false; }, 0, 1),
       real_field("sensor.falloff", [](Scenario& s) -> double& { return s.sensor.falloff; }, 0, 1),
+      {"belief.model", "ds (Dempster-Shafer masses) or bayes (MARL-DSC: a target probability per cell)",
+       [](Scenario& s, const Leaf& leaf) {
+         if (leaf.text == "ds") s.belief_model = BeliefModel::kDempsterShafer;
+         else if (leaf.text == "bayes") s.belief_model = BeliefModel::kBayes;
+         else fail(leaf, "'" + leaf.text + "' is not a belief model", "ds or bayes");
+       },
+       [](const Scenario& s) { return std::string(to_string(s.belief_model)); }},
       real_field("belief.decay", [](Scenario& s) -> double& { return s.belief_decay; }, 0, 1),
       real_field("verify.belief", [](Scenario& s) -> double& { return s.verify_belief; }, 0, 1),
       real_field("verify.undetermined", [](Scenario& s) -> double& { return s.verify_undetermined; }, 0, 1),
+      real_field("verify.probability", [](Scenario& s) -> double& { return s.verify_probability; }, 0, 1, true),
       real_field("aoi.rate", [](Scenario& s) -> double& { return s.aoi_rate; }, 0, kInf),
       real_field("aoi.max", [](Scenario& s) -> double& { return s.aoi_max; }, 0, kInf, true),
       {"comms.downlink", "gated or ideal",
@@ -365,6 +375,13 @@ void validate(const Scenario& s) {
   if (s.mission > s.target_count)
     fail_relation("targets.mission = " + std::to_string(s.mission) + " is more than targets.count = " +
                   std::to_string(s.target_count) + "; allowed: 1 <= targets.mission <= targets.count");
+  if (s.belief_model == BeliefModel::kBayes && s.features.aoi_weighting)
+    fail_relation("belief.model bayes (MARL-DSC) fuses buffered readings without freshness weighting, but "
+                  "features.aoi_weighting is on; allowed: features.aoi_weighting: false with bayes (e.g. features: "
+                  "no_aoi, or --features no_aoi)");
+  if (s.belief_model == BeliefModel::kBayes && s.target_count == cells)
+    fail_relation("belief.model bayes needs a target prior below 1, but targets.count = grid.size^2 = " +
+                  std::to_string(cells) + "; allowed: targets.count < grid.size^2 with bayes");
   for (int d = 0; d <= s.sensor.radius; ++d) {
     const double hit = s.sensor.hit_rate(d), false_alarm = s.sensor.false_rate(d);
     if (!(hit > false_alarm))

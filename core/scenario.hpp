@@ -11,6 +11,12 @@ namespace swarm::core {
 enum class Downlink { kGated, kIdeal };
 const char* to_string(Downlink downlink);
 
+// How the ground station holds belief (docs/model.md §3, §8): Dempster–Shafer
+// masses (the paper's model), or MARL-DSC's per-cell target probability,
+// updated by Bayes' rule.
+enum class BeliefModel { kDempsterShafer, kBayes };
+const char* to_string(BeliefModel model);  // "ds" or "bayes"
+
 // The ablation switches of MODEL.md §7.
 struct Features {
   bool aoi_weighting = true;
@@ -60,9 +66,11 @@ struct Scenario {
   int zone_radius = 4;
   std::uint64_t seed = 0;
   SensorConfig sensor;
+  BeliefModel belief_model = BeliefModel::kDempsterShafer;
   double belief_decay = 0.995;
   double verify_belief = 0.8;
   double verify_undetermined = 0.1;
+  double verify_probability = 0.95;  // bayes: a cell is claimed at p >= this
   double aoi_rate = 0.05;
   double aoi_max = 20.0;
   Downlink downlink = Downlink::kGated;
@@ -70,6 +78,10 @@ struct Scenario {
   RewardConfig reward;
   Features features;
   int dds_domain = 0;      // DDS domain id of the emulation (swarm run)
+  // bayes: the probability of a target in a cell before any reading, H / L².
+  double target_prior() const {
+    return static_cast<double>(target_count) / (static_cast<double>(grid_size) * grid_size);
+  }
   double dds_tick_hz = 50; // simulator clock in real-time mode
 };
 

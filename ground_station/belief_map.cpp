@@ -9,7 +9,8 @@ namespace {
 constexpr double kSmallestScale = 1e-200;
 }  // namespace
 
-BeliefMap::BeliefMap(int cells) : t_(Eigen::ArrayXd::Zero(cells)), n_(Eigen::ArrayXd::Zero(cells)) {}
+BeliefMap::BeliefMap(int cells, BeliefModel model)
+    : model_(model), t_(Eigen::ArrayXd::Zero(cells)), n_(Eigen::ArrayXd::Zero(cells)) {}
 
 void BeliefMap::reset() {
   t_.setZero();
@@ -30,6 +31,7 @@ void BeliefMap::fold_scale() noexcept {
 }
 
 void BeliefMap::copy_from(const BeliefMap& other) {
+  model_ = other.model_;
   t_ = other.t_;
   n_ = other.n_;
   scale_ = other.scale_;
@@ -45,8 +47,15 @@ bool BeliefMap::assign_stored(double scale, double inverse_scale, const double* 
   return true;
 }
 
-void BeliefMap::write_planes(float* t, float* n, float* u) const noexcept {
+void BeliefMap::write_planes(float* planes) const noexcept {
   const Eigen::Index count = t_.size();
+  if (model_.bayes) {
+    Eigen::Map<Eigen::ArrayXf>(planes, count) = (model_.prior + t_ * scale_).max(0.0).min(1.0).cast<float>();
+    return;
+  }
+  float* t = planes;
+  float* n = planes + count;
+  float* u = planes + 2 * count;
   Eigen::Map<Eigen::ArrayXf> t_plane(t, count), n_plane(n, count), u_plane(u, count);
   t_plane = (t_ * scale_).cast<float>();
   n_plane = (n_ * scale_).cast<float>();

@@ -1,11 +1,12 @@
 #pragma once
-// The global belief map of MODEL.md §3: one mass function per cell.
+// The global belief map of docs/model.md §3: one mass function per cell.
 //
 // Decay discounts every cell every step. Doing that eagerly costs O(L²) per step,
 // so the map stores (m_T, m_N) divided by a common scale and decays by scaling
 // that one number; m_U is always 1 − m_T − m_N. Reads and writes convert, so
 // callers only ever see true masses.
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstdint>
 
 #include "ground_station/entropy.hpp"
@@ -13,46 +14,79 @@
 
 namespace swarm::gs {
 
+// What a map holds per cell. Dempster–Shafer masses start at ignorance
+// (0, 0, 1). MARL-DSC's Bayesian map (docs/model.md §8) holds a target
+// probability p, starting at the prior H/L², seen by every reader as the
+// Bayesian mass (p, 1 − p, 0): its Deng entropy is then p's binary Shannon
+// entropy, so the evidence gain, the claim test on m_T and the cleared
+// state (0, 1, 0) (p = 0) need nothing of their own.
+struct BeliefModel {
+  bool bayes = false;
+  double prior = 0.0;  // bayes: p before any reading
+};
+
 class BeliefMap {
  public:
-  explicit BeliefMap(int cells = 0);
+  explicit BeliefMap(int cells = 0, BeliefModel model = {});
 
-  void reset();  // every cell to ignorance (0, 0, 1)
+  void reset();  // every cell to ignorance (0, 0, 1), or to the prior
   int cells() const { return static_cast<int>(t_.size()); }
+  const BeliefModel& model() const { return model_; }
+  // Belief planes an observation carries: m_T, m_N, m_U, or p alone.
+  int planes() const { return model_.bayes ? 1 : 3; }
 
   Mass at(int cell) const noexcept {
+    if (model_.bayes) {
+      const double p = std::clamp(model_.prior + scale_ * t_[cell], 0.0, 1.0);
+      return {p, 1.0 - p, 0.0};
+    }
     const double t = scale_ * t_[cell];
     const double n = scale_ * n_[cell];
     const double u = 1.0 - t - n;
     return {t, n, u > 0.0 ? u : 0.0};
   }
   void set(int cell, const Mass& m) noexcept {
+    if (model_.bayes) {  // p's distance from the prior is what decays
+      t_[cell] = (m.t - model_.prior) * inverse_scale_;
+      return;
+    }
     t_[cell] = m.t * inverse_scale_;
     n_[cell] = m.n * inverse_scale_;
   }
 
-  // Dempster-combines evidence into a cell; returns false on total conflict
-  // (the cell is left unchanged). A ledger, when given, records the change for
-  // the entropy gain.
+  // Dempster-combines evidence into a cell (Bayes' rule on p for a Bayesian
+  // map); returns false on total conflict (the cell is left unchanged). A
+  // ledger, when given, records the change for the entropy gain.
   bool fuse(int cell, const Mass& evidence, GainLedger* ledger = nullptr) noexcept {
     const Mass before = at(cell);
-    const Combination combined = combine(before, evidence);
-    if (combined.total_conflict) return false;
-    set(cell, combined.mass);
-    if (ledger) ledger->record(before, combined.mass);
+    Mass after;
+    if (model_.bayes) {
+      double p = before.t;
+      if (!bayes_update(p, evidence)) return false;
+      after = {p, 1.0 - p, 0.0};
+    } else {
+      const Combination combined = combine(before, evidence);
+      if (combined.total_conflict) return false;
+      after = combined.mass;
+    }
+    set(cell, after);
+    if (ledger) ledger->record(before, after);
     return true;
   }
 
-  // Discounts every cell by w (MODEL.md §3, global decay).
+  // Discounts every cell by w (docs/model.md §3, global decay); a Bayesian
+  // map's p moves toward the prior by the same factor: p ← p0 + w·(p − p0).
   void decay(double w) noexcept;
 
   void copy_from(const BeliefMap& other);
 
-  // Writes the m_T, m_N and m_U planes (cells() floats each).
-  void write_planes(float* t, float* n, float* u) const noexcept;
+  // Writes planes() planes of cells() floats each from `planes` on: m_T, m_N
+  // and m_U, or p.
+  void write_planes(float* planes) const noexcept;
 
   // The stored form, for copying a map bit for bit between processes: each
-  // cell's (m_T, m_N) divided by the common scale.
+  // cell's (m_T, m_N) divided by the common scale; for a Bayesian map
+  // (p − prior) divided by it, and 0.
   double scale() const noexcept { return scale_; }
   double inverse_scale() const noexcept { return inverse_scale_; }
   double stored_t(int cell) const noexcept { return t_[cell]; }
@@ -70,6 +104,7 @@ class BeliefMap {
  private:
   void fold_scale() noexcept;
 
+  BeliefModel model_;
   Eigen::ArrayXd t_;
   Eigen::ArrayXd n_;
   double scale_ = 1.0;

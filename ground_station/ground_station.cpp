@@ -6,9 +6,9 @@ GroundStation::GroundStation(const core::Scenario& scenario)
     : grid_(scenario.grid_size),
       radius_(scenario.sensor.radius),
       sync_{scenario.aoi_rate, scenario.features.aoi_weighting},
-      claim_{scenario.verify_belief, scenario.verify_undetermined},
+      claim_(claim_rule(scenario)),
       decay_(scenario.belief_decay),
-      map_(grid_.cells()),
+      map_(grid_.cells(), belief_model(scenario)),
       judged_in_(grid_.cells(), 0) {}
 
 void GroundStation::reset() {

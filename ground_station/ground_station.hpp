@@ -1,5 +1,5 @@
 #pragma once
-// The ground station's logic (MODEL.md §3–5): the only global belief map, the
+// The ground station's logic (docs/model.md §3–5): the only global belief map, the
 // fusion of delivered evidence with its freshness weight, claims and decay.
 // The in-process Env and the swarm-gs process both drive this class, so the
 // two compute the same map bit for bit.
@@ -15,6 +15,19 @@
 #include "ground_station/evidence.hpp"
 
 namespace swarm::gs {
+
+// The scenario's belief model (belief.model, and the prior H/L² for bayes).
+inline BeliefModel belief_model(const core::Scenario& scenario) {
+  const bool bayes = scenario.belief_model == core::BeliefModel::kBayes;
+  return {bayes, bayes ? scenario.target_prior() : 0.0};
+}
+
+// When the ground station claims a cell: m_T ≥ τ_T and m_U ≤ τ_U; on a
+// Bayesian map p ≥ verify.probability (its m_U is 0).
+inline ClaimRule claim_rule(const core::Scenario& scenario) {
+  if (scenario.belief_model == core::BeliefModel::kBayes) return {scenario.verify_probability, 1.0};
+  return {scenario.verify_belief, scenario.verify_undetermined};
+}
 
 class GroundStation {
  public:

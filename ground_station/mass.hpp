@@ -32,6 +32,23 @@ inline Combination combine(const Mass& m, const Mass& e) noexcept {
           false};
 }
 
+// Bayes' rule for the probability p of a target in a cell, given a reading's
+// evidence e (MARL-DSC, docs/model.md §8). A reading's consonant mass carries
+// its likelihood ratio: its plausibilities Pl_T = e_T + e_U and
+// Pl_N = e_N + e_U are proportional to P(z | target) and P(z | no target)
+// (a hit: 1 and p_f/p_h; a miss: (1−p_h)/(1−p_f) and 1), so
+// p' = p·Pl_T / (p·Pl_T + (1 − p)·Pl_N). This is also what Dempster's rule
+// gives for the Bayesian mass (p, 1 − p, 0). Returns false, leaving `p`
+// alone, when the evidence contradicts a certainty (the normaliser is below
+// kTotalConflict), which is counted like a DS total conflict.
+inline bool bayes_update(double& p, const Mass& e) noexcept {
+  const double with_target = p * (e.t + e.u);
+  const double normaliser = with_target + (1.0 - p) * (e.n + e.u);
+  if (normaliser < kTotalConflict) return false;
+  p = with_target / normaliser;
+  return true;
+}
+
 // Shafer discounting by reliability w in [0, 1].
 inline Mass discount(const Mass& m, double w) noexcept {
   return {w * m.t, w * m.n, 1.0 - w * (m.t + m.n)};

@@ -109,9 +109,10 @@ std::string channel_names(const agents::ObservationLayout& layout) {
   std::string names;
   auto add = [&](const char* name) { names += (names.empty() ? "" : ",") + std::string(name); };
   for (int c = 0; c < layout.channels; ++c) {
-    if (layout.belief >= 0 && c == layout.belief) add("m_T");
-    if (layout.belief >= 0 && c == layout.belief + 1) add("m_N");
-    if (layout.belief >= 0 && c == layout.belief + 2) add("m_U");
+    if (layout.belief >= 0 && layout.belief_channels == 1 && c == layout.belief) add("p");
+    if (layout.belief >= 0 && layout.belief_channels == 3 && c == layout.belief) add("m_T");
+    if (layout.belief >= 0 && layout.belief_channels == 3 && c == layout.belief + 1) add("m_N");
+    if (layout.belief >= 0 && layout.belief_channels == 3 && c == layout.belief + 2) add("m_U");
     if (c == layout.blockage) add("B");
     if (c == layout.position) add("position");
     if (c == layout.freshness) add("freshness");
@@ -147,7 +148,7 @@ CheckpointMeta describe(const std::string& algorithm, const std::string& encoder
   CheckpointMeta meta;
   meta.algorithm = algorithm;
   meta.encoder = encoder;
-  meta.channels = channel_names(agents::ObservationLayout::make(scenario.grid_size, scenario.features));
+  meta.channels = channel_names(agents::ObservationLayout::make(scenario));
   meta.features = feature_names(scenario.features);
   meta.grid_size = scenario.grid_size;
   meta.uavs = scenario.uav_count;

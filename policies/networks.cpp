@@ -16,7 +16,7 @@ namespace nn = torch::nn;
 EncoderSpec make_encoder_spec(const std::string& encoder, const core::Scenario& scenario, const Hyperparameters& hyper) {
   EncoderSpec spec;
   spec.kind = parse_encoder(encoder);
-  spec.layout = agents::ObservationLayout::make(scenario.grid_size, scenario.features);
+  spec.layout = agents::ObservationLayout::make(scenario);
   spec.compact_window = hyper.compact_window;
   spec.compact_pooled = hyper.compact_pooled;
   spec.hidden = hyper.hidden;

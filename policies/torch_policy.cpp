@@ -92,7 +92,7 @@ std::unique_ptr<Policy> load_torch_policy(const std::string& given, const core::
   learn::configure_cpu(1);  // inference in agents and episodes runs on one thread
   const std::string path = learn::checkpoint_file(given);
   if (!std::filesystem::exists(path)) throw std::invalid_argument("no policy file '" + path + "'");
-  const auto layout = agents::ObservationLayout::make(scenario.grid_size, scenario.features);
+  const auto layout = agents::ObservationLayout::make(scenario);
   {
     torch::serialize::InputArchive archive;
     learn::CheckpointMeta meta;

@@ -1,4 +1,4 @@
-# The paper's setting with MODEL.md's defaults, every key spelled out.
+# The paper's setting with docs/model.md's defaults, every key spelled out.
 grid:
   size: 50
 uavs:
@@ -17,10 +17,12 @@ sensor:
   p_false: 0.1
   falloff: 0.5
 belief:
+  model: ds
   decay: 0.995
 verify:
   belief: 0.8
   undetermined: 0.1
+  probability: 0.95
 aoi:
   rate: 0.05
   max: 20

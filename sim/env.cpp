@@ -5,7 +5,7 @@ namespace swarm::sim {
 Env::Env(core::Scenario scenario, EnvOptions options)
     : scenario_(std::move(scenario)),
       options_(options),
-      layout_(agents::ObservationLayout::make(scenario_.grid_size, scenario_.features)),
+      layout_(agents::ObservationLayout::make(scenario_)),
       sim_(scenario_),
       ground_(scenario_) {
   agents_.reserve(scenario_.uav_count);
@@ -59,9 +59,7 @@ void Env::observe() {
   bool planes_ready = false;
   auto global_planes = [&]() {
     if (!planes_ready) {
-      const std::size_t plane = layout_.plane();
-      float* g = global_planes_.data();
-      ground_.map().write_planes(g, g + plane, g + 2 * plane);
+      ground_.map().write_planes(global_planes_.data());
       planes_ready = true;
     }
     return global_planes_.data();

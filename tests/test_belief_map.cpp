@@ -65,7 +65,7 @@ TEST_CASE("Planes carry m_T, m_N, m_U as floats", "[belief_map]") {
   map.set(0, {0.5, 0.25, 0.25});
   map.decay(0.8);
   std::vector<float> planes(9);
-  map.write_planes(planes.data(), planes.data() + 3, planes.data() + 6);
+  map.write_planes(planes.data());
   REQUIRE(planes[0] == Approx(0.4f));
   REQUIRE(planes[3] == Approx(0.2f));
   REQUIRE(planes[6] == Approx(0.4f));

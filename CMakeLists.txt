@@ -11,6 +11,8 @@ endif()
 
 # Every executable lands in build/bin, so the launcher finds its processes beside it.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+# The static libraries also go into the libtorch plugin, a shared object.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(SWARM_WERROR "Treat warnings in our own code as errors" ON)
 option(SWARM_BUILD_TESTS "Build the Catch2 test suite" ON)

@@ -16,6 +16,7 @@
 
 #include "agents/agent.hpp"
 #include "core/rng.hpp"
+#include "ground_station/ground_station.hpp"
 #include "idl/evidence_msg.hpp"
 #include "idl/process.hpp"
 #include "policies/policy.hpp"
@@ -82,7 +83,8 @@ class AgentProcess {
     const int cells = scenario_.grid_size * scenario_.grid_size;
     for (int k = first; k < first + count; ++k) {
       const std::string partition = dds::uav_partition(k);
-      uavs_.push_back(std::unique_ptr<Uav>(new Uav{k, agents::Agent(scenario_, true), gs::BeliefMap(cells),
+      uavs_.push_back(std::unique_ptr<Uav>(new Uav{k, agents::Agent(scenario_, true),
+                                                   gs::BeliefMap(cells, gs::belief_model(scenario_)),
                                                    policies::make_policy(policy, scenario_, k),
                                                    std::vector<float>(3 * cells),
                                                    node.writer(t.uplink, dds::kAirPartition, dds::step_qos()),
@@ -317,7 +319,8 @@ class AgentProcess {
                                       static_cast<std::uint64_t>(u.id)));
         u.policy = std::move(next);
         ack.ok = true;
-        message = "policy " + spec + " in force from step " + std::to_string(t);
+        message = "policy " + spec + " in force from step " + std::to_string(t) + " of episode " +
+                  std::to_string(episode_);
       } catch (const std::exception& e) {
         ack.ok = false;
         message = std::string("kept ") + u.policy->name() + ": " + e.what();
@@ -333,9 +336,8 @@ class AgentProcess {
   // §5.9 and the policy: observe, decide, send the action of step t.
   void act(Uav& u, int t) {
     if (!u.commands.empty()) apply_commands(u, t);
-    const std::size_t plane = static_cast<std::size_t>(scenario_.grid_size) * scenario_.grid_size;
     u.agent.observe(u.cell, t - 1, [&] {
-      u.replica.write_planes(u.planes.data(), u.planes.data() + plane, u.planes.data() + 2 * plane);
+      u.replica.write_planes(u.planes.data());
       return u.planes.data();
     });
     const int move = u.policy->act(u.agent.observation().view());

@@ -10,10 +10,8 @@ add_library(swarm_cli STATIC
   progress.cpp
   render.cpp
   run_command.cpp
+  startup_bench.cpp
   summary.cpp)
-if(TARGET swarm_learn)
-  target_sources(swarm_cli PRIVATE train_command.cpp export_command.cpp)
-endif()
 target_include_directories(swarm_cli PUBLIC ${PROJECT_SOURCE_DIR})
 # Where `swarm bench` finds scenarios/default.yaml when called from elsewhere.
 set_source_files_properties(launcher.cpp PROPERTIES COMPILE_DEFINITIONS SWARM_SOURCE_SCENARIOS="${PROJECT_SOURCE_DIR}/scenarios")
@@ -23,3 +21,18 @@ add_executable(swarm main.cpp)
 target_link_libraries(swarm PRIVATE swarm_cli swarm_warnings)
 # swarm run starts these from beside itself.
 add_dependencies(swarm swarm-sim swarm-gs swarm-agent)
+
+# libtorch's plugin (policies/torch_plugin.hpp): the learners, torch policies
+# and the commands that need them, loaded by swarm and swarm-agent on first
+# use. Only its entry point is exported, so its copies of the project's code
+# never interpose on the executable's.
+if(TARGET swarm_learn)
+  add_library(swarm_torch MODULE torch_plugin_entry.cpp train_command.cpp export_command.cpp train_bench.cpp)
+  target_link_libraries(swarm_torch PRIVATE swarm_learn swarm_cli swarm_warnings)
+  set_target_properties(swarm_torch PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin PREFIX lib)
+  target_link_options(swarm_torch PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/torch_plugin.map
+                      -Wl,--no-undefined)
+  set_property(TARGET swarm_torch APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/torch_plugin.map)
+  add_dependencies(swarm swarm_torch)
+  add_dependencies(swarm-agent swarm_torch)
+endif()

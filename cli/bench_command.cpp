@@ -4,9 +4,6 @@
 #include <chrono>
 #include <cstdio>
 
-#include <filesystem>
-#include <unistd.h>
-
 #include "cli/args.hpp"
 #include "cli/launcher.hpp"
 #include "cli/commands.hpp"
@@ -14,6 +11,7 @@
 #include "ground_station/belief_map.hpp"
 #include "policies/random_policy.hpp"
 #include "policies/rollout.hpp"
+#include "policies/torch_plugin.hpp"
 #include "policies/train.hpp"
 #include "sim/env.hpp"
 
@@ -115,69 +113,30 @@ DecisionTimes decision_times(const core::Scenario& scenario, const std::string& 
   return d;
 }
 
-#ifdef SWARM_WITH_TORCH
-// End-to-end training throughput of one learner at its default settings, in
-// a scratch folder removed afterwards, and where the time went.
-int train_benchmark(const std::string& algorithm, const core::Scenario& scenario, const std::string& scenario_path,
-                    double seconds, int threads) {
-  namespace fs = std::filesystem;
-  const fs::path scratch = fs::temp_directory_path() / ("swarm-bench-train-" + std::to_string(::getpid()));
-  fs::remove_all(scratch);
-  policies::TrainOptions options;
-  options.algorithm = algorithm;
-  options.scenario = scenario;
-  options.hyper = policies::default_hyperparameters(algorithm);
-  options.steps = 1LL << 40;
-  options.out = scratch.string();
-  options.threads = threads;
-  options.time_limit = seconds;
-  options.checkpoint_every = 1LL << 40;
-  policies::TrainResult result;
-  try {
-    result = policies::train(options, nullptr);
-  } catch (...) {
-    fs::remove_all(scratch);
-    throw;
-  }
-  fs::remove_all(scratch);
-  const double steps_per_second = static_cast<double>(result.env_steps) / result.seconds;
-  std::printf("training %s on %s (L=%d, K=%d), encoder %s, %d update worker(s), default settings\n\n", algorithm.c_str(),
-              scenario_path.c_str(), scenario.grid_size, scenario.uav_count, options.encoder.c_str(), threads);
-  std::printf("%-44s %14lld\n", "env steps", result.env_steps);
-  std::printf("%-44s %14.1f\n", "wall seconds (collection and learning)", result.seconds);
-  std::printf("%-44s %14.0f\n", "env steps per second, end to end", steps_per_second);
-  if (result.flops_per_env_step > 0)
-    std::printf("%-44s %14.2f\n", "network MFLOP per env step (estimate)", result.flops_per_env_step / 1e6);
-  const auto& t = result.times;
-  const double total = t.collect_env + t.collect_inference + t.forward + t.backward + t.optimiser + t.replay;
-  std::printf("\n%-44s %10s %10s\n", "where the time went (thread-seconds)", "seconds", "share");
-  const std::pair<const char*, double> phases[] = {{"collection: env steps and inputs", t.collect_env},
-                                                   {"collection: inference (and critic values)", t.collect_inference},
-                                                   {"update: forward", t.forward},
-                                                   {"update: backward", t.backward},
-                                                   {"update: optimiser (and clipping)", t.optimiser},
-                                                   {"update: replay gathering", t.replay}};
-  for (const auto& [name, value] : phases)
-    std::printf("%-44s %10.2f %9.1f%%\n", name, value, total > 0 ? 100.0 * value / total : 0.0);
-  return 0;
-}
-#endif
 
 }  // namespace
 
 int bench_command(const std::vector<std::string>& args) {
-  std::string scenario_path, seconds_text = "3", train_algorithm, threads_text = "2";
+  std::string scenario_path, seconds_text = "3", train_algorithm, threads_text = "2", rounds_text = "5",
+              domain_text = "97";
+  bool startup = false;
   std::vector<std::string> overrides, policy_specs;
   ArgParser parser("swarm bench [options]",
                    "Measures, on the calling thread (one core): env steps/s with the random policy with and\n"
                    "without observations, Dempster fusions/s, and the time of a decision of each --policy.");
-  parser.repeated("--policy", "SPEC", "also time the decisions of this policy (repeatable), e.g. torch:PATH",
+  parser.repeated("--policy", "SPEC", std::string("also time the decisions of this policy (repeatable): ") + policies::kPolicyNames,
                   &policy_specs);
   parser.option("--train", "ALGO",
                 std::string("instead: end-to-end training env steps/s of ") + policies::kAlgorithms +
                     " at the default settings (both cores), and where the time goes",
                 &train_algorithm);
   parser.option("--threads", "N", "with --train: update workers (default 2)", &threads_text);
+  parser.flag("--startup",
+              "instead: start-up time and peak memory of swarm --help, swarm keys and a swarm-agent joining a\n"
+              "      one-episode run over DDS, greedy and with each --policy",
+              &startup);
+  parser.option("--rounds", "N", "with --startup: measurements of each (default 5)", &rounds_text);
+  parser.option("--domain", "D", "with --startup: the DDS domain of its runs (default 97)", &domain_text);
   parser.option("--scenario", "FILE", "scenario to step (default scenarios/default.yaml)", &scenario_path);
   parser.option("--seconds", "S", "time spent on each measurement (default 3)", &seconds_text);
   parser.repeated("--set", "KEY=VALUE", "override a scenario key (repeatable)", &overrides);
@@ -185,13 +144,15 @@ int bench_command(const std::vector<std::string>& args) {
   const double seconds = to_real("--seconds", seconds_text, 0.1, 3600);
   if (scenario_path.empty()) scenario_path = default_scenario_path();
   const core::Scenario scenario = core::load_scenario_file(scenario_path, overrides);
+  if (startup) {
+    const int rounds = static_cast<int>(to_unsigned("--rounds", rounds_text, 1, 1000));
+    const int domain = static_cast<int>(to_unsigned("--domain", domain_text, 0, 232));
+    return startup_benchmark(scenario_path, scenario.uav_count, policy_specs, rounds, domain);
+  }
   if (!train_algorithm.empty()) {
-#ifdef SWARM_WITH_TORCH
     const int threads = static_cast<int>(to_unsigned("--threads", threads_text, 1, 64));
-    return train_benchmark(train_algorithm, scenario, scenario_path, seconds, threads);
-#else
-    throw UsageError("--train needs a build with libtorch (install libtorch-dev and rebuild)");
-#endif
+    return policies::torch_plugin("swarm bench --train")
+        .train_benchmark(train_algorithm, scenario, scenario_path, seconds, threads);
   }
 
   std::printf("scenario %s (L=%d, K=%d), %.1f s per figure, one thread\n\n", scenario_path.c_str(),

@@ -115,7 +115,7 @@ std::string comparison_table(const ComparisonSetting& setting, const std::vector
                              const std::vector<std::vector<MetricResult>>& results) {
   std::ostringstream out;
   out << "scenario " << setting.scenario << "  overrides " << (setting.overrides.empty() ? "none" : joined(setting.overrides, " "))
-      << "  episodes " << setting.episodes << "  seeds " << seeds_text(setting) << " (every policy the same)\n\n";
+      << "  " << counted(setting.episodes, "episode") << "  seeds " << seeds_text(setting) << " (every policy the same)\n\n";
   for (std::size_t p = 0; p < policies.size(); ++p)
     out << "  " << letter(p) << "  " << policies[p].spec << "\n     " << policies[p].description << "\n";
   out << "\n95% intervals: Student's t for means, Wilson's for the success rate; differences paired by seed.\n";
@@ -193,23 +193,6 @@ std::string comparison_csv(const ComparisonSetting& setting, const std::vector<P
     }
   }
   return out.str();
-}
-
-std::string json_string(const std::string& text) {
-  std::string out = "\"";
-  for (unsigned char c : text) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += static_cast<char>(c);
-    } else if (c < 0x20) {
-      char escape[8];
-      std::snprintf(escape, sizeof escape, "\\u%04x", c);
-      out += escape;
-    } else {
-      out += static_cast<char>(c);
-    }
-  }
-  return out + "\"";
 }
 
 }  // namespace swarm::cli

@@ -56,7 +56,5 @@ std::string comparison_json(const ComparisonSetting& setting, const std::vector<
 std::string comparison_csv(const ComparisonSetting& setting, const std::vector<PolicyEpisodes>& policies,
                            const std::vector<std::vector<MetricResult>>& results);
 
-// JSON string literal of `text`, quotes included.
-std::string json_string(const std::string& text);
 
 }  // namespace swarm::cli

@@ -38,7 +38,8 @@ int episode_command(const std::vector<std::string>& args) {
                    "Runs episodes of the in-process environment and prints their statistics.\n"
                    "Episode i uses seed S+i, where S is --seed or the scenario's seed.");
   parser.positional("<scenario.yaml>", "the scenario file (see scenarios/)", &o.scenario_path);
-  parser.option("--policy", "NAME", "the policy of every UAV: random, greedy or torch:PATH (default greedy)", &o.policy);
+  parser.option("--policy", "SPEC", std::string("the policy of every UAV (default greedy): ") + policies::kPolicyNames,
+                &o.policy);
   parser.option("--episodes", "N", "how many episodes to run (default 1)", &o.episodes);
   parser.option("--seed", "S", "seed of the first episode (default: the scenario's seed key)", &o.seed);
   parser.repeated("--set", "KEY=VALUE", "override a scenario key, e.g. --set comms.downlink=ideal (repeatable)",
@@ -63,7 +64,7 @@ int episode_command(const std::vector<std::string>& args) {
   }
   auto team = policies::make_team(o.policy, scenario);
 
-  JsonLines json(o.json);
+  JsonLines json(o.json, {o.scenario_path, o.overrides, o.policy});
 
   sim::Env env(scenario);
   std::vector<policies::EpisodeResult> results;
@@ -87,8 +88,10 @@ int episode_command(const std::vector<std::string>& args) {
   progress.finish();
   json.flush();
 
-  std::cout << "scenario " << o.scenario_path << "  policy " << o.policy << "  downlink "
-            << core::to_string(scenario.downlink) << "  episodes " << episodes << "  seeds " << first_seed << ".."
+  // With --json -, stdout holds only JSON lines.
+  std::ostream& report = json.to_stdout() ? std::cerr : std::cout;
+  report << "scenario " << o.scenario_path << "  policy " << o.policy << "  downlink "
+            << core::to_string(scenario.downlink) << "  " << counted(static_cast<long long>(episodes), "episode") << "  seeds " << first_seed << ".."
             << first_seed + episodes - 1 << "\n\n"
             << summary_table(results) << "\n"
             << digest_line(results);

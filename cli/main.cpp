@@ -9,6 +9,7 @@
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
 #include "core/scenario.hpp"
+#include "policies/torch_plugin.hpp"
 
 namespace {
 
@@ -32,13 +33,13 @@ constexpr const char* kUsage =
 
 using Command = int (*)(const std::vector<std::string>&);
 
-// Commands that need libtorch have no function in a build without it.
-#ifdef SWARM_WITH_TORCH
-constexpr Command kTrain = swarm::cli::train_command, kExport = swarm::cli::export_command,
-                  kInfo = swarm::cli::info_command;
-#else
-constexpr Command kTrain = nullptr, kExport = nullptr, kInfo = nullptr;
-#endif
+// The commands that need libtorch run in its plugin, loaded only for them.
+int in_torch_plugin(const char* name, const std::vector<std::string>& args) {
+  return swarm::policies::torch_plugin(std::string("swarm ") + name).command(name, args);
+}
+int train(const std::vector<std::string>& args) { return in_torch_plugin("train", args); }
+int export_file(const std::vector<std::string>& args) { return in_torch_plugin("export", args); }
+int info(const std::vector<std::string>& args) { return in_torch_plugin("info", args); }
 
 struct NamedCommand {
   const char* name;
@@ -46,8 +47,8 @@ struct NamedCommand {
 };
 const NamedCommand kCommands[] = {
     {"episode", swarm::cli::episode_command}, {"compare", swarm::cli::compare_command},
-    {"run", swarm::cli::run_command},         {"train", kTrain},
-    {"export", kExport},                      {"info", kInfo},
+    {"run", swarm::cli::run_command},         {"train", train},
+    {"export", export_file},                  {"info", info},
     {"policy", swarm::cli::policy_command},   {"bench", swarm::cli::bench_command},
     {"keys", swarm::cli::keys_command}};
 
@@ -62,12 +63,7 @@ int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 2, argv + argc);
   try {
     for (const auto& c : kCommands) {
-      if (command != c.name) continue;
-      if (!c.run) {
-        std::fprintf(stderr, "swarm %s: this build has no libtorch (install libtorch-dev and rebuild)\n", c.name);
-        return 2;
-      }
-      return c.run(args);
+      if (command == c.name) return c.run(args);
     }
     std::string allowed;
     for (const auto& c : kCommands) allowed += (allowed.empty() ? "" : ", ") + std::string(c.name);

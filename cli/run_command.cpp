@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -40,7 +41,40 @@ struct Gathered {
   swarm_EpisodeReport sim{}, ground{};
   std::chrono::steady_clock::time_point ground_at;
   long long buffered = 0, dropped = 0;
+  std::string events;  // the simulator's: agents lost and rejoined, a line each
 };
+
+// swarm run's own fields of an episode's JSON line: timing and faults.
+std::string run_json(const std::string& mode, const Gathered& g) {
+  char text[512];
+  std::snprintf(text, sizeof text,
+                "\"mode\":\"%s\",\"seconds\":%.17g,\"latency_p50_ms\":%.17g,\"latency_p99_ms\":%.17g,"
+                "\"deadline_misses\":%lld,\"late_uplinks\":%lld,\"rejected\":%lld,\"duplicates\":%lld,"
+                "\"fused\":%lld,\"acked\":%lld,\"events\":",
+                mode.c_str(), g.sim.seconds, g.sim.latency_p50_ms, g.sim.latency_p99_ms,
+                static_cast<long long>(g.sim.deadline_misses), static_cast<long long>(g.sim.late_uplinks),
+                static_cast<long long>(g.ground.rejected), static_cast<long long>(g.ground.duplicates),
+                static_cast<long long>(g.ground.fused), static_cast<long long>(g.ground.acked));
+  return text + json_string(g.events);
+}
+
+// The namespaces of --agent-netns, each checked to exist before anything
+// starts (ip netns keeps them in /run/netns).
+std::vector<std::string> network_namespaces(const std::string& list_text) {
+  std::vector<std::string> namespaces;
+  for (std::stringstream list(list_text); list.good();) {
+    std::string name;
+    std::getline(list, name, ',');
+    if (name.empty()) continue;
+    if (name.find('/') != std::string::npos || name == "." || name == "..")
+      throw UsageError("--agent-netns: '" + name + "' is not a namespace name");
+    if (!std::filesystem::exists("/run/netns/" + name))
+      throw UsageError("--agent-netns: no network namespace '" + name + "' (/run/netns/" + name +
+                       " is missing; `ip netns list` shows those there are, `ip netns add " + name + "` makes it)");
+    namespaces.push_back(name);
+  }
+  return namespaces;
+}
 
 policies::EpisodeResult combine(const Gathered& g) {
   policies::EpisodeResult r;
@@ -73,7 +107,8 @@ int run_command(const std::vector<std::string>& args) {
                    "gate), swarm-gs (global belief) and swarm-agent (one per UAV, or --uavs-per-agent). In lockstep\n"
                    "mode it prints the same summary and digest as `swarm episode` for the same seeds.");
   parser.positional("<scenario.yaml>", "the scenario file", &o.scenario_path);
-  parser.option("--policy", "NAME", "policy of every UAV: random or greedy (default greedy)", &o.policy);
+  parser.option("--policy", "SPEC", std::string("policy of every UAV (default greedy): ") + policies::kPolicyNames,
+                &o.policy);
   parser.option("--episodes", "N", "episodes to run (default 1)", &o.episodes);
   parser.option("--seed", "S", "seed of the first episode (default: the scenario's seed key)", &o.seed);
   parser.option("--mode", "MODE",
@@ -111,10 +146,14 @@ int run_command(const std::vector<std::string>& args) {
   const std::string config = user_config && *user_config ? user_config : dds::loopback_config(agent_processes + 8);
   setenv("CYCLONEDDS_URI", config.c_str(), 1);
 
-  JsonLines json(o.json);
+  const std::vector<std::string> namespaces = network_namespaces(o.agent_netns);
+  JsonLines json(o.json, {o.scenario_path, o.overrides, o.policy});
+  // With --json -, stdout holds only JSON lines.
+  std::FILE* report = json.to_stdout() ? stderr : stdout;
 
   dds::Node node(domain);
   auto reports = node.reader(node.topics().episode_report, "", dds::durable_qos());
+  auto swaps = node.reader(node.topics().policy_ack, "", dds::durable_qos());
   dds::WaitSet waitset(node.participant());
   waitset.attach(reports);
 
@@ -123,12 +162,6 @@ int run_command(const std::vector<std::string>& args) {
   Launcher launcher({{"CYCLONEDDS_URI", config}});
   const std::string d = std::to_string(domain);
   launcher.start("swarm-gs", {"--domain", d}, "swarm-gs");
-  std::vector<std::string> namespaces;
-  for (std::stringstream list(o.agent_netns); list.good();) {
-    std::string name;
-    std::getline(list, name, ',');
-    if (!name.empty()) namespaces.push_back(name);
-  }
   for (int first = 0, index = 0; first < scenario.uav_count; first += per_agent, ++index) {
     const int last = std::min(scenario.uav_count, first + per_agent) - 1;
     const std::string range = first == last ? std::to_string(first) : std::to_string(first) + "-" + std::to_string(last);
@@ -154,7 +187,7 @@ int run_command(const std::vector<std::string>& args) {
   std::vector<policies::EpisodeResult> results;
   long long ticks = 0, rejected = 0, duplicates = 0, fused = 0, acked = 0, misses = 0, late = 0;
   double p50_sum = 0, p99_max = 0, seconds = 0;
-  std::vector<std::string> lost_agents;
+  std::vector<std::string> lost_agents, policy_swaps;
   std::string events;
   ProgressBar progress("episodes", episodes, !o.quiet);
   while (static_cast<int>(results.size()) < episodes) {
@@ -175,12 +208,16 @@ int run_command(const std::vector<std::string>& args) {
       }
     }
     waitset.wait(std::chrono::milliseconds(100));
+    swaps.take_each([&](const swarm_PolicyAck& a) {
+      policy_swaps.push_back("UAV " + std::to_string(a.uav) + ": " + a.message + (a.ok ? " (swapped)" : " (refused)"));
+    });
     reports.take_each([&](const swarm_EpisodeReport& r) {
       Gathered& g = gathered[r.episode];
       if (r.role == dds::kSimulatorRole) {
         g.sim = r, g.have_sim = true;
         g.sim.events = nullptr;  // points into the loan, which ends with this call
-        if (r.events && *r.events) events += "episode " + std::to_string(r.episode) + ": " + r.events;
+        g.events = r.events ? r.events : "";
+        if (!g.events.empty()) events += "episode " + std::to_string(r.episode) + ": " + g.events;
         p50_sum += r.latency_p50_ms;
         ticks += r.length;
         seconds += r.seconds;
@@ -209,7 +246,7 @@ int run_command(const std::vector<std::string>& args) {
                              (g.have_ground && std::chrono::steady_clock::now() - g.ground_at > std::chrono::seconds(2));
       if (!g.have_sim || !g.have_ground || !agents_in) break;
       results.push_back(combine(g));
-      json.write(results.back());
+      json.write(results.back(), run_json(o.mode, g));
       progress.update(static_cast<long long>(results.size()));
       it = gathered.erase(it);
     }
@@ -222,26 +259,42 @@ int run_command(const std::vector<std::string>& args) {
       return 1;
     }
   json.flush();
-  std::cout << "scenario " << o.scenario_path << "  policy " << o.policy << "  downlink "
-            << core::to_string(scenario.downlink) << "  episodes " << episodes << "  seeds " << seed << ".."
-            << seed + static_cast<std::uint64_t>(episodes) - 1 << "  mode " << o.mode << " over DDS (domain " << domain
-            << ", " << agent_processes << " agent processes)\n\n"
-            << summary_table(results) << "\n"
-            << "ground station: " << rejected << " records rejected, " << duplicates << " duplicates ignored, "
-            << fused << " records fused, acknowledged sequence numbers sum to " << acked << "\n";
+  swaps.take_each([&](const swarm_PolicyAck& a) {
+    policy_swaps.push_back("UAV " + std::to_string(a.uav) + ": " + a.message + (a.ok ? " (swapped)" : " (refused)"));
+  });
+  std::ostringstream out;
+  out << "scenario " << o.scenario_path << "  policy " << o.policy << "  downlink "
+      << core::to_string(scenario.downlink) << "  " << counted(episodes, "episode") << "  seeds " << seed << ".."
+      << seed + static_cast<std::uint64_t>(episodes) - 1 << "  mode " << o.mode << " over DDS (domain " << domain
+      << ", " << counted(agent_processes, "agent process", "agent processes") << ")\n\n"
+      << summary_table(results) << "\n"
+      << "ground station: " << counted(rejected, "record") << " rejected, " << counted(duplicates, "duplicate")
+      << " ignored, " << counted(fused, "record") << " fused, acknowledged sequence numbers sum to " << acked << "\n";
   if (!events.empty() || !lost_agents.empty()) {
-    std::cout << "faults:\n" << events;
-    for (const auto& label : lost_agents) std::cout << "  process lost: " << label << "\n";
+    out << "faults:\n" << events;
+    for (const auto& label : lost_agents) out << "  process lost: " << label << "\n";
   }
-  if (seconds > 0)
-    std::printf("%s: %lld ticks in %.3f s of stepping = %.0f ticks/s\n", o.mode.c_str(), ticks, seconds,
-                static_cast<double>(ticks) / seconds);
-  std::printf("tick latency (start to step report): p50 %.3f ms (mean over episodes), p99 %.3f ms (worst episode)\n",
-              p50_sum / episodes, p99_max);
-  if (o.mode == "realtime")
-    std::printf("real time at %g Hz: %lld actions missed their deadline (UAV stayed), %lld uplinks came a step late\n",
-                scenario.dds_tick_hz, misses, late);
-  std::cout << digest_line(results);
+  if (!policy_swaps.empty()) {
+    out << "policy swaps (swarm policy):\n";
+    for (const auto& line : policy_swaps) out << "  " << line << "\n";
+  }
+  char line[256];
+  if (seconds > 0) {
+    std::snprintf(line, sizeof line, "%s: %s in %.3f s of stepping = %.0f ticks/s\n", o.mode.c_str(),
+                  counted(ticks, "tick").c_str(), seconds, static_cast<double>(ticks) / seconds);
+    out << line;
+  }
+  std::snprintf(line, sizeof line,
+                "tick latency (start to step report): p50 %.3f ms (mean over episodes), p99 %.3f ms (worst episode)\n",
+                p50_sum / episodes, p99_max);
+  out << line;
+  if (o.mode == "realtime") {
+    std::snprintf(line, sizeof line, "real time at %g Hz: %s missed their deadline (UAV stayed), %s a step late\n",
+                  scenario.dds_tick_hz, counted(misses, "action").c_str(), counted(late, "uplink came", "uplinks came").c_str());
+    out << line;
+  }
+  out << digest_line(results);
+  std::fputs(out.str().c_str(), report);
   return 0;
 }
 

@@ -68,13 +68,40 @@ std::string episode_json(const policies::EpisodeResult& r) {
   const auto& m = r.metrics;
   char line[640];
   std::snprintf(line, sizeof line,
-                "{\"seed\":%llu,\"return\":%.17g,\"success\":%s,\"verified\":%d,\"length\":%d,\"false_claims\":%d,"
+                "\"seed\":%llu,\"return\":%.17g,\"success\":%s,\"verified\":%d,\"length\":%d,\"false_claims\":%d,"
                 "\"blocked_steps\":%lld,\"peak_aoi\":%d,\"mean_aoi\":%.17g,\"records_buffered\":%lld,"
-                "\"records_synced\":%lld,\"records_dropped\":%lld,\"conflicts\":%lld,\"digest\":\"%s\"}",
+                "\"records_synced\":%lld,\"records_dropped\":%lld,\"conflicts\":%lld,\"digest\":\"%s\"",
                 static_cast<unsigned long long>(r.seed), m.episode_return, m.success ? "true" : "false", m.verified,
                 m.length, m.false_claims, m.blocked_steps, m.peak_freshness, m.mean_freshness, m.records_buffered,
                 m.records_synced, m.records_dropped, m.conflicts, core::to_hex(r.digest).c_str());
-  return line;
+  return std::string("{") + line + "}";
+}
+
+std::string json_string(const std::string& text) {
+  std::string out = "\"";
+  for (unsigned char c : text) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += static_cast<char>(c);
+    } else if (c < 0x20) {
+      char escape[8];
+      std::snprintf(escape, sizeof escape, "\\u%04x", c);
+      out += escape;
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  return out + "\"";
+}
+
+std::string run_context_json(const RunContext& context) {
+  std::string out = "\"scenario\":" + json_string(context.scenario) + ",\"overrides\":[";
+  for (std::size_t i = 0; i < context.overrides.size(); ++i) out += (i ? "," : "") + json_string(context.overrides[i]);
+  return out + "],\"policy\":" + json_string(context.policy);
+}
+
+std::string counted(long long n, const std::string& singular, const std::string& plural) {
+  return std::to_string(n) + " " + (n == 1 ? singular : plural.empty() ? singular + "s" : plural);
 }
 
 std::string combined_digest(const std::vector<policies::EpisodeResult>& results) {
@@ -89,7 +116,7 @@ std::string digest_line(const std::vector<policies::EpisodeResult>& results) {
          (results.size() == 1 ? "  (trajectory and final belief map)\n" : "  (of every episode's digest, in seed order)\n");
 }
 
-JsonLines::JsonLines(const std::string& target) {
+JsonLines::JsonLines(const std::string& target, const RunContext& context) : context_(run_context_json(context)) {
   if (target == "-") {
     out_ = &std::cout;
   } else if (!target.empty()) {
@@ -99,8 +126,11 @@ JsonLines::JsonLines(const std::string& target) {
   }
 }
 
-void JsonLines::write(const policies::EpisodeResult& result) {
-  if (out_) *out_ << episode_json(result) << '\n';
+void JsonLines::write(const policies::EpisodeResult& result, const std::string& extra) {
+  if (!out_) return;
+  const std::string episode = episode_json(result);
+  *out_ << '{' << context_ << ',' << episode.substr(1, episode.size() - 2) << (extra.empty() ? "" : ",") << extra
+        << "}\n";
 }
 
 void JsonLines::flush() {

@@ -2,6 +2,7 @@
 // Summaries of many episodes: the table `swarm episode` prints and the JSON
 // line written for each episode.
 #include <fstream>
+#include <iostream>
 #include <string>
 #include <vector>
 
@@ -15,21 +16,40 @@ struct Statistic {
 Statistic summarise(const std::vector<double>& values);
 
 std::string summary_table(const std::vector<policies::EpisodeResult>& results);
+// One episode's metrics as a JSON object.
 std::string episode_json(const policies::EpisodeResult& result);
+// JSON string literal of `text`, quotes included.
+std::string json_string(const std::string& text);
+// "1 episode", "3 episodes": `plural` defaults to singular + "s".
+std::string counted(long long n, const std::string& singular, const std::string& plural = "");
+
 // A digest over all episodes' digests, in the order given.
 std::string combined_digest(const std::vector<policies::EpisodeResult>& results);
 // The closing "digest ..." line both `swarm episode` and `swarm run` print.
 std::string digest_line(const std::vector<policies::EpisodeResult>& results);
 
-// Where --json goes: nowhere (""), stdout ("-") or a file. Throws when the
-// file cannot be written.
+// What every JSON line repeats, so that each stands alone: the scenario
+// file, its --set overrides and the policy spec.
+struct RunContext {
+  std::string scenario;
+  std::vector<std::string> overrides;
+  std::string policy;
+};
+
+// Where --json goes: nowhere (""), stdout ("-") or a file, one line per
+// episode: the context, the episode's metrics and `extra` (more "key":value
+// pairs, e.g. swarm run's real-time and fault figures). Throws when the file
+// cannot be written.
 class JsonLines {
  public:
-  explicit JsonLines(const std::string& target);
-  void write(const policies::EpisodeResult& result);
+  JsonLines(const std::string& target, const RunContext& context);
+  void write(const policies::EpisodeResult& result, const std::string& extra = "");
   void flush();
+  // Whether the lines go to stdout, so that the summary goes to stderr.
+  bool to_stdout() const { return out_ == &std::cout; }
 
  private:
+  std::string context_;
   std::ofstream file_;
   std::ostream* out_ = nullptr;
 };

@@ -3,17 +3,22 @@ add_library(swarm_baselines STATIC greedy_policy.cpp)
 target_include_directories(swarm_baselines PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_baselines PUBLIC swarm_agents swarm_core PRIVATE swarm_warnings)
 
-# The policy interface and episode rollouts.
+# The policy interface, episode rollouts and the loader of the libtorch
+# plugin (torch_plugin.hpp): nothing here links libtorch.
 add_library(swarm_policies STATIC
   policy.cpp
-  rollout.cpp)
+  rollout.cpp
+  torch_plugin.cpp)
 target_include_directories(swarm_policies PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(swarm_policies PUBLIC swarm_baselines swarm_sim swarm_agents swarm_core PRIVATE swarm_warnings)
+target_link_libraries(swarm_policies PUBLIC swarm_baselines swarm_sim swarm_agents swarm_core ${CMAKE_DL_LIBS}
+                      PRIVATE swarm_warnings)
 
 # Learned policies, when libtorch is installed (scripts/setup.sh installs it):
 # the networks, PPO/MAPPO/QMIX training, checkpoints and TorchScript modules.
 # libtorch headers cost ~15 s per translation unit and stay inside these
 # sources; train.hpp and torch_policy.hpp, the public faces, include none.
+# Executables reach this library through the plugin libswarm_torch.so
+# (cli/CMakeLists.txt); only tests link it directly.
 if(Torch_FOUND)
   add_library(swarm_learn STATIC
     checkpoint.cpp
@@ -26,8 +31,6 @@ if(Torch_FOUND)
     vector_env.cpp)
   target_include_directories(swarm_learn PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(swarm_learn PUBLIC swarm_baselines swarm_sim swarm_agents ${TORCH_LIBRARIES} PRIVATE swarm_warnings)
-  target_link_libraries(swarm_policies PUBLIC swarm_learn)
-  target_compile_definitions(swarm_policies PUBLIC SWARM_WITH_TORCH)
   message(STATUS "Learned policies: on (libtorch ${Torch_VERSION})")
 else()
   message(STATUS "Learned policies: off (libtorch not found)")

@@ -25,6 +25,12 @@ class Policy {
 std::unique_ptr<Policy> make_policy(const std::string& spec, const core::Scenario& scenario, int uav = 0);
 extern const char* const kPolicyNames;
 
+// `spec` with a torch: or torch-argmax: path made absolute against the
+// current directory, so that a process elsewhere (an agent) finds the same
+// file. Throws std::invalid_argument, without loading anything, for a name
+// that is none of kPolicyNames or a torch path that does not exist.
+std::string resolve_policy_spec(const std::string& spec);
+
 // What a policy spec names, in a line: the baseline's rule, or a torch file's
 // own description (describe_torch_file). Throws like make_policy for a spec
 // it does not know or a file it cannot read.

@@ -22,8 +22,6 @@
 
 namespace swarm::policies {
 
-const char* const kAlgorithms = "ppo, mappo, qmix";
-
 namespace {
 std::atomic<bool> g_stop{false};
 }

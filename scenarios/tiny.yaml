@@ -1,6 +1,6 @@
 # A small search for fast learning tests: 12×12 cells, 2 UAVs, 4 targets of
 # which 3 must be verified within 80 steps, one blocked zone; everything else
-# as in default.yaml (MODEL.md defaults).
+# as in default.yaml (docs/model.md defaults).
 grid:
   size: 12
 uavs:

@@ -18,11 +18,14 @@ add_executable(swarm_tests
   test_policies.cpp
   test_summary.cpp
   test_compact_input.cpp
-  test_compare.cpp)
+  test_compare.cpp
+  test_bayes.cpp)
 target_link_libraries(swarm_tests PRIVATE swarm_cli swarm_policies swarm_idl Catch2::Catch2 swarm_warnings)
 target_compile_definitions(swarm_tests PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET swarm_learn)
   target_sources(swarm_tests PRIVATE test_learning.cpp test_qmix.cpp)
+  target_link_libraries(swarm_tests PRIVATE swarm_learn)
+  add_dependencies(swarm_tests swarm_torch)
 endif()
 catch_discover_tests(swarm_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 
@@ -48,6 +51,21 @@ set_tests_properties(cli.bench_from_elsewhere PROPERTIES PASS_REGULAR_EXPRESSION
 # A directory as the scenario is refused, naming it.
 add_test(NAME cli.directory_scenario COMMAND ${SWARM} episode ${PROJECT_SOURCE_DIR}/scenarios)
 set_tests_properties(cli.directory_scenario PROPERTIES PASS_REGULAR_EXPRESSION "scenarios' is a directory, not a scenario file")
+# --json - writes only JSON lines to stdout, each with its context.
+add_test(NAME cli.json_lines
+  COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSOURCE=${PROJECT_SOURCE_DIR} -DDOMAIN=79
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_json.cmake)
+set_tests_properties(cli.json_lines PROPERTIES LABELS "dds;integration")
+# --help names every policy spec, and train every learner.
+foreach(cmd run policy episode)
+  add_test(NAME cli.${cmd}_help_policies COMMAND ${SWARM} ${cmd} --help)
+  set_tests_properties(cli.${cmd}_help_policies PROPERTIES PASS_REGULAR_EXPRESSION "torch:PATH.*torch-argmax:PATH")
+endforeach()
+# A missing network namespace is refused before any process starts.
+add_test(NAME cli.missing_netns COMMAND ${SWARM} run ${PROJECT_SOURCE_DIR}/scenarios/default.yaml
+         --agent-netns swarm-no-such-ns --domain 80)
+set_tests_properties(cli.missing_netns PROPERTIES PASS_REGULAR_EXPRESSION
+  "--agent-netns: no network namespace 'swarm-no-such-ns'" TIMEOUT 10)
 add_test(NAME cli.compare
   COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSOURCE=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli_compare
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_compare.cmake)
@@ -77,6 +95,19 @@ add_test(NAME dds.equivalence.large.hosted
   COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/large.yaml
           -DPOLICY=greedy -DSEED=2 -DEPISODES=1 -DDOMAIN=61 -DEXTRA=--uavs-per-agent=4
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/dds.large -P ${CMAKE_CURRENT_SOURCE_DIR}/dds_equivalence.cmake)
+# MARL-DSC's Bayesian map over DDS: the ground station's and the agents' copies.
+foreach(downlink gated ideal)
+  if(downlink STREQUAL gated)
+    set(domain 81)
+  else()
+    set(domain 82)
+  endif()
+  add_test(NAME dds.equivalence.marl_dsc.random.${downlink}
+    COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/marl_dsc.yaml
+            -DPOLICY=random -DSEED=9 -DEPISODES=2 -DDOMAIN=${domain} -DSETS=comms.downlink=${downlink}
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/dds.marl_dsc.${downlink} -P ${CMAKE_CURRENT_SOURCE_DIR}/dds_equivalence.cmake)
+  set_tests_properties(dds.equivalence.marl_dsc.random.${downlink} PROPERTIES LABELS "dds;integration")
+endforeach()
 set_tests_properties(dds.equivalence.urban.limited_buffer dds.equivalence.large.hosted PROPERTIES LABELS "dds;integration")
 
 # Bad messages from a foreign participant are rejected, counted, and never
@@ -134,6 +165,8 @@ if(TARGET swarm_learn)
             -DOUT=${CMAKE_CURRENT_BINARY_DIR}/torchscript -P ${CMAKE_CURRENT_SOURCE_DIR}/torch_policy.cmake)
   set_tests_properties(policies.torchscript PROPERTIES LABELS "torch;dds;integration")
   # swarm info prints a policy file's self-description and settings.
+  add_test(NAME cli.train_help_learners COMMAND ${SWARM} train --help)
+  set_tests_properties(cli.train_help_learners PROPERTIES PASS_REGULAR_EXPRESSION "the learner: ppo, mappo, qmix")
   add_test(NAME cli.info COMMAND ${SWARM} info ${PROJECT_SOURCE_DIR}/policies/trained/aoi_ds_mappo.pt)
   set_tests_properties(cli.info PROPERTIES PASS_REGULAR_EXPRESSION
     "mappo policy file, format 2, encoder compact.*env_steps = 5500928.*gamma = 0.9\n.*hidden = 128")

@@ -19,6 +19,8 @@ if(NOT rc EQUAL 0)
 endif()
 file(READ ${OUT}/episode.jsonl expected)
 file(READ ${OUT}/run.jsonl actual)
+# swarm run's lines end with its own fields, from "mode" on (timing, faults).
+string(REGEX REPLACE ",\"mode\":[^\n]*}\n" "}\n" actual "${actual}")
 string(REGEX MATCHALL "\n" lines "${expected}")
 list(LENGTH lines count)
 if(NOT count EQUAL EPISODES)

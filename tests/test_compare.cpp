@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include "cli/compare.hpp"
+#include "cli/summary.hpp"
 #include "core/stats.hpp"
 
 using swarm::core::Interval;

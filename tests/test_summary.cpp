@@ -1,5 +1,8 @@
 #include <catch2/catch.hpp>
 
+#include <filesystem>
+#include <fstream>
+
 #include "cli/args.hpp"
 #include "cli/summary.hpp"
 
@@ -25,6 +28,27 @@ TEST_CASE("Episode JSON lines carry the required fields", "[cli]") {
   CHECK_THAT(line, Catch::Contains("\"seed\":12,\"return\":-2.5,\"success\":true,\"verified\":12,\"length\":140,"
                                    "\"false_claims\":3"));
   CHECK_THAT(line, Catch::Contains("\"digest\":\"0000000000abcdef\""));
+}
+
+TEST_CASE("Each JSON line carries the scenario, the overrides and the policy", "[cli]") {
+  const std::string path = (std::filesystem::temp_directory_path() / "swarm_json_lines_test.jsonl").string();
+  {
+    swarm::cli::JsonLines json(path, {"scenarios/a \"b\".yaml", {"grid.size=20", "seed=3"}, "torch:x.pt"});
+    CHECK_FALSE(json.to_stdout());
+    swarm::policies::EpisodeResult r;
+    r.seed = 7;
+    json.write(r, "\"mode\":\"lockstep\"");
+    json.write(r);
+  }
+  std::ifstream in(path);
+  std::string first, second;
+  std::getline(in, first);
+  std::getline(in, second);
+  CHECK(first.rfind("{\"scenario\":\"scenarios/a \\\"b\\\".yaml\",\"overrides\":[\"grid.size=20\",\"seed=3\"],"
+                    "\"policy\":\"torch:x.pt\",\"seed\":7,", 0) == 0);
+  CHECK_THAT(first, Catch::EndsWith(",\"mode\":\"lockstep\"}"));
+  CHECK_THAT(second, Catch::EndsWith("\"digest\":\"0000000000000000\"}"));
+  std::filesystem::remove(path);
 }
 
 TEST_CASE("Command-line options are checked", "[cli][errors]") {

@@ -20,6 +20,8 @@ if(NOT rc EQUAL 0)
 endif()
 file(READ ${OUT}/episode.jsonl expected)
 file(READ ${OUT}/run.jsonl actual)
+# swarm run's lines end with its own fields, from "mode" on (timing, faults).
+string(REGEX REPLACE ",\"mode\":[^\n]*}\n" "}\n" actual "${actual}")
 if(NOT expected STREQUAL actual OR expected STREQUAL "")
   message(FATAL_ERROR "a TorchScript policy in the agents differs from in process:\n${expected}\n${actual}")
 endif()

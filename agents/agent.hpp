@@ -1,5 +1,5 @@
 #pragma once
-// One UAV's on-board logic (MODEL.md §4, §6): its freshness index, the buffer
+// One UAV's on-board logic (docs/model.md §4, §6): its freshness index, the buffer
 // of evidence recorded without a link, its own belief copy in gated mode, and
 // its observation. The in-process Env and the swarm-agent process both drive
 // this class.

@@ -1,5 +1,5 @@
 #pragma once
-// The on-board buffer of evidence recorded without a link (MODEL.md §4): a ring
+// The on-board buffer of evidence recorded without a link (docs/model.md §4): a ring
 // that keeps records in the order they were recorded and, when a limit is set
 // and reached, drops the oldest.
 #include <cstddef>

@@ -33,7 +33,7 @@ struct ObservationLayout {
 struct ObservationView {
   const float* data = nullptr;
   const ObservationLayout* layout = nullptr;
-  // (T_max − t) / T_max: what is left of the episode. Not one of MODEL.md
+  // (T_max − t) / T_max: what is left of the episode. Not one of docs/model.md
   // §6's planes; the compact network input carries it (docs/learning.md).
   float time_left = 1.0f;
   const float* channel(int c) const { return data + layout->plane() * c; }

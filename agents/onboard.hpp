@@ -1,5 +1,5 @@
 #pragma once
-// What a UAV carries (MODEL.md §4, §6): its freshness index Δ, the buffer of
+// What a UAV carries (docs/model.md §4, §6): its freshness index Δ, the buffer of
 // evidence recorded without a link, and — in gated downlink mode — its own copy
 // of the belief map, valid while it has no link.
 #include <algorithm>

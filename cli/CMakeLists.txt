@@ -5,6 +5,9 @@ add_library(swarm_cli STATIC
   compare.cpp
   compare_command.cpp
   episode_command.cpp
+  experiment.cpp
+  experiment_command.cpp
+  experiment_report.cpp
   policy_command.cpp
   launcher.cpp
   progress.cpp
@@ -15,7 +18,9 @@ add_library(swarm_cli STATIC
 target_include_directories(swarm_cli PUBLIC ${PROJECT_SOURCE_DIR})
 # Where `swarm bench` finds scenarios/default.yaml when called from elsewhere.
 set_source_files_properties(launcher.cpp PROPERTIES COMPILE_DEFINITIONS SWARM_SOURCE_SCENARIOS="${PROJECT_SOURCE_DIR}/scenarios")
-target_link_libraries(swarm_cli PUBLIC swarm_policies swarm_idl PRIVATE swarm_warnings PkgConfig::CAIRO)
+target_link_libraries(swarm_cli PUBLIC swarm_policies swarm_idl PRIVATE swarm_warnings PkgConfig::CAIRO yaml-cpp)
+# Where `swarm experiment report` finds scripts/plot_experiment.py from any directory.
+set_source_files_properties(experiment_report.cpp PROPERTIES COMPILE_DEFINITIONS SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(swarm main.cpp)
 target_link_libraries(swarm PRIVATE swarm_cli swarm_warnings)

@@ -10,8 +10,10 @@ namespace swarm::cli {
 
 ArgParser::ArgParser(std::string usage, std::string summary) : usage_(std::move(usage)), summary_(std::move(summary)) {}
 
-void ArgParser::positional(std::string name, std::string help, std::string* out) {
-  positionals_.push_back({std::move(name), "", std::move(help), out});
+void ArgParser::positional(std::string name, std::string help, std::string* out, bool required) {
+  Spec spec{std::move(name), "", std::move(help), out};
+  spec.required = required;
+  positionals_.push_back(std::move(spec));
 }
 void ArgParser::option(std::string flag, std::string value_name, std::string help, std::string* out) {
   options_.push_back({std::move(flag), std::move(value_name), std::move(help), out});
@@ -68,7 +70,7 @@ bool ArgParser::parse(const std::vector<std::string>& args) {
     if (next_positional >= positionals_.size()) throw UsageError("unexpected argument '" + arg + "' (see --help)");
     *positionals_[next_positional++].text = arg;
   }
-  if (next_positional < positionals_.size())
+  if (next_positional < positionals_.size() && positionals_[next_positional].required)
     throw UsageError("missing argument " + positionals_[next_positional].flag + " (see --help)");
   return true;
 }

@@ -17,7 +17,8 @@ class ArgParser {
  public:
   ArgParser(std::string usage, std::string summary);
 
-  void positional(std::string name, std::string help, std::string* out);
+  // Positionals are required unless `required` is false (then they come last).
+  void positional(std::string name, std::string help, std::string* out, bool required = true);
   void option(std::string flag, std::string value_name, std::string help, std::string* out);
   void repeated(std::string flag, std::string value_name, std::string help, std::vector<std::string>* out);
   void flag(std::string flag, std::string help, bool* out);
@@ -33,6 +34,7 @@ class ArgParser {
     std::vector<std::string>* list = nullptr;
     bool* toggle = nullptr;
     bool seen = false;
+    bool required = true;
   };
   Spec* find(const std::string& flag);
 

@@ -33,7 +33,7 @@ std::string seeds_text(const ComparisonSetting& setting) {
 std::vector<double> values_of(const PolicyEpisodes& policy, const CompareMetric& metric) {
   std::vector<double> values;
   values.reserve(policy.episodes.size());
-  for (const auto& episode : policy.episodes) values.push_back(metric.of(episode.metrics));
+  for (const auto& episode : policy.episodes) values.push_back(metric.of(episode.metrics, policy));
   return values;
 }
 
@@ -85,11 +85,20 @@ std::string joined(const std::vector<std::string>& items, const char* separator)
 
 const std::vector<CompareMetric>& compare_metrics() {
   static const std::vector<CompareMetric> metrics = {
-      {"return", "return", 1, false, [](const sim::EpisodeMetrics& m) { return m.episode_return; }},
-      {"success", "success rate", 3, true, [](const sim::EpisodeMetrics& m) { return m.success ? 1.0 : 0.0; }},
-      {"verified", "targets found", 2, false, [](const sim::EpisodeMetrics& m) { return double(m.verified); }},
-      {"length", "length", 1, false, [](const sim::EpisodeMetrics& m) { return double(m.length); }},
-      {"false_claims", "false claims", 1, false, [](const sim::EpisodeMetrics& m) { return double(m.false_claims); }},
+      {"return", "return", 1, false, [](const sim::EpisodeMetrics& m, const PolicyEpisodes&) { return m.episode_return; }},
+      {"success", "success rate", 3, true,
+       [](const sim::EpisodeMetrics& m, const PolicyEpisodes&) { return m.success ? 1.0 : 0.0; }},
+      {"verified", "targets found", 2, false,
+       [](const sim::EpisodeMetrics& m, const PolicyEpisodes&) { return double(m.verified); }},
+      {"length", "length", 1, false, [](const sim::EpisodeMetrics& m, const PolicyEpisodes&) { return double(m.length); }},
+      {"false_claims", "false claims", 1, false,
+       [](const sim::EpisodeMetrics& m, const PolicyEpisodes&) { return double(m.false_claims); }},
+      {"task_return", "task return", 1, false,
+       [](const sim::EpisodeMetrics& m, const PolicyEpisodes& p) {
+         return p.reward.verify * m.verified - p.reward.step * m.length;
+       }},
+      {"blocked_steps", "blocked UAV-steps", 1, false,
+       [](const sim::EpisodeMetrics& m, const PolicyEpisodes&) { return double(m.blocked_steps); }},
   };
   return metrics;
 }
@@ -117,8 +126,11 @@ std::string comparison_table(const ComparisonSetting& setting, const std::vector
   out << "scenario " << setting.scenario << "  overrides " << (setting.overrides.empty() ? "none" : joined(setting.overrides, " "))
       << "  " << counted(setting.episodes, "episode") << "  seeds " << seeds_text(setting) << " (every policy the same)\n\n";
   for (std::size_t p = 0; p < policies.size(); ++p)
-    out << "  " << letter(p) << "  " << policies[p].spec << "\n     " << policies[p].description << "\n";
-  out << "\n95% intervals: Student's t for means, Wilson's for the success rate; differences paired by seed.\n";
+    out << "  " << letter(p) << "  " << policies[p].spec
+        << (policies[p].overrides.empty() ? "" : "  with " + joined(policies[p].overrides, " ")) << "\n     "
+        << policies[p].description << "\n";
+  out << "\n95% intervals: Student's t for means, Wilson's for the success rate; differences paired by seed.\n"
+         "task return: w_v·targets found − c_s·length, the reward terms every feature set shares.\n";
   const auto& metrics = compare_metrics();
   for (std::size_t m = 0; m < metrics.size(); ++m) {
     char line[256];
@@ -153,7 +165,10 @@ std::string comparison_json(const ComparisonSetting& setting, const std::vector<
   const auto& metrics = compare_metrics();
   for (std::size_t p = 0; p < policies.size(); ++p) {
     out << (p ? "," : "") << "{\"label\":\"" << letter(p) << "\",\"spec\":" << json_string(policies[p].spec)
-        << ",\"description\":" << json_string(policies[p].description) << ",\"metrics\":{";
+        << ",\"overrides\":[";
+    for (std::size_t i = 0; i < policies[p].overrides.size(); ++i)
+      out << (i ? "," : "") << json_string(policies[p].overrides[i]);
+    out << "],\"description\":" << json_string(policies[p].description) << ",\"metrics\":{";
     for (std::size_t m = 0; m < metrics.size(); ++m) {
       out << (m ? "," : "") << "\"" << metrics[m].key << "\":" << interval_json(results[p][m].value);
     }
@@ -179,7 +194,8 @@ std::string comparison_csv(const ComparisonSetting& setting, const std::vector<P
                            const std::vector<std::vector<MetricResult>>& results) {
   std::ostringstream out;
   out.precision(10);
-  out << "label,policy,metric,n,mean,low,high,difference,difference_low,difference_high,scenario,overrides,seeds\n";
+  out << "label,policy,metric,n,mean,low,high,difference,difference_low,difference_high,scenario,overrides,seeds,"
+         "policy_overrides\n";
   const auto& metrics = compare_metrics();
   for (std::size_t p = 0; p < policies.size(); ++p) {
     for (std::size_t m = 0; m < metrics.size(); ++m) {
@@ -189,7 +205,7 @@ std::string comparison_csv(const ComparisonSetting& setting, const std::vector<P
       if (r.has_difference) out << r.difference.mean << "," << r.difference.low << "," << r.difference.high;
       else out << ",,";
       out << "," << csv_field(setting.scenario) << "," << csv_field(joined(setting.overrides, ";")) << ","
-          << seeds_text(setting) << "\n";
+          << seeds_text(setting) << "," << csv_field(joined(policies[p].overrides, ";")) << "\n";
     }
   }
   return out.str();

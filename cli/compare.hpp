@@ -16,6 +16,10 @@ struct PolicyEpisodes {
   std::string spec;         // as given, e.g. "torch:policies/trained/aoi_ds_mappo.pt"
   std::string description;  // policies::describe_policy(spec)
   std::vector<policies::EpisodeResult> episodes;
+  // This policy's own scenario overrides (--policy-set), after the common
+  // ones: e.g. the features a policy was trained with.
+  std::vector<std::string> overrides = {};
+  core::RewardConfig reward = {};  // its scenario's weights, for the task return
 };
 
 // What the comparison was run on, written into every output.
@@ -31,9 +35,13 @@ struct CompareMetric {
   const char* label;  // table row
   int decimals;
   bool rate;          // a success rate: Wilson's interval
-  double (*of)(const sim::EpisodeMetrics&);
+  double (*of)(const sim::EpisodeMetrics&, const PolicyEpisodes&);
 };
-// return, success, verified (targets found), length, false_claims.
+// return, success, verified (targets found), length, false_claims and
+// task_return: w_v·verified − c_s·length, the reward terms every feature set
+// and belief model shares (the evidence and freshness terms differ with them),
+// so that returns compare across policies evaluated under their own features;
+// blocked_steps: UAV-steps spent on blocked cells, how much the zones bite.
 const std::vector<CompareMetric>& compare_metrics();
 
 struct MetricResult {

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <thread>
 
@@ -21,9 +22,28 @@ namespace {
 
 struct CompareOptions {
   std::string scenario_path, episodes = "200", seed, json, csv, jobs = "1";
-  std::vector<std::string> policies, overrides;
+  std::vector<std::string> policies, overrides, policy_sets;
   bool quiet = false;
 };
+
+// --policy-set A:KEY=VALUE, one list per policy (A the first, B the second, …).
+std::vector<std::vector<std::string>> policy_overrides(const std::vector<std::string>& given, std::size_t count) {
+  std::vector<std::vector<std::string>> out(count);
+  for (const auto& text : given) {
+    const auto colon = text.find(':');
+    std::size_t index = 0;
+    bool ok = colon != std::string::npos && colon > 0;
+    for (std::size_t i = 0; ok && i < colon; ++i) {
+      ok = text[i] >= 'A' && text[i] <= 'Z';
+      index = index * 26 + static_cast<std::size_t>(text[i] - 'A' + 1);
+    }
+    if (!ok || index == 0 || index > count)
+      throw UsageError("--policy-set " + text + ": expected LETTER:KEY=VALUE with LETTER one of the policies, A to " +
+                       std::string(1, static_cast<char>('A' + std::min<std::size_t>(count, 26) - 1)));
+    out[index - 1].push_back(text.substr(colon + 1));
+  }
+  return out;
+}
 
 // Episodes are played in chunks, each on a worker's own environment and team,
 // so the results do not depend on --jobs.
@@ -35,8 +55,9 @@ struct Chunk {
 
 class EpisodeRunner {
  public:
-  EpisodeRunner(const core::Scenario& scenario, std::vector<PolicyEpisodes>& policies, std::uint64_t first_seed)
-      : scenario_(scenario), policies_(policies), first_seed_(first_seed) {
+  EpisodeRunner(const std::vector<core::Scenario>& scenarios, std::vector<PolicyEpisodes>& policies,
+                std::uint64_t first_seed)
+      : scenarios_(scenarios), policies_(policies), first_seed_(first_seed) {
     for (std::size_t p = 0; p < policies.size(); ++p)
       for (std::size_t first = 0; first < policies[p].episodes.size(); first += kChunk)
         chunks_.push_back({p, first, std::min(kChunk, policies[p].episodes.size() - first)});
@@ -60,14 +81,17 @@ class EpisodeRunner {
  private:
   void work() {
     try {
-      sim::Env env(scenario_);
+      std::map<std::size_t, std::unique_ptr<sim::Env>> envs;
       std::map<std::size_t, std::vector<std::unique_ptr<policies::Policy>>> teams;
       for (std::size_t next; (next = next_chunk_++) < chunks_.size() && !failed_.load();) {
         const Chunk& chunk = chunks_[next];
+        const core::Scenario& scenario = scenarios_[chunk.policy];
+        auto& env = envs[chunk.policy];
+        if (!env) env = std::make_unique<sim::Env>(scenario);
         auto& team = teams[chunk.policy];
-        if (team.empty()) team = policies::make_team(policies_[chunk.policy].spec, scenario_);
+        if (team.empty()) team = policies::make_team(policies_[chunk.policy].spec, scenario);
         for (std::size_t i = chunk.first; i < chunk.first + chunk.count; ++i) {
-          policies_[chunk.policy].episodes[i] = policies::run_episode(env, team, first_seed_ + i);
+          policies_[chunk.policy].episodes[i] = policies::run_episode(*env, team, first_seed_ + i);
           ++done_;
         }
       }
@@ -79,7 +103,7 @@ class EpisodeRunner {
     ++finished_workers_;
   }
 
-  const core::Scenario& scenario_;
+  const std::vector<core::Scenario>& scenarios_;
   std::vector<PolicyEpisodes>& policies_;
   std::uint64_t first_seed_;
   std::vector<Chunk> chunks_;
@@ -115,6 +139,10 @@ int compare_command(const std::vector<std::string>& args) {
   parser.option("--episodes", "N", "episodes per policy (default 200)", &o.episodes);
   parser.option("--seed", "S", "seed of the first episode (default: the scenario's seed key)", &o.seed);
   parser.repeated("--set", "KEY=VALUE", "override a scenario key, e.g. --set zones.count=3 (repeatable)", &o.overrides);
+  parser.repeated("--policy-set", "P:KEY=VALUE",
+                  "override a key for policy P only (A the first --policy, B the second, ...), after the --set\n"
+                  "      ones: e.g. B:features=vanilla for a policy trained without the AoI-DS features",
+                  &o.policy_sets);
   parser.option("--json", "FILE", "write the comparison as one JSON object to FILE ('-': stdout, the table to stderr)",
                 &o.json);
   parser.option("--csv", "FILE", "write a row per policy and metric to FILE ('-': stdout, the table to stderr)", &o.csv);
@@ -133,13 +161,21 @@ int compare_command(const std::vector<std::string>& args) {
   const auto jobs = to_unsigned("--jobs", o.jobs, 1, 256);
 
   // Every policy is built and described before any episode runs, so a bad one fails at once.
+  const auto own_overrides = policy_overrides(o.policy_sets, o.policies.size());
   std::vector<PolicyEpisodes> policies;
-  for (const auto& spec : o.policies) {
-    policies::make_team(spec, scenario);
-    policies.push_back({spec, policies::describe_policy(spec), std::vector<policies::EpisodeResult>(setting.episodes)});
+  std::vector<core::Scenario> scenarios;
+  for (std::size_t p = 0; p < o.policies.size(); ++p) {
+    auto overrides = o.overrides;
+    overrides.insert(overrides.end(), own_overrides[p].begin(), own_overrides[p].end());
+    scenarios.push_back(own_overrides[p].empty() ? scenario : core::load_scenario_file(o.scenario_path, overrides));
+    policies::make_team(o.policies[p], scenarios.back());
+    policies.push_back({o.policies[p], policies::describe_policy(o.policies[p]),
+                        std::vector<policies::EpisodeResult>(setting.episodes), own_overrides[p],
+                        scenarios.back().reward});
   }
   ProgressBar progress("episodes", static_cast<long long>(setting.episodes * policies.size()), !o.quiet);
-  EpisodeRunner(scenario, policies, setting.first_seed).run(std::min<std::size_t>(jobs, policies.size() * setting.episodes), progress);
+  EpisodeRunner(scenarios, policies, setting.first_seed)
+      .run(std::min<std::size_t>(jobs, policies.size() * setting.episodes), progress);
 
   const auto results = compare(policies);
   const bool table_to_stderr = o.json == "-" || o.csv == "-";

@@ -96,7 +96,8 @@ int episode_command(const std::vector<std::string>& args) {
             << summary_table(results) << "\n"
             << digest_line(results);
   if (!unrendered.empty()) {
-    std::cerr << "note: " << unrendered.size() << " chosen steps were not reached (the episode ended first), e.g. "
+    std::cerr << "note: " << counted(static_cast<long long>(unrendered.size()), "chosen step was", "chosen steps were")
+              << " not reached (the episode ended first), e.g. "
               << unrendered.front() << "\n";
   }
   return 0;
@@ -108,7 +109,7 @@ int keys_command(const std::vector<std::string>& args) {
   const std::string defaults = core::to_yaml(core::Scenario{});
   std::printf("%-28s %s\n", "key", "allowed");
   for (const auto& [key, allowed] : core::scenario_keys()) std::printf("%-28s %s\n", key.c_str(), allowed.c_str());
-  std::printf("\nDefaults (MODEL.md):\n%s", defaults.c_str());
+  std::printf("\nDefaults (docs/model.md):\n%s", defaults.c_str());
   return 0;
 }
 

@@ -16,11 +16,12 @@ namespace {
 constexpr const char* kUsage =
     "usage: swarm <command> [options]\n"
     "\n"
-    "UAV swarm search under signal-blocked zones (MODEL.md), in process or as processes over DDS.\n"
+    "UAV swarm search under signal-blocked zones (docs/model.md), in process or as processes over DDS.\n"
     "\n"
     "commands:\n"
     "  episode   run episodes of a scenario under a policy and summarise them\n"
     "  compare   play policies on the same seeds: 95% intervals and paired differences\n"
+    "  experiment  run, plan or report an experiment manifest (trainings and evaluations)\n"
     "  run       run a scenario as separate processes over Cyclone DDS\n"
     "  train     train a PPO, MAPPO or QMIX policy on a scenario\n"
     "  export    write the small policy file of a training checkpoint\n"
@@ -47,6 +48,7 @@ struct NamedCommand {
 };
 const NamedCommand kCommands[] = {
     {"episode", swarm::cli::episode_command}, {"compare", swarm::cli::compare_command},
+    {"experiment", swarm::cli::experiment_command},
     {"run", swarm::cli::run_command},         {"train", train},
     {"export", export_file},                  {"info", info},
     {"policy", swarm::cli::policy_command},   {"bench", swarm::cli::bench_command},

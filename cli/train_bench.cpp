@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "cli/commands.hpp"
+#include "cli/summary.hpp"
 #include "policies/train.hpp"
 
 namespace swarm::cli {
@@ -35,8 +36,9 @@ int train_benchmark(const std::string& algorithm, const core::Scenario& scenario
   }
   fs::remove_all(scratch);
   const double steps_per_second = static_cast<double>(result.env_steps) / result.seconds;
-  std::printf("training %s on %s (L=%d, K=%d), encoder %s, %d update worker(s), default settings\n\n", algorithm.c_str(),
-              scenario_path.c_str(), scenario.grid_size, scenario.uav_count, options.encoder.c_str(), threads);
+  std::printf("training %s on %s (L=%d, K=%d), encoder %s, %s, default settings\n\n", algorithm.c_str(),
+              scenario_path.c_str(), scenario.grid_size, scenario.uav_count, options.encoder.c_str(),
+              counted(threads, "update worker").c_str());
   std::printf("%-44s %14lld\n", "env steps", result.env_steps);
   std::printf("%-44s %14.1f\n", "wall seconds (collection and learning)", result.seconds);
   std::printf("%-44s %14.0f\n", "env steps per second, end to end", steps_per_second);

@@ -15,7 +15,7 @@ struct Cell {
 
 inline int manhattan(Cell a, Cell b) { return std::abs(a.x - b.x) + std::abs(a.y - b.y); }
 
-// The five actions of MODEL.md §1, in their numeric order.
+// The five actions of docs/model.md §1, in their numeric order.
 enum Action : int { kStay = 0, kNorth = 1, kSouth = 2, kWest = 3, kEast = 4 };
 constexpr int kActionCount = 5;
 constexpr int kActionDx[kActionCount] = {0, 0, 0, -1, 1};
@@ -29,7 +29,7 @@ class Grid {
   bool contains(Cell c) const { return c.x >= 0 && c.y >= 0 && c.x < size_ && c.y < size_; }
   int flat(Cell c) const { return c.y * size_ + c.x; }
   Cell cell(int flat_index) const { return {flat_index % size_, flat_index / size_}; }
-  // A move off the grid leaves the UAV where it is (MODEL.md §1).
+  // A move off the grid leaves the UAV where it is (docs/model.md §1).
   Cell moved(Cell c, int action) const {
     const Cell next{c.x + kActionDx[action], c.y + kActionDy[action]};
     return contains(next) ? next : c;

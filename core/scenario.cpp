@@ -26,7 +26,7 @@ const char* to_string(Downlink downlink) {
 const char* to_string(BeliefModel model) { return model == BeliefModel::kBayes ? "bayes" : "ds"; }
 
 Features features_preset(const std::string& name) {
-  // Columns of MODEL.md §7.
+  // Columns of docs/model.md §7.
   if (name == "aoi_ds") return Features{true, true, true, true, true};
   if (name == "no_aoi") return Features{false, false, false, true, true};
   if (name == "no_belief") return Features{true, true, true, false, false};

@@ -1,5 +1,5 @@
 #pragma once
-// The scenario: every parameter of MODEL.md as a plain struct with MODEL.md's
+// The scenario: every parameter of docs/model.md as a plain struct with docs/model.md's
 // defaults. One loader (scenario.cpp) fills it from YAML and validates it.
 #include <cstdint>
 #include <stdexcept>
@@ -17,7 +17,7 @@ const char* to_string(Downlink downlink);
 enum class BeliefModel { kDempsterShafer, kBayes };
 const char* to_string(BeliefModel model);  // "ds" or "bayes"
 
-// The ablation switches of MODEL.md §7.
+// The ablation switches of docs/model.md §7.
 struct Features {
   bool aoi_weighting = true;
   bool freshness_obs = true;

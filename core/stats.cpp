@@ -98,4 +98,30 @@ Interval paired_difference(const std::vector<double>& baseline, const std::vecto
   return mean_interval(differences);
 }
 
+double quantile(std::vector<double> values, double q) {
+  if (values.empty()) throw std::invalid_argument("quantile of no values");
+  if (!(q >= 0.0 && q <= 1.0)) throw std::invalid_argument("quantile: q must be in [0, 1]");
+  std::sort(values.begin(), values.end());
+  const double position = q * static_cast<double>(values.size() - 1);
+  const auto below = static_cast<std::size_t>(std::floor(position));
+  const std::size_t above = std::min(below + 1, values.size() - 1);
+  const double fraction = position - static_cast<double>(below);
+  return values[below] + fraction * (values[above] - values[below]);
+}
+
+double interquartile_range(const std::vector<double>& values) {
+  return quantile(values, 0.75) - quantile(values, 0.25);
+}
+
+double normalised_auc(const std::vector<double>& steps, const std::vector<double>& values) {
+  if (steps.size() != values.size()) throw std::invalid_argument("normalised_auc: steps and values differ in length");
+  if (steps.size() < 2) throw std::invalid_argument("normalised_auc needs at least two points");
+  double area = 0.0;
+  for (std::size_t i = 1; i < steps.size(); ++i) {
+    if (!(steps[i] > steps[i - 1])) throw std::invalid_argument("normalised_auc: steps must ascend");
+    area += 0.5 * (values[i] + values[i - 1]) * (steps[i] - steps[i - 1]);
+  }
+  return area / steps.back();
+}
+
 }  // namespace swarm::core

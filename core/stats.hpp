@@ -29,4 +29,18 @@ Interval wilson_interval(std::size_t successes, std::size_t n);
 // of the differences. Throws unless both have the same, non-zero length.
 Interval paired_difference(const std::vector<double>& baseline, const std::vector<double>& treatment);
 
+// The q-quantile (0 ≤ q ≤ 1) with linear interpolation between order
+// statistics: x[(n−1)q] (numpy's default). Throws when empty or q is outside.
+double quantile(std::vector<double> values, double q);
+
+// Interquartile range, quantile(0.75) − quantile(0.25): Table 5's spread of
+// the reward over the final 10% of training, pooled across seeds.
+double interquartile_range(const std::vector<double>& values);
+
+// Table 5's AUC: the area under `values` against `steps` (trapezoids between
+// the points, ascending steps), divided by the last step, the run's total
+// training steps; a mean reward level per step. Throws when the lengths
+// differ, there are fewer than two points, or the steps do not ascend.
+double normalised_auc(const std::vector<double>& steps, const std::vector<double>& values);
+
 }  // namespace swarm::core

@@ -16,7 +16,7 @@ struct EvidenceRecord {
 };
 
 // How a record observed at t_obs is weighted when it reaches the map at step
-// `now` (MODEL.md §4): ψ = exp(−η (now − t_obs)), or 1 without AoI weighting.
+// `now` (docs/model.md §4): ψ = exp(−η (now − t_obs)), or 1 without AoI weighting.
 struct SyncRule {
   double rate = 0.05;
   bool aoi_weighting = true;
@@ -28,7 +28,7 @@ struct SyncRule {
   }
 };
 
-// When the ground station claims a cell (MODEL.md §3, verification).
+// When the ground station claims a cell (docs/model.md §3, verification).
 struct ClaimRule {
   double belief = 0.8;        // τ_T
   double undetermined = 0.1;  // τ_U

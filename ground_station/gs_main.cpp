@@ -1,6 +1,6 @@
 // swarm-gs: the ground-station process. Holds the only global belief map and
 // fuses each delivered evidence record exactly once, in the canonical order of
-// MODEL.md §5 (UAV by UAV, in the order recorded). Rejects and counts records
+// docs/model.md §5 (UAV by UAV, in the order recorded). Rejects and counts records
 // that must not reach the map.
 //
 //   swarm-gs [--domain D]

@@ -1,5 +1,5 @@
 #pragma once
-// Dempster–Shafer algebra on the frame {T (target), N (no target)}, MODEL.md §3.
+// Dempster–Shafer algebra on the frame {T (target), N (no target)}, docs/model.md §3.
 // A mass function is (m_T, m_N, m_U) with m_U the mass on the whole frame.
 #include <cmath>
 
@@ -13,7 +13,7 @@ struct Mass {
 
 constexpr Mass kIgnorance{0.0, 0.0, 1.0};
 constexpr Mass kCleared{0.0, 1.0, 0.0};  // what a claim resets a cell to
-// Below this normaliser 1 − k the combination is total conflict (MODEL.md §3).
+// Below this normaliser 1 − k the combination is total conflict (docs/model.md §3).
 constexpr double kTotalConflict = 1e-12;
 
 struct Combination {

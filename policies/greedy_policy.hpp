@@ -7,7 +7,7 @@
 
 namespace swarm::policies {
 
-// Least-Visited Greedy (MODEL.md §8), a policy of the observation alone. On an
+// Least-Visited Greedy (docs/model.md §8), a policy of the observation alone. On an
 // accessible cell it takes the move (or stay) whose coverage zone holds the most
 // undetermined mass m_U in the belief the UAV holds; on a blocked cell it steps
 // along a shortest path to the nearest accessible cell. Ties go to its own

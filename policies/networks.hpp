@@ -4,7 +4,7 @@
 //
 // Every network reads one UAV's input as InputSpec describes it: the compact
 // vector [B, D] (default) or the observation planes [B, C, L, L] in
-// ObservationLayout's channel order (MODEL.md §6).
+// ObservationLayout's channel order (docs/model.md §6).
 #include <torch/torch.h>
 
 #include <string>
@@ -18,7 +18,7 @@ namespace swarm::policies::learn {
 
 struct EncoderSpec {
   EncoderKind kind = EncoderKind::kCompact;
-  agents::ObservationLayout layout;  // the observation planes (MODEL.md §6)
+  agents::ObservationLayout layout;  // the observation planes (docs/model.md §6)
   // `compact`: the input's window radius and pooled side, the MLP's widths.
   int compact_window = 5;
   int compact_pooled = 8;

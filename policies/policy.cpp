@@ -53,9 +53,9 @@ std::string resolve_policy_spec(const std::string& spec) {
 }
 
 std::string describe_policy(const std::string& spec) {
-  if (spec == "random") return "Random: uniform over the five actions (MODEL.md §8)";
+  if (spec == "random") return "Random: uniform over the five actions (docs/model.md §8)";
   if (spec == "greedy")
-    return "Least-Visited Greedy: the move whose coverage zone holds the most undetermined mass (MODEL.md §8)";
+    return "Least-Visited Greedy: the move whose coverage zone holds the most undetermined mass (docs/model.md §8)";
   const bool argmax = spec.rfind("torch-argmax:", 0) == 0;
   if (argmax || spec.rfind("torch:", 0) == 0) {
     const std::string description =

@@ -4,7 +4,7 @@
 
 namespace swarm::policies {
 
-// Uniform over the five actions (MODEL.md §8).
+// Uniform over the five actions (docs/model.md §8).
 class RandomPolicy final : public Policy {
  public:
   std::string name() const override { return "random"; }

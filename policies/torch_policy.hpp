@@ -3,7 +3,7 @@
 // per translation unit, so they stay inside torch_policy.cpp.
 //
 // Contract (docs/policies.md): forward(x) takes a float32 tensor
-// [B, C, L, L] — the observation planes of MODEL.md §6 in ObservationLayout's
+// [B, C, L, L] — the observation planes of docs/model.md §6 in ObservationLayout's
 // channel order — and returns [B, 5] logits over the actions 0..4. The policy
 // draws its action from softmax(logits) with its own random stream, on one
 // thread.

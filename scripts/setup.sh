@@ -12,6 +12,7 @@ PACKAGES=(
   libcairo2-dev fonts-dejavu-core
   cyclonedds-dev cyclonedds-tools iproute2
   libtorch-dev libopenblas0-pthread python3-torch
+  python3-matplotlib python3-scipy
 )
 
 missing=()

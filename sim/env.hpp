@@ -1,6 +1,6 @@
 #pragma once
 // The in-process environment: the simulator, the ground station and every
-// UAV's agent wired together by direct calls, stepping exactly as MODEL.md §5
+// UAV's agent wired together by direct calls, stepping exactly as docs/model.md §5
 // orders it. The DDS processes wire the same three classes over topics.
 // After the first reset, step() allocates nothing.
 #include <cstdint>
@@ -40,7 +40,7 @@ class Env {
   const core::Scenario& scenario() const { return scenario_; }
   const World& world() const { return sim_.world(); }
   const gs::BeliefMap& belief() const { return ground_.map(); }
-  // The belief UAV k holds now (MODEL.md §6).
+  // The belief UAV k holds now (docs/model.md §6).
   const gs::BeliefMap& held_belief(int uav) const { return agents_[uav].held(ground_.map()); }
   const agents::OnboardState& onboard(int uav) const { return agents_[uav].state(); }
   core::Cell position(int uav) const { return sim_.position(uav); }

@@ -7,7 +7,7 @@ Sensor::Sensor(const core::SensorConfig& config) : coverage_(core::manhattan_bal
     const double p_h = config.hit_rate(d), p_f = config.false_rate(d);
     hit_threshold_.push_back(core::Rng::bernoulli_threshold(p_h));
     false_threshold_.push_back(core::Rng::bernoulli_threshold(p_f));
-    // z = 1 supports T by the likelihood ratio; z = 0 supports N (MODEL.md §2).
+    // z = 1 supports T by the likelihood ratio; z = 0 supports N (docs/model.md §2).
     on_hit_.push_back({1.0 - p_f / p_h, 0.0, p_f / p_h});
     const double miss_ratio = (1.0 - p_h) / (1.0 - p_f);
     on_miss_.push_back({0.0, 1.0 - miss_ratio, miss_ratio});

@@ -1,5 +1,5 @@
 #pragma once
-// The range-dependent binary sensor and its likelihood-based evidence (MODEL.md §2).
+// The range-dependent binary sensor and its likelihood-based evidence (docs/model.md §2).
 #include <cstdint>
 #include <vector>
 

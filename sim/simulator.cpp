@@ -88,7 +88,7 @@ const Readings& Simulator::sense(int k) {
   Readings& readings = readings_[k];
   gs::EvidenceRecord* record = readings.storage.data();
   core::Rng& rng = sensor_rngs_[k];
-  // Ascending flat index, as MODEL.md §5.3 orders the draws.
+  // Ascending flat index, as docs/model.md §5.3 orders the draws.
   core::for_each_in_ball(world_.grid, positions_[k], scenario_.sensor.radius, [&](int cell, int distance) {
     const bool reading = sensor_.read(rng, distance, world_.active_target_at(cell) >= 0);
     // Field by field: building the record whole on the stack and copying

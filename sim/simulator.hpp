@@ -1,5 +1,5 @@
 #pragma once
-// The simulator's logic (MODEL.md §1, §2, §5): ground truth, the clock, UAV
+// The simulator's logic (docs/model.md §1, §2, §5): ground truth, the clock, UAV
 // kinematics, the link rule, sensor draws, the judging of claims, the reward.
 // The in-process Env and the swarm-sim process both drive this class.
 #include <cstdint>
@@ -28,7 +28,7 @@ struct StepResult {
 
 double team_reward(const core::Scenario& scenario, int verified, double evidence_gain, double staleness);
 
-// Episode metrics of MODEL.md §5.
+// Episode metrics of docs/model.md §5.
 struct EpisodeMetrics {
   double episode_return = 0.0;
   bool success = false;

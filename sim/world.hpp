@@ -1,5 +1,5 @@
 #pragma once
-// Ground truth of one episode (MODEL.md §1): blockage map, targets, UAV starts.
+// Ground truth of one episode (docs/model.md §1): blockage map, targets, UAV starts.
 #include <cstdint>
 #include <vector>
 

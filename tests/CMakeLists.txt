@@ -19,7 +19,8 @@ add_executable(swarm_tests
   test_summary.cpp
   test_compact_input.cpp
   test_compare.cpp
-  test_bayes.cpp)
+  test_bayes.cpp
+  test_experiment.cpp)
 target_link_libraries(swarm_tests PRIVATE swarm_cli swarm_policies swarm_idl Catch2::Catch2 swarm_warnings)
 target_compile_definitions(swarm_tests PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET swarm_learn)
@@ -37,6 +38,16 @@ foreach(cmd episode compare bench keys)
   add_test(NAME cli.${cmd}_help COMMAND ${SWARM} ${cmd} --help)
   set_tests_properties(cli.${cmd}_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: swarm ${cmd}")
 endforeach()
+# Help texts and docs send no reader outside the repository (docs/model.md is
+# the model's description in the clone).
+foreach(cmd episode compare bench keys run policy)
+  add_test(NAME cli.${cmd}_help_self_contained COMMAND ${SWARM} ${cmd} --help)
+  set_tests_properties(cli.${cmd}_help_self_contained PROPERTIES FAIL_REGULAR_EXPRESSION "MODEL\\.md|\\.\\./")
+endforeach()
+set_tests_properties(cli.help PROPERTIES FAIL_REGULAR_EXPRESSION "MODEL\\.md|\\.\\./")
+add_test(NAME docs.self_contained
+  COMMAND sh -c "! grep -rnE '\\.\\./(shared|seed)' README.md BENCHMARKS.md docs scenarios policies/trained/README.md"
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 add_test(NAME cli.bad_scenario_key
   COMMAND ${SWARM} episode scenarios/default.yaml --set sensor.p_hti=0.5
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
@@ -173,6 +184,10 @@ if(TARGET swarm_learn)
   add_test(NAME cli.info_not_a_policy COMMAND ${SWARM} info ${PROJECT_SOURCE_DIR}/scenarios/default.yaml)
   set_tests_properties(cli.info_not_a_policy PROPERTIES PASS_REGULAR_EXPRESSION
     "default.yaml' is neither a swarm checkpoint nor a TorchScript module")
+  # An experiment manifest end to end: trainings, comparisons, sweep, report.
+  add_test(NAME experiment.tiny
+    COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSOURCE=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/experiment_tiny
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_experiment.cmake)
   add_test(NAME learning.train_cli
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/train_cli_test.sh ${SWARM} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR} 76)
   # Random on tiny.yaml (seeds 1000..1099): return ~480, success 0.43. Measured
@@ -185,12 +200,12 @@ if(TARGET swarm_learn)
   add_test(NAME learning.qmix_beats_random
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/learning_test.sh ${SWARM} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}
             qmix 100 0.20 --steps 98304 --epsilon-steps 20000)
-  set_tests_properties(learning.train_cli learning.mappo_beats_random learning.qmix_beats_random
+  set_tests_properties(learning.train_cli learning.mappo_beats_random learning.qmix_beats_random experiment.tiny
     PROPERTIES LABELS "torch;learning")
   # Training keeps a core busy for minutes; the DDS tests that time agents out
   # or tick in real time must not share the 2-core machine with it (an agent
   # starved of CPU was once declared lost in dds.agent_fault).
-  set_tests_properties(learning.train_cli learning.mappo_beats_random learning.qmix_beats_random dds.agent_fault
+  set_tests_properties(learning.train_cli learning.mappo_beats_random learning.qmix_beats_random experiment.tiny dds.agent_fault
     dds.realtime.on_time dds.realtime.slow_agents dds.ground_station_fault dds.hot_swap
     PROPERTIES RESOURCE_LOCK cpu_timing)
 endif()

@@ -45,8 +45,8 @@ if(NOT spec STREQUAL "random" OR difference GREATER_EQUAL 0)
 endif()
 file(STRINGS ${OUT}/one.csv rows)
 list(LENGTH rows count)
-if(NOT count EQUAL 11)
-  message(FATAL_ERROR "expected a header and 10 CSV rows, got ${count}")
+if(NOT count EQUAL 15)
+  message(FATAL_ERROR "expected a header and 14 CSV rows (2 policies, 7 metrics), got ${count}")
 endif()
 # A bad policy fails at once, naming it and what is allowed.
 execute_process(COMMAND ${SWARM} compare ${SOURCE}/scenarios/default.yaml --policy greedy --policy greedyy
@@ -54,4 +54,18 @@ execute_process(COMMAND ${SWARM} compare ${SOURCE}/scenarios/default.yaml --poli
 string(FIND "${err}" "unknown policy 'greedyy'; allowed: random, greedy" at)
 if(NOT rc EQUAL 2 OR at EQUAL -1 OR NOT out STREQUAL "")
   message(FATAL_ERROR "a bad policy should fail with 2 before any output (${rc}): ${out}${err}")
+endif()
+# A policy may play under its own overrides (e.g. the features it was trained
+# with); the output says so, and a letter beyond the policies is refused.
+execute_process(COMMAND ${SWARM} compare ${SOURCE}/scenarios/default.yaml --policy greedy --policy random
+                        --policy-set B:features=vanilla --episodes 3 --csv - --quiet
+  RESULT_VARIABLE rc OUTPUT_VARIABLE csv ERROR_VARIABLE table)
+if(NOT rc EQUAL 0 OR NOT csv MATCHES "\nB,random,return,3,[^\n]*,features=vanilla\n" OR NOT table MATCHES "B  random  with features=vanilla")
+  message(FATAL_ERROR "--policy-set B:features=vanilla should reach policy B only (${rc}):\n${csv}\n${table}")
+endif()
+execute_process(COMMAND ${SWARM} compare ${SOURCE}/scenarios/default.yaml --policy greedy --policy random
+                        --policy-set C:features=vanilla
+  RESULT_VARIABLE rc ERROR_VARIABLE err OUTPUT_QUIET)
+if(NOT rc EQUAL 2 OR NOT err MATCHES "LETTER one of the policies, A to B")
+  message(FATAL_ERROR "--policy-set for a policy that is not there should fail (${rc}): ${err}")
 endif()

@@ -1,4 +1,4 @@
-// Each ablation feature (MODEL.md §7) changes only what the learner sees, what
+// Each ablation feature (docs/model.md §7) changes only what the learner sees, what
 // it is rewarded for, or how stale evidence is weighted; the dynamics stay.
 #include <catch2/catch.hpp>
 #include <cmath>

@@ -94,9 +94,14 @@ TEST_CASE("swarm compare: intervals per policy and paired differences against th
   const auto results = swarm::cli::compare(policies);
   REQUIRE(results.size() == 2);
   const auto& metrics = swarm::cli::compare_metrics();
-  REQUIRE(metrics.size() == 5);
+  REQUIRE(metrics.size() == 7);
   CHECK(std::string(metrics[0].key) == "return");
   CHECK(std::string(metrics[1].key) == "success");
+  CHECK(std::string(metrics[5].key) == "task_return");
+  // Task return 250·found − length: {2900, 1950, 2800, 2850} for the first, mean 2625.
+  CHECK(results[0][5].value.mean == Approx(2625.0));
+  // The second: {2910, 2750, 2450, 2860}; differences {10, 800, −350, 10}, mean 117.5.
+  CHECK(results[1][5].difference.mean == Approx(117.5));
   // Return of the first: {10, 20, 30, 40}, mean 25, s = √(500/3), t(3): half 20.5427.
   CHECK(results[0][0].value.mean == 25.0);
   CHECK(results[0][0].value.high - 25.0 == Approx(3.1824463053 * std::sqrt(500.0 / 3.0) / 2.0));
@@ -124,7 +129,8 @@ TEST_CASE("swarm compare refuses episodes that are not paired", "[cli][compare][
 }
 
 TEST_CASE("swarm compare writes its setting and every policy into JSON and CSV", "[cli][compare]") {
-  const auto policies = two_policies();
+  auto policies = two_policies();
+  policies[1].overrides = {"features=vanilla", "belief.model=ds"};
   const auto results = swarm::cli::compare(policies);
   const swarm::cli::ComparisonSetting setting{"scenarios/default.yaml", {"zones.count=3", "sensor.radius=5"}, 5, 4};
   const std::string json = swarm::cli::comparison_json(setting, policies, results);
@@ -136,12 +142,14 @@ TEST_CASE("swarm compare writes its setting and every policy into JSON and CSV",
   CHECK_THAT(json, Catch::Contains("{\"seed\":8,\"return\":42,"));
   const std::string csv = swarm::cli::comparison_csv(setting, policies, results);
   CHECK_THAT(csv, Catch::StartsWith("label,policy,metric,n,mean,low,high,difference,difference_low,difference_high,"
-                                    "scenario,overrides,seeds\n"));
+                                    "scenario,overrides,seeds,policy_overrides\n"));
   CHECK_THAT(csv, Catch::Contains("\nA,greedy,return,4,25,"));
-  CHECK_THAT(csv, Catch::Contains(",,,scenarios/default.yaml,zones.count=3;sensor.radius=5,5..8\n"));
+  CHECK_THAT(csv, Catch::Contains(",,,scenarios/default.yaml,zones.count=3;sensor.radius=5,5..8,\n"));
+  CHECK_THAT(csv, Catch::Contains(",5..8,features=vanilla;belief.model=ds\n"));
+  CHECK_THAT(json, Catch::Contains("\"spec\":\"torch:x.pt\",\"overrides\":[\"features=vanilla\",\"belief.model=ds\"]"));
   CHECK_THAT(csv, Catch::Contains("\nB,torch:x.pt,length,4,195,"));
   const std::string table = swarm::cli::comparison_table(setting, policies, results);
   CHECK_THAT(table, Catch::Contains("seeds 5..8"));
-  CHECK_THAT(table, Catch::Contains("B  torch:x.pt"));
+  CHECK_THAT(table, Catch::Contains("B  torch:x.pt  with features=vanilla belief.model=ds"));
   CHECK(swarm::cli::json_string("a\\b\n") == "\"a\\\\b\\u000a\"");
 }

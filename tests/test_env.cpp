@@ -223,7 +223,7 @@ TEST_CASE("Moves follow the action table and stop at the edge", "[env]") {
   CHECK_THROWS_WITH(env.step({0, 0}), Catch::Contains("2 actions for 1 UAVs"));
 }
 
-TEST_CASE("Observation channels are laid out as MODEL.md §6", "[env][observation]") {
+TEST_CASE("Observation channels are laid out as docs/model.md §6", "[env][observation]") {
   const auto s = test::corridor_scenario();
   swarm::sim::Env env(s);
   env.reset(0, test::corridor_world(s));
@@ -256,7 +256,7 @@ TEST_CASE("Same scenario, seed and actions give a bit-identical trajectory", "[e
 
 TEST_CASE("Fixed-seed digests", "[env][determinism]") {
   // Recorded from this implementation; a change here means the trajectory of
-  // MODEL.md's model changed and must be explained.
+  // docs/model.md's model changed and must be explained.
   const auto scenario = swarm::core::load_scenario_file(SWARM_SOURCE_DIR "/scenarios/default.yaml");
   swarm::sim::Env env(scenario);
   auto greedy = swarm::policies::make_team("greedy", scenario);

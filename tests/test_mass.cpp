@@ -91,7 +91,7 @@ TEST_CASE("Deng entropy: known values and bounds", "[entropy]") {
   // −0.2 ln 0.2 − 0.3 ln 0.3 − 0.5 ln(0.5/3)
   REQUIRE_THAT(deng_entropy({0.2, 0.3, 0.5}), WithinAbs(0.32188758248682 + 0.36119184129778 + 0.89587973461402, 1e-12));
   // Deng entropy is a relative entropy against weights (1, 1, 3): its maximum
-  // is ln 5 at (1/5, 1/5, 3/5), above ignorance's ln 3 (MODEL.md says ln 3 is
+  // is ln 5 at (1/5, 1/5, 3/5), above ignorance's ln 3 (docs/model.md says ln 3 is
   // the maximum; docs/model-notes.md records the correction).
   REQUIRE_THAT(deng_entropy({0.2, 0.2, 0.6}), WithinAbs(std::log(5.0), 1e-15));
   swarm::core::Rng rng(5);

@@ -25,7 +25,7 @@ std::string error_of(const std::string& yaml, const std::vector<std::string>& ov
 
 }  // namespace
 
-TEST_CASE("Defaults are MODEL.md's", "[scenario]") {
+TEST_CASE("Defaults are docs/model.md's", "[scenario]") {
   const Scenario s = parse_scenario("", "empty.yaml");
   CHECK(s.grid_size == 50);
   CHECK(s.uav_count == 3);

@@ -51,6 +51,13 @@ TEST_CASE("Each JSON line carries the scenario, the overrides and the policy", "
   std::filesystem::remove(path);
 }
 
+TEST_CASE("Counts agree with their nouns", "[cli]") {
+  CHECK(swarm::cli::counted(1, "episode") == "1 episode");
+  CHECK(swarm::cli::counted(0, "episode") == "0 episodes");
+  CHECK(swarm::cli::counted(3, "agent process", "agent processes") == "3 agent processes");
+  CHECK(swarm::cli::counted(1, "agent process", "agent processes") == "1 agent process");
+}
+
 TEST_CASE("Command-line options are checked", "[cli][errors]") {
   using swarm::cli::UsageError;
   CHECK(swarm::cli::to_unsigned("--episodes", "12", 1, 100) == 12);

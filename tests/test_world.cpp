@@ -5,7 +5,7 @@
 
 using swarm::core::Cell;
 
-TEST_CASE("Generated worlds follow MODEL.md §1", "[world]") {
+TEST_CASE("Generated worlds follow docs/model.md §1", "[world]") {
   swarm::core::Scenario s;
   swarm::sim::World world;
   for (std::uint64_t seed = 0; seed < 200; ++seed) {

@@ -1,0 +1,476 @@
+#include "cli/experiment.hpp"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "core/scenario.hpp"
+#include "policies/policy.hpp"
+
+extern char** environ;
+
+namespace swarm::cli::experiment {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* const kAlgorithms = "ppo, mappo, qmix";
+// `swarm train` flags a training may set under options (the others are the
+// manifest's own keys). Their values are checked by swarm train itself.
+const std::set<std::string> kTrainOptions = {
+    "envs",  "init",         "encoder", "checkpoint-every", "time-limit", "imitate",       "lr",
+    "lr-anneal", "rollout",  "epochs",  "batch",            "entropy-coef", "gamma",      "gae-lambda",
+    "hidden", "max-grad-norm", "replay", "epsilon-steps",   "target-interval", "n-step"};
+// Flags without a value: given as `name: true`.
+const std::set<std::string> kTrainSwitches = {"no-dueling", "joint-clip", "no-time-left", "replay-by-episode",
+                                              "no-double-q"};
+
+std::string joined(const std::vector<std::string>& items, const std::string& separator = ", ") {
+  std::string out;
+  for (const auto& item : items) out += (out.empty() ? "" : separator) + item;
+  return out;
+}
+
+std::string joined(const std::set<std::string>& items) { return joined(std::vector<std::string>(items.begin(), items.end())); }
+
+// Reads one YAML mapping, refusing keys it does not know.
+class Section {
+ public:
+  Section(const Manifest& manifest, const YAML::Node& node, std::string where)
+      : manifest_(manifest), node_(node), where_(std::move(where)) {
+    if (!node_.IsMap()) fail(node_, where_ + " must be a mapping of keys");
+  }
+
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& message) const {
+    const auto mark = at.Mark();
+    throw ManifestError(manifest_.path + (mark.line >= 0 ? ":" + std::to_string(mark.line + 1) : "") + ": " + message);
+  }
+
+  void allow(const std::vector<std::string>& keys) const {
+    for (const auto& entry : node_) {
+      const std::string key = entry.first.as<std::string>();
+      if (std::find(keys.begin(), keys.end(), key) == keys.end())
+        fail(entry.first, "unknown key '" + key + "' in " + where_ + "; allowed: " + joined(keys));
+    }
+  }
+
+  bool has(const std::string& key) const { return static_cast<bool>(node_[key]); }
+  YAML::Node node(const std::string& key) const { return node_[key]; }
+
+  std::string text(const std::string& key, const std::string& fallback = "", bool required = false) const {
+    const YAML::Node value = node_[key];
+    if (!value) {
+      if (required) fail(node_, where_ + " lacks '" + key + "'");
+      return fallback;
+    }
+    if (!value.IsScalar()) fail(value, "'" + key + "' in " + where_ + " must be a single value");
+    return value.Scalar();
+  }
+
+  long long integer(const std::string& key, long long fallback, long long lo, long long hi, bool required = false) const {
+    const std::string given = text(key, "", required);
+    if (given.empty()) return fallback;
+    std::size_t used = 0;
+    long long value = 0;
+    try {
+      value = std::stoll(given, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != given.size() || value < lo || value > hi)
+      fail(node_[key], "'" + key + "' in " + where_ + " is '" + given + "'; allowed: an integer in [" +
+                           std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return value;
+  }
+
+  std::vector<std::string> list(const std::string& key) const {
+    const YAML::Node value = node_[key];
+    std::vector<std::string> out;
+    if (!value) return out;
+    if (value.IsScalar()) return {value.Scalar()};
+    if (!value.IsSequence()) fail(value, "'" + key + "' in " + where_ + " must be a list");
+    for (const auto& item : value) {
+      if (!item.IsScalar()) fail(item, "every item of '" + key + "' in " + where_ + " must be a single value");
+      out.push_back(item.Scalar());
+    }
+    return out;
+  }
+
+  const std::string& where() const { return where_; }
+
+ private:
+  const Manifest& manifest_;
+  YAML::Node node_;
+  std::string where_;
+};
+
+void check_id(const Section& section, const std::string& id, std::set<std::string>& seen) {
+  if (id.empty() || id.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-.") !=
+                        std::string::npos)
+    section.fail(section.node("id"), "id '" + id + "' in " + section.where() +
+                                         "; allowed: letters, digits, '_', '-' and '.'");
+  if (!seen.insert(id).second) section.fail(section.node("id"), "id '" + id + "' is given twice");
+}
+
+// The scenario as the job will load it, so a bad file or key fails now.
+void check_scenario(const Section& section, const std::string& path, std::vector<std::string> overrides,
+                    const std::string& features = "") {
+  if (!features.empty()) overrides.push_back("features=" + features);
+  try {
+    core::load_scenario_file(path, overrides);
+  } catch (const std::exception& e) {
+    section.fail(section.node("scenario"), "scenario of " + section.where() + ": " + e.what());
+  }
+}
+
+Training read_training(const Manifest& manifest, const YAML::Node& node, std::size_t index, std::set<std::string>& ids) {
+  const Section s(manifest, node, "trainings[" + std::to_string(index) + "]");
+  s.allow({"id", "algo", "scenario", "features", "set", "seeds", "steps", "options"});
+  Training t;
+  t.id = s.text("id", "", true);
+  check_id(s, t.id, ids);
+  t.algo = s.text("algo", "", true);
+  if (t.algo != "ppo" && t.algo != "mappo" && t.algo != "qmix")
+    s.fail(s.node("algo"), "'" + t.algo + "' is not a learner; allowed: " + kAlgorithms);
+  t.scenario = s.text("scenario", "", true);
+  t.features = s.text("features");
+  if (!t.features.empty()) {
+    try {
+      core::features_preset(t.features);
+    } catch (const std::invalid_argument&) {
+      s.fail(s.node("features"), "'" + t.features + "' is not a feature preset; allowed: " + core::kFeaturePresets);
+    }
+  }
+  t.overrides = s.list("set");
+  check_scenario(s, t.scenario, t.overrides, t.features);
+  if (s.has("seeds")) {
+    t.seeds.clear();
+    for (const auto& text : s.list("seeds")) {
+      std::size_t used = 0;
+      unsigned long long seed = 0;
+      try {
+        seed = std::stoull(text, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != text.size() || text[0] == '-')
+        s.fail(s.node("seeds"), "seed '" + text + "' in " + s.where() + "; allowed: non-negative integers");
+      t.seeds.push_back(seed);
+    }
+    if (t.seeds.empty()) s.fail(s.node("seeds"), "'seeds' in " + s.where() + " is empty");
+  }
+  t.steps = s.integer("steps", 0, 1, 1LL << 40, true);
+  if (s.has("options")) {
+    const YAML::Node options = s.node("options");
+    if (!options.IsMap()) s.fail(options, "'options' in " + s.where() + " must map swarm train flags to values");
+    for (const auto& entry : options) {
+      const std::string name = entry.first.as<std::string>();
+      const bool is_switch = kTrainSwitches.count(name) != 0;
+      if (!is_switch && !kTrainOptions.count(name))
+        s.fail(entry.first, "unknown option '" + name + "' in " + s.where() + "; allowed: " + joined(kTrainOptions) +
+                                ", and the switches " + joined(kTrainSwitches));
+      if (!entry.second.IsScalar()) s.fail(entry.second, "option '" + name + "' must be a single value");
+      const std::string value = entry.second.Scalar();
+      if (is_switch && value != "true" && value != "false")
+        s.fail(entry.second, "switch '" + name + "' is '" + value + "'; allowed: true or false");
+      if (is_switch && value == "false") continue;
+      t.options.emplace_back(name, is_switch ? "" : value);
+    }
+  }
+  return t;
+}
+
+// A policy of an evaluation: a baseline, a file, or trainings of this manifest.
+void check_policy(const Section& s, const Manifest& manifest, const std::string& policy) {
+  const std::string id = policy.substr(0, policy.find('@'));
+  for (const auto& t : manifest.trainings) {
+    if (t.id != id) continue;
+    if (policy.size() == id.size()) return;
+    const std::string seed = policy.substr(id.size() + 1);
+    for (auto k : t.seeds)
+      if (std::to_string(k) == seed) return;
+    s.fail(s.node("policies"), "policy '" + policy + "': training '" + id + "' has no seed " + seed);
+  }
+  try {
+    policies::resolve_policy_spec(policy);
+  } catch (const std::invalid_argument& e) {
+    std::vector<std::string> ids;
+    for (const auto& t : manifest.trainings) ids.push_back(t.id);
+    s.fail(s.node("policies"), std::string(e.what()) + ", or a training of this manifest (" +
+                                   (ids.empty() ? std::string("none") : joined(ids)) + ", optionally @seed)");
+  }
+}
+
+Evaluation read_evaluation(const Manifest& manifest, const YAML::Node& node, std::size_t index,
+                           std::set<std::string>& ids) {
+  const Section s(manifest, node, "evaluations[" + std::to_string(index) + "]");
+  s.allow({"id", "scenario", "set", "policies", "episodes", "seed", "sweep"});
+  Evaluation e;
+  e.id = s.text("id", "", true);
+  check_id(s, e.id, ids);
+  e.scenario = s.text("scenario", "", true);
+  e.overrides = s.list("set");
+  check_scenario(s, e.scenario, e.overrides);
+  e.policies = s.list("policies");
+  if (e.policies.empty()) s.fail(node, s.where() + " lacks 'policies'");
+  for (const auto& p : e.policies) check_policy(s, manifest, p);
+  e.episodes = static_cast<int>(s.integer("episodes", 200, 2, 1000000));
+  e.seed = static_cast<std::uint64_t>(s.integer("seed", 0, 0, 1LL << 62));
+  if (s.has("sweep")) {
+    const Section sweep(manifest, s.node("sweep"), s.where() + ".sweep");
+    sweep.allow({"key", "values"});
+    e.sweep_key = sweep.text("key", "", true);
+    e.sweep_values = sweep.list("values");
+    if (e.sweep_values.empty()) sweep.fail(s.node("sweep"), s.where() + ".sweep lacks 'values'");
+    for (const auto& value : e.sweep_values) {
+      auto overrides = e.overrides;
+      overrides.push_back(e.sweep_key + "=" + value);
+      try {
+        core::load_scenario_file(e.scenario, overrides);
+      } catch (const std::exception& error) {
+        sweep.fail(s.node("sweep"), s.where() + ".sweep " + e.sweep_key + "=" + value + ": " + error.what());
+      }
+    }
+  }
+  return e;
+}
+
+bool file_exists(const std::string& path) {
+  std::error_code error;
+  return fs::exists(path, error);
+}
+
+std::string training_folder(const Manifest& m, const std::string& id, std::uint64_t seed) {
+  return m.out + "/train/" + id + "/seed" + std::to_string(seed);
+}
+
+// What a trained policy takes from its training into an evaluation: the
+// belief model and the five feature switches of its resolved scenario.
+std::vector<std::string> trained_overrides(const Training& t) {
+  auto overrides = t.overrides;
+  if (!t.features.empty()) overrides.push_back("features=" + t.features);
+  const core::Scenario s = core::load_scenario_file(t.scenario, overrides);
+  const auto flag = [](bool on) { return std::string(on ? "true" : "false"); };
+  return {"belief.model=" + std::string(core::to_string(s.belief_model)),
+          "features.aoi_weighting=" + flag(s.features.aoi_weighting),
+          "features.freshness_obs=" + flag(s.features.freshness_obs),
+          "features.freshness_penalty=" + flag(s.features.freshness_penalty),
+          "features.belief_obs=" + flag(s.features.belief_obs),
+          "features.evidence_reward=" + flag(s.features.evidence_reward)};
+}
+
+// swarm compare's name of the policy at `index`: A, B, …, Z, AA, …
+std::string letter(std::size_t index) {
+  std::string name;
+  for (std::size_t i = index + 1; i > 0; i = (i - 1) / 26) name.insert(name.begin(), static_cast<char>('A' + (i - 1) % 26));
+  return name;
+}
+
+std::vector<PolicyEntry> policy_entries(const Manifest& m, const Evaluation& e, std::vector<std::string>& needs) {
+  std::vector<PolicyEntry> entries;
+  for (const auto& policy : e.policies) {
+    const std::string id = policy.substr(0, policy.find('@'));
+    const Training* trained = nullptr;
+    for (const auto& t : m.trainings)
+      if (t.id == id) trained = &t;
+    if (!trained) {
+      entries.push_back({policy, policy, {}});
+      continue;
+    }
+    for (auto seed : trained->seeds) {
+      if (policy.size() > id.size() && policy.substr(id.size() + 1) != std::to_string(seed)) continue;
+      entries.push_back({id + "@" + std::to_string(seed), "torch:" + training_folder(m, id, seed), trained_overrides(*trained)});
+      needs.push_back("train/" + id + "/seed" + std::to_string(seed));
+    }
+  }
+  return entries;
+}
+
+const char* const kDoneMarker = "/done.txt";
+
+}  // namespace
+
+Manifest load_manifest(const std::string& path) {
+  Manifest m;
+  m.path = path;
+  if (!file_exists(path)) throw ManifestError("no manifest '" + path + "'");
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw ManifestError(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
+  }
+  const Section top(m, root, "the manifest");
+  top.allow({"name", "description", "out", "trainings", "evaluations"});
+  m.name = top.text("name", fs::path(path).stem().string());
+  m.description = top.text("description");
+  m.out = top.text("out", "runs/experiments/" + m.name);
+  std::set<std::string> ids;
+  if (top.has("trainings")) {
+    if (!top.node("trainings").IsSequence()) top.fail(top.node("trainings"), "'trainings' must be a list");
+    std::size_t i = 0;
+    for (const auto& node : top.node("trainings")) m.trainings.push_back(read_training(m, node, i++, ids));
+  }
+  if (top.has("evaluations")) {
+    if (!top.node("evaluations").IsSequence()) top.fail(top.node("evaluations"), "'evaluations' must be a list");
+    std::size_t i = 0;
+    for (const auto& node : top.node("evaluations")) m.evaluations.push_back(read_evaluation(m, node, i++, ids));
+  }
+  if (m.trainings.empty() && m.evaluations.empty())
+    throw ManifestError(path + ": the manifest has neither trainings nor evaluations");
+  return m;
+}
+
+std::vector<Job> jobs_of(const Manifest& m, int threads) {
+  std::vector<Job> jobs;
+  for (const auto& t : m.trainings) {
+    for (auto seed : t.seeds) {
+      Job job;
+      job.kind = Job::Kind::kTrain;
+      job.id = "train/" + t.id + "/seed" + std::to_string(seed);
+      job.out = training_folder(m, t.id, seed);
+      job.steps = t.steps;
+      job.args = {"train", "--algo", t.algo, "--scenario", t.scenario, "--seed", std::to_string(seed), "--steps",
+                  std::to_string(t.steps), "--out", job.out, "--threads", std::to_string(threads), "--quiet"};
+      if (!t.features.empty()) job.args.insert(job.args.end(), {"--features", t.features});
+      for (const auto& o : t.overrides) job.args.insert(job.args.end(), {"--set", o});
+      for (const auto& [name, value] : t.options) {
+        job.args.push_back("--" + name);
+        if (!value.empty()) job.args.push_back(value);
+      }
+      jobs.push_back(job);
+    }
+  }
+  for (const auto& e : m.evaluations) {
+    const std::vector<std::string> values = e.sweep_values.empty() ? std::vector<std::string>{""} : e.sweep_values;
+    for (const auto& value : values) {
+      Job job;
+      job.kind = Job::Kind::kEvaluate;
+      job.id = "eval/" + e.id + (value.empty() ? "" : "/" + value);
+      job.out = m.out + "/eval/" + e.id + (value.empty() ? "" : "/" + value);
+      job.policies = policy_entries(m, e, job.needs);
+      job.sweep_value = value;
+      job.args = {"compare", e.scenario, "--episodes", std::to_string(e.episodes), "--seed", std::to_string(e.seed),
+                  "--quiet"};
+      for (const auto& p : job.policies) job.args.insert(job.args.end(), {"--policy", p.spec});
+      for (std::size_t p = 0; p < job.policies.size(); ++p)
+        for (const auto& o : job.policies[p].overrides)
+          job.args.insert(job.args.end(), {"--policy-set", letter(p) + ":" + o});
+      for (const auto& o : e.overrides) job.args.insert(job.args.end(), {"--set", o});
+      if (!value.empty()) job.args.insert(job.args.end(), {"--set", e.sweep_key + "=" + value});
+      jobs.push_back(job);
+    }
+  }
+  return jobs;
+}
+
+const Job& find_job(const std::vector<Job>& jobs, const std::string& id) {
+  for (const auto& job : jobs)
+    if (job.id == id) return job;
+  std::vector<std::string> ids;
+  for (const auto& job : jobs) ids.push_back(job.id);
+  throw ManifestError("no job '" + id + "'; the manifest's jobs: " + joined(ids));
+}
+
+JobState state_of(const Job& job) {
+  if (job.kind == Job::Kind::kTrain) {
+    if (file_exists(job.out + kDoneMarker)) return JobState::kDone;
+    return file_exists(job.out + "/checkpoint.pt") ? JobState::kPartial : JobState::kPending;
+  }
+  return file_exists(job.out + ".csv") ? JobState::kDone : JobState::kPending;
+}
+
+long long steps_done(const Job& job) {
+  std::ifstream in(job.out + "/metrics.csv");
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  const auto comma = last.find(',');
+  if (comma == std::string::npos) return 0;
+  try {
+    return std::stoll(last.substr(comma + 1));
+  } catch (const std::exception&) {
+    return 0;
+  }
+}
+
+namespace {
+
+// Runs `swarm args…` with stdout and stderr appended to `log`; its exit code.
+int run_logged(const std::string& swarm, const std::vector<std::string>& args, const std::string& log) {
+  fs::create_directories(fs::path(log).parent_path());
+  std::vector<std::string> argv_text{swarm};
+  argv_text.insert(argv_text.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : argv_text) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  pid_t pid = -1;
+  const int error = posix_spawn(&pid, swarm.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (error != 0) throw std::runtime_error("cannot start " + swarm + ": " + std::strerror(error));
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+}
+
+std::string log_path(const Manifest& m, const Job& job) {
+  std::string name = job.id;
+  std::replace(name.begin(), name.end(), '/', '_');
+  return m.out + "/logs/" + name + ".log";
+}
+
+}  // namespace
+
+int run_job(const Manifest& m, const Job& job, const std::string& swarm) {
+  const JobState state = state_of(job);
+  if (state == JobState::kDone) return 0;
+  for (const auto& need : job.needs) {
+    std::vector<Job> all = jobs_of(m, 1);
+    if (state_of(find_job(all, need)) != JobState::kDone)
+      throw ManifestError("job " + job.id + " needs " + need + ", which is not done yet");
+  }
+  const std::string log = log_path(m, job);
+  if (job.kind == Job::Kind::kTrain) {
+    std::vector<std::string> args = job.args;
+    if (state == JobState::kPartial) args.push_back("--resume");
+    const int rc = run_logged(swarm, args, log);
+    if (rc != 0) return rc;
+    std::ofstream done(job.out + kDoneMarker);
+    done << "swarm";
+    for (const auto& a : job.args) done << ' ' << a;
+    done << '\n';
+    return done ? 0 : 1;
+  }
+  fs::create_directories(fs::path(job.out).parent_path());
+  std::vector<std::string> args = job.args;
+  args.insert(args.end(), {"--json", job.out + ".json.partial", "--csv", job.out + ".csv.partial"});
+  const int rc = run_logged(swarm, args, log);
+  if (rc != 0) return rc;
+  // The CSV last: it is what marks the evaluation done.
+  fs::rename(job.out + ".json.partial", job.out + ".json");
+  fs::rename(job.out + ".csv.partial", job.out + ".csv");
+  return 0;
+}
+
+std::string job_command(const Manifest& m, const Job& job, const std::string& swarm) {
+  return swarm + " experiment job " + m.path + " " + job.id;
+}
+
+}  // namespace swarm::cli::experiment

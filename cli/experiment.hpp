@@ -1,0 +1,107 @@
+#pragma once
+// Experiment manifests (`swarm experiment`, docs/experiments.md): training
+// jobs and the evaluations that compare their policies, as one YAML file that
+// runs on one machine with --jobs N, or job by job on many (plan), and
+// resumes after any interruption.
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace swarm::cli::experiment {
+
+class ManifestError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+// One learner trained with one recipe, once per seed.
+struct Training {
+  std::string id;        // names it in evaluations and in the output folders
+  std::string algo;      // ppo | mappo | qmix
+  std::string scenario;  // a scenario file
+  std::string features;  // a preset, or empty for the scenario's own
+  std::vector<std::string> overrides;  // key=value, as --set
+  std::vector<std::uint64_t> seeds{0};
+  long long steps = 0;
+  // Further `swarm train` flags, e.g. {"lr-anneal", "2000000"} for --lr-anneal.
+  std::vector<std::pair<std::string, std::string>> options;
+};
+
+// Policies played on the same seeds of one scenario (swarm compare), once, or
+// once per value of a swept scenario key.
+struct Evaluation {
+  std::string id;
+  std::string scenario;
+  std::vector<std::string> overrides;
+  // greedy, random, torch:PATH, torch-argmax:PATH, or a training's id
+  // (every seed of it) or id@seed (one), which plays with its training's
+  // belief model and features; the others with the evaluation scenario's.
+  std::vector<std::string> policies;
+  int episodes = 200;
+  std::uint64_t seed = 0;
+  std::string sweep_key;                  // empty: no sweep
+  std::vector<std::string> sweep_values;  // one comparison per value
+};
+
+struct Manifest {
+  std::string path;         // the manifest file
+  std::string name;         // results/<name>, runs/experiments/<name>
+  std::string description;  // the opening of the report
+  std::string out;          // where the jobs write: runs/experiments/<name> unless given
+  std::vector<Training> trainings;
+  std::vector<Evaluation> evaluations;
+};
+
+// Reads and checks a manifest before anything runs: unknown keys (with the
+// allowed ones), unknown algorithms, presets or policies, scenario files that
+// are missing or bad, duplicate ids. Throws ManifestError naming the file,
+// the line and what is allowed.
+Manifest load_manifest(const std::string& path);
+
+// One policy of an evaluation, as swarm compare gets it.
+struct PolicyEntry {
+  std::string label;  // greedy, or mappo@0 for a trained one
+  std::string spec;   // greedy, or torch:<out>/train/mappo/seed0
+  // A trained policy plays with its training's belief model and feature
+  // switches (what it observes, how stale evidence is weighted, what it was
+  // rewarded for): swarm compare --policy-set.
+  std::vector<std::string> overrides;
+};
+
+struct Job {
+  enum class Kind { kTrain, kEvaluate };
+  Kind kind = Kind::kTrain;
+  std::string id;                     // train/<id>/seed<k>, eval/<id> or eval/<id>/<value>
+  std::vector<std::string> needs;     // ids of the jobs that must be done first
+  std::string out;                    // the run folder (train) or the comparison's file stem (eval)
+  std::vector<std::string> args;      // the swarm command line after `swarm`, without --resume
+  long long steps = 0;                // train: env steps when done
+  std::vector<PolicyEntry> policies;  // eval
+  std::string sweep_value;            // eval: the swept key's value, if any
+};
+
+// Every job of the manifest: the trainings (one per seed) first, then the
+// evaluations, which need the trainings they play. `threads` goes to every
+// swarm train as --threads.
+std::vector<Job> jobs_of(const Manifest& manifest, int threads);
+const Job& find_job(const std::vector<Job>& jobs, const std::string& id);
+
+enum class JobState { kDone, kPartial, kPending };
+// Done: a training's folder holds its done marker, an evaluation's CSV
+// exists. Partial: a training with a checkpoint but no marker (it resumes).
+JobState state_of(const Job& job);
+
+// Runs one job unless it is done: a partial training resumes (--resume), an
+// evaluation writes its files under temporary names and renames them at the
+// end, so a killed job never looks done. Output goes to <out>/logs/. Returns
+// the exit code. `swarm` is the executable to run.
+int run_job(const Manifest& manifest, const Job& job, const std::string& swarm);
+
+// The shell command that runs one job, resumable: `swarm experiment job …`.
+std::string job_command(const Manifest& manifest, const Job& job, const std::string& swarm);
+
+// A training's progress: env steps in its metrics.csv (0 when none).
+long long steps_done(const Job& job);
+
+}  // namespace swarm::cli::experiment

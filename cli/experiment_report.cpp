@@ -1,0 +1,302 @@
+#include "cli/experiment_report.hpp"
+
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include "core/stats.hpp"
+
+#ifndef SWARM_SOURCE_DIR
+#define SWARM_SOURCE_DIR "."
+#endif
+
+namespace swarm::cli::experiment {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// A CSV line's fields; "quoted, fields" with "" for a quote.
+std::vector<std::string> csv_fields(const std::string& line) {
+  std::vector<std::string> fields{""};
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+      fields.back() += '"';
+      ++i;
+    } else if (c == '"') {
+      quoted = !quoted;
+    } else if (c == ',' && !quoted) {
+      fields.emplace_back();
+    } else {
+      fields.back() += c;
+    }
+  }
+  return fields;
+}
+
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+// Rows of a CSV file as maps from its header's names.
+std::vector<std::map<std::string, std::string>> read_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read " + path);
+  std::string line;
+  std::getline(in, line);
+  const auto header = csv_fields(line);
+  std::vector<std::map<std::string, std::string>> rows;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    const auto fields = csv_fields(line);
+    std::map<std::string, std::string> row;
+    for (std::size_t i = 0; i < header.size() && i < fields.size(); ++i) row[header[i]] = fields[i];
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+double number(const std::map<std::string, std::string>& row, const std::string& key) {
+  const auto it = row.find(key);
+  if (it == row.end() || it->second.empty()) return std::nan("");
+  return std::strtod(it->second.c_str(), nullptr);
+}
+
+std::string fixed(double value, int digits) {
+  if (std::isnan(value)) return "";
+  char text[64];
+  std::snprintf(text, sizeof text, "%.*f", digits, value);
+  return text;
+}
+
+int digits_of(const std::string& metric) {
+  if (metric == "success") return 3;
+  return metric == "verified" || metric == "false_claims" ? 2 : 1;
+}
+
+struct Names {
+  const char* key;
+  const char* title;
+};
+const Names kMetrics[] = {{"return", "return"},
+                          {"success", "success rate"},
+                          {"verified", "targets found"},
+                          {"length", "length (steps)"},
+                          {"false_claims", "false claims"},
+                          {"task_return", "task return"},
+                          {"blocked_steps", "blocked UAV-steps"}};
+
+// An evaluation's rows for one swept value (or the only one): label → metric → row.
+using Table = std::map<std::string, std::map<std::string, std::map<std::string, std::string>>>;
+
+Table read_comparison(const Job& job) {
+  Table table;
+  const auto rows = read_csv(job.out + ".csv");
+  for (const auto& row : rows) {
+    const std::string& spec = row.at("policy");
+    std::string label = spec;
+    for (const auto& p : job.policies)
+      if (p.spec == spec) label = p.label;
+    table[label][row.at("metric")] = row;
+  }
+  return table;
+}
+
+std::string interval_text(const std::map<std::string, std::string>& row, const std::string& prefix, int digits) {
+  const double mean = number(row, prefix.empty() ? "mean" : prefix);
+  if (std::isnan(mean)) return "";
+  const std::string low = prefix.empty() ? "low" : prefix + "_low", high = prefix.empty() ? "high" : prefix + "_high";
+  return fixed(mean, digits) + " [" + fixed(number(row, low), digits) + ", " + fixed(number(row, high), digits) + "]";
+}
+
+std::string markdown_table(const Job& job, const Table& table) {
+  std::ostringstream out;
+  out << "| policy |";
+  for (const auto& m : kMetrics) out << " " << m.title << " |";
+  out << " success − " << job.policies.front().label << "'s | length − " << job.policies.front().label << "'s |\n|---|";
+  for (std::size_t i = 0; i < std::size(kMetrics) + 2; ++i) out << "---|";
+  out << "\n";
+  for (const auto& p : job.policies) {
+    const auto found = table.find(p.label);
+    if (found == table.end()) continue;
+    const auto& metrics = found->second;
+    out << "| " << p.label << " |";
+    for (const auto& m : kMetrics) {
+      const auto row = metrics.find(m.key);
+      out << " " << (row == metrics.end() ? "" : interval_text(row->second, "", digits_of(m.key))) << " |";
+    }
+    for (const char* key : {"success", "length"}) {
+      const auto row = metrics.find(key);
+      out << " " << (row == metrics.end() ? "" : interval_text(row->second, "difference", digits_of(key))) << " |";
+    }
+    out << "\n";
+  }
+  return out.str();
+}
+
+Curve read_curve(const std::string& metrics_csv) {
+  Curve curve;
+  for (const auto& row : read_csv(metrics_csv)) {
+    if (number(row, "episodes") <= 0) continue;  // no episode has ended yet: no reward to plot
+    const double steps = number(row, "env_steps"), reward = number(row, "mean_return");
+    if (!std::isnan(steps) && !std::isnan(reward)) curve.emplace_back(steps, reward);
+  }
+  return curve;
+}
+
+std::string settings_text(const Training& t) {
+  std::string text = t.algo + " on " + t.scenario + (t.features.empty() ? "" : ", features " + t.features) + ", " +
+                     std::to_string(t.steps) + " env steps, seeds";
+  for (auto s : t.seeds) text += " " + std::to_string(s);
+  for (const auto& o : t.overrides) text += ", --set " + o;
+  for (const auto& [name, value] : t.options) text += ", --" + name + (value.empty() ? "" : " " + value);
+  return text;
+}
+
+int draw_figures(const std::string& dir) {
+  std::string script = std::string(SWARM_SOURCE_DIR) + "/scripts/plot_experiment.py";
+  if (!fs::exists(script)) script = "scripts/plot_experiment.py";
+  if (!fs::exists(script)) {
+    std::fprintf(stderr, "swarm experiment report: no scripts/plot_experiment.py here or in %s; figures not drawn\n",
+                 SWARM_SOURCE_DIR);
+    return 1;
+  }
+  const std::string command = "/usr/bin/python3 '" + script + "' '" + dir + "'";
+  const int status = std::system(command.c_str());
+  if (status != 0) {
+    std::fprintf(stderr, "swarm experiment report: %s failed (python3-matplotlib installed?)\n", command.c_str());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+Convergence convergence(const std::vector<Curve>& curves) {
+  Convergence c;
+  c.seeds = curves.size();
+  std::vector<double> final_rewards;
+  std::size_t shortest = SIZE_MAX;
+  for (const auto& curve : curves) {
+    if (curve.empty()) throw std::invalid_argument("convergence: a run has no reward curve");
+    const double total = curve.back().first;
+    for (const auto& [steps, reward] : curve)
+      if (steps >= 0.9 * total) final_rewards.push_back(reward);
+    shortest = std::min(shortest, curve.size());
+  }
+  if (curves.empty()) throw std::invalid_argument("convergence: no runs");
+  c.iqr = core::interquartile_range(final_rewards);
+  std::vector<double> steps, mean;
+  for (std::size_t i = 0; i < shortest; ++i) {
+    double sum = 0;
+    for (const auto& curve : curves) sum += curve[i].second;
+    steps.push_back(curves.front()[i].first);
+    mean.push_back(sum / static_cast<double>(curves.size()));
+  }
+  c.auc = shortest >= 2 ? core::normalised_auc(steps, mean) : mean.front();
+  return c;
+}
+
+int write_report(const Manifest& m, const std::string& dir) {
+  const auto jobs = jobs_of(m, 1);
+  std::vector<std::string> missing;
+  for (const auto& job : jobs)
+    if (state_of(job) != JobState::kDone) missing.push_back(job.id);
+  if (!missing.empty()) {
+    std::string list;
+    for (const auto& id : missing) list += (list.empty() ? "" : ", ") + id;
+    std::fprintf(stderr, "swarm experiment report: %zu of the jobs not done: %s (swarm experiment run %s)\n",
+                 missing.size(), list.c_str(), m.path.c_str());
+    return 1;
+  }
+  fs::create_directories(dir);
+  std::ostringstream readme;
+  readme << "# " << m.name << "\n\n";
+  if (!m.description.empty()) readme << m.description << "\n\n";
+  readme << "Made by `swarm experiment run " << m.path << "` and `swarm experiment report " << m.path
+         << "`; every figure below is drawn from the CSVs beside this file. Intervals are 95%: Student's t for "
+            "means, Wilson's for success rates; differences are paired by seed against the first policy.\n\n";
+
+  // Trainings: curves and Table 5.
+  if (!m.trainings.empty()) {
+    std::ofstream curves(dir + "/curves.csv"), table5(dir + "/convergence.csv");
+    curves << "training,seed,env_steps,mean_return,success_rate,mean_length\n";
+    table5 << "training,algo,seeds,steps,iqr_final10,auc_normalised\n";
+    readme << "## Trainings\n\n| training | settings | wall time (min, per seed) | IQR, final 10% | AUC / steps |\n"
+              "|---|---|---|---|---|\n";
+    for (const auto& t : m.trainings) {
+      std::vector<Curve> runs;
+      std::string minutes;
+      for (auto seed : t.seeds) {
+        const Job& job = find_job(jobs, "train/" + t.id + "/seed" + std::to_string(seed));
+        const auto rows = read_csv(job.out + "/metrics.csv");
+        for (const auto& row : rows)
+          curves << t.id << "," << seed << "," << row.at("env_steps") << "," << row.at("mean_return") << ","
+                 << row.at("success_rate") << "," << row.at("mean_length") << "\n";
+        if (!rows.empty()) minutes += (minutes.empty() ? "" : ", ") + fixed(number(rows.back(), "wall_seconds") / 60, 1);
+        runs.push_back(read_curve(job.out + "/metrics.csv"));
+      }
+      bool curves_ok = true;
+      for (const auto& r : runs) curves_ok &= !r.empty();
+      const Convergence c = curves_ok ? convergence(runs) : Convergence{std::nan(""), std::nan(""), runs.size()};
+      table5 << t.id << "," << t.algo << "," << c.seeds << "," << t.steps << "," << fixed(c.iqr, 4) << ","
+             << fixed(c.auc, 4) << "\n";
+      readme << "| " << t.id << " | " << settings_text(t) << " | " << minutes << " | " << fixed(c.iqr, 2) << " | "
+             << fixed(c.auc, 2) << " |\n";
+    }
+    readme << "\nIQR and AUC as the paper's Table 5 defines them: the interquartile range of the reward (mean return "
+              "of the recent episodes in metrics.csv) over the final 10% of training steps, pooled across seeds; "
+              "the area under the seeds' mean reward curve divided by the training steps. Curves: "
+              "![training curves](curves.png)\n\n";
+  }
+
+  // Evaluations: a table each (one per swept value), one CSV each.
+  for (const auto& e : m.evaluations) {
+    std::ofstream csv(dir + "/" + e.id + ".csv");
+    csv << "evaluation,sweep_key,value,label,policy,metric,n,mean,low,high,difference,difference_low,difference_high\n";
+    readme << "## " << e.id << "\n\n" << e.scenario;
+    for (const auto& o : e.overrides) readme << " --set " << o;
+    readme << ", " << e.episodes << " episodes on seeds " << e.seed << ".." << e.seed + e.episodes - 1 << "\n\n";
+    for (const auto& job : jobs) {
+      if (job.kind != Job::Kind::kEvaluate) continue;
+      if (job.id != "eval/" + e.id && job.id.rfind("eval/" + e.id + "/", 0) != 0) continue;
+      const Table table = read_comparison(job);
+      for (const auto& p : job.policies) {
+        const auto found = table.find(p.label);
+        if (found == table.end()) continue;
+        for (const auto& [metric, row] : found->second)
+          csv << e.id << "," << e.sweep_key << "," << csv_field(job.sweep_value) << "," << p.label << ","
+              << csv_field(p.spec) << "," << metric << "," << row.at("n") << "," << row.at("mean") << ","
+              << row.at("low") << "," << row.at("high") << "," << row.at("difference") << ","
+              << row.at("difference_low") << "," << row.at("difference_high") << "\n";
+      }
+      if (!job.sweep_value.empty()) readme << "### " << e.sweep_key << " = " << job.sweep_value << "\n\n";
+      readme << markdown_table(job, table) << "\n";
+    }
+    readme << "![" << e.id << "](" << e.id << ".png)\n\n";
+  }
+  {
+    std::ofstream out(dir + "/README.md");
+    out << readme.str();
+  }
+  const int figures = draw_figures(dir);
+  std::printf("%s: report in %s (README.md, CSVs%s)\n", m.name.c_str(), dir.c_str(),
+              figures == 0 ? ", figures" : "; figures NOT drawn");
+  return figures;
+}
+
+}  // namespace swarm::cli::experiment

@@ -1,0 +1,140 @@
+#!/usr/bin/python3
+"""Figures of an experiment report (swarm experiment report), from its CSVs.
+
+    /usr/bin/python3 scripts/plot_experiment.py results/<name>
+
+curves.csv   -> curves.png: mean return, success rate and episode length against
+                env steps, one line per training (the mean over its seeds) with a
+                95% band across seeds (Student's t) when it has two or more.
+<eval>.csv   -> <eval>.png: return, success, targets found and length per policy
+                with 95% intervals; against the swept key when the evaluation
+                sweeps one.
+Uses Debian's python3-matplotlib and python3-scipy; no network.
+"""
+import csv
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+from scipy import stats  # noqa: E402
+
+PANELS = [("return", "return"), ("success", "success rate"), ("verified", "targets found"),
+          ("length", "episode length (steps)")]
+
+
+def read(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def number(text):
+    try:
+        return float(text)
+    except (TypeError, ValueError):
+        return math.nan
+
+
+def mean_band(columns):
+    """Mean and 95% t-interval across seeds, point by point."""
+    means, lows, highs = [], [], []
+    for values in zip(*columns):
+        values = [v for v in values if not math.isnan(v)]
+        if not values:
+            means.append(math.nan), lows.append(math.nan), highs.append(math.nan)
+            continue
+        m = sum(values) / len(values)
+        if len(values) > 1:
+            s = math.sqrt(sum((v - m) ** 2 for v in values) / (len(values) - 1))
+            h = stats.t.ppf(0.975, len(values) - 1) * s / math.sqrt(len(values))
+        else:
+            h = 0.0
+        means.append(m), lows.append(m - h), highs.append(m + h)
+    return means, lows, highs
+
+
+def plot_curves(directory):
+    rows = read(os.path.join(directory, "curves.csv"))
+    runs = {}
+    for r in rows:
+        runs.setdefault(r["training"], {}).setdefault(r["seed"], []).append(r)
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.2))
+    for training, seeds in runs.items():
+        shortest = min(len(v) for v in seeds.values())
+        steps = [number(r["env_steps"]) for r in next(iter(seeds.values()))[:shortest]]
+        for ax, (key, label) in zip(axes, [("mean_return", "mean return (recent episodes)"),
+                                           ("success_rate", "success rate (recent episodes)"),
+                                           ("mean_length", "episode length (steps)")]):
+            columns = [[number(r[key]) for r in v[:shortest]] for v in seeds.values()]
+            m, lo, hi = mean_band(columns)
+            line, = ax.plot(steps, m, label=f"{training} ({len(seeds)} seed{'s' if len(seeds) > 1 else ''})")
+            if len(seeds) > 1:
+                ax.fill_between(steps, lo, hi, color=line.get_color(), alpha=0.2)
+            ax.set_xlabel("env steps")
+            ax.set_ylabel(label)
+            ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=8)
+    fig.suptitle("training curves: mean over seeds, 95% band across seeds")
+    fig.tight_layout()
+    fig.savefig(os.path.join(directory, "curves.png"), dpi=110)
+    plt.close(fig)
+
+
+def plot_evaluation(directory, name):
+    rows = read(os.path.join(directory, name + ".csv"))
+    if not rows:
+        return
+    labels = list(dict.fromkeys(r["label"] for r in rows))
+    sweep = rows[0]["sweep_key"]
+    fig, axes = plt.subplots(1, 4, figsize=(18, 4.2))
+    for ax, (metric, title) in zip(axes, PANELS):
+        if sweep:
+            values = list(dict.fromkeys(r["value"] for r in rows))
+            numeric = all(not math.isnan(number(v)) for v in values)
+            xs = [number(v) for v in values] if numeric else list(range(len(values)))
+            for label in labels:
+                by_value = {r["value"]: r for r in rows if r["label"] == label and r["metric"] == metric}
+                m = [number(by_value[v]["mean"]) if v in by_value else math.nan for v in values]
+                lo = [number(by_value[v]["low"]) if v in by_value else math.nan for v in values]
+                hi = [number(by_value[v]["high"]) if v in by_value else math.nan for v in values]
+                line, = ax.plot(xs, m, marker="o", label=label)
+                ax.fill_between(xs, lo, hi, color=line.get_color(), alpha=0.2)
+            if not numeric:
+                ax.set_xticks(xs, values)
+            ax.set_xlabel(sweep)
+        else:
+            chosen = [next((r for r in rows if r["label"] == label and r["metric"] == metric), None) for label in labels]
+            m = [number(r["mean"]) if r else math.nan for r in chosen]
+            err = [[mi - number(r["low"]) if r else 0 for mi, r in zip(m, chosen)],
+                   [number(r["high"]) - mi if r else 0 for mi, r in zip(m, chosen)]]
+            colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+            ax.bar(range(len(labels)), m, yerr=err, capsize=4, color=[colors[i % len(colors)] for i in range(len(labels))],
+                   label="mean, 95% interval")
+            ax.set_xticks(range(len(labels)), labels, rotation=30, ha="right", fontsize=8)
+            ax.set_xlabel("policy")
+        ax.set_ylabel(title)
+        ax.set_title(title)
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=8)
+    fig.suptitle(f"{name}: mean and 95% interval per policy" + (f" against {sweep}" if sweep else ""))
+    fig.tight_layout()
+    fig.savefig(os.path.join(directory, name + ".png"), dpi=110)
+    plt.close(fig)
+
+
+def main():
+    if len(sys.argv) != 2:
+        sys.exit("usage: plot_experiment.py results/<name>")
+    directory = sys.argv[1]
+    if os.path.exists(os.path.join(directory, "curves.csv")):
+        plot_curves(directory)
+    for file in sorted(os.listdir(directory)):
+        if file.endswith(".csv") and file not in ("curves.csv", "convergence.csv"):
+            plot_evaluation(directory, file[:-4])
+
+
+if __name__ == "__main__":
+    main()

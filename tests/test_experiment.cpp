@@ -1,0 +1,161 @@
+// Experiment manifests: parsing with clear errors before anything runs, the
+// jobs they make, what counts as done (so a rerun skips it), and Table 5's
+// IQR and AUC on hand-computed curves.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include "cli/experiment.hpp"
+#include "cli/experiment_report.hpp"
+#include "core/stats.hpp"
+
+namespace fs = std::filesystem;
+using Catch::Matchers::Contains;
+namespace ex = swarm::cli::experiment;
+
+namespace {
+
+// A manifest file in a scratch folder, removed with the object.
+struct ScratchManifest {
+  fs::path dir;
+  std::string path;
+  explicit ScratchManifest(const std::string& text, const std::string& name = "m") {
+    dir = fs::temp_directory_path() / ("swarm_experiment_test_" + name);
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    path = (dir / (name + ".yaml")).string();
+    std::ofstream(path) << text;
+  }
+  ~ScratchManifest() { fs::remove_all(dir); }
+};
+
+const std::string kScenario = SWARM_SOURCE_DIR "/scenarios/tiny.yaml";
+
+std::string manifest_text(const std::string& out) {
+  return "name: small\nout: " + out +
+         "\ntrainings:\n"
+         "  - {id: mappo, algo: mappo, scenario: " + kScenario + ", features: aoi_ds, seeds: [0, 3], steps: 4096,\n"
+         "     options: {lr-anneal: 4096, no-time-left: true}}\n"
+         "evaluations:\n"
+         "  - {id: main, scenario: " + kScenario + ", episodes: 20, seed: 100, policies: [greedy, mappo]}\n"
+         "  - {id: radius, scenario: " + kScenario + ", policies: [random, mappo@3],\n"
+         "     sweep: {key: sensor.radius, values: [1, 2]}}\n";
+}
+
+std::string error_of(const std::string& text) {
+  ScratchManifest m(text, "bad");
+  try {
+    ex::load_manifest(m.path);
+  } catch (const ex::ManifestError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+}  // namespace
+
+TEST_CASE("Quantiles, IQR and the normalised AUC by hand", "[experiment][stats]") {
+  using swarm::core::quantile;
+  CHECK(quantile({4, 1, 3, 2}, 0.25) == Approx(1.75));
+  CHECK(quantile({4, 1, 3, 2}, 0.75) == Approx(3.25));
+  CHECK(quantile({5}, 0.5) == 5);
+  CHECK(swarm::core::interquartile_range({1, 2, 3, 4}) == Approx(1.5));
+  // Trapezoids (2+4)/2·1 + (4+4)/2·2 = 11 over the last step 4.
+  CHECK(swarm::core::normalised_auc({1, 2, 4}, {2, 4, 4}) == Approx(2.75));
+  CHECK_THROWS(swarm::core::normalised_auc({1, 1}, {2, 3}));
+  CHECK_THROWS(swarm::core::quantile({}, 0.5));
+}
+
+TEST_CASE("Table 5 over seeds: IQR of the final 10%, AUC of the mean curve", "[experiment][stats]") {
+  // Two seeds over steps 10..100; the final 10% holds steps ≥ 90: 8, 10 and 12, 14.
+  ex::Curve a, b;
+  for (int s = 1; s <= 10; ++s) {
+    a.emplace_back(10.0 * s, s < 9 ? 0.0 : (s == 9 ? 8.0 : 10.0));
+    b.emplace_back(10.0 * s, s < 9 ? 2.0 : (s == 9 ? 12.0 : 14.0));
+  }
+  const auto c = ex::convergence({a, b});
+  CHECK(c.seeds == 2);
+  CHECK(c.iqr == Approx(swarm::core::interquartile_range({8, 10, 12, 14})));  // 3
+  CHECK(c.iqr == Approx(3.0));
+  // Mean curve: 1 up to step 80, 10 at 90, 12 at 100: area 70·1 + (1+10)/2·10 + (10+12)/2·10 = 235, over 100.
+  CHECK(c.auc == Approx(2.35));
+}
+
+TEST_CASE("A manifest's jobs: one training per seed, evaluations after what they play", "[experiment]") {
+  ScratchManifest m(manifest_text((fs::temp_directory_path() / "swarm_experiment_out").string()));
+  const auto manifest = ex::load_manifest(m.path);
+  CHECK(manifest.name == "small");
+  const auto jobs = ex::jobs_of(manifest, 1);
+  REQUIRE(jobs.size() == 5);
+  CHECK(jobs[0].id == "train/mappo/seed0");
+  CHECK(jobs[1].id == "train/mappo/seed3");
+  CHECK(jobs[2].id == "eval/main");
+  CHECK(jobs[2].needs == std::vector<std::string>{"train/mappo/seed0", "train/mappo/seed3"});
+  REQUIRE(jobs[2].policies.size() == 3);
+  CHECK(jobs[2].policies[1].label == "mappo@0");
+  CHECK(jobs[2].policies[1].spec == "torch:" + manifest.out + "/train/mappo/seed0");
+  CHECK(jobs[3].id == "eval/radius/1");
+  CHECK(jobs[3].needs == std::vector<std::string>{"train/mappo/seed3"});
+  const auto& args = jobs[0].args;
+  CHECK(std::find(args.begin(), args.end(), "--lr-anneal") != args.end());
+  CHECK(std::find(args.begin(), args.end(), "--no-time-left") != args.end());
+  CHECK(std::find(args.begin(), args.end(), "--resume") == args.end());
+  CHECK(std::find(jobs[4].args.begin(), jobs[4].args.end(), "sensor.radius=2") != jobs[4].args.end());
+  // A trained policy plays with its training's belief model and features (B and C: mappo@0, mappo@3).
+  const auto& eval_args = jobs[2].args;
+  CHECK(std::find(eval_args.begin(), eval_args.end(), "B:belief.model=ds") != eval_args.end());
+  CHECK(std::find(eval_args.begin(), eval_args.end(), "C:features.aoi_weighting=true") != eval_args.end());
+  CHECK(std::find(eval_args.begin(), eval_args.end(), "A:belief.model=ds") == eval_args.end());  // greedy: the scenario's
+  CHECK_THROWS_WITH(ex::find_job(jobs, "train/ppo/seed0"), Contains("no job 'train/ppo/seed0'; the manifest's jobs:"));
+}
+
+TEST_CASE("What is done is skipped, what was interrupted resumes", "[experiment]") {
+  const fs::path out = fs::temp_directory_path() / "swarm_experiment_state";
+  fs::remove_all(out);
+  ScratchManifest m(manifest_text(out.string()), "state");
+  const auto manifest = ex::load_manifest(m.path);
+  const auto jobs = ex::jobs_of(manifest, 1);
+  CHECK(ex::state_of(jobs[0]) == ex::JobState::kPending);
+  fs::create_directories(jobs[0].out);
+  std::ofstream(jobs[0].out + "/checkpoint.pt") << "x";
+  CHECK(ex::state_of(jobs[0]) == ex::JobState::kPartial);  // run_job adds --resume
+  std::ofstream(jobs[0].out + "/done.txt") << "swarm train …";
+  CHECK(ex::state_of(jobs[0]) == ex::JobState::kDone);
+  // An evaluation is done once its CSV is in place; a .partial one does not count.
+  fs::create_directories(fs::path(jobs[2].out).parent_path());
+  std::ofstream(jobs[2].out + ".csv.partial") << "label";
+  CHECK(ex::state_of(jobs[2]) == ex::JobState::kPending);
+  std::ofstream(jobs[2].out + ".csv") << "label";
+  CHECK(ex::state_of(jobs[2]) == ex::JobState::kDone);
+  // A done job runs nothing (the executable does not even exist).
+  CHECK(ex::run_job(manifest, jobs[0], "/nonexistent/swarm") == 0);
+  // One whose trainings are not done refuses to start.
+  CHECK_THROWS_WITH(ex::run_job(manifest, jobs[3], "/nonexistent/swarm"), Contains("needs train/mappo/seed3"));
+  fs::remove_all(out);
+}
+
+TEST_CASE("Bad manifests are refused before anything runs, saying what is allowed", "[experiment][errors]") {
+  const std::string t = "trainings:\n  - {id: a, algo: mappo, scenario: " + kScenario + ", steps: 100";
+  CHECK_THAT(error_of(t + ", stepz: 3}\n"), Contains("bad.yaml:2: unknown key 'stepz' in trainings[0]; allowed: id, algo"));
+  CHECK_THAT(error_of("trainings:\n  - {id: a, algo: dqn, scenario: " + kScenario + ", steps: 100}\n"),
+             Contains("'dqn' is not a learner; allowed: ppo, mappo, qmix"));
+  CHECK_THAT(error_of("trainings:\n  - {id: a, algo: ppo, scenario: nowhere.yaml, steps: 100}\n"),
+             Contains("scenario of trainings[0]: cannot read scenario file 'nowhere.yaml'"));
+  CHECK_THAT(error_of(t + ", features: full}\n"), Contains("'full' is not a feature preset; allowed: aoi_ds"));
+  CHECK_THAT(error_of(t + ", seeds: [1, x]}\n"), Contains("seed 'x' in trainings[0]; allowed: non-negative integers"));
+  CHECK_THAT(error_of(t + ", options: {warp: 9}}\n"), Contains("unknown option 'warp' in trainings[0]; allowed:"));
+  CHECK_THAT(error_of(t + ", set: [sensor.p_hti=0.5]}\n"), Contains("did you mean 'sensor.p_hit'"));
+  CHECK_THAT(error_of(t + "}\n  - {id: a, algo: ppo, scenario: " + kScenario + ", steps: 1}\n"),
+             Contains("id 'a' is given twice"));
+  CHECK_THAT(error_of(t + "}\nevaluations:\n  - {id: e, scenario: " + kScenario + ", policies: [greedy, b]}\n"),
+             Contains("unknown policy 'b'; allowed: random, greedy, torch:PATH"));
+  CHECK_THAT(error_of(t + "}\nevaluations:\n  - {id: e, scenario: " + kScenario + ", policies: [a@7]}\n"),
+             Contains("policy 'a@7': training 'a' has no seed 7"));
+  CHECK_THAT(error_of(t + "}\nevaluations:\n  - {id: e, scenario: " + kScenario +
+                      ", policies: [greedy], sweep: {key: sensor.radius, values: [1, -1]}}\n"),
+             Contains("sweep sensor.radius=-1"));
+  CHECK_THAT(error_of("name: x\n"), Contains("has neither trainings nor evaluations"));
+  CHECK_THAT(error_of("trainings: [\n"), Contains("not valid YAML"));
+  CHECK_THROWS_WITH(ex::load_manifest("/nonexistent/m.yaml"), Contains("no manifest '/nonexistent/m.yaml'"));
+}

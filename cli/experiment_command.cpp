@@ -42,17 +42,24 @@ std::string clock_text(double seconds) {
   return text;
 }
 
-// What is left, from the training steps still to run at the pace of this
-// session (evaluations are short beside them and counted as done when done).
+// What is left at the pace of this session: from the training steps still to
+// run while there are any (evaluations are short beside them), else from the
+// jobs finished so far.
 struct Progress {
   long long steps_total = 0, steps_at_start = 0;
+  int jobs_finished = 0;
   Clock::time_point start = Clock::now();
 
-  std::string eta(long long steps_now) const {
+  std::string eta(long long steps_now, int jobs_left) const {
     const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
     const long long gained = steps_now - steps_at_start;
-    if (gained <= 0 || elapsed < 1) return "?";
-    return clock_text(static_cast<double>(steps_total - steps_now) * elapsed / static_cast<double>(gained));
+    if (steps_now < steps_total) {
+      if (gained <= 0 || elapsed < 1) return "?";
+      return clock_text(static_cast<double>(steps_total - steps_now) * elapsed / static_cast<double>(gained));
+    }
+    if (jobs_left == 0) return "0:00:00";
+    if (jobs_finished == 0) return "?";
+    return clock_text(elapsed * jobs_left / jobs_finished);
   }
 };
 
@@ -106,11 +113,12 @@ int run_all(const experiment::Manifest& manifest, int parallel, int threads, boo
         name += " " + std::to_string(100 * std::min(job->steps, experiment::steps_done(*job)) / job->steps) + "%";
       names += (names.empty() ? "" : ", ") + name;
     }
+    const int unfinished = left;
     left -= static_cast<int>(running.size());
     const std::string line = "[" + manifest.name + "] " + std::to_string(done) + "/" + std::to_string(jobs.size()) +
                              " done, " + std::to_string(running.size()) + " running" +
                              (names.empty() ? "" : " (" + names + ")") + ", " + std::to_string(left) + " left, ETA " +
-                             progress.eta(training_steps(jobs));
+                             progress.eta(training_steps(jobs), unfinished);
     if (tty) std::fprintf(stderr, "\r\033[K%s", line.c_str());
     else if (force || line.substr(0, line.find(" running")) != last_line.substr(0, last_line.find(" running")))
       std::fprintf(stderr, "%s\n", line.c_str());
@@ -141,12 +149,13 @@ int run_all(const experiment::Manifest& manifest, int parallel, int threads, boo
       running.erase(pid);
       const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
       state[job->id] = experiment::state_of(*job);
+      if (ok) ++progress.jobs_finished;
       if (!ok && !g_interrupted) {
         failed.push_back(job->id);
         std::fprintf(stderr, "%sswarm experiment: job %s failed (see %s/logs/)\n", tty ? "\n" : "", job->id.c_str(),
                      manifest.out.c_str());
       }
-      report(true);
+      if (running.empty()) report(true);
       continue;
     }
     if (g_interrupted) {

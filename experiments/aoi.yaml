@@ -9,7 +9,7 @@ description: |
   the shipped AoI-DS-MAPPO (`policies/trained/aoi_ds_mappo.pt`, trained on the default at
   η = 0.05 and **evaluated as trained** at every η and on urban), 300 episodes a point on
   seeds 0..299. "blocked UAV-steps" gives how much each scenario blocks: divide by K × length
-  for the blocked fraction of UAV-steps. Evaluations only: ~15 minutes.
+  for the blocked fraction of UAV-steps. Evaluations only: 1 min 48 s with `--jobs 1` on the 2-core VM (beside a training).
 
   Table 4's AoI-DS-against-vanilla rows and Table 6 on urban are in the `table4` (its
   `urban` evaluation) and `ablation` (its `urban_*` trainings) manifests.

@@ -211,4 +211,35 @@ std::string comparison_csv(const ComparisonSetting& setting, const std::vector<P
   return out.str();
 }
 
+std::string step_curves_csv(const std::vector<PolicyEpisodes>& policies,
+                            const std::vector<std::vector<std::vector<StepPoint>>>& curves, int horizon) {
+  if (curves.size() != policies.size()) throw std::invalid_argument("step curves: one set per policy expected");
+  std::ostringstream out;
+  out.precision(10);
+  out << "label,policy,t,n,return,return_low,return_high,success,success_low,success_high,verified,verified_low,"
+         "verified_high\n";
+  for (std::size_t p = 0; p < policies.size(); ++p) {
+    for (const auto& episode : curves[p])
+      if (episode.size() != static_cast<std::size_t>(horizon) + 1)
+        throw std::invalid_argument("step curves: an episode of policy '" + policies[p].spec + "' has " +
+                                    std::to_string(episode.size()) + " points, not horizon + 1");
+    std::vector<double> returns(curves[p].size()), verified(curves[p].size());
+    for (int t = 1; t <= horizon; ++t) {
+      std::size_t successes = 0;
+      for (std::size_t e = 0; e < curves[p].size(); ++e) {
+        const StepPoint& point = curves[p][e][static_cast<std::size_t>(t)];
+        returns[e] = point.episode_return;
+        verified[e] = point.verified;
+        successes += point.success ? 1 : 0;
+      }
+      const auto r = core::mean_interval(returns), v = core::mean_interval(verified);
+      const auto s = core::wilson_interval(successes, curves[p].size());
+      out << letter(p) << "," << csv_field(policies[p].spec) << "," << t << "," << r.n << "," << r.mean << "," << r.low
+          << "," << r.high << "," << s.mean << "," << s.low << "," << s.high << "," << v.mean << "," << v.low << ","
+          << v.high << "\n";
+    }
+  }
+  return out.str();
+}
+
 }  // namespace swarm::cli

@@ -64,5 +64,19 @@ std::string comparison_json(const ComparisonSetting& setting, const std::vector<
 std::string comparison_csv(const ComparisonSetting& setting, const std::vector<PolicyEpisodes>& policies,
                            const std::vector<std::vector<MetricResult>>& results);
 
+// Where an episode stood after step t: return so far, targets verified so far,
+// and whether the mission was complete (an episode that ended early keeps its
+// final values for every later t).
+struct StepPoint {
+  double episode_return = 0, verified = 0;
+  bool success = false;
+};
+// curves[p][e][t]: policy p, episode e, t = 0 … horizon. Figure 3 of the
+// paper: per policy and step budget t = 1 … horizon, the mean and 95%
+// interval of the return, the success rate and the targets found, one CSV row
+// each. Throws std::invalid_argument on a ragged input.
+std::string step_curves_csv(const std::vector<PolicyEpisodes>& policies,
+                            const std::vector<std::vector<std::vector<StepPoint>>>& curves, int horizon);
+
 
 }  // namespace swarm::cli

@@ -21,7 +21,7 @@ namespace swarm::cli {
 namespace {
 
 struct CompareOptions {
-  std::string scenario_path, episodes = "200", seed, json, csv, jobs = "1";
+  std::string scenario_path, episodes = "200", seed, json, csv, jobs = "1", steps_csv;
   std::vector<std::string> policies, overrides, policy_sets;
   bool quiet = false;
 };
@@ -55,9 +55,10 @@ struct Chunk {
 
 class EpisodeRunner {
  public:
+  // `curves`, when given, receives every episode's StepPoint after each step.
   EpisodeRunner(const std::vector<core::Scenario>& scenarios, std::vector<PolicyEpisodes>& policies,
-                std::uint64_t first_seed)
-      : scenarios_(scenarios), policies_(policies), first_seed_(first_seed) {
+                std::uint64_t first_seed, std::vector<std::vector<std::vector<StepPoint>>>* curves = nullptr)
+      : scenarios_(scenarios), policies_(policies), first_seed_(first_seed), curves_(curves) {
     for (std::size_t p = 0; p < policies.size(); ++p)
       for (std::size_t first = 0; first < policies[p].episodes.size(); first += kChunk)
         chunks_.push_back({p, first, std::min(kChunk, policies[p].episodes.size() - first)});
@@ -91,7 +92,20 @@ class EpisodeRunner {
         auto& team = teams[chunk.policy];
         if (team.empty()) team = policies::make_team(policies_[chunk.policy].spec, scenario);
         for (std::size_t i = chunk.first; i < chunk.first + chunk.count; ++i) {
-          policies_[chunk.policy].episodes[i] = policies::run_episode(*env, team, first_seed_ + i);
+          policies::StepObserver observer;
+          std::vector<StepPoint>* points = curves_ ? &(*curves_)[chunk.policy][i] : nullptr;
+          if (points) {
+            points->assign(static_cast<std::size_t>(scenario.horizon) + 1, StepPoint{});
+            observer = [points](const sim::Env& e) {
+              const auto& m = e.metrics();
+              (*points)[static_cast<std::size_t>(e.time())] = {m.episode_return, double(m.verified), m.success};
+            };
+          }
+          policies_[chunk.policy].episodes[i] = policies::run_episode(*env, team, first_seed_ + i, observer);
+          if (points) {  // an episode that ended early keeps its final values for every later step budget
+            const auto length = static_cast<std::size_t>(policies_[chunk.policy].episodes[i].metrics.length);
+            for (std::size_t t = length + 1; t < points->size(); ++t) (*points)[t] = (*points)[length];
+          }
           ++done_;
         }
       }
@@ -106,6 +120,7 @@ class EpisodeRunner {
   const std::vector<core::Scenario>& scenarios_;
   std::vector<PolicyEpisodes>& policies_;
   std::uint64_t first_seed_;
+  std::vector<std::vector<std::vector<StepPoint>>>* curves_;
   std::vector<Chunk> chunks_;
   std::atomic<std::size_t> next_chunk_{0}, finished_workers_{0};
   std::atomic<long long> done_{0};
@@ -146,11 +161,16 @@ int compare_command(const std::vector<std::string>& args) {
   parser.option("--json", "FILE", "write the comparison as one JSON object to FILE ('-': stdout, the table to stderr)",
                 &o.json);
   parser.option("--csv", "FILE", "write a row per policy and metric to FILE ('-': stdout, the table to stderr)", &o.csv);
+  parser.option("--steps-csv", "FILE",
+                "also write, per policy and step budget t = 1 ... horizon, the return, success rate and targets\n"
+                "      found so far with 95% intervals (the paper's Figure 3)",
+                &o.steps_csv);
   parser.option("--jobs", "N", "worker threads (default 1; the results are the same for any N)", &o.jobs);
   parser.flag("--quiet", "print no progress bar", &o.quiet);
   if (!parser.parse(args)) return 0;
   if (o.policies.empty()) throw UsageError("name at least one --policy (allowed: " + std::string(policies::kPolicyNames) + ")");
-  if (o.json == "-" && o.csv == "-") throw UsageError("--json - and --csv - cannot both write to stdout");
+  if ((o.json == "-") + (o.csv == "-") + (o.steps_csv == "-") > 1)
+    throw UsageError("only one of --json, --csv and --steps-csv can write to stdout ('-')");
 
   const core::Scenario scenario = core::load_scenario_file(o.scenario_path, o.overrides);
   ComparisonSetting setting;
@@ -173,15 +193,23 @@ int compare_command(const std::vector<std::string>& args) {
                         std::vector<policies::EpisodeResult>(setting.episodes), own_overrides[p],
                         scenarios.back().reward});
   }
+  std::vector<std::vector<std::vector<StepPoint>>> curves;
+  if (!o.steps_csv.empty()) {
+    for (const auto& s : scenarios)
+      if (s.horizon != scenario.horizon)
+        throw UsageError("--steps-csv needs one horizon for every policy; a --policy-set changes it");
+    curves.assign(policies.size(), std::vector<std::vector<StepPoint>>(setting.episodes));
+  }
   ProgressBar progress("episodes", static_cast<long long>(setting.episodes * policies.size()), !o.quiet);
-  EpisodeRunner(scenarios, policies, setting.first_seed)
+  EpisodeRunner(scenarios, policies, setting.first_seed, o.steps_csv.empty() ? nullptr : &curves)
       .run(std::min<std::size_t>(jobs, policies.size() * setting.episodes), progress);
 
   const auto results = compare(policies);
-  const bool table_to_stderr = o.json == "-" || o.csv == "-";
+  const bool table_to_stderr = o.json == "-" || o.csv == "-" || o.steps_csv == "-";
   (table_to_stderr ? std::cerr : std::cout) << comparison_table(setting, policies, results);
   write_output(o.json, comparison_json(setting, policies, results), "JSON");
   write_output(o.csv, comparison_csv(setting, policies, results), "CSV");
+  if (!o.steps_csv.empty()) write_output(o.steps_csv, step_curves_csv(policies, curves, scenario.horizon), "step curves");
   return 0;
 }
 

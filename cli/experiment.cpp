@@ -215,7 +215,7 @@ void check_policy(const Section& s, const Manifest& manifest, const std::string&
 Evaluation read_evaluation(const Manifest& manifest, const YAML::Node& node, std::size_t index,
                            std::set<std::string>& ids) {
   const Section s(manifest, node, "evaluations[" + std::to_string(index) + "]");
-  s.allow({"id", "scenario", "set", "policies", "episodes", "seed", "sweep"});
+  s.allow({"id", "scenario", "set", "policies", "episodes", "seed", "sweep", "per_step"});
   Evaluation e;
   e.id = s.text("id", "", true);
   check_id(s, e.id, ids);
@@ -227,6 +227,10 @@ Evaluation read_evaluation(const Manifest& manifest, const YAML::Node& node, std
   for (const auto& p : e.policies) check_policy(s, manifest, p);
   e.episodes = static_cast<int>(s.integer("episodes", 200, 2, 1000000));
   e.seed = static_cast<std::uint64_t>(s.integer("seed", 0, 0, 1LL << 62));
+  const std::string per_step = s.text("per_step", "false");
+  if (per_step != "true" && per_step != "false")
+    s.fail(s.node("per_step"), "'per_step' in " + s.where() + " is '" + per_step + "'; allowed: true or false");
+  e.per_step = per_step == "true";
   if (s.has("sweep")) {
     const Section sweep(manifest, s.node("sweep"), s.where() + ".sweep");
     sweep.allow({"key", "values"});
@@ -361,6 +365,7 @@ std::vector<Job> jobs_of(const Manifest& m, int threads) {
       job.out = m.out + "/eval/" + e.id + (value.empty() ? "" : "/" + value);
       job.policies = policy_entries(m, e, job.needs);
       job.sweep_value = value;
+      job.per_step = e.per_step;
       job.args = {"compare", e.scenario, "--episodes", std::to_string(e.episodes), "--seed", std::to_string(e.seed),
                   "--quiet"};
       for (const auto& p : job.policies) job.args.insert(job.args.end(), {"--policy", p.spec});
@@ -461,16 +466,19 @@ int run_job(const Manifest& m, const Job& job, const std::string& swarm) {
   fs::create_directories(fs::path(job.out).parent_path());
   std::vector<std::string> args = job.args;
   args.insert(args.end(), {"--json", job.out + ".json.partial", "--csv", job.out + ".csv.partial"});
+  if (job.per_step) args.insert(args.end(), {"--steps-csv", job.out + ".steps.csv.partial"});
   const int rc = run_logged(swarm, args, log);
   if (rc != 0) return rc;
   // The CSV last: it is what marks the evaluation done.
   fs::rename(job.out + ".json.partial", job.out + ".json");
+  if (job.per_step) fs::rename(job.out + ".steps.csv.partial", job.out + ".steps.csv");
   fs::rename(job.out + ".csv.partial", job.out + ".csv");
   return 0;
 }
 
-std::string job_command(const Manifest& m, const Job& job, const std::string& swarm) {
-  return swarm + " experiment job " + m.path + " " + job.id;
+std::string job_command(const Manifest& m, const Job& job, const std::string& swarm, int threads) {
+  return swarm + " experiment job " + m.path + " " + job.id +
+         (job.kind == Job::Kind::kTrain ? " --threads " + std::to_string(threads) : "");
 }
 
 }  // namespace swarm::cli::experiment

@@ -40,6 +40,7 @@ struct Evaluation {
   std::vector<std::string> policies;
   int episodes = 200;
   std::uint64_t seed = 0;
+  bool per_step = false;                  // also the Figure 3 curves (compare --steps-csv)
   std::string sweep_key;                  // empty: no sweep
   std::vector<std::string> sweep_values;  // one comparison per value
 };
@@ -79,6 +80,7 @@ struct Job {
   long long steps = 0;                // train: env steps when done
   std::vector<PolicyEntry> policies;  // eval
   std::string sweep_value;            // eval: the swept key's value, if any
+  bool per_step = false;              // eval: writes <out>.steps.csv too
 };
 
 // Every job of the manifest: the trainings (one per seed) first, then the
@@ -98,8 +100,9 @@ JobState state_of(const Job& job);
 // the exit code. `swarm` is the executable to run.
 int run_job(const Manifest& manifest, const Job& job, const std::string& swarm);
 
-// The shell command that runs one job, resumable: `swarm experiment job …`.
-std::string job_command(const Manifest& manifest, const Job& job, const std::string& swarm);
+// The shell command that runs one job, resumable: `swarm experiment job …`,
+// its trainings with `threads` update workers.
+std::string job_command(const Manifest& manifest, const Job& job, const std::string& swarm, int threads);
 
 // A training's progress: env steps in its metrics.csv (0 when none).
 long long steps_done(const Job& job);

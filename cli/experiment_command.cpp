@@ -199,7 +199,8 @@ int experiment_command(const std::vector<std::string>& args) {
   parser.positional("ACTION", "run, plan, report or job", &action);
   parser.positional("<manifest.yaml>", "the experiment manifest", &manifest_path);
   parser.positional("JOB", "with job: the job's id, e.g. train/mappo/seed0", &job_id, /*required=*/false);
-  parser.option("--jobs", "N", "run: jobs at a time (default 1)", &jobs_text);
+  parser.option("--jobs", "N", "run, plan: jobs at a time on this machine (default 1; sets the default --threads)",
+                &jobs_text);
   parser.option("--threads", "N", "update workers of each training (default: the cores over --jobs)", &threads_text);
   parser.option("--results", "DIR", "report: where to write (default results/<name>)", &results);
   parser.flag("--quiet", "run: no progress display", &quiet);
@@ -224,7 +225,7 @@ int experiment_command(const std::vector<std::string>& args) {
     std::printf("# %s: %zu jobs; every line resumes or skips its job. Trainings first, then the evaluations,\n"
                 "# which need them: e.g. `swarm experiment plan M | grep train/ | parallel -j2`, then the rest.\n",
                 manifest.name.c_str(), jobs.size());
-    for (const auto& job : jobs) std::printf("%s\n", experiment::job_command(manifest, job, swarm).c_str());
+    for (const auto& job : jobs) std::printf("%s\n", experiment::job_command(manifest, job, swarm, threads).c_str());
     return 0;
   }
   return experiment::write_report(manifest, results.empty() ? "results/" + manifest.name : results);

@@ -167,6 +167,25 @@ std::string settings_text(const Training& t) {
   return text;
 }
 
+// The job's per-step CSV with the manifest's labels in place of compare's letters.
+void write_step_curves(const Job& job, const std::string& path) {
+  std::ifstream in(job.out + ".steps.csv");
+  if (!in) throw std::runtime_error("cannot read " + job.out + ".steps.csv");
+  std::ofstream out(path);
+  std::string line;
+  std::getline(in, line);
+  out << line << "\n";
+  while (std::getline(in, line)) {
+    const auto comma = line.find(',');
+    if (comma == std::string::npos) continue;
+    const std::string letter = line.substr(0, comma);
+    std::size_t index = 0;
+    for (char c : letter) index = index * 26 + static_cast<std::size_t>(c - 'A' + 1);
+    const std::string label = index >= 1 && index <= job.policies.size() ? job.policies[index - 1].label : letter;
+    out << csv_field(label) << line.substr(comma) << "\n";
+  }
+}
+
 int draw_figures(const std::string& dir) {
   std::string script = std::string(SWARM_SOURCE_DIR) + "/scripts/plot_experiment.py";
   if (!fs::exists(script)) script = "scripts/plot_experiment.py";
@@ -286,8 +305,13 @@ int write_report(const Manifest& m, const std::string& dir) {
       }
       if (!job.sweep_value.empty()) readme << "### " << e.sweep_key << " = " << job.sweep_value << "\n\n";
       readme << markdown_table(job, table) << "\n";
+      if (job.per_step) write_step_curves(job, dir + "/" + e.id + (job.sweep_value.empty() ? "" : "_" + job.sweep_value) +
+                                                    "_steps.csv");
     }
     readme << "![" << e.id << "](" << e.id << ".png)\n\n";
+    if (e.per_step)
+      readme << "Against the step budget t (the paper's Figure 3: the return, success rate and targets found an "
+                "episode has reached by step t, 95% bands): ![" << e.id << " per step](" << e.id << "_steps.png)\n\n";
   }
   {
     std::ofstream out(dir + "/README.md");

@@ -20,6 +20,7 @@ evaluations:
     episodes: 20
     seed: 5000
     policies: [greedy, random, mappo]
+    per_step: true
   - id: radius
     scenario: scenarios/tiny.yaml
     episodes: 20

@@ -9,6 +9,8 @@ curves.csv   -> curves.png: mean return, success rate and episode length against
 <eval>.csv   -> <eval>.png: return, success, targets found and length per policy
                 with 95% intervals; against the swept key when the evaluation
                 sweeps one.
+<eval>_steps.csv -> <eval>_steps.png: return, success rate and targets found
+                reached by each step budget t, 95% bands (the paper's Figure 3).
 Uses Debian's python3-matplotlib and python3-scipy; no network.
 """
 import csv
@@ -125,6 +127,31 @@ def plot_evaluation(directory, name):
     plt.close(fig)
 
 
+def plot_steps(directory, name):
+    """<name>.csv from compare --steps-csv: the paper's Figure 3."""
+    rows = read(os.path.join(directory, name + ".csv"))
+    if not rows:
+        return
+    labels = list(dict.fromkeys(r["label"] for r in rows))
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.2))
+    for ax, (key, title) in zip(axes, [("return", "return so far"), ("success", "success rate by step t"),
+                                       ("verified", "targets found by step t")]):
+        for label in labels:
+            mine = [r for r in rows if r["label"] == label]
+            t = [number(r["t"]) for r in mine]
+            line, = ax.plot(t, [number(r[key]) for r in mine], label=label)
+            ax.fill_between(t, [number(r[key + "_low"]) for r in mine], [number(r[key + "_high"]) for r in mine],
+                            color=line.get_color(), alpha=0.2)
+        ax.set_xlabel("step budget t (steps)")
+        ax.set_ylabel(title)
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=8)
+    fig.suptitle(f"{name[:-len('_steps')]}: against the step budget, mean and 95% band over episodes")
+    fig.tight_layout()
+    fig.savefig(os.path.join(directory, name + ".png"), dpi=110)
+    plt.close(fig)
+
+
 def main():
     if len(sys.argv) != 2:
         sys.exit("usage: plot_experiment.py results/<name>")
@@ -132,7 +159,9 @@ def main():
     if os.path.exists(os.path.join(directory, "curves.csv")):
         plot_curves(directory)
     for file in sorted(os.listdir(directory)):
-        if file.endswith(".csv") and file not in ("curves.csv", "convergence.csv"):
+        if file.endswith("_steps.csv"):
+            plot_steps(directory, file[:-4])
+        elif file.endswith(".csv") and file not in ("curves.csv", "convergence.csv"):
             plot_evaluation(directory, file[:-4])
 
 

@@ -36,7 +36,8 @@ execute_process(COMMAND ${SWARM} experiment report ${manifest} WORKING_DIRECTORY
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "swarm experiment report failed (${rc}): ${out}${err}")
 endif()
-foreach(file README.md curves.csv convergence.csv main.csv radius.csv curves.png main.png radius.png)
+foreach(file README.md curves.csv convergence.csv main.csv radius.csv main_steps.csv curves.png main.png radius.png
+             main_steps.png)
   if(NOT EXISTS ${OUT}/results/tiny/${file})
     message(FATAL_ERROR "the report lacks ${file}")
   endif()

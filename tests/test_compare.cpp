@@ -2,6 +2,8 @@
 // worked by hand (t quantiles from the exact t distribution).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 #include "cli/compare.hpp"
 #include "cli/summary.hpp"
 #include "core/stats.hpp"
@@ -152,4 +154,24 @@ TEST_CASE("swarm compare writes its setting and every policy into JSON and CSV",
   CHECK_THAT(table, Catch::Contains("seeds 5..8"));
   CHECK_THAT(table, Catch::Contains("B  torch:x.pt  with features=vanilla belief.model=ds"));
   CHECK(swarm::cli::json_string("a\\b\n") == "\"a\\\\b\\u000a\"");
+}
+
+TEST_CASE("swarm compare's step curves: what the episodes had reached by each step budget", "[cli][compare]") {
+  // Two episodes, horizon 3: one succeeds at t = 2 (and keeps its values), one
+  // fails; targets found by t: {1, 1}, {2, 1}, {2, 2}.
+  using swarm::cli::StepPoint;
+  const std::vector<swarm::cli::PolicyEpisodes> policies{{"greedy", "", {}}};
+  const std::vector<std::vector<std::vector<StepPoint>>> curves{
+      {{{0, 0, false}, {10, 1, false}, {20, 2, true}, {20, 2, true}},
+       {{0, 0, false}, {4, 1, false}, {6, 1, false}, {8, 2, false}}}};
+  const std::string csv = swarm::cli::step_curves_csv(policies, curves, 3);
+  CHECK_THAT(csv, Catch::StartsWith("label,policy,t,n,return,return_low,return_high,success,success_low,"
+                                    "success_high,verified,verified_low,verified_high\n"));
+  CHECK_THAT(csv, Catch::Contains("\nA,greedy,1,2,7,"));     // returns {10, 4}
+  CHECK_THAT(csv, Catch::Contains("\nA,greedy,2,2,13,"));    // {20, 6}
+  CHECK_THAT(csv, Catch::Contains(",0.5,"));                 // success 1 of 2 from t = 2
+  CHECK_THAT(csv, Catch::Contains("\nA,greedy,3,2,14,"));    // {20, 8}
+  const auto rows = std::count(csv.begin(), csv.end(), '\n');
+  CHECK(rows == 4);  // the header and t = 1, 2, 3
+  CHECK_THROWS_WITH(swarm::cli::step_curves_csv(policies, curves, 4), Catch::Contains("not horizon + 1"));
 }

@@ -4,10 +4,13 @@
 #include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstring>
+#include <fstream>
+#include <thread>
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
@@ -28,8 +31,19 @@ using Clock = std::chrono::steady_clock;
 
 struct Sample {
   double milliseconds = 0;
-  double resident_mb = 0;  // peak resident set (ru_maxrss)
+  // Peak resident set. For a command, ru_maxrss, which Linux carries over
+  // exec from the spawning process (this one), so it is an upper bound; for an
+  // agent, its own VmHWM read while it runs.
+  double resident_mb = 0;
 };
+
+// The process's own peak resident set (VmHWM) in MB, 0 once it is gone.
+double peak_resident_mb(pid_t pid) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("VmHWM:", 0) == 0) return std::strtod(line.c_str() + 6, nullptr) / 1024.0;
+  return 0;
+}
 
 pid_t spawn(const std::string& program, const std::vector<std::string>& args) {
   std::vector<std::string> argv_text{program};
@@ -95,7 +109,13 @@ Sample time_agent(const std::string& directory, const std::string& scenario, int
         });
       },
       [&] { return joined; }, std::chrono::seconds(60), "the agent's hello");
-  s.resident_mb = reap(pid, "swarm-agent");
+  // Until it exits: its own high-water mark, read while it lives.
+  int status = 0;
+  while (waitpid(pid, &status, WNOHANG) == 0) {
+    s.resident_mb = std::max(s.resident_mb, peak_resident_mb(pid));
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) throw std::runtime_error("swarm-agent did not exit cleanly");
   launcher.finish(10.0);
   return s;
 }
@@ -123,9 +143,10 @@ int startup_benchmark(const std::string& scenario, int uav_count, const std::vec
     for (std::size_t p = 0; p < torch_policies.size(); ++p)
       rows[4 + p].samples.push_back(time_agent(directory, scenario, uav_count, torch_policies[p], domain));
   }
-  std::printf("start-up over %d rounds: wall time from exec, peak resident set (ru_maxrss); \"joined\": the\n"
+  std::printf("start-up over %d rounds: wall time from exec; peak resident set: the agents' own VmHWM, the\n"
+              "commands' ru_maxrss (an upper bound: Linux counts this process's %.1f MB at exec). \"joined\": the\n"
               "agent has read the scenario from DDS, matched the simulator's endpoints and said hello\n\n",
-              rounds);
+              rounds, peak_resident_mb(getpid()));
   std::printf("%-70s %9s %9s %10s\n", "process", "mean ms", "max ms", "peak MB");
   for (const auto& row : rows) {
     double sum = 0, worst = 0, resident = 0;

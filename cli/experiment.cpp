@@ -1,7 +1,5 @@
 #include "cli/experiment.hpp"
 
-#include <fcntl.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <yaml-cpp/yaml.h>
 
@@ -14,10 +12,10 @@
 #include <set>
 #include <sstream>
 
+#include "cli/launcher.hpp"
 #include "core/scenario.hpp"
 #include "policies/policy.hpp"
-
-extern char** environ;
+#include "policies/train.hpp"
 
 namespace swarm::cli::experiment {
 
@@ -25,7 +23,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const char* const kAlgorithms = "ppo, mappo, qmix";
 // `swarm train` flags a training may set under options (the others are the
 // manifest's own keys). Their values are checked by swarm train itself.
 const std::set<std::string> kTrainOptions = {
@@ -142,7 +139,7 @@ Training read_training(const Manifest& manifest, const YAML::Node& node, std::si
   check_id(s, t.id, ids);
   t.algo = s.text("algo", "", true);
   if (t.algo != "ppo" && t.algo != "mappo" && t.algo != "qmix")
-    s.fail(s.node("algo"), "'" + t.algo + "' is not a learner; allowed: " + kAlgorithms);
+    s.fail(s.node("algo"), "'" + t.algo + "' is not a learner; allowed: " + policies::kAlgorithms);
   t.scenario = s.text("scenario", "", true);
   t.features = s.text("features");
   if (!t.features.empty()) {
@@ -415,19 +412,7 @@ namespace {
 // Runs `swarm args…` with stdout and stderr appended to `log`; its exit code.
 int run_logged(const std::string& swarm, const std::vector<std::string>& args, const std::string& log) {
   fs::create_directories(fs::path(log).parent_path());
-  std::vector<std::string> argv_text{swarm};
-  argv_text.insert(argv_text.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : argv_text) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  pid_t pid = -1;
-  const int error = posix_spawn(&pid, swarm.c_str(), &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (error != 0) throw std::runtime_error("cannot start " + swarm + ": " + std::strerror(error));
+  const pid_t pid = spawn_with_output(swarm, args, log, /*with_stderr=*/true);
   int status = 0;
   while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }

@@ -1,5 +1,6 @@
 #include "cli/launcher.hpp"
 
+#include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -32,6 +33,24 @@ std::string default_scenario_path() {
   std::string looked;
   for (const auto& place : places) looked += (looked.empty() ? "" : ", ") + place;
   throw std::invalid_argument("no default scenario found (looked in " + looked + "); name one with --scenario FILE");
+}
+
+pid_t spawn_with_output(const std::string& program, const std::vector<std::string>& args, const std::string& output,
+                        bool with_stderr) {
+  std::vector<std::string> argv_text{program};
+  argv_text.insert(argv_text.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : argv_text) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, output.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  if (with_stderr) posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  pid_t pid = -1;
+  const int error = posix_spawn(&pid, program.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (error != 0) throw std::runtime_error("cannot start " + program + ": " + std::strerror(error));
+  return pid;
 }
 
 Launcher::Launcher(std::vector<std::pair<std::string, std::string>> environment)

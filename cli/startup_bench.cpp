@@ -1,7 +1,5 @@
 // `swarm bench --startup`: how long the lean processes take to start and how
 // much memory they hold (issue: libtorch only where a torch policy runs).
-#include <fcntl.h>
-#include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -20,8 +18,6 @@
 #include "cli/commands.hpp"
 #include "cli/launcher.hpp"
 #include "idl/process.hpp"
-
-extern char** environ;
 
 namespace swarm::cli {
 
@@ -46,19 +42,7 @@ double peak_resident_mb(pid_t pid) {
 }
 
 pid_t spawn(const std::string& program, const std::vector<std::string>& args) {
-  std::vector<std::string> argv_text{program};
-  argv_text.insert(argv_text.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : argv_text) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-  pid_t pid = -1;
-  const int error = posix_spawn(&pid, program.c_str(), &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (error != 0) throw std::runtime_error("cannot start " + program + ": " + std::strerror(error));
-  return pid;
+  return spawn_with_output(program, args, "/dev/null", /*with_stderr=*/false);
 }
 
 // Waits for `pid` to end; its peak resident set in MB.

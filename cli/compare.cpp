@@ -1,5 +1,6 @@
 #include "cli/compare.hpp"
 
+#include <cstdint>
 #include <cstdio>
 #include <sstream>
 #include <stdexcept>
@@ -10,11 +11,6 @@ namespace swarm::cli {
 
 namespace {
 
-std::string letter(std::size_t index) {
-  std::string name;
-  for (std::size_t i = index + 1; i > 0; i = (i - 1) / 26) name.insert(name.begin(), static_cast<char>('A' + (i - 1) % 26));
-  return name;
-}
 
 std::string fixed(double value, int decimals, bool sign = false) {
   char text[64];
@@ -68,20 +64,23 @@ std::string interval_json(const core::Interval& interval) {
   return out.str();
 }
 
-std::string csv_field(const std::string& text) {
-  if (text.find_first_of(",\"\n") == std::string::npos) return text;
-  std::string quoted = "\"";
-  for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return quoted + "\"";
-}
-
-std::string joined(const std::vector<std::string>& items, const char* separator) {
-  std::string out;
-  for (const auto& item : items) out += (out.empty() ? "" : separator) + item;
-  return out;
-}
-
 }  // namespace
+
+std::string policy_letter(std::size_t index) {
+  std::string name;
+  for (std::size_t i = index + 1; i > 0; i = (i - 1) / 26) name.insert(name.begin(), static_cast<char>('A' + (i - 1) % 26));
+  return name;
+}
+
+std::size_t policy_index(const std::string& letters) {
+  if (letters.empty()) return SIZE_MAX;
+  std::size_t number = 0;
+  for (char c : letters) {
+    if (c < 'A' || c > 'Z') return SIZE_MAX;
+    number = number * 26 + static_cast<std::size_t>(c - 'A' + 1);
+  }
+  return number - 1;
+}
 
 const std::vector<CompareMetric>& compare_metrics() {
   static const std::vector<CompareMetric> metrics = {
@@ -126,7 +125,7 @@ std::string comparison_table(const ComparisonSetting& setting, const std::vector
   out << "scenario " << setting.scenario << "  overrides " << (setting.overrides.empty() ? "none" : joined(setting.overrides, " "))
       << "  " << counted(setting.episodes, "episode") << "  seeds " << seeds_text(setting) << " (every policy the same)\n\n";
   for (std::size_t p = 0; p < policies.size(); ++p)
-    out << "  " << letter(p) << "  " << policies[p].spec
+    out << "  " << policy_letter(p) << "  " << policies[p].spec
         << (policies[p].overrides.empty() ? "" : "  with " + joined(policies[p].overrides, " ")) << "\n     "
         << policies[p].description << "\n";
   out << "\n95% intervals: Student's t for means, Wilson's for the success rate; differences paired by seed.\n"
@@ -135,7 +134,7 @@ std::string comparison_table(const ComparisonSetting& setting, const std::vector
   for (std::size_t m = 0; m < metrics.size(); ++m) {
     char line[256];
     std::snprintf(line, sizeof line, "%-16s %12s  %-26s %s", metrics[m].label, "mean", "95% interval",
-                  policies.size() > 1 ? ("− " + letter(0) + ", paired").c_str() : "");
+                  policies.size() > 1 ? ("− " + policy_letter(0) + ", paired").c_str() : "");
     std::string header = line;
     header.erase(header.find_last_not_of(' ') + 1);
     out << "\n" << header << "\n";
@@ -144,7 +143,7 @@ std::string comparison_table(const ComparisonSetting& setting, const std::vector
       const int d = metrics[m].decimals;
       std::string difference;
       if (r.has_difference) difference = fixed(r.difference.mean, d, true) + " " + bracket(r.difference, d, true);
-      std::snprintf(line, sizeof line, "  %-14s %12s  %-26s %s", letter(p).c_str(), fixed(r.value.mean, d).c_str(),
+      std::snprintf(line, sizeof line, "  %-14s %12s  %-26s %s", policy_letter(p).c_str(), fixed(r.value.mean, d).c_str(),
                     bracket(r.value, d).c_str(), difference.c_str());
       std::string text = line;
       text.erase(text.find_last_not_of(' ') + 1);
@@ -164,7 +163,7 @@ std::string comparison_json(const ComparisonSetting& setting, const std::vector<
          "first policy\",\"policies\":[";
   const auto& metrics = compare_metrics();
   for (std::size_t p = 0; p < policies.size(); ++p) {
-    out << (p ? "," : "") << "{\"label\":\"" << letter(p) << "\",\"spec\":" << json_string(policies[p].spec)
+    out << (p ? "," : "") << "{\"label\":\"" << policy_letter(p) << "\",\"spec\":" << json_string(policies[p].spec)
         << ",\"overrides\":[";
     for (std::size_t i = 0; i < policies[p].overrides.size(); ++i)
       out << (i ? "," : "") << json_string(policies[p].overrides[i]);
@@ -200,7 +199,7 @@ std::string comparison_csv(const ComparisonSetting& setting, const std::vector<P
   for (std::size_t p = 0; p < policies.size(); ++p) {
     for (std::size_t m = 0; m < metrics.size(); ++m) {
       const auto& r = results[p][m];
-      out << letter(p) << "," << csv_field(policies[p].spec) << "," << metrics[m].key << "," << r.value.n << ","
+      out << policy_letter(p) << "," << csv_field(policies[p].spec) << "," << metrics[m].key << "," << r.value.n << ","
           << r.value.mean << "," << r.value.low << "," << r.value.high << ",";
       if (r.has_difference) out << r.difference.mean << "," << r.difference.low << "," << r.difference.high;
       else out << ",,";
@@ -234,7 +233,7 @@ std::string step_curves_csv(const std::vector<PolicyEpisodes>& policies,
       }
       const auto r = core::mean_interval(returns), v = core::mean_interval(verified);
       const auto s = core::wilson_interval(successes, curves[p].size());
-      out << letter(p) << "," << csv_field(policies[p].spec) << "," << t << "," << r.n << "," << r.mean << "," << r.low
+      out << policy_letter(p) << "," << csv_field(policies[p].spec) << "," << t << "," << r.n << "," << r.mean << "," << r.low
           << "," << r.high << "," << s.mean << "," << s.low << "," << s.high << "," << v.mean << "," << v.low << ","
           << v.high << "\n";
     }

@@ -30,6 +30,12 @@ struct ComparisonSetting {
   std::size_t episodes = 0;
 };
 
+// A policy's name in a comparison by its position: A, B, …, Z, AA, …
+std::string policy_letter(std::size_t index);
+// The position named by policy_letter's text, or SIZE_MAX for text that is
+// not one (empty, or anything but A–Z).
+std::size_t policy_index(const std::string& letters);
+
 struct CompareMetric {
   const char* key;    // JSON/CSV name
   const char* label;  // table row

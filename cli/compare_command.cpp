@@ -31,16 +31,11 @@ std::vector<std::vector<std::string>> policy_overrides(const std::vector<std::st
   std::vector<std::vector<std::string>> out(count);
   for (const auto& text : given) {
     const auto colon = text.find(':');
-    std::size_t index = 0;
-    bool ok = colon != std::string::npos && colon > 0;
-    for (std::size_t i = 0; ok && i < colon; ++i) {
-      ok = text[i] >= 'A' && text[i] <= 'Z';
-      index = index * 26 + static_cast<std::size_t>(text[i] - 'A' + 1);
-    }
-    if (!ok || index == 0 || index > count)
+    const std::size_t index = colon == std::string::npos ? SIZE_MAX : policy_index(text.substr(0, colon));
+    if (index >= count)
       throw UsageError("--policy-set " + text + ": expected LETTER:KEY=VALUE with LETTER one of the policies, A to " +
-                       std::string(1, static_cast<char>('A' + std::min<std::size_t>(count, 26) - 1)));
-    out[index - 1].push_back(text.substr(colon + 1));
+                       policy_letter(count - 1));
+    out[index].push_back(text.substr(colon + 1));
   }
   return out;
 }

@@ -12,7 +12,9 @@
 #include <set>
 #include <sstream>
 
+#include "cli/compare.hpp"
 #include "cli/launcher.hpp"
+#include "cli/summary.hpp"
 #include "core/scenario.hpp"
 #include "policies/policy.hpp"
 #include "policies/train.hpp"
@@ -33,13 +35,8 @@ const std::set<std::string> kTrainOptions = {
 const std::set<std::string> kTrainSwitches = {"no-dueling", "joint-clip", "no-time-left", "replay-by-episode",
                                               "no-double-q"};
 
-std::string joined(const std::vector<std::string>& items, const std::string& separator = ", ") {
-  std::string out;
-  for (const auto& item : items) out += (out.empty() ? "" : separator) + item;
-  return out;
-}
-
-std::string joined(const std::set<std::string>& items) { return joined(std::vector<std::string>(items.begin(), items.end())); }
+std::string listed(const std::vector<std::string>& items) { return joined(items, ", "); }
+std::string listed(const std::set<std::string>& items) { return listed(std::vector<std::string>(items.begin(), items.end())); }
 
 // Reads one YAML mapping, refusing keys it does not know.
 class Section {
@@ -58,7 +55,7 @@ class Section {
     for (const auto& entry : node_) {
       const std::string key = entry.first.as<std::string>();
       if (std::find(keys.begin(), keys.end(), key) == keys.end())
-        fail(entry.first, "unknown key '" + key + "' in " + where_ + "; allowed: " + joined(keys));
+        fail(entry.first, "unknown key '" + key + "' in " + where_ + "; allowed: " + listed(keys));
     }
   }
 
@@ -175,8 +172,8 @@ Training read_training(const Manifest& manifest, const YAML::Node& node, std::si
       const std::string name = entry.first.as<std::string>();
       const bool is_switch = kTrainSwitches.count(name) != 0;
       if (!is_switch && !kTrainOptions.count(name))
-        s.fail(entry.first, "unknown option '" + name + "' in " + s.where() + "; allowed: " + joined(kTrainOptions) +
-                                ", and the switches " + joined(kTrainSwitches));
+        s.fail(entry.first, "unknown option '" + name + "' in " + s.where() + "; allowed: " + listed(kTrainOptions) +
+                                ", and the switches " + listed(kTrainSwitches));
       if (!entry.second.IsScalar()) s.fail(entry.second, "option '" + name + "' must be a single value");
       const std::string value = entry.second.Scalar();
       if (is_switch && value != "true" && value != "false")
@@ -205,7 +202,7 @@ void check_policy(const Section& s, const Manifest& manifest, const std::string&
     std::vector<std::string> ids;
     for (const auto& t : manifest.trainings) ids.push_back(t.id);
     s.fail(s.node("policies"), std::string(e.what()) + ", or a training of this manifest (" +
-                                   (ids.empty() ? std::string("none") : joined(ids)) + ", optionally @seed)");
+                                   (ids.empty() ? std::string("none") : listed(ids)) + ", optionally @seed)");
   }
 }
 
@@ -269,13 +266,6 @@ std::vector<std::string> trained_overrides(const Training& t) {
           "features.freshness_penalty=" + flag(s.features.freshness_penalty),
           "features.belief_obs=" + flag(s.features.belief_obs),
           "features.evidence_reward=" + flag(s.features.evidence_reward)};
-}
-
-// swarm compare's name of the policy at `index`: A, B, …, Z, AA, …
-std::string letter(std::size_t index) {
-  std::string name;
-  for (std::size_t i = index + 1; i > 0; i = (i - 1) / 26) name.insert(name.begin(), static_cast<char>('A' + (i - 1) % 26));
-  return name;
 }
 
 std::vector<PolicyEntry> policy_entries(const Manifest& m, const Evaluation& e, std::vector<std::string>& needs) {
@@ -368,7 +358,7 @@ std::vector<Job> jobs_of(const Manifest& m, int threads) {
       for (const auto& p : job.policies) job.args.insert(job.args.end(), {"--policy", p.spec});
       for (std::size_t p = 0; p < job.policies.size(); ++p)
         for (const auto& o : job.policies[p].overrides)
-          job.args.insert(job.args.end(), {"--policy-set", letter(p) + ":" + o});
+          job.args.insert(job.args.end(), {"--policy-set", policy_letter(p) + ":" + o});
       for (const auto& o : e.overrides) job.args.insert(job.args.end(), {"--set", o});
       if (!value.empty()) job.args.insert(job.args.end(), {"--set", e.sweep_key + "=" + value});
       jobs.push_back(job);
@@ -382,7 +372,7 @@ const Job& find_job(const std::vector<Job>& jobs, const std::string& id) {
     if (job.id == id) return job;
   std::vector<std::string> ids;
   for (const auto& job : jobs) ids.push_back(job.id);
-  throw ManifestError("no job '" + id + "'; the manifest's jobs: " + joined(ids));
+  throw ManifestError("no job '" + id + "'; the manifest's jobs: " + listed(ids));
 }
 
 JobState state_of(const Job& job) {
@@ -431,10 +421,11 @@ std::string log_path(const Manifest& m, const Job& job) {
 int run_job(const Manifest& m, const Job& job, const std::string& swarm) {
   const JobState state = state_of(job);
   if (state == JobState::kDone) return 0;
-  for (const auto& need : job.needs) {
-    std::vector<Job> all = jobs_of(m, 1);
-    if (state_of(find_job(all, need)) != JobState::kDone)
-      throw ManifestError("job " + job.id + " needs " + need + ", which is not done yet");
+  if (!job.needs.empty()) {
+    const std::vector<Job> all = jobs_of(m, 1);
+    for (const auto& need : job.needs)
+      if (state_of(find_job(all, need)) != JobState::kDone)
+        throw ManifestError("job " + job.id + " needs " + need + ", which is not done yet");
   }
   const std::string log = log_path(m, job);
   if (job.kind == Job::Kind::kTrain) {

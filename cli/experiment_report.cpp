@@ -13,6 +13,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "cli/compare.hpp"
+#include "cli/summary.hpp"
 #include "core/stats.hpp"
 
 #ifndef SWARM_SOURCE_DIR
@@ -43,13 +45,6 @@ std::vector<std::string> csv_fields(const std::string& line) {
     }
   }
   return fields;
-}
-
-std::string csv_field(const std::string& text) {
-  if (text.find_first_of(",\"\n") == std::string::npos) return text;
-  std::string out = "\"";
-  for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
 }
 
 // Rows of a CSV file as maps from its header's names.
@@ -179,9 +174,8 @@ void write_step_curves(const Job& job, const std::string& path) {
     const auto comma = line.find(',');
     if (comma == std::string::npos) continue;
     const std::string letter = line.substr(0, comma);
-    std::size_t index = 0;
-    for (char c : letter) index = index * 26 + static_cast<std::size_t>(c - 'A' + 1);
-    const std::string label = index >= 1 && index <= job.policies.size() ? job.policies[index - 1].label : letter;
+    const std::size_t index = policy_index(letter);
+    const std::string label = index < job.policies.size() ? job.policies[index].label : letter;
     out << csv_field(label) << line.substr(comma) << "\n";
   }
 }

@@ -188,6 +188,11 @@ int run_command(const std::vector<std::string>& args) {
   long long ticks = 0, rejected = 0, duplicates = 0, fused = 0, acked = 0, misses = 0, late = 0;
   double p50_sum = 0, p99_max = 0, seconds = 0;
   std::vector<std::string> lost_agents, policy_swaps;
+  const auto take_swaps = [&] {
+    swaps.take_each([&](const swarm_PolicyAck& a) {
+      policy_swaps.push_back("UAV " + std::to_string(a.uav) + ": " + a.message + (a.ok ? " (swapped)" : " (refused)"));
+    });
+  };
   std::string events;
   ProgressBar progress("episodes", episodes, !o.quiet);
   while (static_cast<int>(results.size()) < episodes) {
@@ -208,9 +213,7 @@ int run_command(const std::vector<std::string>& args) {
       }
     }
     waitset.wait(std::chrono::milliseconds(100));
-    swaps.take_each([&](const swarm_PolicyAck& a) {
-      policy_swaps.push_back("UAV " + std::to_string(a.uav) + ": " + a.message + (a.ok ? " (swapped)" : " (refused)"));
-    });
+    take_swaps();
     reports.take_each([&](const swarm_EpisodeReport& r) {
       Gathered& g = gathered[r.episode];
       if (r.role == dds::kSimulatorRole) {
@@ -259,9 +262,7 @@ int run_command(const std::vector<std::string>& args) {
       return 1;
     }
   json.flush();
-  swaps.take_each([&](const swarm_PolicyAck& a) {
-    policy_swaps.push_back("UAV " + std::to_string(a.uav) + ": " + a.message + (a.ok ? " (swapped)" : " (refused)"));
-  });
+  take_swaps();  // acknowledgements that came with the last episode
   std::ostringstream out;
   out << "scenario " << o.scenario_path << "  policy " << o.policy << "  downlink "
       << core::to_string(scenario.downlink) << "  " << counted(episodes, "episode") << "  seeds " << seed << ".."

@@ -94,6 +94,19 @@ std::string json_string(const std::string& text) {
   return out + "\"";
 }
 
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + "\"";
+}
+
+std::string joined(const std::vector<std::string>& items, const std::string& separator) {
+  std::string out;
+  for (const auto& item : items) out += (out.empty() ? "" : separator) + item;
+  return out;
+}
+
 std::string run_context_json(const RunContext& context) {
   std::string out = "\"scenario\":" + json_string(context.scenario) + ",\"overrides\":[";
   for (std::size_t i = 0; i < context.overrides.size(); ++i) out += (i ? "," : "") + json_string(context.overrides[i]);

@@ -20,6 +20,11 @@ std::string summary_table(const std::vector<policies::EpisodeResult>& results);
 std::string episode_json(const policies::EpisodeResult& result);
 // JSON string literal of `text`, quotes included.
 std::string json_string(const std::string& text);
+// A CSV field: `text` as it is, or quoted (with "" for a quote) when it holds
+// a comma, a quote or a newline.
+std::string csv_field(const std::string& text);
+// The items with `separator` between them.
+std::string joined(const std::vector<std::string>& items, const std::string& separator);
 // "1 episode", "3 episodes": `plural` defaults to singular + "s".
 std::string counted(long long n, const std::string& singular, const std::string& plural = "");
 

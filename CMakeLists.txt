@@ -35,6 +35,7 @@ target_compile_options(swarm_warnings INTERFACE
   $<$<AND:$<COMPILE_LANGUAGE:CXX>,$<BOOL:${SWARM_WERROR}>>:-Werror>)
 
 add_subdirectory(core)
+add_subdirectory(view)
 add_subdirectory(idl)
 add_subdirectory(ground_station)
 add_subdirectory(agents)

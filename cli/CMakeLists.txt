@@ -14,11 +14,12 @@ add_library(swarm_cli STATIC
   render.cpp
   run_command.cpp
   startup_bench.cpp
-  summary.cpp)
+  summary.cpp
+  view_command.cpp)
 target_include_directories(swarm_cli PUBLIC ${PROJECT_SOURCE_DIR})
 # Where `swarm bench` finds scenarios/default.yaml when called from elsewhere.
 set_source_files_properties(launcher.cpp PROPERTIES COMPILE_DEFINITIONS SWARM_SOURCE_SCENARIOS="${PROJECT_SOURCE_DIR}/scenarios")
-target_link_libraries(swarm_cli PUBLIC swarm_policies swarm_idl PRIVATE swarm_warnings PkgConfig::CAIRO yaml-cpp)
+target_link_libraries(swarm_cli PUBLIC swarm_policies swarm_idl swarm_view_server PRIVATE swarm_warnings PkgConfig::CAIRO yaml-cpp)
 # Where `swarm experiment report` finds scripts/plot_experiment.py from any directory.
 set_source_files_properties(experiment_report.cpp PROPERTIES COMPILE_DEFINITIONS SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

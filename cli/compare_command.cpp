@@ -14,6 +14,7 @@
 #include "cli/commands.hpp"
 #include "cli/compare.hpp"
 #include "cli/progress.hpp"
+#include "cli/render.hpp"
 #include "policies/policy.hpp"
 
 namespace swarm::cli {
@@ -21,7 +22,7 @@ namespace swarm::cli {
 namespace {
 
 struct CompareOptions {
-  std::string scenario_path, episodes = "200", seed, json, csv, jobs = "1", steps_csv;
+  std::string scenario_path, episodes = "200", seed, json, csv, jobs = "1", steps_csv, figure_dir, figure_steps;
   std::vector<std::string> policies, overrides, policy_sets;
   bool quiet = false;
 };
@@ -48,12 +49,21 @@ struct Chunk {
   std::size_t policy, first, count;
 };
 
+// --figure: each policy's first episode pictured at these steps.
+struct FigureRequest {
+  std::string dir;
+  std::vector<int> steps;
+  std::string scenario_path;
+};
+
 class EpisodeRunner {
  public:
-  // `curves`, when given, receives every episode's StepPoint after each step.
+  // `curves`, when given, receives every episode's StepPoint after each step;
+  // `figures`, when given, pictures each policy's first episode.
   EpisodeRunner(const std::vector<core::Scenario>& scenarios, std::vector<PolicyEpisodes>& policies,
-                std::uint64_t first_seed, std::vector<std::vector<std::vector<StepPoint>>>* curves = nullptr)
-      : scenarios_(scenarios), policies_(policies), first_seed_(first_seed), curves_(curves) {
+                std::uint64_t first_seed, std::vector<std::vector<std::vector<StepPoint>>>* curves = nullptr,
+                const FigureRequest* figures = nullptr)
+      : scenarios_(scenarios), policies_(policies), first_seed_(first_seed), curves_(curves), figures_(figures) {
     for (std::size_t p = 0; p < policies.size(); ++p)
       for (std::size_t first = 0; first < policies[p].episodes.size(); first += kChunk)
         chunks_.push_back({p, first, std::min(kChunk, policies[p].episodes.size() - first)});
@@ -87,16 +97,23 @@ class EpisodeRunner {
         auto& team = teams[chunk.policy];
         if (team.empty()) team = policies::make_team(policies_[chunk.policy].spec, scenario);
         for (std::size_t i = chunk.first; i < chunk.first + chunk.count; ++i) {
-          policies::StepObserver observer;
           std::vector<StepPoint>* points = curves_ ? &(*curves_)[chunk.policy][i] : nullptr;
-          if (points) {
-            points->assign(static_cast<std::size_t>(scenario.horizon) + 1, StepPoint{});
-            observer = [points](const sim::Env& e) {
+          if (points) points->assign(static_cast<std::size_t>(scenario.horizon) + 1, StepPoint{});
+          std::unique_ptr<FigureSheet> sheet;
+          if (figures_ && i == 0)
+            sheet = std::make_unique<FigureSheet>(figures_->steps, policies_[chunk.policy].spec + " on " +
+                                                                       figures_->scenario_path + ", seed " +
+                                                                       std::to_string(first_seed_));
+          policies::StepObserver observer;
+          if (points || sheet)
+            observer = [points, &sheet](const sim::Env& e) {
+              if (sheet) sheet->observe(e);
+              if (!points) return;
               const auto& m = e.metrics();
               (*points)[static_cast<std::size_t>(e.time())] = {m.episode_return, double(m.verified), m.success};
             };
-          }
           policies_[chunk.policy].episodes[i] = policies::run_episode(*env, team, first_seed_ + i, observer);
+          if (sheet) sheet->write(figures_->dir + "/figure_" + policy_letter(chunk.policy) + ".png");
           if (points) {  // an episode that ended early keeps its final values for every later step budget
             const auto length = static_cast<std::size_t>(policies_[chunk.policy].episodes[i].metrics.length);
             for (std::size_t t = length + 1; t < points->size(); ++t) (*points)[t] = (*points)[length];
@@ -116,6 +133,7 @@ class EpisodeRunner {
   std::vector<PolicyEpisodes>& policies_;
   std::uint64_t first_seed_;
   std::vector<std::vector<std::vector<StepPoint>>>* curves_;
+  const FigureRequest* figures_;
   std::vector<Chunk> chunks_;
   std::atomic<std::size_t> next_chunk_{0}, finished_workers_{0};
   std::atomic<long long> done_{0};
@@ -160,6 +178,11 @@ int compare_command(const std::vector<std::string>& args) {
                 "also write, per policy and step budget t = 1 ... horizon, the return, success rate and targets\n"
                 "      found so far with 95% intervals (the paper's Figure 3)",
                 &o.steps_csv);
+  parser.option("--figure", "DIR",
+                "also picture each policy's first episode as the paper's Figure 2 (rows scene / m_T / m_U,\n"
+                "      a column per --figure-steps step): DIR/figure_A.png for the first policy, and so on",
+                &o.figure_dir);
+  parser.option("--figure-steps", "T1,T2,...", "the steps --figure pictures (default 10,100,200)", &o.figure_steps);
   parser.option("--jobs", "N", "worker threads (default 1; the results are the same for any N)", &o.jobs);
   parser.flag("--quiet", "print no progress bar", &o.quiet);
   if (!parser.parse(args)) return 0;
@@ -188,6 +211,13 @@ int compare_command(const std::vector<std::string>& args) {
                         std::vector<policies::EpisodeResult>(setting.episodes), own_overrides[p],
                         scenarios.back().reward});
   }
+  FigureRequest figures{o.figure_dir, {}, o.scenario_path};
+  if (!o.figure_dir.empty()) {
+    figures.steps = to_int_list("--figure-steps", o.figure_steps.empty() ? "10,100,200" : o.figure_steps, 1, 1000000);
+    make_directory(o.figure_dir);
+  } else if (!o.figure_steps.empty()) {
+    throw UsageError("--figure-steps needs --figure DIR");
+  }
   std::vector<std::vector<std::vector<StepPoint>>> curves;
   if (!o.steps_csv.empty()) {
     for (const auto& s : scenarios)
@@ -196,7 +226,8 @@ int compare_command(const std::vector<std::string>& args) {
     curves.assign(policies.size(), std::vector<std::vector<StepPoint>>(setting.episodes));
   }
   ProgressBar progress("episodes", static_cast<long long>(setting.episodes * policies.size()), !o.quiet);
-  EpisodeRunner(scenarios, policies, setting.first_seed, o.steps_csv.empty() ? nullptr : &curves)
+  EpisodeRunner(scenarios, policies, setting.first_seed, o.steps_csv.empty() ? nullptr : &curves,
+                o.figure_dir.empty() ? nullptr : &figures)
       .run(std::min<std::size_t>(jobs, policies.size() * setting.episodes), progress);
 
   const auto results = compare(policies);

@@ -25,11 +25,6 @@ struct EpisodeOptions {
   bool quiet = false;
 };
 
-void make_directory(const std::string& dir) {
-  if (::mkdir(dir.c_str(), 0755) != 0 && errno != EEXIST)
-    throw std::runtime_error("cannot create directory '" + dir + "': " + std::strerror(errno));
-}
-
 }  // namespace
 
 int episode_command(const std::vector<std::string>& args) {

@@ -209,7 +209,7 @@ void check_policy(const Section& s, const Manifest& manifest, const std::string&
 Evaluation read_evaluation(const Manifest& manifest, const YAML::Node& node, std::size_t index,
                            std::set<std::string>& ids) {
   const Section s(manifest, node, "evaluations[" + std::to_string(index) + "]");
-  s.allow({"id", "scenario", "set", "policies", "episodes", "seed", "sweep", "per_step"});
+  s.allow({"id", "scenario", "set", "policies", "episodes", "seed", "sweep", "per_step", "figure"});
   Evaluation e;
   e.id = s.text("id", "", true);
   check_id(s, e.id, ids);
@@ -225,6 +225,12 @@ Evaluation read_evaluation(const Manifest& manifest, const YAML::Node& node, std
   if (per_step != "true" && per_step != "false")
     s.fail(s.node("per_step"), "'per_step' in " + s.where() + " is '" + per_step + "'; allowed: true or false");
   e.per_step = per_step == "true";
+  for (const auto& step : s.list("figure")) {
+    const bool number = !step.empty() && step.size() < 8 && step.find_first_not_of("0123456789") == std::string::npos;
+    if (!number || std::stoi(step) < 1)
+      s.fail(s.node("figure"), "step '" + step + "' in " + s.where() + ".figure; allowed: steps 1, 2, …");
+    e.figure_steps.push_back(std::stoi(step));
+  }
   if (s.has("sweep")) {
     const Section sweep(manifest, s.node("sweep"), s.where() + ".sweep");
     sweep.allow({"key", "values"});
@@ -353,6 +359,7 @@ std::vector<Job> jobs_of(const Manifest& m, int threads) {
       job.policies = policy_entries(m, e, job.needs);
       job.sweep_value = value;
       job.per_step = e.per_step;
+      job.figure_steps = e.figure_steps;
       job.args = {"compare", e.scenario, "--episodes", std::to_string(e.episodes), "--seed", std::to_string(e.seed),
                   "--quiet"};
       for (const auto& p : job.policies) job.args.insert(job.args.end(), {"--policy", p.spec});
@@ -361,6 +368,11 @@ std::vector<Job> jobs_of(const Manifest& m, int threads) {
           job.args.insert(job.args.end(), {"--policy-set", policy_letter(p) + ":" + o});
       for (const auto& o : e.overrides) job.args.insert(job.args.end(), {"--set", o});
       if (!value.empty()) job.args.insert(job.args.end(), {"--set", e.sweep_key + "=" + value});
+      if (!e.figure_steps.empty()) {
+        std::string steps;
+        for (int t : e.figure_steps) steps += (steps.empty() ? "" : ",") + std::to_string(t);
+        job.args.insert(job.args.end(), {"--figure-steps", steps});
+      }
       jobs.push_back(job);
     }
   }
@@ -443,8 +455,17 @@ int run_job(const Manifest& m, const Job& job, const std::string& swarm) {
   std::vector<std::string> args = job.args;
   args.insert(args.end(), {"--json", job.out + ".json.partial", "--csv", job.out + ".csv.partial"});
   if (job.per_step) args.insert(args.end(), {"--steps-csv", job.out + ".steps.csv.partial"});
+  const std::string figures = job.out + "_figures";
+  if (!job.figure_steps.empty()) {
+    fs::remove_all(figures + ".partial");
+    args.insert(args.end(), {"--figure", figures + ".partial"});
+  }
   const int rc = run_logged(swarm, args, log);
   if (rc != 0) return rc;
+  if (!job.figure_steps.empty()) {
+    fs::remove_all(figures);
+    fs::rename(figures + ".partial", figures);
+  }
   // The CSV last: it is what marks the evaluation done.
   fs::rename(job.out + ".json.partial", job.out + ".json");
   if (job.per_step) fs::rename(job.out + ".steps.csv.partial", job.out + ".steps.csv");

@@ -41,6 +41,7 @@ struct Evaluation {
   int episodes = 200;
   std::uint64_t seed = 0;
   bool per_step = false;                  // also the Figure 3 curves (compare --steps-csv)
+  std::vector<int> figure_steps;          // Figure 2 of each policy's first episode (compare --figure)
   std::string sweep_key;                  // empty: no sweep
   std::vector<std::string> sweep_values;  // one comparison per value
 };
@@ -81,6 +82,7 @@ struct Job {
   std::vector<PolicyEntry> policies;  // eval
   std::string sweep_value;            // eval: the swept key's value, if any
   bool per_step = false;              // eval: writes <out>.steps.csv too
+  std::vector<int> figure_steps;      // eval: writes <out>_figures/figure_<letter>.png too
 };
 
 // Every job of the manifest: the trainings (one per seed) first, then the

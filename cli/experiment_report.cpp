@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -197,6 +198,25 @@ int draw_figures(const std::string& dir) {
   return 0;
 }
 
+// Copies an evaluation's Figure 2 pictures (compare --figure) into the report
+// as <stem>_<label>.png and shows them in its README.
+void copy_figures(const Job& job, std::uint64_t seed, const std::string& dir, const std::string& stem,
+                  std::ostream& readme) {
+  if (job.figure_steps.empty()) return;
+  for (std::size_t p = 0; p < job.policies.size(); ++p) {
+    const std::string from = job.out + "_figures/figure_" + policy_letter(p) + ".png";
+    std::string label = job.policies[p].label;
+    for (char& c : label)
+      if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-' && c != '@') c = '_';
+    const std::string name = stem + "_" + label + ".png";
+    std::error_code error;
+    fs::copy_file(from, dir + "/" + name, fs::copy_options::overwrite_existing, error);
+    if (error) throw std::runtime_error("cannot copy " + from + " into the report: " + error.message());
+    readme << "**" << job.policies[p].label << "**, its first episode (seed " << seed
+           << "): ![" << job.policies[p].label << "](" << name << ")\n\n";
+  }
+}
+
 }  // namespace
 
 Convergence convergence(const std::vector<Curve>& curves) {
@@ -299,6 +319,7 @@ int write_report(const Manifest& m, const std::string& dir) {
       }
       if (!job.sweep_value.empty()) readme << "### " << e.sweep_key << " = " << job.sweep_value << "\n\n";
       readme << markdown_table(job, table) << "\n";
+      copy_figures(job, e.seed, dir, e.id + (job.sweep_value.empty() ? "" : "_" + job.sweep_value), readme);
       if (job.per_step) write_step_curves(job, dir + "/" + e.id + (job.sweep_value.empty() ? "" : "_" + job.sweep_value) +
                                                     "_steps.csv");
     }

@@ -27,6 +27,7 @@ constexpr const char* kUsage =
     "  export    write the small policy file of a training checkpoint\n"
     "  info      print what a checkpoint or policy file holds: its self-description and settings\n"
     "  policy    hot-swap the policy of a UAV in a running `swarm run`\n"
+    "  view      a live web page of a run (or a recording's replay): scene, belief map, links, events\n"
     "  bench     measure env steps/s, Dempster fusions/s, decisions and training throughput\n"
     "  keys      list every scenario key, what it allows and its default\n"
     "\n"
@@ -52,7 +53,7 @@ const NamedCommand kCommands[] = {
     {"run", swarm::cli::run_command},         {"train", train},
     {"export", export_file},                  {"info", info},
     {"policy", swarm::cli::policy_command},   {"bench", swarm::cli::bench_command},
-    {"keys", swarm::cli::keys_command}};
+    {"view", swarm::cli::view_command},       {"keys", swarm::cli::keys_command}};
 
 }  // namespace
 

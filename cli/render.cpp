@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -121,6 +122,56 @@ void draw_scene(cairo_t* cr, const sim::Env& env, double x0, double y0) {
   frame(cr, x0, y0);
 }
 
+// The zones' outline, the targets and the UAVs over a belief map, so that the
+// map reads against the scene.
+void draw_marks(cairo_t* cr, const sim::Env& env, double x0, double y0) {
+  const auto& world = env.world();
+  const int size = world.grid.size();
+  const double cell = kPanel / size;
+  clip_to_panel(cr, x0, y0);
+  cairo_set_source_rgba(cr, 1, 1, 1, 0.9);
+  cairo_set_line_width(cr, 1.2);
+  const auto blocked = [&](int x, int y) {
+    return x >= 0 && y >= 0 && x < size && y < size && world.blocked[world.grid.flat({x, y})];
+  };
+  for (int i = 0; i < world.grid.cells(); ++i) {
+    if (!world.blocked[i]) continue;
+    const auto c = world.grid.cell(i);
+    const double x = x0 + c.x * cell, y = y0 + c.y * cell;
+    if (!blocked(c.x, c.y - 1)) cairo_move_to(cr, x, y), cairo_line_to(cr, x + cell, y);
+    if (!blocked(c.x, c.y + 1)) cairo_move_to(cr, x, y + cell), cairo_line_to(cr, x + cell, y + cell);
+    if (!blocked(c.x - 1, c.y)) cairo_move_to(cr, x, y), cairo_line_to(cr, x, y + cell);
+    if (!blocked(c.x + 1, c.y)) cairo_move_to(cr, x + cell, y), cairo_line_to(cr, x + cell, y + cell);
+  }
+  cairo_stroke(cr);
+  const double mark = std::max(2.5, cell * 0.4);
+  for (std::size_t h = 0; h < world.target_cells.size(); ++h) {
+    const auto c = world.grid.cell(world.target_cells[h]);
+    cairo_arc(cr, x0 + (c.x + 0.5) * cell, y0 + (c.y + 0.5) * cell, mark, 0, 2 * M_PI);
+    if (world.target_active[h]) cairo_set_source_rgb(cr, 0.85, 0.1, 0.1);
+    else cairo_set_source_rgb(cr, 0.1, 0.65, 0.2);
+    cairo_fill_preserve(cr);
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_set_line_width(cr, 0.8);
+    cairo_stroke(cr);
+  }
+  for (int k = 0; k < env.uav_count(); ++k) {
+    const auto p = env.position(k);
+    const double cx = x0 + (p.x + 0.5) * cell, cy = y0 + (p.y + 0.5) * cell, s = mark * 1.6;
+    cairo_move_to(cr, cx, cy - s);
+    cairo_line_to(cr, cx + s, cy + s);
+    cairo_line_to(cr, cx - s, cy + s);
+    cairo_close_path(cr);
+    if (env.linked(k)) cairo_set_source_rgb(cr, 0.1, 0.25, 0.8);
+    else cairo_set_source_rgb(cr, 0.95, 0.55, 0.0);
+    cairo_fill_preserve(cr);
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_set_line_width(cr, 1.0);
+    cairo_stroke(cr);
+  }
+  cairo_restore(cr);
+}
+
 void draw_heatmap(cairo_t* cr, const sim::Env& env, double x0, double y0, bool target_mass) {
   const auto& belief = env.belief();
   const int size = env.world().grid.size();
@@ -134,9 +185,12 @@ void draw_heatmap(cairo_t* cr, const sim::Env& env, double x0, double y0, bool t
     cairo_fill(cr);
   }
   cairo_restore(cr);
+  draw_marks(cr, env, x0, y0);
   frame(cr, x0, y0);
-  // Colour bar with ticks.
-  const double bx = x0 + kPanel + 10;
+}
+
+// A vertical colour bar for the belief maps, with ticks 0 … 1.
+void colour_bar(cairo_t* cr, double bx, double y0) {
   for (int j = 0; j < 200; ++j) {
     set(cr, viridis(1.0 - j / 199.0));
     cairo_rectangle(cr, bx, y0 + j * kPanel / 200.0, kBar, kPanel / 200.0 + 0.5);
@@ -169,7 +223,29 @@ void legend_item(cairo_t* cr, double x, double y, Rgb colour, const std::string&
   text(cr, x + 22, y + 2, label, 13);
 }
 
+void legend(cairo_t* cr, double x, double ly) {
+  legend_item(cr, x, ly, {0.62, 0.62, 0.66}, "signal-blocked zone", 0);
+  legend_item(cr, x, ly + 24, {0.85, 0.1, 0.1}, "active target", 1);
+  legend_item(cr, x, ly + 48, {0.1, 0.65, 0.2}, "verified target", 1);
+  legend_item(cr, x + 220, ly, {0.1, 0.25, 0.8}, "UAV with link", 2);
+  legend_item(cr, x + 220, ly + 24, {0.95, 0.55, 0.0}, "UAV without link", 2);
+  legend_item(cr, x + 220, ly + 48, {0.55, 0.65, 0.92}, "sensor coverage", 0);
+}
+
+void write_png(cairo_surface_t* surface, const std::string& path) {
+  cairo_surface_flush(surface);
+  const cairo_status_t status = cairo_surface_write_to_png(surface, path.c_str());
+  if (status != CAIRO_STATUS_SUCCESS)
+    throw std::runtime_error("cannot write image '" + path + "': " + cairo_status_to_string(status));
+}
+
 }  // namespace
+
+void make_directory(const std::string& dir) {
+  std::error_code error;
+  std::filesystem::create_directories(dir, error);
+  if (error) throw std::runtime_error("cannot create directory '" + dir + "': " + error.message());
+}
 
 void render_step(const sim::Env& env, const std::string& path) {
   const double panel_stride = kPanel + kMargin + kBar + 40;
@@ -196,20 +272,82 @@ void render_step(const sim::Env& env, const std::string& path) {
   }
   draw_scene(cr, env, kMargin, y0);
   draw_heatmap(cr, env, kMargin + panel_stride, y0, true);
+  colour_bar(cr, kMargin + panel_stride + kPanel + 10, y0);
   draw_heatmap(cr, env, kMargin + 2 * panel_stride, y0, false);
+  colour_bar(cr, kMargin + 2 * panel_stride + kPanel + 10, y0);
+  legend(cr, kMargin, y0 + kPanel + 30);
+  write_png(surface.get(), path);
+}
 
-  const double ly = y0 + kPanel + 30;
-  legend_item(cr, kMargin, ly, {0.62, 0.62, 0.66}, "signal-blocked zone", 0);
-  legend_item(cr, kMargin, ly + 24, {0.85, 0.1, 0.1}, "active target", 1);
-  legend_item(cr, kMargin, ly + 48, {0.1, 0.65, 0.2}, "verified target", 1);
-  legend_item(cr, kMargin + 220, ly, {0.1, 0.25, 0.8}, "UAV with link", 2);
-  legend_item(cr, kMargin + 220, ly + 24, {0.95, 0.55, 0.0}, "UAV without link", 2);
-  legend_item(cr, kMargin + 220, ly + 48, {0.55, 0.65, 0.92}, "sensor coverage", 0);
+namespace {
+constexpr double kRowLabel = 40;  // room left of the rows for their names
+constexpr double kGap = 16;
+}  // namespace
 
-  cairo_surface_flush(surface.get());
-  const cairo_status_t status = cairo_surface_write_to_png(surface.get(), path.c_str());
-  if (status != CAIRO_STATUS_SUCCESS)
-    throw std::runtime_error("cannot write image '" + path + "': " + cairo_status_to_string(status));
+struct FigureSheet::Canvas {
+  Surface surface{nullptr, cairo_surface_destroy};
+  Context context{nullptr, cairo_destroy};
+};
+
+FigureSheet::FigureSheet(std::vector<int> steps, std::string title)
+    : steps_(std::move(steps)), drawn_(steps_.size(), false), title_(std::move(title)), canvas_(std::make_unique<Canvas>()) {
+  const double columns = static_cast<double>(steps_.size());
+  const int width = static_cast<int>(kMargin + kRowLabel + columns * (kPanel + kGap) + kBar + 50);
+  const int height = static_cast<int>(kTitle + 30 + 3 * (kPanel + kGap) + kLegend);
+  canvas_->surface.reset(cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height));
+  canvas_->context.reset(cairo_create(canvas_->surface.get()));
+  cairo_t* cr = canvas_->context.get();
+  cairo_set_source_rgb(cr, 1, 1, 1);
+  cairo_paint(cr);
+  cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+  text(cr, kMargin, 26, title_, 16, true);
+  const char* rows[] = {"scene", "m_T (ground station)", "m_U (ground station)"};
+  for (int r = 0; r < 3; ++r) {
+    cairo_save(cr);
+    cairo_translate(cr, kMargin + 14, kTitle + 30 + r * (kPanel + kGap) + kPanel / 2 + 60);
+    cairo_rotate(cr, -M_PI / 2);
+    text(cr, 0, 0, rows[r], 15, true);
+    cairo_restore(cr);
+  }
+  const double bx = kMargin + kRowLabel + columns * (kPanel + kGap);
+  colour_bar(cr, bx, kTitle + 30 + (kPanel + kGap));
+  colour_bar(cr, bx, kTitle + 30 + 2 * (kPanel + kGap));
+  for (std::size_t c = 0; c < steps_.size(); ++c) {
+    const double x0 = kMargin + kRowLabel + static_cast<double>(c) * (kPanel + kGap);
+    text(cr, x0 + kPanel / 2 - 30, kTitle + 20, "t = " + std::to_string(steps_[c]), 15, true);
+  }
+  legend(cr, kMargin + kRowLabel, kTitle + 30 + 3 * (kPanel + kGap) + 24);
+}
+
+FigureSheet::~FigureSheet() = default;
+
+void FigureSheet::observe(const sim::Env& env) {
+  for (std::size_t c = 0; c < steps_.size(); ++c) {
+    if (steps_[c] != env.time() || drawn_[c]) continue;
+    cairo_t* cr = canvas_->context.get();
+    const double x0 = kMargin + kRowLabel + static_cast<double>(c) * (kPanel + kGap), y0 = kTitle + 30;
+    draw_scene(cr, env, x0, y0);
+    draw_heatmap(cr, env, x0, y0 + (kPanel + kGap), true);
+    draw_heatmap(cr, env, x0, y0 + 2 * (kPanel + kGap), false);
+    const auto& m = env.metrics();
+    cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
+    text(cr, x0, y0 + 3 * (kPanel + kGap) - 4,
+         "verified " + std::to_string(m.verified) + "/" + std::to_string(env.scenario().mission) + ", return " +
+             std::to_string(static_cast<long long>(std::lround(m.episode_return))),
+         12);
+    drawn_[c] = true;
+  }
+}
+
+void FigureSheet::write(const std::string& path) {
+  cairo_t* cr = canvas_->context.get();
+  for (std::size_t c = 0; c < steps_.size(); ++c) {
+    if (drawn_[c]) continue;
+    const double x0 = kMargin + kRowLabel + static_cast<double>(c) * (kPanel + kGap);
+    cairo_set_source_rgb(cr, 0.4, 0.4, 0.4);
+    text(cr, x0 + 20, kTitle + 30 + kPanel / 2, "not reached: the episode ended first", 14);
+  }
+  write_png(canvas_->surface.get(), path);
 }
 
 }  // namespace swarm::cli

@@ -29,7 +29,8 @@ extern "C" void on_signal(int signal) { interrupted = signal; }
 
 struct RunOptions {
   std::string scenario_path, policy = "greedy", episodes = "1", seed, mode = "lockstep", domain, json,
-              per_agent = "1", agent_timeout = "2000", agent_netns, decision_delay = "0";
+              per_agent = "1", agent_timeout = "2000", agent_netns, decision_delay = "0",
+              record;
   std::vector<std::string> overrides;
   bool quiet = false;
 };
@@ -98,6 +99,13 @@ policies::EpisodeResult combine(const Gathered& g) {
   return r;
 }
 
+// The recording's absolute path, checked writable before anything starts.
+std::string recording_path(const std::string& path) {
+  const std::string absolute = std::filesystem::absolute(path).string();
+  if (!std::ofstream(absolute)) throw UsageError("--record " + path + ": cannot write it (does its folder exist?)");
+  return absolute;
+}
+
 }  // namespace
 
 int run_command(const std::vector<std::string>& args) {
@@ -127,6 +135,8 @@ int run_command(const std::vector<std::string>& args) {
                 &o.agent_timeout);
   parser.repeated("--set", "KEY=VALUE", "override a scenario key (repeatable)", &o.overrides);
   parser.option("--json", "FILE", "write one JSON line per episode to FILE ('-' for stdout)", &o.json);
+  parser.option("--record", "FILE",
+                "record every step for `swarm view FILE` (one JSON frame a line, docs/view.md)", &o.record);
   parser.flag("--quiet", "print no progress bar", &o.quiet);
   if (!parser.parse(args)) return 0;
   if (o.mode != "lockstep" && o.mode != "realtime")
@@ -140,6 +150,7 @@ int run_command(const std::vector<std::string>& args) {
   const int per_agent = static_cast<int>(to_unsigned("--uavs-per-agent", o.per_agent, 1, 4096));
   const int agent_processes = (scenario.uav_count + per_agent - 1) / per_agent;
   const auto agent_timeout = to_unsigned("--agent-timeout-ms", o.agent_timeout, 50, 600000);
+  const std::string record = o.record.empty() ? "" : recording_path(o.record);
 
   // Loopback only, unless the caller brought a Cyclone configuration of its own.
   const char* user_config = std::getenv("CYCLONEDDS_URI");
@@ -181,6 +192,7 @@ int run_command(const std::vector<std::string>& args) {
                                     std::to_string(episodes), "--domain", d, "--agent-timeout-ms",
                                     std::to_string(agent_timeout), "--mode", o.mode};
   for (const auto& s : o.overrides) sim_args.insert(sim_args.end(), {"--set", s});
+  if (!record.empty()) sim_args.insert(sim_args.end(), {"--record", record});
   launcher.start("swarm-sim", sim_args, "swarm-sim");
 
   std::map<int, Gathered> gathered;

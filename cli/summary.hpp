@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/json.hpp"
 #include "policies/rollout.hpp"
 
 namespace swarm::cli {
@@ -18,8 +19,7 @@ Statistic summarise(const std::vector<double>& values);
 std::string summary_table(const std::vector<policies::EpisodeResult>& results);
 // One episode's metrics as a JSON object.
 std::string episode_json(const policies::EpisodeResult& result);
-// JSON string literal of `text`, quotes included.
-std::string json_string(const std::string& text);
+using core::json_string;  // core/json.hpp
 // A CSV field: `text` as it is, or quoted (with "" for a quote) when it holds
 // a comma, a quote or a newline.
 std::string csv_field(const std::string& text);

@@ -1,6 +1,7 @@
 # Configuration and shared primitives: no DDS, no torch.
 add_library(swarm_core STATIC
   digest.cpp
+  json.cpp
   scenario.cpp
   stats.cpp)
 target_include_directories(swarm_core PUBLIC ${PROJECT_SOURCE_DIR})

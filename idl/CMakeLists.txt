@@ -7,6 +7,7 @@ idlc_generate(TARGET swarm_idl_types FILES swarm.idl DEFAULT_EXTENSIBILITY final
 add_library(swarm_idl STATIC
   dds.cpp
   process.cpp
-  topics.cpp)
+  topics.cpp
+  view_msg.cpp)
 target_include_directories(swarm_idl PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(swarm_idl PUBLIC CycloneDDS::ddsc swarm_core PRIVATE swarm_idl_types swarm_warnings)
+target_link_libraries(swarm_idl PUBLIC CycloneDDS::ddsc swarm_view swarm_core PRIVATE swarm_idl_types swarm_warnings)

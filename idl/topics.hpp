@@ -17,6 +17,7 @@
 // | Action           | (default)               | step + liveliness lease (dead agents) |
 // | PolicyCommand    | (default)               | durable (reaches agents matched late) |
 // | PolicyAck        | (default)               | durable                               |
+// | ViewFrame        | (default)               | view: best effort, keep-last 1        |
 //
 // Step traffic is reliable with keep-all history: in lockstep nothing may be
 // lost or overwritten. Durable topics let late joiners (a restarted agent,
@@ -33,6 +34,9 @@ namespace swarm::dds {
 
 inline Qos step_qos() { return std::move(Qos().reliable().keep_all()); }
 inline Qos durable_qos() { return std::move(Qos().reliable().keep_all().transient_local()); }
+// What viewers and other tools watch: a writer with this QoS never waits for
+// a reader, so a stalled watcher cannot slow the run.
+inline Qos view_qos() { return std::move(Qos().best_effort().keep_last(1)); }
 inline Qos action_qos() { return std::move(Qos().reliable().keep_all().liveliness_lease(std::chrono::seconds(2))); }
 
 inline std::string uav_partition(int uav) { return "uav/" + std::to_string(uav); }
@@ -56,7 +60,8 @@ struct Topics {
         step_report(p, swarm_StepReport_desc, "swarm_step_report", step_qos()),
         action(p, swarm_Action_desc, "swarm_action", action_qos()),
         policy_command(p, swarm_PolicyCommand_desc, "swarm_policy_command", durable_qos()),
-        policy_ack(p, swarm_PolicyAck_desc, "swarm_policy_ack", durable_qos()) {}
+        policy_ack(p, swarm_PolicyAck_desc, "swarm_policy_ack", durable_qos()),
+        view(p, swarm_ViewFrame_desc, "swarm_view", view_qos()) {}
 
   Topic<swarm_ScenarioMsg> scenario;
   Topic<swarm_EpisodeStart> episode_start;
@@ -72,6 +77,7 @@ struct Topics {
   Topic<swarm_Action> action;
   Topic<swarm_PolicyCommand> policy_command;
   Topic<swarm_PolicyAck> policy_ack;
+  Topic<swarm_ViewFrame> view;
 };
 
 // A participant with the swarm's topics and one publisher and subscriber per

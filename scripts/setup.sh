@@ -13,6 +13,7 @@ PACKAGES=(
   cyclonedds-dev cyclonedds-tools iproute2
   libtorch-dev libopenblas0-pthread python3-torch
   python3-matplotlib python3-scipy
+  libcpp-httplib-dev chromium
 )
 
 missing=()
@@ -26,7 +27,19 @@ if [[ ${#missing[@]} -gt 0 && -z "${SWARM_SKIP_APT:-}" ]]; then
   apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
+# The browser test (tests/browser) drives Debian's chromium with npm's
+# playwright-core, which downloads no browser. Node comes from Debian unless
+# the machine has one already.
+if ! command -v npm >/dev/null && [[ -z "${SWARM_SKIP_APT:-}" ]]; then
+  apt-get install -y -qq --no-install-recommends nodejs npm
+fi
+
 BUILD_DIR="${SWARM_BUILD_DIR:-build}"
+if [[ ! -d "$BUILD_DIR/browser/node_modules/playwright-core" ]] && command -v npm >/dev/null; then
+  mkdir -p "$BUILD_DIR/browser"
+  cp tests/browser/package.json "$BUILD_DIR/browser/"
+  (cd "$BUILD_DIR/browser" && npm install --no-audit --no-fund --loglevel=error)
+fi
 cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release
 cmake --build "$BUILD_DIR" --parallel "$(nproc)"
 echo "setup: built $BUILD_DIR/bin/swarm"

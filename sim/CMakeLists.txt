@@ -3,9 +3,10 @@ add_library(swarm_sim STATIC
   env.cpp
   simulator.cpp
   sensor.cpp
+  view_tracker.cpp
   world.cpp)
 target_include_directories(swarm_sim PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(swarm_sim PUBLIC swarm_agents swarm_ground_station swarm_core PRIVATE swarm_warnings)
+target_link_libraries(swarm_sim PUBLIC swarm_agents swarm_ground_station swarm_view swarm_core PRIVATE swarm_warnings)
 
 # The simulator process: the logic above adapted to topics.
 add_executable(swarm-sim sim_main.cpp)

@@ -3,9 +3,10 @@
 // between partitions only while a UAV stands on an accessible cell.
 //
 //   swarm-sim <scenario.yaml> [--set k=v ...] [--seed S] [--episodes N] [--domain D]
-//             [--agent-timeout-ms T] [--mode lockstep|realtime]
+//             [--agent-timeout-ms T] [--mode lockstep|realtime] [--record FILE]
 #include <algorithm>
 #include <cstdio>
+#include <fstream>
 #include <optional>
 #include <set>
 #include <string>
@@ -14,20 +15,28 @@
 #include "core/scenario.hpp"
 #include "idl/evidence_msg.hpp"
 #include "idl/process.hpp"
+#include "idl/view_msg.hpp"
 #include "sim/simulator.hpp"
+#include "sim/view_tracker.hpp"
 
 namespace {
 
 using namespace swarm;
 using std::chrono::milliseconds;
 constexpr milliseconds kStepTimeout{30000};
+// Viewers get at most ~30 frames a second; a recording gets every step.
+constexpr milliseconds kViewPeriod{33};
 
 class SimProcess {
  public:
   SimProcess(const core::Scenario& scenario, std::uint64_t seed, int episodes, int domain, milliseconds agent_timeout,
-             bool realtime)
+             bool realtime, const std::string& record_path)
       : scenario_(scenario), seed_(seed), episodes_(episodes), agent_timeout_(agent_timeout), node_(domain),
-        sim_(scenario), waitset_(node_.participant()) {
+        sim_(scenario), view_(scenario), waitset_(node_.participant()) {
+    if (!record_path.empty()) {
+      record_.open(record_path, std::ios::trunc);
+      if (!record_) throw std::runtime_error("--record " + record_path + ": cannot open it for writing");
+    }
     realtime_ = realtime;
     period_ = realtime ? std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                              std::chrono::duration<double>(1.0 / scenario.dds_tick_hz))
@@ -40,6 +49,8 @@ class SimProcess {
     start_writer_ = node_.writer(t.episode_start, "", dds::durable_qos());
     report_writer_ = node_.writer(t.episode_report, "", dds::durable_qos());
     step_writer_ = node_.writer(t.step_report, "", dds::step_qos());
+    view_writer_ = node_.writer(t.view, "", dds::view_qos());
+    swaps_reader_ = node_.reader(t.policy_ack, "", dds::durable_qos());
     close_writer_ = node_.writer(t.tick_close, dds::kGroundPartition, dds::step_qos());
     for (int k = 0; k < scenario.uav_count; ++k) {
       const std::string partition = dds::uav_partition(k);
@@ -106,6 +117,7 @@ class SimProcess {
 
   void run_episode(int episode, std::uint64_t seed) {
     sim_.reset(seed);
+    view_.start_episode(episode, seed);
     episode_now_ = episode;
     linked_now_.assign(scenario_.uav_count, 1);  // every UAV starts in range
     acked_.assign(scenario_.uav_count, 0);       // the ground station starts a new count too
@@ -132,13 +144,16 @@ class SimProcess {
       }
       for (int k = 0; k < scenario_.uav_count; ++k) {
         const auto& readings = sim_.sense(k);  // drawn for every UAV: the streams stay aligned
-        if (alive_[k]) send_frame(k, t, readings);
+        if (!alive_[k]) continue;
+        send_frame(k, t, readings);
+        view_.drew(k, readings.size());
       }
       relay_uplinks(episode, t, realtime_ ? started + period_ / 2 : std::chrono::steady_clock::now() + agent_timeout_);
       close_tick(episode, t);
       const swarm_StepReport report = finish_step(episode, t);
       send_downlinks(report);
       step_writer_.write(report);
+      publish_view(report.done);
       latencies_ms_.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count());
       tick_start += period_;
     }
@@ -149,6 +164,22 @@ class SimProcess {
     over.episode_over = true;
     close_writer_.write(over);
     publish_report(episode, seed);
+    if (record_.is_open()) record_.flush();
+  }
+
+  // The step for viewers (sampled) and for the recording (every step).
+  void publish_view(bool last) {
+    swaps_reader_.take_each([&](const swarm_PolicyAck& a) {
+      view_.note("step " + std::to_string(sim_.time()) + ": UAV " + std::to_string(a.uav) + " " +
+                 (a.ok ? "swapped its policy: " : "refused a policy swap: ") + a.message);
+    });
+    if (record_.is_open()) record_ << view::to_json(view_.frame(sim_, alive_, realtime_, deadline_misses_, true)) << '\n';
+    const auto now = std::chrono::steady_clock::now();
+    if (last || now - last_view_ >= kViewPeriod) {
+      dds::write_view(view_writer_, view_.frame(sim_, alive_, realtime_, deadline_misses_, false));
+      last_view_ = now;
+    }
+    view_.end_step();
   }
 
   void publish_start(int episode, std::uint64_t seed) {
@@ -220,6 +251,7 @@ class SimProcess {
         alive_[k] = 1, have[k] = 1;  // it acts from the next step
         rejoiner_[k].reset();
         last_heard_[k] = std::chrono::steady_clock::now();
+        view_.rejoined(k);
         note("UAV " + std::to_string(k) + " rejoined at step " + std::to_string(t));
       }
       if (!alive_[k]) have[k] = 1;
@@ -244,15 +276,20 @@ class SimProcess {
         },
         [&] { return !realtime && missing() == 0; }, deadline);  // real time waits for the tick
     const auto now = std::chrono::steady_clock::now();
+    std::string late;
     for (int k = 0; k < scenario_.uav_count; ++k) {
       if (have[k]) continue;
-      if (realtime) ++deadline_misses_;
+      if (realtime) {
+        ++deadline_misses_;
+        late += (late.empty() ? "" : ", ") + std::to_string(k);
+      }
       if (!realtime || now - last_heard_[k] > agent_timeout_) {
         alive_[k] = 0;
         note("UAV " + std::to_string(k) + " lost at step " + std::to_string(t) + ": no action within " +
              std::to_string(agent_timeout_.count()) + " ms; it hovers");
       }
     }
+    if (!late.empty()) view_.note("step " + std::to_string(t) + ": deadline missed by UAV " + late + " (it stays)");
   }
 
   void take_hellos() {
@@ -281,6 +318,7 @@ class SimProcess {
   void note(const std::string& event) {
     std::fprintf(stderr, "swarm-sim: %s\n", event.c_str());
     events_ += event + "\n";
+    view_.note(event);
   }
 
   void send_frame(int k, int t, const sim::Readings& readings) {
@@ -371,11 +409,21 @@ class SimProcess {
             if (c.episode != episode || c.t != t || have) return;
             const int cells = scenario_.grid_size * scenario_.grid_size;
             for (std::uint32_t i = 0; i < c.cells._length; ++i)
-              if (c.cells._buffer[i] >= 0 && c.cells._buffer[i] < cells) sim_.judge(c.cells._buffer[i]);
+              if (c.cells._buffer[i] >= 0 && c.cells._buffer[i] < cells) {
+                view_.claimed(sim_, c.cells._buffer[i]);
+                sim_.judge(c.cells._buffer[i]);
+              }
             for (std::uint32_t i = 0; i < c.acks._length; ++i)
-              if (valid_uav(c.acks._buffer[i].uav)) acked_[c.acks._buffer[i].uav] = c.acks._buffer[i].upto;
+              if (valid_uav(c.acks._buffer[i].uav)) {
+                acked_[c.acks._buffer[i].uav] = c.acks._buffer[i].upto;
+                view_.acked(c.acks._buffer[i].uav, c.acks._buffer[i].upto);
+              }
             delta_cells_.assign(c.changed._buffer, c.changed._buffer + c.changed._length);
             delta_decay_ = c.decay;
+            for (const auto& d : delta_cells_)
+              if (d.cell >= 0 && d.cell < cells) view_.changed(d.cell, d.t, d.n);
+            view_.decay(c.decay);
+            view_.synced(c.synced);
             gain = c.evidence_gain;
             have = true;
           });
@@ -439,6 +487,9 @@ class SimProcess {
   std::string events_;
   dds::Node node_;
   sim::Simulator sim_;
+  sim::ViewTracker view_;
+  std::ofstream record_;
+  std::chrono::steady_clock::time_point last_view_{};
   dds::WaitSet waitset_;
   std::vector<std::uint8_t> linked_now_, linked_before_;
   int snapshots_seen_ = 0;
@@ -458,6 +509,8 @@ class SimProcess {
   dds::Writer<swarm_EpisodeStart> start_writer_;
   dds::Writer<swarm_EpisodeReport> report_writer_;
   dds::Writer<swarm_StepReport> step_writer_;
+  dds::Writer<swarm_ViewFrame> view_writer_;
+  dds::Reader<swarm_PolicyAck> swaps_reader_;
   dds::Writer<swarm_TickClose> close_writer_;
   std::vector<dds::Writer<swarm_SensorFrame>> sensor_writers_;
   std::vector<dds::Writer<swarm_Downlink>> downlink_writers_;
@@ -476,7 +529,7 @@ int main(int argc, char** argv) {
     const std::vector<std::string> args(argv + 1, argv + argc);
     if (args.empty() || args[0] == "--help") {
       std::puts("usage: swarm-sim <scenario.yaml> [--set key=value ...] [--seed S] [--episodes N] [--domain D] "
-                "[--agent-timeout-ms T] [--mode lockstep|realtime]");
+                "[--agent-timeout-ms T] [--mode lockstep|realtime] [--record FILE]");
       return args.empty() ? 2 : 0;
     }
     std::vector<std::string> overrides;
@@ -494,6 +547,7 @@ int main(int argc, char** argv) {
     const std::string mode = swarm::dds::option(args, "--mode", "lockstep");
     if (mode != "lockstep" && mode != "realtime")
       throw std::invalid_argument("--mode " + mode + ": allowed: lockstep or realtime");
-    return SimProcess(scenario, seed, episodes, domain, agent_timeout, mode == "realtime").run();
+    const std::string record = swarm::dds::option(args, "--record", "");
+    return SimProcess(scenario, seed, episodes, domain, agent_timeout, mode == "realtime", record).run();
   });
 }

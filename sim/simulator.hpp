@@ -81,6 +81,7 @@ class Simulator {
   core::Cell position(int uav) const { return positions_[uav]; }
   const std::vector<core::Cell>& positions() const { return positions_; }
   bool linked(int uav) const { return linked_[uav] != 0; }
+  int freshness(int uav) const { return freshness_[uav]; }  // Δ_k after the step
   // Positions of the UAVs with a link this step, in UAV order.
   const std::vector<core::Cell>& linked_positions() const { return linked_positions_; }
   const StepResult& last_step() const { return result_; }

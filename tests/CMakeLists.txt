@@ -20,7 +20,8 @@ add_executable(swarm_tests
   test_compact_input.cpp
   test_compare.cpp
   test_bayes.cpp
-  test_experiment.cpp)
+  test_experiment.cpp
+  test_view.cpp)
 target_link_libraries(swarm_tests PRIVATE swarm_cli swarm_policies swarm_idl Catch2::Catch2 swarm_warnings)
 target_compile_definitions(swarm_tests PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET swarm_learn)
@@ -157,6 +158,21 @@ add_test(NAME dds.simulator_fault
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sim_fault_test.sh $<TARGET_FILE_DIR:swarm> ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 78
           ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(dds.simulator_fault PROPERTIES LABELS "dds;integration")
+# swarm view: a recording agrees with its run; the page works in a real browser.
+add_test(NAME view.record
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/view_record_test.py ${SWARM}
+          ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 83 ${CMAKE_CURRENT_BINARY_DIR}/view_record)
+add_test(NAME view.replay_refuses_bad_file COMMAND ${SWARM} view ${PROJECT_SOURCE_DIR}/scenarios/default.yaml --port 0)
+set_tests_properties(view.replay_refuses_bad_file PROPERTIES PASS_REGULAR_EXPRESSION
+  "default.yaml:1: not a view frame \\(expected one JSON frame a line" TIMEOUT 10)
+set(SWARM_PLAYWRIGHT_DIR ${PROJECT_BINARY_DIR}/browser/node_modules/playwright-core CACHE PATH
+    "playwright-core for the browser test (scripts/setup.sh installs it)")
+add_test(NAME view.browser
+  COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/browser/view_test.cjs ${SWARM} ${PROJECT_SOURCE_DIR}/scenarios/default.yaml
+          84 ${CMAKE_CURRENT_BINARY_DIR}/view_browser ${SWARM_PLAYWRIGHT_DIR} /usr/bin/chromium)
+set_tests_properties(view.record view.browser PROPERTIES LABELS "dds;integration;view")
+set_tests_properties(view.browser PROPERTIES TIMEOUT 120)
+
 # With libtorch, the swaps include the shipped checkpoint.
 if(TARGET swarm_learn)
   set(HOT_SWAP_CHECKPOINT ${PROJECT_SOURCE_DIR}/policies/trained/aoi_ds_mappo.pt)

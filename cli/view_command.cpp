@@ -1,0 +1,98 @@
+// `swarm view`: a web page of a run, live over DDS or replayed from a
+// recording (docs/view.md). Live, it is a read-only participant: it only
+// reads the simulator's best-effort view topic, so it cannot slow the run.
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <thread>
+
+#include "cli/args.hpp"
+#include "cli/commands.hpp"
+#include "idl/process.hpp"
+#include "idl/view_msg.hpp"
+#include "view/server.hpp"
+
+namespace swarm::cli {
+
+namespace {
+
+volatile std::sig_atomic_t stop_requested = 0;
+void on_stop_signal(int) { stop_requested = 1; }
+
+// Feeds the page every view frame of the run on `domain` until `done`.
+void follow_run(int domain, view::FrameFeed& feed, const std::atomic<bool>& done) {
+  dds::Node node(domain);
+  auto frames = node.reader(node.topics().view, "", dds::view_qos());
+  dds::WaitSet waitset(node.participant());
+  waitset.attach(frames);
+  while (!done) {
+    waitset.wait(std::chrono::milliseconds(200));
+    frames.take_each([&](const swarm_ViewFrame& m) { feed.show(dds::from_message(m)); });
+  }
+}
+
+}  // namespace
+
+int view_command(const std::vector<std::string>& args) {
+  std::string recording, host = "127.0.0.1", port_text = "8080", domain_text;
+  ArgParser parser("swarm view [RECORDING] [options]",
+                   "Serves a web page of a run on http://HOST:PORT/: the scene (zones, UAVs with their link and\n"
+                   "trail, active and verified targets), the ground station's m_T and m_U, each UAV's freshness\n"
+                   "and buffer, the score and the events. Live, it watches the `swarm run` on --domain (on this\n"
+                   "host or, with a CYCLONEDDS_URI of your own, another); given a RECORDING of\n"
+                   "`swarm run --record FILE`, it replays it with play, pause, step and seek.");
+  parser.positional("RECORDING", "a recording to replay instead of watching a live run", &recording, false);
+  parser.option("--port", "P", "the port to serve on (default 8080; 0: any free one, printed)", &port_text);
+  parser.option("--host", "H", "the address to serve on (default 127.0.0.1: this machine only)", &host);
+  parser.option("--domain", "D", "live: the DDS domain id of the run (default 0)", &domain_text);
+  if (!parser.parse(args)) return 0;
+  const int port = static_cast<int>(to_unsigned("--port", port_text, 0, 65535));
+  if (!recording.empty() && !domain_text.empty())
+    throw UsageError("--domain watches a live run; a RECORDING is replayed from the file (give one or the other)");
+  const int domain = domain_text.empty() ? 0 : static_cast<int>(to_unsigned("--domain", domain_text, 0, 232));
+
+  view::FrameFeed feed;
+  std::unique_ptr<view::Replay> replay;
+  std::string source = "domain " + std::to_string(domain);
+  if (!recording.empty()) {
+    replay = std::make_unique<view::Replay>(view::Replay::load(recording));
+    source = recording;
+  } else {
+    const char* user_config = std::getenv("CYCLONEDDS_URI");
+    if (!user_config || !*user_config) setenv("CYCLONEDDS_URI", dds::loopback_config(64).c_str(), 1);
+  }
+  const std::size_t frames = replay ? replay->size() : 0;
+  view::Server server(feed, std::move(replay), source);
+  server.bind(host, port);
+  std::printf("swarm view: http://%s:%d/ (%s%s)\n", host.c_str(), server.port(),
+              frames ? "replaying " : "live, ", frames ? (source + ", " + std::to_string(frames) + " frames").c_str()
+                                                       : source.c_str());
+  std::fflush(stdout);
+
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+  std::atomic<bool> done{false};
+  std::thread watcher([&] {
+    while (!stop_requested) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    server.stop();
+  });
+  std::thread follower;
+  if (!frames)
+    follower = std::thread([&] {
+      try {
+        follow_run(domain, feed, done);
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "swarm view: cannot watch domain %d: %s\n", domain, e.what());
+        stop_requested = 1;
+      }
+    });
+  server.run();
+  done = true;
+  stop_requested = 1;
+  watcher.join();
+  if (follower.joinable()) follower.join();
+  return 0;
+}
+
+}  // namespace swarm::cli

@@ -1,0 +1,101 @@
+#include "sim/view_tracker.hpp"
+
+#include <algorithm>
+
+#include "ground_station/ground_station.hpp"
+
+namespace swarm::sim {
+
+ViewTracker::ViewTracker(const core::Scenario& scenario)
+    : scenario_(scenario),
+      map_(scenario.grid_size * scenario.grid_size, gs::belief_model(scenario)),
+      drawn_(scenario.uav_count, 0),
+      acked_(scenario.uav_count, 0) {}
+
+void ViewTracker::start_episode(int episode, std::uint64_t seed) {
+  episode_ = episode;
+  seed_ = seed;
+  map_.reset();
+  std::fill(drawn_.begin(), drawn_.end(), 0);
+  std::fill(acked_.begin(), acked_.end(), 0);
+  synced_ = 0;
+  note("episode " + std::to_string(episode) + " (seed " + std::to_string(seed) + ") starts");
+}
+
+std::string ViewTracker::where(const Simulator& sim, int cell) const {
+  const core::Cell c = sim.world().grid.cell(cell);
+  return "(" + std::to_string(c.x) + ", " + std::to_string(c.y) + ")";
+}
+
+void ViewTracker::claimed(const Simulator& sim, int cell) {
+  const bool hit = sim.world().active_target_at(cell) >= 0;
+  note("step " + std::to_string(sim.time()) + ": " + (hit ? "claim at " : "false claim at ") + where(sim, cell) +
+       (hit ? ": target verified" : ": no target"));
+}
+
+void ViewTracker::note(const std::string& event) {
+  step_events_.push_back(event);
+  unsent_events_.push_back(event);
+}
+
+view::Frame& ViewTracker::frame(const Simulator& sim, const std::vector<std::uint8_t>& alive, bool realtime,
+                                long long deadline_misses, bool step_events) {
+  const World& world = sim.world();
+  const StepResult& step = sim.last_step();
+  const EpisodeMetrics& metrics = sim.metrics();
+  view::Frame& f = frame_;
+  f.episode = episode_;
+  f.seed = seed_;
+  f.t = sim.time();
+  f.horizon = scenario_.horizon;
+  f.grid = scenario_.grid_size;
+  f.realtime = realtime;
+  f.bayes = map_.model().bayes;
+  f.reward = step.reward;
+  f.episode_return = metrics.episode_return;
+  f.verified = metrics.verified;
+  f.mission = scenario_.mission;
+  f.false_claims = metrics.false_claims;
+  f.done = step.done;
+  f.success = step.success;
+  f.synced = synced_;
+  f.deadline_misses = deadline_misses;
+  f.blocked_cells.clear();
+  for (int c = 0; c < static_cast<int>(world.blocked.size()); ++c)
+    if (world.blocked[c]) f.blocked_cells.push_back(c);
+  const int uavs = scenario_.uav_count;
+  f.uav_cells.resize(uavs);
+  f.uav_state.resize(uavs);
+  f.freshness.resize(uavs);
+  f.buffered.resize(uavs);
+  for (int k = 0; k < uavs; ++k) {
+    f.uav_cells[k] = world.grid.flat(sim.position(k));
+    const auto state = !alive[k] ? view::UavState::kLost : sim.linked(k) ? view::UavState::kLinked : view::UavState::kBlocked;
+    f.uav_state[k] = static_cast<std::uint8_t>(state);
+    f.freshness[k] = sim.freshness(k);
+    // A lost UAV's buffer is its agent's, out of reach: shown as none.
+    long long unfused = alive[k] ? std::max(0LL, drawn_[k] - acked_[k]) : 0;
+    if (scenario_.buffer_limit > 0) unfused = std::min<long long>(unfused, scenario_.buffer_limit);
+    f.buffered[k] = static_cast<int>(unfused);
+  }
+  f.target_cells = world.target_cells;
+  f.target_verified.resize(world.target_active.size());
+  for (std::size_t i = 0; i < world.target_active.size(); ++i) f.target_verified[i] = world.target_active[i] ? 0 : 1;
+  const int cells = map_.cells();
+  f.m_t.resize(cells);
+  f.m_u.resize(f.bayes ? 0 : cells);
+  for (int c = 0; c < cells; ++c) {
+    const gs::Mass m = map_.at(c);
+    f.m_t[c] = view::quantise(m.t);
+    if (!f.bayes) f.m_u[c] = view::quantise(m.u);
+  }
+  if (step_events) {
+    f.events = step_events_;
+  } else {
+    f.events.swap(unsent_events_);
+    unsent_events_.clear();
+  }
+  return f;
+}
+
+}  // namespace swarm::sim

@@ -1,0 +1,60 @@
+#pragma once
+// What the simulator knows for `swarm view` (docs/view.md), kept beside the
+// protocol without touching it: a replica of the ground station's map built
+// from the claims' deltas (the same stored values and decay every agent
+// applies, so it is the ground station's map bit for bit), each UAV's records
+// drawn and acknowledged, and the events of the run.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/scenario.hpp"
+#include "ground_station/belief_map.hpp"
+#include "sim/simulator.hpp"
+#include "view/frame.hpp"
+
+namespace swarm::sim {
+
+class ViewTracker {
+ public:
+  explicit ViewTracker(const core::Scenario& scenario);
+
+  void start_episode(int episode, std::uint64_t seed);
+  // UAV k drew `readings` records this step (numbered on board from 1).
+  void drew(int uav, std::size_t readings) { drawn_[uav] += static_cast<long long>(readings); }
+  void acked(int uav, std::uint64_t upto) { acked_[uav] = static_cast<long long>(upto); }
+  void synced(long long records) { synced_ = records; }
+  // A new agent took UAV k back: it numbers its records after the last ack,
+  // and what the lost one drew went with it.
+  void rejoined(int uav) { drawn_[uav] = acked_[uav]; }
+  // One cell of the claims' delta, in the map's stored form; then the decay.
+  void changed(int cell, double stored_t, double stored_n) { map_.set_stored(cell, stored_t, stored_n); }
+  void decay(double w) { map_.decay(w); }
+  // Judging a claim at `cell`; call before Simulator::judge.
+  void claimed(const Simulator& sim, int cell);
+  void note(const std::string& event);
+
+  // The frame of the step `sim` just finished. `step_events` chooses the
+  // events: this step's only (a recording holds every step), or every event
+  // since the last frame built with step_events = false (a sampled stream).
+  view::Frame& frame(const Simulator& sim, const std::vector<std::uint8_t>& alive, bool realtime,
+                           long long deadline_misses, bool step_events);
+  // Drops this step's events; call once per step after the frames are built.
+  void end_step() { step_events_.clear(); }
+
+  const gs::BeliefMap& map() const { return map_; }
+
+ private:
+  std::string where(const Simulator& sim, int cell) const;
+
+  core::Scenario scenario_;
+  gs::BeliefMap map_;
+  std::vector<long long> drawn_, acked_;
+  long long synced_ = 0;
+  int episode_ = 0;
+  std::uint64_t seed_ = 0;
+  std::vector<std::string> step_events_, unsent_events_;
+  view::Frame frame_;
+};
+
+}  // namespace swarm::sim

@@ -1,0 +1,138 @@
+#include "view/feed.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+
+namespace swarm::view {
+
+void FrameFeed::show(const Frame& frame) {
+  std::string json = to_json(frame);
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (const auto& e : frame.events) {
+    events_.push_back(event_json(frame, e));
+    if (events_.size() > kEventHistory) events_.pop_front();
+  }
+  newest_ = {newest_.sequence + 1, std::move(json)};
+  changed_.notify_all();
+}
+
+void FrameFeed::show_json(std::string json) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  newest_ = {newest_.sequence + 1, std::move(json)};
+  changed_.notify_all();
+}
+
+std::optional<FeedItem> FrameFeed::next(std::uint64_t after, std::chrono::milliseconds timeout) const {
+  std::unique_lock<std::mutex> lock(mutex_);
+  changed_.wait_for(lock, timeout, [&] { return closed_ || newest_.sequence > after; });
+  if (closed_ || newest_.sequence <= after) return std::nullopt;
+  return newest_;
+}
+
+std::string FrameFeed::event_history() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::string out = "[";
+  for (std::size_t i = 0; i < events_.size(); ++i) out += (i ? "," : "") + events_[i];
+  return out + "]";
+}
+
+std::uint64_t FrameFeed::shown() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return newest_.sequence;
+}
+
+void FrameFeed::close() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  closed_ = true;
+  changed_.notify_all();
+}
+
+bool FrameFeed::closed() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return closed_;
+}
+
+Replay Replay::load(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot read it (expected a recording of `swarm run --record FILE`)");
+  std::vector<std::string> frames;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (line.empty()) continue;
+    if (line.front() != '{' || line.back() != '}' || line.find("\"t\":") == std::string::npos)
+      throw std::runtime_error(path + ":" + std::to_string(number) +
+                               ": not a view frame (expected one JSON frame a line, as `swarm run --record` writes)");
+    frames.push_back(line);
+  }
+  if (frames.empty()) throw std::runtime_error(path + ": holds no frames (expected a recording of `swarm run --record FILE`)");
+  return Replay(std::move(frames));
+}
+
+Replay::Replay(std::vector<std::string> frames) : frames_(std::move(frames)) {
+  if (frames_.empty()) throw std::invalid_argument("a replay needs at least one frame");
+}
+
+namespace {
+
+double parse_number(const std::string& action, const std::string& text) {
+  std::size_t used = 0;
+  double value = 0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (text.empty() || used != text.size())
+    throw std::invalid_argument(action + " '" + text + "': expected a number");
+  return value;
+}
+
+}  // namespace
+
+void Replay::control(const std::string& action, const std::string& argument) {
+  if (action == "play") {
+    if (cursor_ + 1 >= frames_.size()) cursor_ = 0;  // play again from the start
+    playing_ = true;
+  } else if (action == "pause") {
+    playing_ = false;
+  } else if (action == "step") {
+    playing_ = false;
+    if (cursor_ + 1 < frames_.size()) ++cursor_;
+  } else if (action == "back") {
+    playing_ = false;
+    if (cursor_ > 0) --cursor_;
+  } else if (action == "seek") {
+    const double to = parse_number(action, argument);
+    if (to < 0 || to >= static_cast<double>(frames_.size()) || to != static_cast<double>(static_cast<std::size_t>(to)))
+      throw std::invalid_argument("seek " + argument + ": allowed: a frame from 0 to " + std::to_string(frames_.size() - 1));
+    playing_ = false;
+    cursor_ = static_cast<std::size_t>(to);
+  } else if (action == "speed") {
+    const double fps = parse_number(action, argument);
+    if (!(fps >= 0.5 && fps <= 1000)) throw std::invalid_argument("speed " + argument + ": allowed: 0.5 to 1000 frames a second");
+    speed_ = fps;
+  } else {
+    throw std::invalid_argument("'" + action + "': allowed: play, pause, step, back, seek, speed");
+  }
+}
+
+bool Replay::advance() {
+  if (!playing_) return false;
+  if (cursor_ + 1 >= frames_.size()) {
+    playing_ = false;
+    return false;
+  }
+  ++cursor_;
+  if (cursor_ + 1 == frames_.size()) playing_ = false;
+  return true;
+}
+
+std::string Replay::state_json() const {
+  char speed[32];
+  std::snprintf(speed, sizeof speed, "%g", speed_);
+  return std::string("{\"playing\":") + (playing_ ? "true" : "false") + ",\"cursor\":" + std::to_string(cursor_) +
+         ",\"frames\":" + std::to_string(frames_.size()) + ",\"speed\":" + speed + "}";
+}
+
+}  // namespace swarm::view

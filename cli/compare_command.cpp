@@ -113,6 +113,7 @@ class EpisodeRunner {
               (*points)[static_cast<std::size_t>(e.time())] = {m.episode_return, double(m.verified), m.success};
             };
           policies_[chunk.policy].episodes[i] = policies::run_episode(*env, team, first_seed_ + i, observer);
+          if (sheet) sheet->finish(*env);
           if (sheet) sheet->write(figures_->dir + "/figure_" + policy_letter(chunk.policy) + ".png");
           if (points) {  // an episode that ended early keeps its final values for every later step budget
             const auto length = static_cast<std::size_t>(policies_[chunk.policy].episodes[i].metrics.length);

@@ -322,32 +322,38 @@ FigureSheet::FigureSheet(std::vector<int> steps, std::string title)
 FigureSheet::~FigureSheet() = default;
 
 void FigureSheet::observe(const sim::Env& env) {
-  for (std::size_t c = 0; c < steps_.size(); ++c) {
-    if (steps_[c] != env.time() || drawn_[c]) continue;
-    cairo_t* cr = canvas_->context.get();
-    const double x0 = kMargin + kRowLabel + static_cast<double>(c) * (kPanel + kGap), y0 = kTitle + 30;
-    draw_scene(cr, env, x0, y0);
-    draw_heatmap(cr, env, x0, y0 + (kPanel + kGap), true);
-    draw_heatmap(cr, env, x0, y0 + 2 * (kPanel + kGap), false);
-    const auto& m = env.metrics();
-    cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
-    text(cr, x0, y0 + 3 * (kPanel + kGap) - 4,
-         "verified " + std::to_string(m.verified) + "/" + std::to_string(env.scenario().mission) + ", return " +
-             std::to_string(static_cast<long long>(std::lround(m.episode_return))),
-         12);
-    drawn_[c] = true;
-  }
+  for (std::size_t c = 0; c < steps_.size(); ++c)
+    if (steps_[c] == env.time() && !drawn_[c]) draw_column(c, env, "");
 }
 
-void FigureSheet::write(const std::string& path) {
-  cairo_t* cr = canvas_->context.get();
-  for (std::size_t c = 0; c < steps_.size(); ++c) {
-    if (drawn_[c]) continue;
-    const double x0 = kMargin + kRowLabel + static_cast<double>(c) * (kPanel + kGap);
-    cairo_set_source_rgb(cr, 0.4, 0.4, 0.4);
-    text(cr, x0 + 20, kTitle + 30 + kPanel / 2, "not reached: the episode ended first", 14);
-  }
-  write_png(canvas_->surface.get(), path);
+void FigureSheet::finish(const sim::Env& env) {
+  for (std::size_t c = 0; c < steps_.size(); ++c)
+    if (!drawn_[c]) draw_column(c, env, "the episode's last step");
 }
+
+void FigureSheet::draw_column(std::size_t c, const sim::Env& env, const std::string& note) {
+  cairo_t* cr = canvas_->context.get();
+  const double x0 = kMargin + kRowLabel + static_cast<double>(c) * (kPanel + kGap), y0 = kTitle + 30;
+  draw_scene(cr, env, x0, y0);
+  draw_heatmap(cr, env, x0, y0 + (kPanel + kGap), true);
+  draw_heatmap(cr, env, x0, y0 + 2 * (kPanel + kGap), false);
+  if (!note.empty()) {  // the header says which step the column shows
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_rectangle(cr, x0, kTitle, kPanel, 28);
+    cairo_fill(cr);
+    cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
+    text(cr, x0 + kPanel / 2 - 110, kTitle + 20,
+         "t = " + std::to_string(steps_[c]) + ": ended at t = " + std::to_string(env.time()), 15, true);
+  }
+  const auto& m = env.metrics();
+  cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
+  text(cr, x0, y0 + 3 * (kPanel + kGap) - 4,
+       "verified " + std::to_string(m.verified) + "/" + std::to_string(env.scenario().mission) + ", return " +
+           std::to_string(static_cast<long long>(std::lround(m.episode_return))) + (note.empty() ? "" : "  (" + note + ")"),
+       12);
+  drawn_[c] = true;
+}
+
+void FigureSheet::write(const std::string& path) { write_png(canvas_->surface.get(), path); }
 
 }  // namespace swarm::cli

@@ -19,8 +19,8 @@ void render_step(const sim::Env& env, const std::string& path);
 
 // The paper's Figure 2 composed: rows scene / m_T / m_U, a column per chosen
 // step, the zones, UAVs and targets marked on the belief rows too. Columns
-// are drawn as the episode reaches their steps; a step it never reached stays
-// blank, marked so.
+// are drawn as the episode reaches their steps; finish() draws the episode's
+// last step into the columns of steps it never reached, marked so.
 class FigureSheet {
  public:
   FigureSheet(std::vector<int> steps, std::string title);
@@ -30,11 +30,15 @@ class FigureSheet {
 
   // Draws the env's step into its column if it is one of the chosen steps.
   void observe(const sim::Env& env);
+  // The episode is over and `env` holds its last step.
+  void finish(const sim::Env& env);
   // Writes the PNG; throws std::runtime_error when it cannot.
   void write(const std::string& path);
 
  private:
   struct Canvas;
+  void draw_column(std::size_t column, const sim::Env& env, const std::string& note);
+
   std::vector<int> steps_;
   std::vector<bool> drawn_;
   std::string title_;

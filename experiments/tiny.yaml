@@ -21,6 +21,7 @@ evaluations:
     seed: 5000
     policies: [greedy, random, mappo]
     per_step: true
+    figure: [5, 40]
   - id: radius
     scenario: scenarios/tiny.yaml
     episodes: 20

@@ -41,7 +41,7 @@ foreach(cmd episode compare bench keys)
 endforeach()
 # Help texts and docs send no reader outside the repository (docs/model.md is
 # the model's description in the clone).
-foreach(cmd episode compare bench keys run policy)
+foreach(cmd episode compare bench keys run policy view)
   add_test(NAME cli.${cmd}_help_self_contained COMMAND ${SWARM} ${cmd} --help)
   set_tests_properties(cli.${cmd}_help_self_contained PROPERTIES FAIL_REGULAR_EXPRESSION "MODEL\\.md|\\.\\./")
 endforeach()

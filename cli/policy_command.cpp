@@ -32,8 +32,7 @@ int policy_command(const std::vector<std::string>& args) {
   const std::string spec = policies::resolve_policy_spec(policy);
   const int domain = static_cast<int>(to_unsigned("--domain", domain_text, 0, 232));
   const std::chrono::milliseconds timeout(to_unsigned("--timeout-ms", timeout_text, 1, 3600000));
-  const char* user_config = std::getenv("CYCLONEDDS_URI");
-  if (!user_config || !*user_config) setenv("CYCLONEDDS_URI", dds::loopback_config(64).c_str(), 1);
+  dds::ensure_local_config();
 
   dds::Node node(domain);
   auto writer = node.writer(node.topics().policy_command, "", dds::durable_qos());

@@ -153,9 +153,7 @@ int run_command(const std::vector<std::string>& args) {
   const std::string record = o.record.empty() ? "" : recording_path(o.record);
 
   // Loopback only, unless the caller brought a Cyclone configuration of its own.
-  const char* user_config = std::getenv("CYCLONEDDS_URI");
-  const std::string config = user_config && *user_config ? user_config : dds::loopback_config(agent_processes + 8);
-  setenv("CYCLONEDDS_URI", config.c_str(), 1);
+  const std::string config = dds::ensure_local_config(std::max(dds::kLocalParticipants, agent_processes + 8));
 
   const std::vector<std::string> namespaces = network_namespaces(o.agent_netns);
   JsonLines json(o.json, {o.scenario_path, o.overrides, o.policy});

@@ -59,8 +59,7 @@ int view_command(const std::vector<std::string>& args) {
     replay = std::make_unique<view::Replay>(view::Replay::load(recording));
     source = recording;
   } else {
-    const char* user_config = std::getenv("CYCLONEDDS_URI");
-    if (!user_config || !*user_config) setenv("CYCLONEDDS_URI", dds::loopback_config(64).c_str(), 1);
+    dds::ensure_local_config();
   }
   const std::size_t frames = replay ? replay->size() : 0;
   view::Server server(feed, std::move(replay), source);

@@ -1,6 +1,7 @@
 #include "idl/dds.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <iterator>
 
 namespace swarm::dds {
@@ -101,6 +102,14 @@ std::string config(const std::string& interface_xml, const std::vector<std::stri
 
 std::string loopback_config(int participants) {
   return config("<NetworkInterface name=\"lo\"/>", {"127.0.0.1"}, participants);
+}
+
+std::string ensure_local_config(int participants) {
+  const char* given = std::getenv("CYCLONEDDS_URI");
+  if (given && *given) return given;
+  const std::string config = loopback_config(participants);
+  setenv("CYCLONEDDS_URI", config.c_str(), 1);
+  return config;
 }
 
 std::string interface_config(const std::string& interface, const std::vector<std::string>& peers, int participants) {

@@ -216,6 +216,13 @@ void borrow(Sequence& sequence, std::vector<Element>& values) {
 // with unicast discovery (no multicast on lo), for up to `participants`
 // participants on the machine.
 std::string loopback_config(int participants);
+// Every swarm process's configuration unless the caller brought one in
+// CYCLONEDDS_URI: loopback_config(participants), set in the environment (so
+// children inherit it). Because every process derives the same one, an agent
+// or viewer started by hand from any shell meets a `swarm run` on its domain.
+// Returns the configuration in force.
+constexpr int kLocalParticipants = 64;
+std::string ensure_local_config(int participants = kLocalParticipants);
 // Same, on the named network interface, with the given peers for discovery.
 std::string interface_config(const std::string& interface, const std::vector<std::string>& peers, int participants);
 

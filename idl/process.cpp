@@ -10,6 +10,7 @@ namespace swarm::dds {
 
 int guarded_main(const char* name, const std::function<int()>& body) {
   try {
+    ensure_local_config();
     return body();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s: error: %s\n", name, e.what());

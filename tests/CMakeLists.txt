@@ -158,6 +158,12 @@ add_test(NAME dds.simulator_fault
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sim_fault_test.sh $<TARGET_FILE_DIR:swarm> ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 78
           ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(dds.simulator_fault PROPERTIES LABELS "dds;integration")
+# An agent started by hand from a shell without a Cyclone configuration joins a run.
+add_test(NAME dds.hand_started_agent
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hand_agent_test.sh $<TARGET_FILE_DIR:swarm> ${PROJECT_SOURCE_DIR}/scenarios/default.yaml
+          85 ${CMAKE_CURRENT_BINARY_DIR}/hand_agent)
+set_tests_properties(dds.hand_started_agent PROPERTIES LABELS "dds;integration" TIMEOUT 120)
+
 # swarm view: a recording agrees with its run; the page works in a real browser.
 add_test(NAME view.record
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/view_record_test.py ${SWARM}

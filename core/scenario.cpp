@@ -15,6 +15,8 @@
 #include <map>
 #include <sstream>
 
+#include <unistd.h>
+
 namespace swarm::core {
 
 const char* const kFeaturePresets = "aoi_ds, no_aoi, no_belief, vanilla";
@@ -111,7 +113,11 @@ FieldSpec integer_field(std::string key, Get get, long long lo, long long hi) {
   return {key, allowed,
           [get, lo, hi, allowed](Scenario& s, const Leaf& leaf) {
             long long value = 0;
-            if (!parse_integer(leaf.text, value)) fail(leaf, "'" + leaf.text + "' is not an integer", allowed);
+            if (!parse_integer(leaf.text, value)) {
+              const bool digits = leaf.text.find_first_not_of("+-0123456789") == std::string::npos && !leaf.text.empty();
+              fail(leaf, digits ? "value " + leaf.text + " is out of range" : "'" + leaf.text + "' is not an integer",
+                   allowed);
+            }
             if (value < lo || value > hi) fail(leaf, "value " + leaf.text + " is out of range", allowed);
             get(s) = static_cast<std::remove_reference_t<decltype(get(s))>>(value);
           },
@@ -123,7 +129,11 @@ FieldSpec seed_field() {
   return {"seed", allowed,
           [allowed](Scenario& s, const Leaf& leaf) {
             unsigned long long value = 0;
-            if (!parse_unsigned(leaf.text, value)) fail(leaf, "'" + leaf.text + "' is not a non-negative integer", allowed);
+            if (!parse_unsigned(leaf.text, value)) {
+              const bool digits = !leaf.text.empty() && leaf.text.find_first_not_of("0123456789") == std::string::npos;
+              fail(leaf, digits ? "value " + leaf.text + " is out of range" : "'" + leaf.text + "' is not a non-negative integer",
+                   allowed);
+            }
             s.seed = value;
           },
           [](const Scenario& s) { return std::to_string(s.seed); }};
@@ -366,12 +376,45 @@ Scenario build(const LeafMap& leaves, const std::string& source) {
 
 }  // namespace
 
+namespace {
+
+// Bytes the in-process run of a scenario needs, by what grows with the grid:
+// the ground station's map (two doubles a cell), ground truth (blockage byte
+// and target index), and per UAV its own copy of the map and its observation
+// (at most 6 float planes). An estimate from below: buffers and the learners'
+// batches come on top.
+double memory_estimate(const Scenario& s) {
+  const double cells = static_cast<double>(s.grid_size) * s.grid_size;
+  constexpr double kGround = 16, kWorld = 5, kPerUavMap = 16, kPerUavObservation = 6 * 4;
+  return cells * (kGround + kWorld + s.uav_count * (kPerUavMap + kPerUavObservation));
+}
+
+double machine_memory() {
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : 0.0;
+}
+
+std::string gigabytes(double bytes) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f GB", bytes / 1e9);
+  return text;
+}
+
+}  // namespace
+
 void validate(const Scenario& s) {
   auto fail_relation = [&](const std::string& message) { throw ScenarioError(s.source + ": " + message); };
   const long long cells = static_cast<long long>(s.grid_size) * s.grid_size;
   if (s.target_count > cells)
     fail_relation("targets.count = " + std::to_string(s.target_count) + " is more than the " +
                   std::to_string(cells) + " cells of the grid; allowed: 1 <= targets.count <= grid.size^2");
+  const double needed = memory_estimate(s), available = machine_memory();
+  if (available > 0 && needed > 0.8 * available)
+    fail_relation("this scenario needs at least " + gigabytes(needed) + " of memory (grid.size^2 = " +
+                  std::to_string(cells) + " cells, each held by the ground station and by every one of uavs.count = " +
+                  std::to_string(s.uav_count) + " UAVs: ~" + std::to_string(static_cast<long long>(16 + 5 + 40 * s.uav_count)) +
+                  " bytes a cell), more than 80% of this machine's " + gigabytes(available) +
+                  "; allowed: a smaller grid.size or uavs.count");
   if (s.mission > s.target_count)
     fail_relation("targets.mission = " + std::to_string(s.mission) + " is more than targets.count = " +
                   std::to_string(s.target_count) + "; allowed: 1 <= targets.mission <= targets.count");

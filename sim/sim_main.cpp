@@ -101,7 +101,7 @@ class SimProcess {
           hello_reader_.take_each([&](const swarm_Hello& h) {
             if (h.role == dds::kGroundStationRole) ground_station = true;
             if (h.role == dds::kAgentRole) {
-              for (int k = h.uav; k < h.uav + h.uav_count; ++k) uavs.insert(k);
+              for (int k : hosted_uavs(h)) uavs.insert(k);
             }
           });
         },
@@ -292,10 +292,21 @@ class SimProcess {
     if (!late.empty()) view_.note("step " + std::to_string(t) + ": deadline missed by UAV " + late + " (it stays)");
   }
 
+  // The UAVs of this run a hello says its agent hosts: its range clamped to
+  // 0 .. uavs.count − 1, in 64-bit arithmetic, so that a bad hello (a foreign
+  // participant's, or a huge count) can neither overflow nor loop for long.
+  std::vector<int> hosted_uavs(const swarm_Hello& h) const {
+    const long long first = std::max<long long>(0, h.uav);
+    const long long last = std::min<long long>(scenario_.uav_count, static_cast<long long>(h.uav) + h.uav_count);
+    std::vector<int> out;
+    for (long long k = first; k < last; ++k) out.push_back(static_cast<int>(k));
+    return out;
+  }
+
   void take_hellos() {
     hello_reader_.take_each([&](const swarm_Hello& h, const dds_sample_info_t& info) {
       if (h.role != dds::kAgentRole) return;
-      for (int k = std::max(0, h.uav); k < std::min(scenario_.uav_count, h.uav + h.uav_count); ++k)
+      for (int k : hosted_uavs(h))
         if (!alive_[k]) heard_from_lost(k, hello_reader_.sender(info));
     });
   }
@@ -464,12 +475,23 @@ class SimProcess {
   }
 
   // Lets reliable writers deliver what is queued before the process exits.
+  // A writer whose readers have not all acknowledged within 5 s is named: its
+  // last messages may not have arrived (the reader's process may be gone).
   void flush() {
-    for (dds_entity_t w : {step_writer_.get(), report_writer_.get(), close_writer_.get(), start_writer_.get()})
-      dds_wait_for_acks(w, DDS_SECS(5));
-    for (int k = 0; k < scenario_.uav_count; ++k)
-      for (dds_entity_t w : {downlink_writers_[k].get(), snapshot_relays_[k].get()})
-        dds_wait_for_acks(w, DDS_SECS(5));
+    const auto settle = [](dds_entity_t writer, const std::string& what) {
+      const dds_return_t rc = dds_wait_for_acks(writer, DDS_SECS(5));
+      if (rc != DDS_RETCODE_OK)
+        std::fprintf(stderr, "swarm-sim: warning: the %s were not all acknowledged before exit (%s)\n", what.c_str(),
+                     dds_strretcode(rc));
+    };
+    settle(step_writer_.get(), "step reports");
+    settle(report_writer_.get(), "episode reports");
+    settle(close_writer_.get(), "tick closes");
+    settle(start_writer_.get(), "episode starts");
+    for (int k = 0; k < scenario_.uav_count; ++k) {
+      settle(downlink_writers_[k].get(), "downlinks of UAV " + std::to_string(k));
+      settle(snapshot_relays_[k].get(), "snapshots of UAV " + std::to_string(k));
+    }
   }
 
   core::Scenario scenario_;

@@ -1,8 +1,9 @@
 // A foreign participant publishes bad evidence straight onto the ground
 // partition while `swarm run` is going: a UAV id out of range, cells outside
 // the grid, NaN, negative and unnormalised masses, and records that repeat an
-// (uav, seq) already fused. The ground station must reject and count each,
-// and the final belief map must be that of a run without them.
+// (uav, seq) already fused; and a hello claiming 2^31 − 1 UAVs. The ground
+// station must reject and count each bad record, the simulator clamp the
+// hello, and the final belief map must be that of a run without them.
 //
 //   swarm_bad_messages_test <swarm> <scenario.yaml> <domain> <out-dir>
 #include <fcntl.h>
@@ -57,6 +58,10 @@ int main(int argc, char** argv) {
   int rc = 0;
   try {
     swarm::dds::Node node(std::stoi(domain));
+    // A hello claiming 2^31 − 1 UAVs (durable: the simulator reads it while it
+    // gathers its processes): its range is clamped, not looped over.
+    auto hello = node.writer(node.topics().hello, "", swarm::dds::durable_qos());
+    hello.write(swarm_Hello{swarm::dds::kAgentRole, 0, 2147483647, 0});
     auto uplink = node.writer(node.topics().uplink, swarm::dds::kGroundPartition, swarm::dds::step_qos());
     auto steps = node.reader(node.topics().step_report, "", swarm::dds::step_qos());
     swarm::dds::WaitSet waitset(node.participant());

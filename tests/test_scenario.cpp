@@ -175,3 +175,21 @@ TEST_CASE("Files that cannot be read or parsed are reported", "[scenario][errors
   CHECK_THAT(error_of("- 1\n- 2\n"), Contains("must be a map of keys"));
   CHECK_THAT(error_of("grid: {size: 5}\ngrid: {size: 6}\n"), Contains("given twice"));
 }
+
+TEST_CASE("Numbers too large for their key are out of range, not 'not an integer'", "[scenario][errors]") {
+  CHECK_THAT(error_of("grid: {size: 99999999999999999999}\n"),
+             Contains("key 'grid.size': value 99999999999999999999 is out of range; allowed: an integer in [1, 4096]"));
+  CHECK_THAT(error_of("seed: 99999999999999999999999\n"),
+             Contains("key 'seed': value 99999999999999999999999 is out of range"));
+  CHECK_THAT(error_of("grid: {size: 12x}\n"), Contains("'12x' is not an integer"));
+}
+
+TEST_CASE("A scenario that cannot fit in memory is refused before it starts, naming the estimate", "[scenario][errors]") {
+  // 4096^2 cells, each held by the ground station (21 bytes) and by 4096 UAVs
+  // (40 bytes each): 16,777,216 × 163,861 bytes = 2749.1 GB, more than any
+  // machine this runs on.
+  CHECK_THAT(error_of("grid: {size: 4096}\nuavs: {count: 4096}\n"),
+             Contains("this scenario needs at least 2749.1 GB of memory (grid.size^2 = 16777216 cells") &&
+                 Contains("~163861 bytes a cell)") && Contains("allowed: a smaller grid.size or uavs.count"));
+  CHECK(error_of("grid: {size: 200}\nuavs: {count: 16}\n").empty());  // 40,000 cells × 661 bytes = 26 MB
+}

@@ -110,8 +110,10 @@ def plot_evaluation(directory, name):
         else:
             chosen = [next((r for r in rows if r["label"] == label and r["metric"] == metric), None) for label in labels]
             m = [number(r["mean"]) if r else math.nan for r in chosen]
-            err = [[mi - number(r["low"]) if r else 0 for mi, r in zip(m, chosen)],
-                   [number(r["high"]) - mi if r else 0 for mi, r in zip(m, chosen)]]
+            # max(0, …): the CSV's rounding can put a bound a hair past the mean
+            # (an interval of zero width, e.g. a success rate of 1).
+            err = [[max(0.0, mi - number(r["low"])) if r else 0 for mi, r in zip(m, chosen)],
+                   [max(0.0, number(r["high"]) - mi) if r else 0 for mi, r in zip(m, chosen)]]
             colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
             ax.bar(range(len(labels)), m, yerr=err, capsize=4, color=[colors[i % len(colors)] for i in range(len(labels))],
                    label="mean, 95% interval")

@@ -62,6 +62,25 @@ void clip_to_panel(cairo_t* cr, double x0, double y0) {
   cairo_clip(cr);
 }
 
+// Each UAV as a triangle: blue with a link, orange without; outlined.
+void draw_uavs(cairo_t* cr, const sim::Env& env, double x0, double y0, double mark, Rgb outline, double width) {
+  const double cell = kPanel / env.world().grid.size();
+  for (int k = 0; k < env.uav_count(); ++k) {
+    const auto p = env.position(k);
+    const double cx = x0 + (p.x + 0.5) * cell, cy = y0 + (p.y + 0.5) * cell, s = mark * 1.6;
+    cairo_move_to(cr, cx, cy - s);
+    cairo_line_to(cr, cx + s, cy + s);
+    cairo_line_to(cr, cx - s, cy + s);
+    cairo_close_path(cr);
+    if (env.linked(k)) cairo_set_source_rgb(cr, 0.1, 0.25, 0.8);
+    else cairo_set_source_rgb(cr, 0.95, 0.55, 0.0);
+    cairo_fill_preserve(cr);
+    set(cr, outline);
+    cairo_set_line_width(cr, width);
+    cairo_stroke(cr);
+  }
+}
+
 void draw_scene(cairo_t* cr, const sim::Env& env, double x0, double y0) {
   clip_to_panel(cr, x0, y0);
   const auto& world = env.world();
@@ -104,20 +123,7 @@ void draw_scene(cairo_t* cr, const sim::Env& env, double x0, double y0) {
     else cairo_set_source_rgb(cr, 0.1, 0.65, 0.2);
     cairo_fill(cr);
   }
-  for (int k = 0; k < env.uav_count(); ++k) {
-    const auto p = env.position(k);
-    const double cx = x0 + (p.x + 0.5) * cell, cy = y0 + (p.y + 0.5) * cell, s = mark * 1.6;
-    cairo_move_to(cr, cx, cy - s);
-    cairo_line_to(cr, cx + s, cy + s);
-    cairo_line_to(cr, cx - s, cy + s);
-    cairo_close_path(cr);
-    if (env.linked(k)) cairo_set_source_rgb(cr, 0.1, 0.25, 0.8);
-    else cairo_set_source_rgb(cr, 0.95, 0.55, 0.0);
-    cairo_fill_preserve(cr);
-    cairo_set_source_rgb(cr, 0, 0, 0);
-    cairo_set_line_width(cr, 0.8);
-    cairo_stroke(cr);
-  }
+  draw_uavs(cr, env, x0, y0, mark, {0, 0, 0}, 0.8);
   cairo_restore(cr);
   frame(cr, x0, y0);
 }
@@ -155,20 +161,7 @@ void draw_marks(cairo_t* cr, const sim::Env& env, double x0, double y0) {
     cairo_set_line_width(cr, 0.8);
     cairo_stroke(cr);
   }
-  for (int k = 0; k < env.uav_count(); ++k) {
-    const auto p = env.position(k);
-    const double cx = x0 + (p.x + 0.5) * cell, cy = y0 + (p.y + 0.5) * cell, s = mark * 1.6;
-    cairo_move_to(cr, cx, cy - s);
-    cairo_line_to(cr, cx + s, cy + s);
-    cairo_line_to(cr, cx - s, cy + s);
-    cairo_close_path(cr);
-    if (env.linked(k)) cairo_set_source_rgb(cr, 0.1, 0.25, 0.8);
-    else cairo_set_source_rgb(cr, 0.95, 0.55, 0.0);
-    cairo_fill_preserve(cr);
-    cairo_set_source_rgb(cr, 1, 1, 1);
-    cairo_set_line_width(cr, 1.0);
-    cairo_stroke(cr);
-  }
+  draw_uavs(cr, env, x0, y0, mark, {1, 1, 1}, 1.0);
   cairo_restore(cr);
 }
 

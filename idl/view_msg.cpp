@@ -24,28 +24,34 @@ std::vector<std::string> lines(const char* text) {
   return out;
 }
 
+// The fields view::Frame and swarm_ViewFrame share by name, either way.
+template <class From, class To>
+void copy_scalars(const From& from, To& to) {
+  to.episode = from.episode;
+  to.seed = from.seed;
+  to.t = from.t;
+  to.horizon = from.horizon;
+  to.grid = from.grid;
+  to.realtime = from.realtime;
+  to.bayes = from.bayes;
+  to.reward = from.reward;
+  to.episode_return = from.episode_return;
+  to.verified = from.verified;
+  to.mission = from.mission;
+  to.false_claims = from.false_claims;
+  to.done = from.done;
+  to.success = from.success;
+  to.synced = from.synced;
+  to.deadline_misses = from.deadline_misses;
+}
+
 }  // namespace
 
 void write_view(const Writer<swarm_ViewFrame>& writer, view::Frame& f) {
   std::string events;
   for (const auto& e : f.events) events += e + "\n";
   swarm_ViewFrame m{};
-  m.episode = f.episode;
-  m.seed = f.seed;
-  m.t = f.t;
-  m.horizon = f.horizon;
-  m.grid = f.grid;
-  m.realtime = f.realtime;
-  m.bayes = f.bayes;
-  m.reward = f.reward;
-  m.episode_return = f.episode_return;
-  m.verified = f.verified;
-  m.mission = f.mission;
-  m.false_claims = f.false_claims;
-  m.done = f.done;
-  m.success = f.success;
-  m.synced = f.synced;
-  m.deadline_misses = f.deadline_misses;
+  copy_scalars(f, m);
   borrow(m.blocked_cells, f.blocked_cells);
   borrow(m.uav_cells, f.uav_cells);
   borrow(m.uav_state, f.uav_state);
@@ -61,22 +67,7 @@ void write_view(const Writer<swarm_ViewFrame>& writer, view::Frame& f) {
 
 view::Frame from_message(const swarm_ViewFrame& m) {
   view::Frame f;
-  f.episode = m.episode;
-  f.seed = m.seed;
-  f.t = m.t;
-  f.horizon = m.horizon;
-  f.grid = m.grid;
-  f.realtime = m.realtime;
-  f.bayes = m.bayes;
-  f.reward = m.reward;
-  f.episode_return = m.episode_return;
-  f.verified = m.verified;
-  f.mission = m.mission;
-  f.false_claims = m.false_claims;
-  f.done = m.done;
-  f.success = m.success;
-  f.synced = m.synced;
-  f.deadline_misses = m.deadline_misses;
+  copy_scalars(m, f);
   copy_out(m.blocked_cells, f.blocked_cells);
   copy_out(m.uav_cells, f.uav_cells);
   copy_out(m.uav_state, f.uav_state);

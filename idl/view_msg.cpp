@@ -45,6 +45,20 @@ void copy_scalars(const From& from, To& to) {
   to.deadline_misses = from.deadline_misses;
 }
 
+// Each sequence field with its vector in the frame, the same order both ways.
+template <class Message, class Visit>
+void sequences(view::Frame& f, Message& m, Visit visit) {
+  visit(f.blocked_cells, m.blocked_cells);
+  visit(f.uav_cells, m.uav_cells);
+  visit(f.uav_state, m.uav_state);
+  visit(f.freshness, m.freshness);
+  visit(f.buffered, m.buffered);
+  visit(f.target_cells, m.target_cells);
+  visit(f.target_verified, m.target_verified);
+  visit(f.m_t, m.m_t);
+  visit(f.m_u, m.m_u);
+}
+
 }  // namespace
 
 void write_view(const Writer<swarm_ViewFrame>& writer, view::Frame& f) {
@@ -52,15 +66,7 @@ void write_view(const Writer<swarm_ViewFrame>& writer, view::Frame& f) {
   for (const auto& e : f.events) events += e + "\n";
   swarm_ViewFrame m{};
   copy_scalars(f, m);
-  borrow(m.blocked_cells, f.blocked_cells);
-  borrow(m.uav_cells, f.uav_cells);
-  borrow(m.uav_state, f.uav_state);
-  borrow(m.freshness, f.freshness);
-  borrow(m.buffered, f.buffered);
-  borrow(m.target_cells, f.target_cells);
-  borrow(m.target_verified, f.target_verified);
-  borrow(m.m_t, f.m_t);
-  borrow(m.m_u, f.m_u);
+  sequences(f, m, [](auto& values, auto& sequence) { borrow(sequence, values); });
   m.events = events.data();
   writer.write(m);
 }
@@ -68,15 +74,7 @@ void write_view(const Writer<swarm_ViewFrame>& writer, view::Frame& f) {
 view::Frame from_message(const swarm_ViewFrame& m) {
   view::Frame f;
   copy_scalars(m, f);
-  copy_out(m.blocked_cells, f.blocked_cells);
-  copy_out(m.uav_cells, f.uav_cells);
-  copy_out(m.uav_state, f.uav_state);
-  copy_out(m.freshness, f.freshness);
-  copy_out(m.buffered, f.buffered);
-  copy_out(m.target_cells, f.target_cells);
-  copy_out(m.target_verified, f.target_verified);
-  copy_out(m.m_t, f.m_t);
-  copy_out(m.m_u, f.m_u);
+  sequences(f, m, [](auto& values, const auto& sequence) { copy_out(sequence, values); });
   f.events = lines(m.events);
   return f;
 }

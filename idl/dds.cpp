@@ -96,7 +96,12 @@ std::string config(const std::string& interface_xml, const std::vector<std::stri
          // reliable writers stop waiting on them.
          "<Discovery><LeaseDuration>2s</LeaseDuration><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>" +
          std::to_string(participants) + "</MaxAutoParticipantIndex><Peers>" + peer_xml +
-         "</Peers></Discovery></Domain></CycloneDDS>";
+         "</Peers></Discovery>"
+         // A deleted writer does not linger for acknowledgements: the
+         // processes wait for their readers before they exit (with a bound),
+         // and a reader that never acknowledges must not hold an exit up for
+         // a second per writer.
+         "<Internal><WriterLingerDuration>10ms</WriterLingerDuration></Internal></Domain></CycloneDDS>";
 }
 }  // namespace
 

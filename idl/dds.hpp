@@ -81,6 +81,12 @@ class Qos {
     if (qos_) dds_delete_qos(qos_);
   }
   const dds_qos_t* get() const { return qos_; }
+  // A copy to adjust, e.g. a writer's side of a topic's QoS.
+  Qos copy() const {
+    Qos out;
+    dds_copy_qos(out.qos_, qos_);
+    return out;
+  }
 
   Qos& reliable(std::chrono::milliseconds max_blocking = std::chrono::seconds(10));
   Qos& best_effort();

@@ -10,6 +10,14 @@ Qos partition_qos(const std::string& partition) {
 }
 }  // namespace
 
+Qos writer_side(const Qos& topic_qos) {
+  Qos qos = topic_qos.copy();
+  dds_history_kind_t kind = DDS_HISTORY_KEEP_LAST;
+  int32_t depth = 1;
+  if (dds_qget_history(qos.get(), &kind, &depth) && kind == DDS_HISTORY_KEEP_ALL) qos.keep_last(kWriterDepth);
+  return qos;
+}
+
 const Publisher& Node::publisher(const std::string& partition) {
   for (const auto& [name, publisher] : publishers_)
     if (name == partition) return publisher;

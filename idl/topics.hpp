@@ -19,8 +19,9 @@
 // | PolicyAck        | (default)               | durable                               |
 // | ViewFrame        | (default)               | view: best effort, keep-last 1        |
 //
-// Step traffic is reliable with keep-all history: in lockstep nothing may be
-// lost or overwritten. Durable topics let late joiners (a restarted agent,
+// Step traffic is reliable; readers keep all: in lockstep nothing may be lost
+// or overwritten. Writers keep the last kWriterDepth samples (writer_side), so
+// that no reader can hold a writer back. Durable topics let late joiners (a restarted agent,
 // the launcher) read what was said before they came. Messages are bundled so
 // that a tick costs one message per UAV and hop: every DDS delivery wakes a
 // receive thread and a reader, and those wake-ups bound the tick rate.
@@ -80,6 +81,17 @@ struct Topics {
   Topic<swarm_ViewFrame> view;
 };
 
+// How many samples a writer keeps for a reader that has not acknowledged them.
+// A reliable keep-all writer would keep them all and, once its history is
+// full, block until that reader takes (up to max_blocking_time): a watcher
+// that never takes would stall the run. With keep-last, a sample that
+// reader has not acknowledged is overwritten after kWriterDepth newer ones
+// (it gets a gap). The run's own readers acknowledge within the step (a
+// writer has at most a few samples in flight to them), so they lose nothing;
+// readers keep all (what they have received waits until taken).
+constexpr int kWriterDepth = 8;
+Qos writer_side(const Qos& topic_qos);
+
 // A participant with the swarm's topics and one publisher and subscriber per
 // partition it uses.
 class Node {
@@ -88,9 +100,11 @@ class Node {
   const Participant& participant() const { return participant_; }
   const Topics& topics() const { return topics_; }
 
+  // A writer with the topic's QoS but a bounded history (writer_side): it
+  // never waits for a reader that does not acknowledge.
   template <class T>
   Writer<T> writer(const Topic<T>& topic, const std::string& partition, const Qos& qos) {
-    return Writer<T>(publisher(partition), topic, qos);
+    return Writer<T>(publisher(partition), topic, writer_side(qos));
   }
   template <class T>
   Reader<T> reader(const Topic<T>& topic, const std::string& partition, const Qos& qos) {

@@ -475,14 +475,18 @@ class SimProcess {
   }
 
   // Lets reliable writers deliver what is queued before the process exits.
-  // A writer whose readers have not all acknowledged within 5 s is named: its
-  // last messages may not have arrived (the reader's process may be gone).
+  // Waits, 2 s at most in all, for every reader to acknowledge what was
+  // written. A writer whose readers have not is named: a reader that never
+  // acknowledges (a stalled watcher, or a process that is gone) must not keep
+  // the simulator from exiting.
   void flush() {
-    const auto settle = [](dds_entity_t writer, const std::string& what) {
-      const dds_return_t rc = dds_wait_for_acks(writer, DDS_SECS(5));
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+    const auto settle = [deadline](dds_entity_t writer, const std::string& what) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+      const dds_return_t rc = dds_wait_for_acks(writer, DDS_MSECS(std::max<long long>(0, left.count())));
       if (rc != DDS_RETCODE_OK)
-        std::fprintf(stderr, "swarm-sim: warning: the %s were not all acknowledged before exit (%s)\n", what.c_str(),
-                     dds_strretcode(rc));
+        std::fprintf(stderr, "swarm-sim: note: the %s were not all acknowledged before exit (%s): a reader "
+                     "that does not acknowledge is attached\n", what.c_str(), dds_strretcode(rc));
     };
     settle(step_writer_.get(), "step reports");
     settle(report_writer_.get(), "episode reports");

@@ -137,6 +137,13 @@ add_test(NAME dds.agent_fault
   COMMAND swarm_agent_fault_test ${SWARM} ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 65 ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(dds.agent_fault PROPERTIES LABELS "dds;integration")
 
+# A reader that never takes, on every topic and partition, cannot slow the run.
+add_executable(swarm_stalled_reader_test stalled_reader_test.cpp)
+target_link_libraries(swarm_stalled_reader_test PRIVATE swarm_idl swarm_warnings)
+add_test(NAME dds.stalled_reader
+  COMMAND swarm_stalled_reader_test ${SWARM} ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 86 ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties(dds.stalled_reader PROPERTIES LABELS "dds;integration" TIMEOUT 400)
+
 # Ground station and simulator in one network namespace, agents in two others.
 add_test(NAME dds.multihost
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/multihost_test.sh ${SWARM} ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 66)

@@ -103,7 +103,8 @@ class EpisodeRunner {
           if (figures_ && i == 0)
             sheet = std::make_unique<FigureSheet>(figures_->steps, policies_[chunk.policy].spec + " on " +
                                                                        figures_->scenario_path + ", seed " +
-                                                                       std::to_string(first_seed_));
+                                                                       std::to_string(first_seed_),
+                                                  scenario.belief_model == core::BeliefModel::kBayes);
           policies::StepObserver observer;
           if (points || sheet)
             observer = [points, &sheet](const sim::Env& e) {
@@ -215,6 +216,8 @@ int compare_command(const std::vector<std::string>& args) {
   FigureRequest figures{o.figure_dir, {}, o.scenario_path};
   if (!o.figure_dir.empty()) {
     figures.steps = to_int_list("--figure-steps", o.figure_steps.empty() ? "10,100,200" : o.figure_steps, 1, 1000000);
+    if (figures.steps.size() > 12)
+      throw UsageError("--figure-steps: " + std::to_string(figures.steps.size()) + " steps; allowed: at most 12 columns");
     make_directory(o.figure_dir);
   } else if (!o.figure_steps.empty()) {
     throw UsageError("--figure-steps needs --figure DIR");

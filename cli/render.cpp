@@ -282,7 +282,7 @@ struct FigureSheet::Canvas {
   Context context{nullptr, cairo_destroy};
 };
 
-FigureSheet::FigureSheet(std::vector<int> steps, std::string title)
+FigureSheet::FigureSheet(std::vector<int> steps, std::string title, bool bayes)
     : steps_(std::move(steps)), drawn_(steps_.size(), false), title_(std::move(title)), canvas_(std::make_unique<Canvas>()) {
   const double columns = static_cast<double>(steps_.size());
   const int width = static_cast<int>(kMargin + kRowLabel + columns * (kPanel + kGap) + kBar + 50);
@@ -294,7 +294,8 @@ FigureSheet::FigureSheet(std::vector<int> steps, std::string title)
   cairo_paint(cr);
   cairo_set_source_rgb(cr, 0.1, 0.1, 0.1);
   text(cr, kMargin, 26, title_, 16, true);
-  const char* rows[] = {"scene", "m_T (ground station)", "m_U (ground station)"};
+  const char* rows[] = {"scene", bayes ? "p (ground station)" : "m_T (ground station)",
+                        bayes ? "m_U: none (Bayes map)" : "m_U (ground station)"};
   for (int r = 0; r < 3; ++r) {
     cairo_save(cr);
     cairo_translate(cr, kMargin + 14, kTitle + 30 + r * (kPanel + kGap) + kPanel / 2 + 60);

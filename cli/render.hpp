@@ -23,7 +23,8 @@ void render_step(const sim::Env& env, const std::string& path);
 // last step into the columns of steps it never reached, marked so.
 class FigureSheet {
  public:
-  FigureSheet(std::vector<int> steps, std::string title);
+  // `bayes`: the map holds a target probability p (its row says so) and no m_U.
+  FigureSheet(std::vector<int> steps, std::string title, bool bayes = false);
   ~FigureSheet();
   FigureSheet(const FigureSheet&) = delete;
   FigureSheet& operator=(const FigureSheet&) = delete;

@@ -17,8 +17,8 @@ namespace swarm::cli {
 
 namespace {
 
-volatile std::sig_atomic_t stop_requested = 0;
-void on_stop_signal(int) { stop_requested = 1; }
+volatile std::sig_atomic_t stop_signal = 0;
+void on_stop_signal(int) { stop_signal = 1; }
 
 // Feeds the page every view frame of the run on `domain` until `done`.
 void follow_run(int domain, view::FrameFeed& feed, const std::atomic<bool>& done) {
@@ -62,6 +62,9 @@ int view_command(const std::vector<std::string>& args) {
     dds::ensure_local_config();
   }
   const std::size_t frames = replay ? replay->size() : 0;
+  if (replay && replay->cut_off_line())
+    std::fprintf(stderr, "swarm view: note: %s:%d is a frame cut off (the run stopped while writing it); left out\n",
+                 recording.c_str(), replay->cut_off_line());
   view::Server server(feed, std::move(replay), source);
   server.bind(host, port);
   std::printf("swarm view: http://%s:%d/ (%s%s)\n", host.c_str(), server.port(),
@@ -71,10 +74,15 @@ int view_command(const std::vector<std::string>& args) {
 
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
-  std::atomic<bool> done{false};
+  std::atomic<bool> done{false}, stop_requested{false}, served{false}, failed{false};
+  // Asks the server to stop until it has: a stop asked for before it listens
+  // would otherwise be lost.
   std::thread watcher([&] {
-    while (!stop_requested) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    server.stop();
+    while (!stop_signal && !stop_requested) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    while (!served) {
+      server.stop();
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
   });
   std::thread follower;
   if (!frames)
@@ -83,15 +91,17 @@ int view_command(const std::vector<std::string>& args) {
         follow_run(domain, feed, done);
       } catch (const std::exception& e) {
         std::fprintf(stderr, "swarm view: cannot watch domain %d: %s\n", domain, e.what());
-        stop_requested = 1;
+        failed = true;
+        stop_requested = true;
       }
     });
   server.run();
+  served = true;
   done = true;
-  stop_requested = 1;
+  stop_requested = true;
   watcher.join();
   if (follower.joinable()) follower.join();
-  return 0;
+  return failed ? 1 : 0;
 }
 
 }  // namespace swarm::cli

@@ -173,7 +173,11 @@ class SimProcess {
       view_.note("step " + std::to_string(sim_.time()) + ": UAV " + std::to_string(a.uav) + " " +
                  (a.ok ? "swapped its policy: " : "refused a policy swap: ") + a.message);
     });
-    if (record_.is_open()) record_ << view::to_json(view_.frame(sim_, alive_, realtime_, deadline_misses_, true)) << '\n';
+    // Flushed a line at a time, so that a run stopped mid-episode leaves
+    // whole frames behind.
+    if (record_.is_open() && !(record_ << view::to_json(view_.frame(sim_, alive_, realtime_, deadline_misses_, true))
+                                       << '\n' << std::flush))
+      throw std::runtime_error("--record: cannot write the recording (disk full?)");
     const auto now = std::chrono::steady_clock::now();
     if (last || now - last_view_ >= kViewPeriod) {
       dds::write_view(view_writer_, view_.frame(sim_, alive_, realtime_, deadline_misses_, false));

@@ -1,6 +1,7 @@
 // swarm view's frames, feed and replay (docs/view.md).
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 
@@ -57,7 +58,7 @@ Frame two_by_two() {
 
 TEST_CASE("a frame's JSON holds every field, the maps as base64", "[view]") {
   CHECK(to_json(two_by_two()) ==
-        "{\"episode\":1,\"seed\":8,\"t\":3,\"horizon\":10,\"grid\":2,\"mode\":\"lockstep\",\"belief\":\"ds\","
+        "{\"episode\":1,\"seed\":\"8\",\"t\":3,\"horizon\":10,\"grid\":2,\"mode\":\"lockstep\",\"belief\":\"ds\","
         "\"reward\":249.5,\"return\":247.25,\"verified\":1,\"mission\":1,\"false_claims\":0,\"done\":true,"
         "\"success\":true,\"synced\":4,\"deadline_misses\":0,\"blocked\":[3],"
         "\"uavs\":[{\"cell\":0,\"state\":\"linked\",\"freshness\":0,\"buffered\":0},"
@@ -85,6 +86,29 @@ TEST_CASE("the feed hands out only newer frames and keeps the last 300 events", 
   CHECK(history.rfind("\"event 300\"}]") == history.size() - 13);
   feed.close();
   CHECK_FALSE(feed.next(0, std::chrono::milliseconds(1000)));  // closed: no waiting
+}
+
+TEST_CASE("the events of frames a page skipped reach it with the next one", "[view]") {
+  FrameFeed feed;
+  Frame f = two_by_two();
+  for (int t = 1; t <= 4; ++t) {
+    f.t = t;
+    f.events = {"event at " + std::to_string(t)};
+    feed.show(f);
+  }
+  // A page that saw frame 1 and is handed frame 4 missed frames 2 and 3.
+  CHECK(feed.skipped_events(1, 4) ==
+        "[{\"episode\":1,\"t\":2,\"text\":\"event at 2\"},{\"episode\":1,\"t\":3,\"text\":\"event at 3\"}]");
+  CHECK(feed.skipped_events(3, 4) == "[]");
+  feed.show_json("{\"t\":9,\"events\":[{\"episode\":0,\"t\":9,\"text\":\"replayed\"}]}");
+  feed.show_json("{\"t\":10,\"events\":[]}");
+  CHECK(feed.skipped_events(4, 6) == "[{\"episode\":0,\"t\":9,\"text\":\"replayed\"}]");
+}
+
+TEST_CASE("a frame's JSON writes a reward that is not finite as null", "[view]") {
+  Frame f = two_by_two();
+  f.reward = std::nan("");
+  CHECK(to_json(f).find("\"reward\":null,") != std::string::npos);
 }
 
 TEST_CASE("a replay plays, pauses at the end, steps, goes back and seeks", "[view]") {
@@ -120,6 +144,8 @@ TEST_CASE("a replay refuses bad controls, saying what is allowed", "[view]") {
   CHECK_THROWS_WITH(replay.control("seek", "2"), "seek 2: allowed: a frame from 0 to 1");
   CHECK_THROWS_WITH(replay.control("seek", "1.5"), "seek 1.5: allowed: a frame from 0 to 1");
   CHECK_THROWS_WITH(replay.control("seek", "x"), "seek 'x': expected a number");
+  CHECK_THROWS_WITH(replay.control("seek", "nan"), "seek 'nan': expected a number");
+  CHECK_THROWS_WITH(replay.control("seek", " 1"), "seek ' 1': expected a number");
   CHECK_THROWS_WITH(replay.control("speed", "0"), "speed 0: allowed: 0.5 to 1000 frames a second");
   CHECK(replay.cursor() == 0);
 }
@@ -130,10 +156,18 @@ TEST_CASE("a recording that is missing, empty or not frames is refused, naming t
                     "no/such/recording.jsonl: cannot read it (expected a recording of `swarm run --record FILE`)");
   std::ofstream(path) << "\n";
   CHECK_THROWS_WITH(Replay::load(path), path + ": holds no frames (expected a recording of `swarm run --record FILE`)");
-  std::ofstream(path) << "{\"t\":1}\nepisodes: 3\n";
+  std::ofstream(path) << "{\"t\":1}\nepisodes: 3\n{\"t\":2}\n";
   CHECK_THROWS_WITH(Replay::load(path),
                     path + ":2: not a view frame (expected one JSON frame a line, as `swarm run --record` writes)");
+  std::ofstream(path) << "episodes: 3\n";
+  CHECK_THROWS_WITH(Replay::load(path),
+                    path + ":1: not a view frame (expected one JSON frame a line, as `swarm run --record` writes)");
   std::ofstream(path) << "{\"t\":1}\n{\"t\":2}\n";
   CHECK(Replay::load(path).size() == 2);
+  CHECK(Replay::load(path).cut_off_line() == 0);
+  std::ofstream(path) << "{\"t\":1}\n{\"t\":2}\n{\"t\":3,\"m_t\":\"AAB";  // a run stopped while writing
+  const Replay cut = Replay::load(path);
+  CHECK(cut.size() == 2);
+  CHECK(cut.cut_off_line() == 3);
   std::remove(path.c_str());
 }

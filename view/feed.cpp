@@ -1,10 +1,31 @@
 #include "view/feed.hpp"
 
+#include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
 
 namespace swarm::view {
+
+namespace {
+constexpr std::size_t kRecentFrames = 256;
+
+// The events array of a frame's JSON: its last key (to_json writes it so).
+std::string events_array(const std::string& json) {
+  const auto at = json.rfind(",\"events\":[");
+  if (at == std::string::npos || json.size() < at + 12) return "[]";
+  return json.substr(at + 10, json.size() - at - 11);
+}
+
+// The elements of a JSON array's text, without its brackets.
+std::string elements(const std::string& array) { return array.size() >= 2 ? array.substr(1, array.size() - 2) : ""; }
+}  // namespace
+
+void FrameFeed::keep_events(std::string array) {
+  frame_events_.emplace_back(newest_.sequence, std::move(array));
+  if (frame_events_.size() > kRecentFrames) frame_events_.pop_front();
+}
 
 void FrameFeed::show(const Frame& frame) {
   std::string json = to_json(frame);
@@ -13,14 +34,29 @@ void FrameFeed::show(const Frame& frame) {
     events_.push_back(event_json(frame, e));
     if (events_.size() > kEventHistory) events_.pop_front();
   }
+  std::string array = events_array(json);
   newest_ = {newest_.sequence + 1, std::move(json)};
+  keep_events(std::move(array));
   changed_.notify_all();
 }
 
 void FrameFeed::show_json(std::string json) {
   std::lock_guard<std::mutex> lock(mutex_);
+  std::string array = events_array(json);
   newest_ = {newest_.sequence + 1, std::move(json)};
+  keep_events(std::move(array));
   changed_.notify_all();
+}
+
+std::string FrameFeed::skipped_events(std::uint64_t after, std::uint64_t upto) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::string out;
+  for (const auto& [sequence, array] : frame_events_) {
+    if (sequence <= after || sequence >= upto) continue;
+    const std::string inner = elements(array);
+    if (!inner.empty()) out += (out.empty() ? "" : ",") + inner;
+  }
+  return "[" + out + "]";
 }
 
 std::optional<FeedItem> FrameFeed::next(std::uint64_t after, std::chrono::milliseconds timeout) const {
@@ -58,15 +94,24 @@ Replay Replay::load(const std::string& path) {
   if (!in) throw std::runtime_error(path + ": cannot read it (expected a recording of `swarm run --record FILE`)");
   std::vector<std::string> frames;
   std::string line;
+  int bad_line = 0;
   for (int number = 1; std::getline(in, line); ++number) {
     if (line.empty()) continue;
-    if (line.front() != '{' || line.back() != '}' || line.find("\"t\":") == std::string::npos)
-      throw std::runtime_error(path + ":" + std::to_string(number) +
+    if (bad_line)  // a bad line before the last: not a recording
+      throw std::runtime_error(path + ":" + std::to_string(bad_line) +
                                ": not a view frame (expected one JSON frame a line, as `swarm run --record` writes)");
-    frames.push_back(line);
+    const bool frame = line.front() == '{' && line.back() == '}' && line.find("\"t\":") != std::string::npos;
+    if (frame) frames.push_back(line);
+    else bad_line = number;
   }
+  // A bad last line after good frames is a run stopped while writing it.
+  if (bad_line && frames.empty())
+    throw std::runtime_error(path + ":" + std::to_string(bad_line) +
+                             ": not a view frame (expected one JSON frame a line, as `swarm run --record` writes)");
   if (frames.empty()) throw std::runtime_error(path + ": holds no frames (expected a recording of `swarm run --record FILE`)");
-  return Replay(std::move(frames));
+  Replay replay(std::move(frames));
+  replay.cut_off_line_ = bad_line;
+  return replay;
 }
 
 Replay::Replay(std::vector<std::string> frames) : frames_(std::move(frames)) {
@@ -83,7 +128,7 @@ double parse_number(const std::string& action, const std::string& text) {
   } catch (const std::exception&) {
     used = 0;
   }
-  if (text.empty() || used != text.size())
+  if (text.empty() || used != text.size() || !std::isfinite(value) || std::isspace(static_cast<unsigned char>(text[0])))
     throw std::invalid_argument(action + " '" + text + "': expected a number");
   return value;
 }

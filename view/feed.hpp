@@ -32,6 +32,9 @@ class FrameFeed {
   std::optional<FeedItem> next(std::uint64_t after, std::chrono::milliseconds timeout) const;
   // The last kEventHistory events of a live run, oldest first, as a JSON array.
   std::string event_history() const;
+  // The events of the frames shown after `after` and before `upto`, as one
+  // JSON array: what a page that only sees the newest frame would miss.
+  std::string skipped_events(std::uint64_t after, std::uint64_t upto) const;
   std::uint64_t shown() const;
   // Wakes every waiter for good (the server stops).
   void close();
@@ -40,8 +43,11 @@ class FrameFeed {
  private:
   mutable std::mutex mutex_;
   mutable std::condition_variable changed_;
+  void keep_events(std::string array);  // of the frame just shown; caller holds the lock
+
   FeedItem newest_;
   std::deque<std::string> events_;
+  std::deque<std::pair<std::uint64_t, std::string>> frame_events_;  // recent frames' event arrays
   bool closed_ = false;
 };
 
@@ -68,8 +74,12 @@ class Replay {
   bool advance();
   // {"playing":…,"cursor":…,"frames":…,"speed":…}
   std::string state_json() const;
+  // The line of a last frame cut off by a run that stopped while writing it
+  // (it is left out), or 0.
+  int cut_off_line() const { return cut_off_line_; }
 
  private:
+  int cut_off_line_ = 0;
   std::vector<std::string> frames_;
   std::size_t cursor_ = 0;
   bool playing_ = false;

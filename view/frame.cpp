@@ -32,6 +32,7 @@ std::string base64(const std::vector<std::uint8_t>& bytes) {
 namespace {
 
 std::string number(double value) {
+  if (!std::isfinite(value)) return "null";  // JSON has no NaN or infinity
   char text[32];
   std::snprintf(text, sizeof text, "%.6g", value);
   return text;
@@ -96,7 +97,7 @@ const char* flag(bool b) { return b ? "true" : "false"; }
 
 std::string to_json(const Frame& f) {
   std::string out = "{\"episode\":" + std::to_string(f.episode);
-  out += ",\"seed\":" + std::to_string(f.seed);
+  out += ",\"seed\":\"" + std::to_string(f.seed) + "\"";  // a string: JavaScript's numbers hold 53 bits
   out += ",\"t\":" + std::to_string(f.t);
   out += ",\"horizon\":" + std::to_string(f.horizon);
   out += ",\"grid\":" + std::to_string(f.grid);

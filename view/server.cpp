@@ -33,6 +33,10 @@ struct Server::Impl {
   }
 
   void routes() {
+    // A page holds a worker for its event stream: room for many pages, and
+    // idle keep-alive connections do not hold one for long.
+    http.new_task_queue = [] { return new httplib::ThreadPool(32); };
+    http.set_keep_alive_timeout(2);
     http.Get("/", [](const httplib::Request&, httplib::Response& res) {
       res.set_content(kPageHtml, "text/html; charset=utf-8");
     });
@@ -68,8 +72,11 @@ struct Server::Impl {
       const auto item = feed.next(*last, std::chrono::milliseconds(1000));
       std::string message = ": waiting\n\n";
       if (item) {
+        // Frames shown since the last one sent are skipped, their events not.
+        const std::string missed = *last ? feed.skipped_events(*last, item->sequence) : "[]";
+        message = missed == "[]" ? "" : "event: events\ndata: " + missed + "\n\n";
         *last = item->sequence;
-        message = "data: " + item->json + "\n\n";
+        message += "data: " + item->json + "\n\n";
       }
       return !stopping && sink.write(message.data(), message.size());
     });
@@ -82,10 +89,19 @@ struct Server::Impl {
                       "application/json");
       return;
     }
+    // A page of ours says so; a form on another site cannot set the header
+    // (and its preflight gets no answer).
+    if (req.get_header_value("X-Swarm-View") != "1") {
+      res.status = 403;
+      res.set_content("{\"error\":\"control requests come from the swarm view page (header X-Swarm-View: 1)\"}",
+                      "application/json");
+      return;
+    }
     try {
       std::lock_guard<std::mutex> lock(replay_mutex);
+      const std::size_t before = replay->cursor();
       replay->control(req.get_param_value("action"), req.get_param_value("value"));
-      feed.show_json(replay->current());
+      if (replay->cursor() != before) feed.show_json(replay->current());
       res.set_content(replay->state_json(), "application/json");
     } catch (const std::invalid_argument& e) {
       res.status = 400;

@@ -141,8 +141,11 @@ set_tests_properties(dds.agent_fault PROPERTIES LABELS "dds;integration")
 add_executable(swarm_stalled_reader_test stalled_reader_test.cpp)
 target_link_libraries(swarm_stalled_reader_test PRIVATE swarm_idl swarm_warnings)
 add_test(NAME dds.stalled_reader
-  COMMAND swarm_stalled_reader_test ${SWARM} ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 86 ${CMAKE_CURRENT_BINARY_DIR})
-set_tests_properties(dds.stalled_reader PROPERTIES LABELS "dds;integration" TIMEOUT 400)
+  COMMAND swarm_stalled_reader_test ${SWARM} ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 86 ${CMAKE_CURRENT_BINARY_DIR} full)
+add_test(NAME dds.stalled_reader.unbounded
+  COMMAND swarm_stalled_reader_test ${SWARM} ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 87 ${CMAKE_CURRENT_BINARY_DIR}
+          unbounded)
+set_tests_properties(dds.stalled_reader dds.stalled_reader.unbounded PROPERTIES LABELS "dds;integration" TIMEOUT 400)
 
 # Ground station and simulator in one network namespace, agents in two others.
 add_test(NAME dds.multihost

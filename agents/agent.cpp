@@ -47,6 +47,11 @@ void Agent::keep(const gs::EvidenceRecord* readings, std::size_t count) {
   buffered_ += static_cast<long long>(count);
 }
 
+void Agent::hold(const gs::EvidenceRecord* readings, std::size_t count) {
+  for (std::size_t i = 0; i < count; ++i) dropped_ += state_.buffer.push(readings[i]) ? 1 : 0;
+  buffered_ += static_cast<long long>(count);
+}
+
 void Agent::end_step(double decay) {
   if (linked_) state_.belief_is_global = true;
   else if (!state_.belief_is_global) state_.local.decay(decay);

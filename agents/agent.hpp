@@ -26,6 +26,10 @@ class Agent {
   // §5.4 without a link: keep this step's readings in the buffer and, with a
   // gated downlink, fuse them into the own copy.
   void keep(const gs::EvidenceRecord* readings, std::size_t count);
+  // Readings already sent but not acknowledged in their step (a late uplink):
+  // kept in the buffer for the next uplink and counted as buffered, without
+  // fusing them into the own copy (they were sent with a link).
+  void hold(const gs::EvidenceRecord* readings, std::size_t count);
 
   // The records waiting for the uplink, oldest first; cleared once delivered.
   const EvidenceBuffer& pending() const { return state_.buffer; }

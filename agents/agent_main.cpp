@@ -53,6 +53,10 @@ struct Uav {
   bool have_snapshot = false;
   std::uint64_t next_seq = 1;     // seq of the next record recorded
   bool done = false;
+  // This step's readings, sent while linked and not yet acknowledged. In real
+  // time an uplink can come late: then they are kept on board (and counted
+  // as buffered) until an acknowledgement covers them.
+  std::vector<gs::EvidenceRecord> in_flight{};
   // A downlink, kept by step: it may overtake the frame of its step.
   struct Down {
     bool done, has_ack, has_delta, snapshot;
@@ -267,11 +271,27 @@ class AgentProcess {
       fresh_.push_back(dds::to_record(r));
       fresh_.back().seq = u.next_seq++;
     }
-    if (f.linked) send_uplink(u, f.t);
-    else u.agent.keep(fresh_.data(), fresh_.size());
+    hold_unacknowledged(u);  // the previous step's downlink never came
+    if (f.linked) {
+      send_uplink(u, f.t);
+      u.in_flight = fresh_;
+    } else {
+      u.agent.keep(fresh_.data(), fresh_.size());
+    }
     u.agent.end_step(scenario_.belief_decay);
     u.waiting_for = f.t;
     u.have_snapshot = false;
+  }
+
+  // Readings sent in an uplink that no acknowledgement covered by the end of
+  // their step (a late uplink, in real time): kept on board with the
+  // buffered ones, resent with the next uplink, and counted as buffered, as
+  // the ground station counts them synchronised when it fuses them late. In
+  // lockstep every uplink is fused in its step, so nothing is held.
+  void hold_unacknowledged(Uav& u) {
+    if (u.in_flight.empty()) return;
+    u.agent.hold(u.in_flight.data(), u.in_flight.size());
+    u.in_flight.clear();
   }
 
   // Buffered records first, then this step's, each with its seq.
@@ -296,7 +316,11 @@ class AgentProcess {
       std::size_t covered = 0;
       while (covered < u.agent.pending().size() && u.agent.pending()[covered].seq <= down.acked) ++covered;
       u.agent.delivered(covered);
+      std::size_t fused = 0;
+      while (fused < u.in_flight.size() && u.in_flight[fused].seq <= down.acked) ++fused;
+      u.in_flight.erase(u.in_flight.begin(), u.in_flight.begin() + static_cast<std::ptrdiff_t>(fused));
     }
+    hold_unacknowledged(u);
     if (down.has_delta && !snapshot) {
       for (const auto& c : down.changed) u.replica.set_stored(c.cell, c.t, c.n);
       u.replica.decay(down.decay);

@@ -3,8 +3,9 @@
 # (the UAV stays), uplinks come late, and the run still completes.
 # Arguments: SWARM, SCENARIO, DOMAIN, DELAY (ms per decision, 0 for none).
 # Slow agents: several short episodes, so that steps and episodes overlap.
+set(episodes_json ${CMAKE_CURRENT_BINARY_DIR}/realtime_${DOMAIN}.jsonl)
 if(DELAY GREATER 0)
-  set(extra --episodes 4 --set horizon=40)
+  set(extra --episodes 4 --set horizon=40 --json ${episodes_json})
 endif()
 execute_process(COMMAND ${SWARM} run ${SCENARIO} --mode realtime --set dds.tick_hz=100 --domain ${DOMAIN}
                         --decision-delay-ms ${DELAY} --quiet ${extra}
@@ -31,7 +32,19 @@ if(DELAY GREATER 0)
   if(NOT out MATCHES "([0-9]+) duplicates ignored, ([0-9]+) records fused, acknowledged sequence numbers sum to ([0-9]+)")
     message(FATAL_ERROR "no exactly-once counts in:\n${out}")
   endif()
-  message(STATUS "${misses} deadline misses, ${late} late uplinks; every episode completed")
+  # Bookkeeping (docs/dds.md): a record the ground station fuses after its
+  # step was kept on board past its step, so synchronised <= buffered, and
+  # dropped <= buffered, in every episode.
+  file(STRINGS ${episodes_json} lines)
+  foreach(line IN LISTS lines)
+    string(JSON buffered GET "${line}" records_buffered)
+    string(JSON synced GET "${line}" records_synced)
+    string(JSON dropped GET "${line}" records_dropped)
+    if(synced GREATER buffered OR dropped GREATER buffered)
+      message(FATAL_ERROR "an episode synchronised ${synced} records (dropped ${dropped}) of ${buffered} buffered:\n${line}")
+    endif()
+  endforeach()
+  message(STATUS "${misses} deadline misses, ${late} late uplinks; every episode completed; synchronised <= buffered")
   return()
 endif()
 execute_process(COMMAND ${SWARM} episode ${SCENARIO} --quiet OUTPUT_VARIABLE reference RESULT_VARIABLE rc)

@@ -83,7 +83,14 @@ void Launcher::start(const std::string& program, const std::vector<std::string>&
   const int rc = prefix.empty() ? posix_spawn(&pid, path.c_str(), nullptr, nullptr, argv.data(), envp.data())
                                 : posix_spawnp(&pid, prefix[0].c_str(), nullptr, nullptr, argv.data(), envp.data());
   if (rc != 0) throw std::runtime_error("cannot start " + label + ": " + std::strerror(rc));
-  children_.push_back({label, pid, true, 0, 0});
+  children_.push_back({label, pid, true, 0, 0, program, args, prefix, 0});
+}
+
+const Child& Launcher::restart(const Child& ended) {
+  const Child copy = ended;  // `ended` lives in children_, which start() may move
+  start(copy.program, copy.args, copy.label, copy.prefix);
+  children_.back().restarts = copy.restarts + 1;
+  return children_.back();
 }
 
 const Child* Launcher::poll() {

@@ -27,6 +27,10 @@ struct Child {
   bool running = false;
   int exit_code = 0;  // valid once not running
   int signal = 0;     // the signal that ended it, or 0
+  // How it was started, so that it can be started again.
+  std::string program;
+  std::vector<std::string> args, prefix;
+  int restarts = 0;
 };
 
 class Launcher {
@@ -40,6 +44,8 @@ class Launcher {
              const std::vector<std::string>& prefix = {});
   // Reaps children that ended; returns the first that failed, or nullptr.
   const Child* poll();
+  // Starts an ended child again, as it was started; returns the new one.
+  const Child& restart(const Child& ended);
   bool running(const std::string& label_prefix) const;
   // Waits up to `seconds` for every child to end by itself, then stops the rest.
   void finish(double seconds);

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 #include <iostream>
 #include <map>
 #include <sstream>
@@ -163,6 +164,12 @@ int run_command(const std::vector<std::string>& args) {
   dds::Node node(domain);
   auto reports = node.reader(node.topics().episode_report, "", dds::durable_qos());
   auto swaps = node.reader(node.topics().policy_ack, "", dds::durable_qos());
+  // Until the first episode starts, an agent that dies is started again: the
+  // simulator is still gathering its processes and would otherwise wait for
+  // it until it gives up (30 s).
+  auto starts = node.reader(node.topics().episode_start, "", dds::durable_qos());
+  bool stepping = false;
+  constexpr int kStartupRestarts = 3;
   dds::WaitSet waitset(node.participant());
   waitset.attach(reports);
 
@@ -211,8 +218,16 @@ int run_command(const std::vector<std::string>& args) {
       std::fprintf(stderr, "swarm run: interrupted; stopped every process it started\n");
       return 130;
     }
+    starts.take_each([&](const swarm_EpisodeStart&) { stepping = true; });
     if (const Child* failed = launcher.poll()) {
-      if (failed->label.rfind("swarm-agent", 0) == 0) {  // a fault the emulation survives
+      const bool agent = failed->label.rfind("swarm-agent", 0) == 0;
+      if (agent && !stepping && failed->restarts < kStartupRestarts) {
+        const std::string end = describe_end(*failed);
+        std::this_thread::sleep_for(std::chrono::milliseconds(200 << failed->restarts));  // backoff
+        const Child& again = launcher.restart(*failed);
+        std::fprintf(stderr, "swarm run: %s while the run was starting; started it again (pid %d, restart %d of %d)\n",
+                     end.c_str(), static_cast<int>(again.pid), again.restarts, kStartupRestarts);
+      } else if (agent) {  // a fault the emulation survives
         std::fprintf(stderr, "swarm run: %s; its UAVs hover until an agent for them rejoins\n",
                      describe_end(*failed).c_str());
         lost_agents.push_back(failed->label);

@@ -174,6 +174,7 @@ add_test(NAME dds.hand_started_agent
           85 ${CMAKE_CURRENT_BINARY_DIR}/hand_agent)
 set_tests_properties(dds.hand_started_agent PROPERTIES LABELS "dds;integration" TIMEOUT 120)
 
+
 # swarm view: a recording agrees with its run; the page works in a real browser.
 add_test(NAME view.record
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/view_record_test.py ${SWARM}
@@ -220,6 +221,11 @@ if(TARGET swarm_learn)
   add_test(NAME experiment.tiny
     COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSOURCE=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/experiment_tiny
             -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_experiment.cmake)
+  # An agent killed while the run starts is started again; the run completes.
+  add_test(NAME dds.agent_killed_starting
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/startup_kill_test.sh ${SWARM} ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 88
+            ${CMAKE_CURRENT_BINARY_DIR}/startup_kill torch:${PROJECT_SOURCE_DIR}/policies/trained/aoi_ds_mappo.pt)
+  set_tests_properties(dds.agent_killed_starting PROPERTIES LABELS "dds;integration;torch" TIMEOUT 120)
   add_test(NAME learning.train_cli
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/train_cli_test.sh ${SWARM} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR} 76)
   # Random on tiny.yaml (seeds 1000..1099): return ~480, success 0.43. Measured

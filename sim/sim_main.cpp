@@ -91,25 +91,36 @@ class SimProcess {
   }
 
   // Every UAV hosted by some agent process, a ground station, and every
-  // writer matched with its reader.
+  // writer matched with a reader *of the process that said hello for it*.
+  // Counting matched readers is not enough: a watcher's reader on uav/k would
+  // count, and the first frame would go out before the agent could hear it.
+  // A hello from a participant that never matches (a foreign one) is a
+  // candidate that never comes true; the real agent's still does.
   void await_processes() {
-    std::set<int> uavs;
-    bool ground_station = false;
+    using Key = dds::ParticipantKey;
+    std::vector<std::set<Key>> hosts(scenario_.uav_count);
+    std::set<Key> ground_stations;
     dds::wait_for(
         waitset_,
         [&] {
-          hello_reader_.take_each([&](const swarm_Hello& h) {
-            if (h.role == dds::kGroundStationRole) ground_station = true;
-            if (h.role == dds::kAgentRole) {
-              for (int k : hosted_uavs(h)) uavs.insert(k);
-            }
+          hello_reader_.take_each([&](const swarm_Hello& h, const dds_sample_info_t& info) {
+            const auto sender = hello_reader_.sender(info);
+            if (!sender) return;
+            if (h.role == dds::kGroundStationRole) ground_stations.insert(*sender);
+            if (h.role == dds::kAgentRole)
+              for (int k : hosted_uavs(h)) hosts[k].insert(*sender);
           });
         },
         [&] {
-          if (!ground_station || static_cast<int>(uavs.size()) < scenario_.uav_count) return false;
-          for (int k = 0; k < scenario_.uav_count; ++k)
-            if (sensor_writers_[k].matched() < 1 || downlink_writers_[k].matched() < 1) return false;
-          return close_writer_.matched() >= 1;
+          const auto ground_ready = [&](const Key& key) { return close_writer_.reaches(key); };
+          if (std::none_of(ground_stations.begin(), ground_stations.end(), ground_ready)) return false;
+          for (int k = 0; k < scenario_.uav_count; ++k) {
+            const auto agent_ready = [&](const Key& key) {
+              return sensor_writers_[k].reaches(key) && downlink_writers_[k].reaches(key) && snapshot_relays_[k].reaches(key);
+            };
+            if (std::none_of(hosts[k].begin(), hosts[k].end(), agent_ready)) return false;
+          }
+          return true;
         },
         kStepTimeout,
         "the ground station and agents for all " + std::to_string(scenario_.uav_count) + " UAVs to join");

@@ -31,6 +31,8 @@ fi
 # playwright-core, which downloads no browser. Node comes from Debian unless
 # the machine has one already.
 if ! command -v npm >/dev/null && [[ -z "${SWARM_SKIP_APT:-}" ]]; then
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
   apt-get install -y -qq --no-install-recommends nodejs npm
 fi
 

@@ -40,11 +40,9 @@ void Agent::update_link(bool linked, const gs::BeliefMap& last_received) {
 }
 
 void Agent::keep(const gs::EvidenceRecord* readings, std::size_t count) {
-  for (std::size_t i = 0; i < count; ++i) {
-    dropped_ += state_.buffer.push(readings[i]) ? 1 : 0;
-    if (gated_) state_.local.fuse(readings[i].cell, readings[i].evidence);
-  }
-  buffered_ += static_cast<long long>(count);
+  hold(readings, count);
+  if (gated_)
+    for (std::size_t i = 0; i < count; ++i) state_.local.fuse(readings[i].cell, readings[i].evidence);
 }
 
 void Agent::hold(const gs::EvidenceRecord* readings, std::size_t count) {

@@ -283,6 +283,14 @@ class AgentProcess {
     u.have_snapshot = false;
   }
 
+  // How many of `records` (oldest first) an acknowledgement up to `acked` covers.
+  template <class Records>
+  static std::size_t acknowledged(const Records& records, std::uint64_t acked) {
+    std::size_t covered = 0;
+    while (covered < records.size() && records[covered].seq <= acked) ++covered;
+    return covered;
+  }
+
   // Readings sent in an uplink that no acknowledgement covered by the end of
   // their step (a late uplink, in real time): kept on board with the
   // buffered ones, resent with the next uplink, and counted as buffered, as
@@ -313,12 +321,9 @@ class AgentProcess {
   // (a snapshot replaces it). Returns whether the episode goes on.
   bool finish_step(Uav& u, const Uav::Down& down, bool snapshot) {
     if (down.has_ack) {
-      std::size_t covered = 0;
-      while (covered < u.agent.pending().size() && u.agent.pending()[covered].seq <= down.acked) ++covered;
-      u.agent.delivered(covered);
-      std::size_t fused = 0;
-      while (fused < u.in_flight.size() && u.in_flight[fused].seq <= down.acked) ++fused;
-      u.in_flight.erase(u.in_flight.begin(), u.in_flight.begin() + static_cast<std::ptrdiff_t>(fused));
+      u.agent.delivered(acknowledged(u.agent.pending(), down.acked));
+      u.in_flight.erase(u.in_flight.begin(),
+                        u.in_flight.begin() + static_cast<std::ptrdiff_t>(acknowledged(u.in_flight, down.acked)));
     }
     hold_unacknowledged(u);
     if (down.has_delta && !snapshot) {

@@ -7,10 +7,10 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <thread>
 #include <iostream>
 #include <map>
 #include <sstream>
+#include <thread>
 
 #include "cli/args.hpp"
 #include "cli/commands.hpp"

@@ -20,7 +20,8 @@ namespace {
 volatile std::sig_atomic_t stop_signal = 0;
 void on_stop_signal(int) { stop_signal = 1; }
 
-// Feeds the page every view frame of the run on `domain` until `done`.
+// Feeds the page every view frame of the run on `domain` until `done`
+// (the server has stopped).
 void follow_run(int domain, view::FrameFeed& feed, const std::atomic<bool>& done) {
   dds::Node node(domain);
   auto frames = node.reader(node.topics().view, "", dds::view_qos());
@@ -74,7 +75,7 @@ int view_command(const std::vector<std::string>& args) {
 
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
-  std::atomic<bool> done{false}, stop_requested{false}, served{false}, failed{false};
+  std::atomic<bool> stop_requested{false}, served{false}, failed{false};
   // Asks the server to stop until it has: a stop asked for before it listens
   // would otherwise be lost.
   std::thread watcher([&] {
@@ -88,7 +89,7 @@ int view_command(const std::vector<std::string>& args) {
   if (!frames)
     follower = std::thread([&] {
       try {
-        follow_run(domain, feed, done);
+        follow_run(domain, feed, served);
       } catch (const std::exception& e) {
         std::fprintf(stderr, "swarm view: cannot watch domain %d: %s\n", domain, e.what());
         failed = true;
@@ -97,7 +98,6 @@ int view_command(const std::vector<std::string>& args) {
     });
   server.run();
   served = true;
-  done = true;
   stop_requested = true;
   watcher.join();
   if (follower.joinable()) follower.join();

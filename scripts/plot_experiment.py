@@ -58,6 +58,15 @@ def mean_band(columns):
     return means, lows, highs
 
 
+def save(fig, axes, title, path):
+    """A figure's legend (on its first panel), title and PNG."""
+    axes[0].legend(fontsize=8)
+    fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def plot_curves(directory):
     rows = read(os.path.join(directory, "curves.csv"))
     runs = {}
@@ -78,11 +87,7 @@ def plot_curves(directory):
             ax.set_xlabel("env steps")
             ax.set_ylabel(label)
             ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=8)
-    fig.suptitle("training curves: mean over seeds, 95% band across seeds")
-    fig.tight_layout()
-    fig.savefig(os.path.join(directory, "curves.png"), dpi=110)
-    plt.close(fig)
+    save(fig, axes, "training curves: mean over seeds, 95% band across seeds", os.path.join(directory, "curves.png"))
 
 
 def plot_evaluation(directory, name):
@@ -122,11 +127,8 @@ def plot_evaluation(directory, name):
         ax.set_ylabel(title)
         ax.set_title(title)
         ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=8)
-    fig.suptitle(f"{name}: mean and 95% interval per policy" + (f" against {sweep}" if sweep else ""))
-    fig.tight_layout()
-    fig.savefig(os.path.join(directory, name + ".png"), dpi=110)
-    plt.close(fig)
+    save(fig, axes, f"{name}: mean and 95% interval per policy" + (f" against {sweep}" if sweep else ""),
+         os.path.join(directory, name + ".png"))
 
 
 def plot_steps(directory, name):
@@ -147,11 +149,8 @@ def plot_steps(directory, name):
         ax.set_xlabel("step budget t (steps)")
         ax.set_ylabel(title)
         ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=8)
-    fig.suptitle(f"{name[:-len('_steps')]}: against the step budget, mean and 95% band over episodes")
-    fig.tight_layout()
-    fig.savefig(os.path.join(directory, name + ".png"), dpi=110)
-    plt.close(fig)
+    save(fig, axes, f"{name[:-len('_steps')]}: against the step budget, mean and 95% band over episodes",
+         os.path.join(directory, name + ".png"))
 
 
 def main():

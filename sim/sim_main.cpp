@@ -184,15 +184,20 @@ class SimProcess {
       view_.note("step " + std::to_string(sim_.time()) + ": UAV " + std::to_string(a.uav) + " " +
                  (a.ok ? "swapped its policy: " : "refused a policy swap: ") + a.message);
     });
-    // Flushed a line at a time, so that a run stopped mid-episode leaves
-    // whole frames behind.
-    if (record_.is_open() && !(record_ << view::to_json(view_.frame(sim_, alive_, realtime_, deadline_misses_, true))
-                                       << '\n' << std::flush))
-      throw std::runtime_error("--record: cannot write the recording (disk full?)");
     const auto now = std::chrono::steady_clock::now();
-    if (last || now - last_view_ >= kViewPeriod) {
-      dds::write_view(view_writer_, view_.frame(sim_, alive_, realtime_, deadline_misses_, false));
-      last_view_ = now;
+    const bool sample = last || now - last_view_ >= kViewPeriod;
+    if (record_.is_open() || sample) {
+      view::Frame& frame = view_.frame(sim_, alive_, acked_, realtime_, deadline_misses_);
+      frame.events = view_.step_events();
+      // Flushed a line at a time, so that a run stopped mid-episode leaves
+      // whole frames behind.
+      if (record_.is_open() && !(record_ << view::to_json(frame) << '\n' << std::flush))
+        throw std::runtime_error("--record: cannot write the recording (disk full?)");
+      if (sample) {
+        frame.events = view_.take_unsent_events();
+        dds::write_view(view_writer_, frame);
+        last_view_ = now;
+      }
     }
     view_.end_step();
   }
@@ -266,7 +271,7 @@ class SimProcess {
         alive_[k] = 1, have[k] = 1;  // it acts from the next step
         rejoiner_[k].reset();
         last_heard_[k] = std::chrono::steady_clock::now();
-        view_.rejoined(k);
+        view_.rejoined(k, acked_[k]);
         note("UAV " + std::to_string(k) + " rejoined at step " + std::to_string(t));
       }
       if (!alive_[k]) have[k] = 1;
@@ -440,10 +445,7 @@ class SimProcess {
                 sim_.judge(c.cells._buffer[i]);
               }
             for (std::uint32_t i = 0; i < c.acks._length; ++i)
-              if (valid_uav(c.acks._buffer[i].uav)) {
-                acked_[c.acks._buffer[i].uav] = c.acks._buffer[i].upto;
-                view_.acked(c.acks._buffer[i].uav, c.acks._buffer[i].upto);
-              }
+              if (valid_uav(c.acks._buffer[i].uav)) acked_[c.acks._buffer[i].uav] = c.acks._buffer[i].upto;
             delta_cells_.assign(c.changed._buffer, c.changed._buffer + c.changed._length);
             delta_decay_ = c.decay;
             for (const auto& d : delta_cells_)
@@ -489,8 +491,8 @@ class SimProcess {
     events_.clear();
   }
 
-  // Lets reliable writers deliver what is queued before the process exits.
-  // Waits, 2 s at most in all, for every reader to acknowledge what was
+  // Lets reliable writers deliver what is queued before the process exits:
+  // waits, 2 s at most in all, for every reader to acknowledge what was
   // written. A writer whose readers have not is named: a reader that never
   // acknowledges (a stalled watcher, or a process that is gone) must not keep
   // the simulator from exiting.

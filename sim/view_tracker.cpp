@@ -9,15 +9,13 @@ namespace swarm::sim {
 ViewTracker::ViewTracker(const core::Scenario& scenario)
     : scenario_(scenario),
       map_(scenario.grid_size * scenario.grid_size, gs::belief_model(scenario)),
-      drawn_(scenario.uav_count, 0),
-      acked_(scenario.uav_count, 0) {}
+      drawn_(scenario.uav_count, 0) {}
 
 void ViewTracker::start_episode(int episode, std::uint64_t seed) {
   episode_ = episode;
   seed_ = seed;
   map_.reset();
   std::fill(drawn_.begin(), drawn_.end(), 0);
-  std::fill(acked_.begin(), acked_.end(), 0);
   synced_ = 0;
   note("episode " + std::to_string(episode) + " (seed " + std::to_string(seed) + ") starts");
 }
@@ -38,8 +36,8 @@ void ViewTracker::note(const std::string& event) {
   unsent_events_.push_back(event);
 }
 
-view::Frame& ViewTracker::frame(const Simulator& sim, const std::vector<std::uint8_t>& alive, bool realtime,
-                                long long deadline_misses, bool step_events) {
+view::Frame& ViewTracker::frame(const Simulator& sim, const std::vector<std::uint8_t>& alive,
+                                const std::vector<std::uint64_t>& acked, bool realtime, long long deadline_misses) {
   const World& world = sim.world();
   const StepResult& step = sim.last_step();
   const EpisodeMetrics& metrics = sim.metrics();
@@ -74,7 +72,7 @@ view::Frame& ViewTracker::frame(const Simulator& sim, const std::vector<std::uin
     f.uav_state[k] = static_cast<std::uint8_t>(state);
     f.freshness[k] = sim.freshness(k);
     // A lost UAV's buffer is its agent's, out of reach: shown as none.
-    long long unfused = alive[k] ? std::max(0LL, drawn_[k] - acked_[k]) : 0;
+    long long unfused = alive[k] ? std::max(0LL, drawn_[k] - static_cast<long long>(acked[k])) : 0;
     if (scenario_.buffer_limit > 0) unfused = std::min<long long>(unfused, scenario_.buffer_limit);
     f.buffered[k] = static_cast<int>(unfused);
   }
@@ -88,12 +86,6 @@ view::Frame& ViewTracker::frame(const Simulator& sim, const std::vector<std::uin
     const gs::Mass m = map_.at(c);
     f.m_t[c] = view::quantise(m.t);
     if (!f.bayes) f.m_u[c] = view::quantise(m.u);
-  }
-  if (step_events) {
-    f.events = step_events_;
-  } else {
-    f.events.swap(unsent_events_);
-    unsent_events_.clear();
   }
   return f;
 }

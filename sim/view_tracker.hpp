@@ -3,9 +3,11 @@
 // protocol without touching it: a replica of the ground station's map built
 // from the claims' deltas (the same stored values and decay every agent
 // applies, so it is the ground station's map bit for bit), each UAV's records
-// drawn and acknowledged, and the events of the run.
+// drawn, and the events of the run. What the simulator holds anyway (its
+// acknowledgements, who is alive) it passes in.
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/scenario.hpp"
@@ -22,11 +24,10 @@ class ViewTracker {
   void start_episode(int episode, std::uint64_t seed);
   // UAV k drew `readings` records this step (numbered on board from 1).
   void drew(int uav, std::size_t readings) { drawn_[uav] += static_cast<long long>(readings); }
-  void acked(int uav, std::uint64_t upto) { acked_[uav] = static_cast<long long>(upto); }
   void synced(long long records) { synced_ = records; }
-  // A new agent took UAV k back: it numbers its records after the last ack,
-  // and what the lost one drew went with it.
-  void rejoined(int uav) { drawn_[uav] = acked_[uav]; }
+  // A new agent took UAV k back: it numbers its records after the last ack
+  // (`acked`), and what the lost one drew went with it.
+  void rejoined(int uav, std::uint64_t acked) { drawn_[uav] = static_cast<long long>(acked); }
   // One cell of the claims' delta, in the map's stored form; then the decay.
   void changed(int cell, double stored_t, double stored_n) { map_.set_stored(cell, stored_t, stored_n); }
   void decay(double w) { map_.decay(w); }
@@ -34,11 +35,14 @@ class ViewTracker {
   void claimed(const Simulator& sim, int cell);
   void note(const std::string& event);
 
-  // The frame of the step `sim` just finished. `step_events` chooses the
-  // events: this step's only (a recording holds every step), or every event
-  // since the last frame built with step_events = false (a sampled stream).
-  view::Frame& frame(const Simulator& sim, const std::vector<std::uint8_t>& alive, bool realtime,
-                           long long deadline_misses, bool step_events);
+  // The frame of the step `sim` just finished, without its events: `acked`
+  // is per UAV the highest sequence number the ground station fused.
+  view::Frame& frame(const Simulator& sim, const std::vector<std::uint8_t>& alive,
+                     const std::vector<std::uint64_t>& acked, bool realtime, long long deadline_misses);
+  // This step's events (a recording holds every step).
+  const std::vector<std::string>& step_events() const { return step_events_; }
+  // Every event since the last call (a sampled stream).
+  std::vector<std::string> take_unsent_events() { return std::exchange(unsent_events_, {}); }
   // Drops this step's events; call once per step after the frames are built.
   void end_step() { step_events_.clear(); }
 
@@ -49,7 +53,7 @@ class ViewTracker {
 
   core::Scenario scenario_;
   gs::BeliefMap map_;
-  std::vector<long long> drawn_, acked_;
+  std::vector<long long> drawn_;
   long long synced_ = 0;
   int episode_ = 0;
   std::uint64_t seed_ = 0;

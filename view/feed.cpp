@@ -22,9 +22,12 @@ std::string events_array(const std::string& json) {
 std::string elements(const std::string& array) { return array.size() >= 2 ? array.substr(1, array.size() - 2) : ""; }
 }  // namespace
 
-void FrameFeed::keep_events(std::string array) {
+void FrameFeed::publish(std::string json) {
+  std::string array = events_array(json);
+  newest_ = {newest_.sequence + 1, std::move(json)};
   frame_events_.emplace_back(newest_.sequence, std::move(array));
   if (frame_events_.size() > kRecentFrames) frame_events_.pop_front();
+  changed_.notify_all();
 }
 
 void FrameFeed::show(const Frame& frame) {
@@ -34,18 +37,12 @@ void FrameFeed::show(const Frame& frame) {
     events_.push_back(event_json(frame, e));
     if (events_.size() > kEventHistory) events_.pop_front();
   }
-  std::string array = events_array(json);
-  newest_ = {newest_.sequence + 1, std::move(json)};
-  keep_events(std::move(array));
-  changed_.notify_all();
+  publish(std::move(json));
 }
 
 void FrameFeed::show_json(std::string json) {
   std::lock_guard<std::mutex> lock(mutex_);
-  std::string array = events_array(json);
-  newest_ = {newest_.sequence + 1, std::move(json)};
-  keep_events(std::move(array));
-  changed_.notify_all();
+  publish(std::move(json));
 }
 
 std::string FrameFeed::skipped_events(std::uint64_t after, std::uint64_t upto) const {

@@ -43,7 +43,9 @@ class FrameFeed {
  private:
   mutable std::mutex mutex_;
   mutable std::condition_variable changed_;
-  void keep_events(std::string array);  // of the frame just shown; caller holds the lock
+  // Makes `json` the newest frame, keeps its events for skipped_events and
+  // wakes the waiters; the caller holds the lock.
+  void publish(std::string json);
 
   FeedItem newest_;
   std::deque<std::string> events_;

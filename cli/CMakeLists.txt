@@ -1,6 +1,7 @@
 # The `swarm` command-line tool.
 add_library(swarm_cli STATIC
   args.cpp
+  episode_gatherer.cpp
   bench_command.cpp
   compare.cpp
   compare_command.cpp

@@ -8,11 +8,12 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <map>
+#include <optional>
 #include <sstream>
 #include <thread>
 
 #include "cli/args.hpp"
+#include "cli/episode_gatherer.hpp"
 #include "cli/commands.hpp"
 #include "cli/launcher.hpp"
 #include "cli/progress.hpp"
@@ -36,18 +37,8 @@ struct RunOptions {
   bool quiet = false;
 };
 
-// The reports of one episode, gathered from every process.
-struct Gathered {
-  bool have_sim = false, have_ground = false;
-  int agent_reports = 0;
-  swarm_EpisodeReport sim{}, ground{};
-  std::chrono::steady_clock::time_point ground_at;
-  long long buffered = 0, dropped = 0;
-  std::string events;  // the simulator's: agents lost and rejoined, a line each
-};
-
 // swarm run's own fields of an episode's JSON line: timing and faults.
-std::string run_json(const std::string& mode, const Gathered& g) {
+std::string run_json(const std::string& mode, const GatheredEpisode& g) {
   char text[512];
   std::snprintf(text, sizeof text,
                 "\"mode\":\"%s\",\"seconds\":%.17g,\"latency_p50_ms\":%.17g,\"latency_p99_ms\":%.17g,"
@@ -76,28 +67,6 @@ std::vector<std::string> network_namespaces(const std::string& list_text) {
     namespaces.push_back(name);
   }
   return namespaces;
-}
-
-policies::EpisodeResult combine(const Gathered& g) {
-  policies::EpisodeResult r;
-  r.seed = g.sim.seed;
-  auto& m = r.metrics;
-  m.episode_return = g.sim.episode_return;
-  m.success = g.sim.success;
-  m.verified = g.sim.verified;
-  m.length = g.sim.length;
-  m.false_claims = g.sim.false_claims;
-  m.blocked_steps = g.sim.blocked_steps;
-  m.peak_freshness = g.sim.peak_freshness;
-  m.mean_freshness = g.sim.mean_freshness;
-  m.records_synced = g.ground.records_synced;
-  m.conflicts = g.ground.conflicts;
-  m.records_buffered = g.buffered;
-  m.records_dropped = g.dropped;
-  core::Digest digest = core::Digest::resume(g.sim.digest);
-  digest.add(g.ground.digest);
-  r.digest = digest.value();
-  return r;
 }
 
 // The recording's absolute path, checked writable before anything starts.
@@ -200,7 +169,12 @@ int run_command(const std::vector<std::string>& args) {
   if (!record.empty()) sim_args.insert(sim_args.end(), {"--record", record});
   launcher.start("swarm-sim", sim_args, "swarm-sim");
 
-  std::map<int, Gathered> gathered;
+  // A lost agent never reports; its episode waits this long for the others.
+  EpisodeGatherer gatherer(agent_processes, std::chrono::seconds(2));
+  // Once the simulator and ground station are gone, the reports still to come
+  // are in flight: wait this long for them, then say which never came.
+  constexpr auto kReportsAfterExit = std::chrono::seconds(5);
+  std::optional<std::chrono::steady_clock::time_point> both_gone_at;
   std::vector<policies::EpisodeResult> results;
   long long ticks = 0, rejected = 0, duplicates = 0, fused = 0, acked = 0, misses = 0, late = 0;
   double p50_sum = 0, p99_max = 0, seconds = 0;
@@ -211,6 +185,19 @@ int run_command(const std::vector<std::string>& args) {
     });
   };
   std::string events;
+  const auto sum_up = [&](const GatheredEpisode& g) {
+    if (!g.events.empty()) events += "episode " + std::to_string(g.episode) + ": " + g.events;
+    p50_sum += g.sim.latency_p50_ms;
+    ticks += g.sim.length;
+    seconds += g.sim.seconds;
+    p99_max = std::max(p99_max, g.sim.latency_p99_ms);
+    misses += g.sim.deadline_misses;
+    late += g.sim.late_uplinks;
+    rejected += g.ground.rejected;
+    duplicates += g.ground.duplicates;
+    fused += g.ground.fused;
+    acked += g.ground.acked;
+  };
   ProgressBar progress("episodes", episodes, !o.quiet);
   while (static_cast<int>(results.size()) < episodes) {
     if (interrupted) {
@@ -239,44 +226,23 @@ int run_command(const std::vector<std::string>& args) {
     }
     waitset.wait(std::chrono::milliseconds(100));
     take_swaps();
-    reports.take_each([&](const swarm_EpisodeReport& r) {
-      Gathered& g = gathered[r.episode];
-      if (r.role == dds::kSimulatorRole) {
-        g.sim = r, g.have_sim = true;
-        g.sim.events = nullptr;  // points into the loan, which ends with this call
-        g.events = r.events ? r.events : "";
-        if (!g.events.empty()) events += "episode " + std::to_string(r.episode) + ": " + g.events;
-        p50_sum += r.latency_p50_ms;
-        ticks += r.length;
-        seconds += r.seconds;
-        p99_max = std::max(p99_max, r.latency_p99_ms);
-        misses += r.deadline_misses;
-        late += r.late_uplinks;
-      }
-      if (r.role == dds::kGroundStationRole) {
-        g.ground = r, g.have_ground = true;
-        rejected += r.rejected;
-        duplicates += r.duplicates;
-        fused += r.fused;
-        acked += r.acked;
-        g.ground_at = std::chrono::steady_clock::now();
-      }
-      if (r.role == dds::kAgentRole) {
-        ++g.agent_reports;
-        g.buffered += r.records_buffered;
-        g.dropped += r.records_dropped;
-      }
-    });
-    for (auto it = gathered.begin(); it != gathered.end() && it->first == static_cast<int>(results.size());) {
-      const Gathered& g = it->second;
-      // A lost agent never reports; wait a moment for the others, then go on.
-      const bool agents_in = g.agent_reports >= agent_processes ||
-                             (g.have_ground && std::chrono::steady_clock::now() - g.ground_at > std::chrono::seconds(2));
-      if (!g.have_sim || !g.have_ground || !agents_in) break;
-      results.push_back(combine(g));
-      json.write(results.back(), run_json(o.mode, g));
+    const auto now = std::chrono::steady_clock::now();
+    reports.take_each([&](const swarm_EpisodeReport& r) { gatherer.add(r, now); });
+    while (const auto g = gatherer.next(now)) {
+      sum_up(*g);
+      results.push_back(episode_result(*g));
+      json.write(results.back(), run_json(o.mode, *g));
       progress.update(static_cast<long long>(results.size()));
-      it = gathered.erase(it);
+    }
+    if (launcher.running("swarm-sim") || launcher.running("swarm-gs")) continue;
+    if (!both_gone_at) both_gone_at = now;
+    if (static_cast<int>(results.size()) < episodes && now - *both_gone_at > kReportsAfterExit) {
+      launcher.stop_all();
+      std::fprintf(stderr,
+                   "swarm run: swarm-sim and swarm-gs finished, but %d of %d episodes were never reported in full "
+                   "(waiting for %s); stopped the others\n",
+                   episodes - static_cast<int>(results.size()), episodes, gatherer.waiting_for().c_str());
+      return 1;
     }
   }
   progress.finish();
@@ -296,9 +262,12 @@ int run_command(const std::vector<std::string>& args) {
       << summary_table(results) << "\n"
       << "ground station: " << counted(rejected, "record") << " rejected, " << counted(duplicates, "duplicate")
       << " ignored, " << counted(fused, "record") << " fused, acknowledged sequence numbers sum to " << acked << "\n";
-  if (!events.empty() || !lost_agents.empty()) {
+  if (!events.empty() || !lost_agents.empty() || gatherer.late_reports() > 0) {
     out << "faults:\n" << events;
     for (const auto& label : lost_agents) out << "  process lost: " << label << "\n";
+    if (gatherer.late_reports() > 0)
+      out << "  " << counted(gatherer.late_reports(), "agent report") << " came after their episode was summed; "
+          << "its records buffered and dropped leave them out\n";
   }
   if (!policy_swaps.empty()) {
     out << "policy swaps (swarm policy):\n";

@@ -1,0 +1,83 @@
+#include "cli/episode_gatherer.hpp"
+
+#include "core/digest.hpp"
+
+namespace swarm::cli {
+
+EpisodeGatherer::EpisodeGatherer(int agent_processes, std::chrono::milliseconds agent_grace)
+    : agent_processes_(agent_processes), agent_grace_(agent_grace) {}
+
+bool EpisodeGatherer::add(const swarm_EpisodeReport& r, Clock::time_point now) {
+  if (r.episode < summed_) {
+    ++late_;
+    return false;
+  }
+  GatheredEpisode& g = pending_[r.episode];
+  g.episode = r.episode;
+  if (r.role == dds::kSimulatorRole) {
+    g.sim = r, g.have_sim = true;
+    g.sim.events = nullptr;  // points into the message, which its reader owns
+    g.events = r.events ? r.events : "";
+  } else if (r.role == dds::kGroundStationRole) {
+    g.ground = r, g.have_ground = true;
+    g.ground.events = nullptr;
+    g.ground_at = now;
+  } else if (r.role == dds::kAgentRole) {
+    ++g.agent_reports;
+    g.buffered += r.records_buffered;
+    g.dropped += r.records_dropped;
+  }
+  return true;
+}
+
+std::optional<GatheredEpisode> EpisodeGatherer::next(Clock::time_point now) {
+  const auto it = pending_.find(summed_);
+  if (it == pending_.end()) return std::nullopt;
+  const GatheredEpisode& g = it->second;
+  const bool agents_in = g.agent_reports >= agent_processes_ || (g.have_ground && now - g.ground_at > agent_grace_);
+  if (!g.have_sim || !g.have_ground || !agents_in) return std::nullopt;
+  GatheredEpisode done = g;
+  pending_.erase(it);
+  ++summed_;
+  return done;
+}
+
+std::string EpisodeGatherer::waiting_for() const {
+  const auto it = pending_.find(summed_);
+  std::string missing;
+  const auto add = [&](const std::string& what) { missing += (missing.empty() ? "" : ", ") + what; };
+  if (it == pending_.end()) {
+    add("no report at all");
+  } else {
+    const GatheredEpisode& g = it->second;
+    if (!g.have_sim) add("the simulator's report");
+    if (!g.have_ground) add("the ground station's report");
+    if (g.agent_reports < agent_processes_)
+      add(std::to_string(g.agent_reports) + " of " + std::to_string(agent_processes_) + " agent reports");
+  }
+  return "episode " + std::to_string(summed_) + ": " + missing;
+}
+
+policies::EpisodeResult episode_result(const GatheredEpisode& g) {
+  policies::EpisodeResult r;
+  r.seed = g.sim.seed;
+  auto& m = r.metrics;
+  m.episode_return = g.sim.episode_return;
+  m.success = g.sim.success;
+  m.verified = g.sim.verified;
+  m.length = g.sim.length;
+  m.false_claims = g.sim.false_claims;
+  m.blocked_steps = g.sim.blocked_steps;
+  m.peak_freshness = g.sim.peak_freshness;
+  m.mean_freshness = g.sim.mean_freshness;
+  m.records_synced = g.ground.records_synced;
+  m.conflicts = g.ground.conflicts;
+  m.records_buffered = g.buffered;
+  m.records_dropped = g.dropped;
+  core::Digest digest = core::Digest::resume(g.sim.digest);
+  digest.add(g.ground.digest);
+  r.digest = digest.value();
+  return r;
+}
+
+}  // namespace swarm::cli

@@ -19,6 +19,7 @@
 #include "ground_station/ground_station.hpp"
 #include "idl/evidence_msg.hpp"
 #include "idl/process.hpp"
+#include "idl/security.hpp"
 #include "policies/policy.hpp"
 
 namespace {
@@ -440,13 +441,15 @@ int main(int argc, char** argv) {
     const std::vector<std::string> args(argv + 1, argv + argc);
     if (!args.empty() && args[0] == "--help") {
       std::puts("usage: swarm-agent --uav K|A-B [--policy random|greedy|torch:PATH|torch-argmax:PATH] [--domain D] "
-                "[--decision-delay-ms T]");
+                "[--decision-delay-ms T] [--secure DIR]");
       return 0;
     }
     const std::string uav = swarm::dds::option(args, "--uav", "");
     if (uav.empty()) throw std::invalid_argument("--uav K|A-B is required");
     const milliseconds delay(swarm::dds::integer_option(args, "--decision-delay-ms", 0, 0, 600000));
     const std::string policy = swarm::dds::option(args, "--policy", "greedy");
+    // The identity of the process whose first UAV is K (parse_range checks the rest).
+    swarm::dds::secure_if_asked(args, swarm::dds::agent_identity(std::atoi(uav.c_str())));
     swarm::dds::Node node(static_cast<int>(swarm::dds::integer_option(args, "--domain", 0, 0, 232)));
     const auto published = swarm::dds::await_scenario(node, std::chrono::milliseconds(30000));
     const auto [first, count] = parse_range(uav, published.scenario.uav_count);

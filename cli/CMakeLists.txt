@@ -9,6 +9,7 @@ add_library(swarm_cli STATIC
   experiment.cpp
   experiment_command.cpp
   experiment_report.cpp
+  pki_command.cpp
   policy_command.cpp
   launcher.cpp
   progress.cpp

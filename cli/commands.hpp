@@ -16,6 +16,7 @@ int startup_benchmark(const std::string& scenario, int uav_count, const std::vec
 int compare_command(const std::vector<std::string>& args);
 int run_command(const std::vector<std::string>& args);
 int policy_command(const std::vector<std::string>& args);
+int pki_command(const std::vector<std::string>& args);
 int view_command(const std::vector<std::string>& args);
 int experiment_command(const std::vector<std::string>& args);
 

@@ -53,7 +53,8 @@ const NamedCommand kCommands[] = {
     {"run", swarm::cli::run_command},         {"train", train},
     {"export", export_file},                  {"info", info},
     {"policy", swarm::cli::policy_command},   {"bench", swarm::cli::bench_command},
-    {"view", swarm::cli::view_command},       {"keys", swarm::cli::keys_command}};
+    {"view", swarm::cli::view_command},       {"keys", swarm::cli::keys_command},
+    {"pki", swarm::cli::pki_command}};
 
 }  // namespace
 

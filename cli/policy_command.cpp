@@ -9,12 +9,13 @@
 #include "cli/commands.hpp"
 #include "core/scenario.hpp"
 #include "idl/process.hpp"
+#include "idl/security.hpp"
 #include "policies/policy.hpp"
 
 namespace swarm::cli {
 
 int policy_command(const std::vector<std::string>& args) {
-  std::string uav_text, policy, domain_text = "0", timeout_text = "10000";
+  std::string uav_text, policy, domain_text = "0", timeout_text = "10000", secure;
   ArgParser parser("swarm policy --uav K --policy NAME [options]",
                    "Hot-swaps the policy of UAV K in a running `swarm run`: the agent loads it at its next tick\n"
                    "boundary and acknowledges; a policy that cannot be loaded leaves the old one in place.");
@@ -25,6 +26,7 @@ int policy_command(const std::vector<std::string>& args) {
                 &policy);
   parser.option("--domain", "D", "DDS domain id of the run (default 0)", &domain_text);
   parser.option("--timeout-ms", "T", "how long to wait for the acknowledgement (default 10000)", &timeout_text);
+  parser.option("--secure", "DIR", "a secured run (swarm run --secure DIR): join as DIR's operator identity", &secure);
   if (!parser.parse(args)) return 0;
   if (uav_text.empty() || policy.empty()) throw UsageError("--uav and --policy are required (see --help)");
   const int uav = static_cast<int>(to_unsigned("--uav", uav_text, 0, 100000));
@@ -33,6 +35,7 @@ int policy_command(const std::vector<std::string>& args) {
   const int domain = static_cast<int>(to_unsigned("--domain", domain_text, 0, 232));
   const std::chrono::milliseconds timeout(to_unsigned("--timeout-ms", timeout_text, 1, 3600000));
   dds::ensure_local_config();
+  if (!secure.empty()) dds::use_identity(secure, "operator");
 
   dds::Node node(domain);
   auto writer = node.writer(node.topics().policy_command, "", dds::durable_qos());

@@ -19,6 +19,7 @@
 #include "cli/progress.hpp"
 #include "cli/summary.hpp"
 #include "idl/process.hpp"
+#include "idl/security.hpp"
 #include "policies/policy.hpp"
 #include "sim/env.hpp"
 
@@ -32,7 +33,7 @@ extern "C" void on_signal(int signal) { interrupted = signal; }
 struct RunOptions {
   std::string scenario_path, policy = "greedy", episodes = "1", seed, mode = "lockstep", domain, json,
               per_agent = "1", agent_timeout = "2000", agent_netns, decision_delay = "0",
-              record;
+              record, secure;
   std::vector<std::string> overrides;
   bool quiet = false;
 };
@@ -67,6 +68,28 @@ std::vector<std::string> network_namespaces(const std::string& list_text) {
     namespaces.push_back(name);
   }
   return namespaces;
+}
+
+// --secure DIR, else the scenario's dds.security (relative to the scenario
+// file), as an absolute path; "" when the run is not secured.
+std::string security_directory(const std::string& option, const core::Scenario& scenario,
+                               const std::string& scenario_path) {
+  namespace fs = std::filesystem;
+  if (!option.empty()) return fs::absolute(option).string();
+  if (scenario.dds_security.empty()) return "";
+  const fs::path given(scenario.dds_security);
+  return (given.is_absolute() ? given : fs::absolute(fs::path(scenario_path).parent_path() / given)).string();
+}
+
+// Every identity the run will start with, checked before anything starts.
+void check_identities(const std::string& dir, int uav_count, int per_agent) {
+  for (const char* role : {"operator", "simulator", "ground-station"}) dds::check_identity(dir, role);
+  for (int first = 0; first < uav_count; first += per_agent) dds::check_identity(dir, dds::agent_identity(first));
+}
+
+std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
 }
 
 // The recording's absolute path, checked writable before anything starts.
@@ -107,6 +130,10 @@ int run_command(const std::vector<std::string>& args) {
   parser.option("--json", "FILE", "write one JSON line per episode to FILE ('-' for stdout)", &o.json);
   parser.option("--record", "FILE",
                 "record every step for `swarm view FILE` (one JSON frame a line, docs/view.md)", &o.record);
+  parser.option("--secure", "DIR",
+                "DDS Security: every process joins with its own identity from DIR (swarm pki init DIR; default:\n"
+                "      the scenario's dds.security)",
+                &o.secure);
   parser.flag("--quiet", "print no progress bar", &o.quiet);
   if (!parser.parse(args)) return 0;
   if (o.mode != "lockstep" && o.mode != "realtime")
@@ -126,6 +153,13 @@ int run_command(const std::vector<std::string>& args) {
   const std::string config = dds::ensure_local_config(std::max(dds::kLocalParticipants, agent_processes + 8));
 
   const std::vector<std::string> namespaces = network_namespaces(o.agent_netns);
+  const std::string secure = security_directory(o.secure, scenario, o.scenario_path);
+  std::vector<std::string> secure_args;  // what every process is started with
+  if (!secure.empty()) {
+    check_identities(secure, scenario.uav_count, per_agent);
+    dds::use_identity(secure, "operator");
+    secure_args = {"--secure", secure};
+  }
   JsonLines json(o.json, {o.scenario_path, o.overrides, o.policy});
   // With --json -, stdout holds only JSON lines.
   std::FILE* report = json.to_stdout() ? stderr : stdout;
@@ -146,7 +180,7 @@ int run_command(const std::vector<std::string>& args) {
   signal(SIGTERM, on_signal);
   Launcher launcher({{"CYCLONEDDS_URI", config}});
   const std::string d = std::to_string(domain);
-  launcher.start("swarm-gs", {"--domain", d}, "swarm-gs");
+  launcher.start("swarm-gs", with(secure_args, {"--domain", d}), "swarm-gs");
   for (int first = 0, index = 0; first < scenario.uav_count; first += per_agent, ++index) {
     const int last = std::min(scenario.uav_count, first + per_agent) - 1;
     const std::string range = first == last ? std::to_string(first) : std::to_string(first) + "-" + std::to_string(last);
@@ -158,8 +192,8 @@ int run_command(const std::vector<std::string>& args) {
       where = " in netns " + ns;
     }
     launcher.start("swarm-agent",
-                   {"--uav", range, "--policy", o.policy, "--domain", d, "--decision-delay-ms",
-                    std::to_string(to_unsigned("--decision-delay-ms", o.decision_delay, 0, 60000))},
+                   with(secure_args, {"--uav", range, "--policy", o.policy, "--domain", d, "--decision-delay-ms",
+                                      std::to_string(to_unsigned("--decision-delay-ms", o.decision_delay, 0, 60000))}),
                    "swarm-agent --uav " + range + where, prefix);
   }
   std::vector<std::string> sim_args{o.scenario_path, "--seed", std::to_string(seed), "--episodes",
@@ -167,7 +201,7 @@ int run_command(const std::vector<std::string>& args) {
                                     std::to_string(agent_timeout), "--mode", o.mode};
   for (const auto& s : o.overrides) sim_args.insert(sim_args.end(), {"--set", s});
   if (!record.empty()) sim_args.insert(sim_args.end(), {"--record", record});
-  launcher.start("swarm-sim", sim_args, "swarm-sim");
+  launcher.start("swarm-sim", with(sim_args, secure_args), "swarm-sim");
 
   // A lost agent never reports; its episode waits this long for the others.
   EpisodeGatherer gatherer(agent_processes, std::chrono::seconds(2));
@@ -258,7 +292,8 @@ int run_command(const std::vector<std::string>& args) {
   out << "scenario " << o.scenario_path << "  policy " << o.policy << "  downlink "
       << core::to_string(scenario.downlink) << "  " << counted(episodes, "episode") << "  seeds " << seed << ".."
       << seed + static_cast<std::uint64_t>(episodes) - 1 << "  mode " << o.mode << " over DDS (domain " << domain
-      << ", " << counted(agent_processes, "agent process", "agent processes") << ")\n\n"
+      << ", " << counted(agent_processes, "agent process", "agent processes")
+      << (secure.empty() ? "" : ", secured with " + secure) << ")\n\n"
       << summary_table(results) << "\n"
       << "ground station: " << counted(rejected, "record") << " rejected, " << counted(duplicates, "duplicate")
       << " ignored, " << counted(fused, "record") << " fused, acknowledged sequence numbers sum to " << acked << "\n";

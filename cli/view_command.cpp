@@ -10,6 +10,7 @@
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
 #include "idl/process.hpp"
+#include "idl/security.hpp"
 #include "idl/view_msg.hpp"
 #include "view/server.hpp"
 
@@ -36,7 +37,7 @@ void follow_run(int domain, view::FrameFeed& feed, const std::atomic<bool>& done
 }  // namespace
 
 int view_command(const std::vector<std::string>& args) {
-  std::string recording, host = "127.0.0.1", port_text = "8080", domain_text;
+  std::string recording, host = "127.0.0.1", port_text = "8080", domain_text, secure;
   ArgParser parser("swarm view [RECORDING] [options]",
                    "Serves a web page of a run on http://HOST:PORT/: the scene (zones, UAVs with their link and\n"
                    "trail, active and verified targets), the ground station's m_T and m_U, each UAV's freshness\n"
@@ -47,11 +48,15 @@ int view_command(const std::vector<std::string>& args) {
   parser.option("--port", "P", "the port to serve on (default 8080; 0: any free one, printed)", &port_text);
   parser.option("--host", "H", "the address to serve on (default 127.0.0.1: this machine only)", &host);
   parser.option("--domain", "D", "live: the DDS domain id of the run (default 0)", &domain_text);
+  parser.option("--secure", "DIR", "live, a secured run (swarm run --secure DIR): join as DIR's viewer identity",
+                &secure);
   if (!parser.parse(args)) return 0;
   const int port = static_cast<int>(to_unsigned("--port", port_text, 0, 65535));
   if (!recording.empty() && !domain_text.empty())
     throw UsageError("--domain watches a live run; a RECORDING is replayed from the file (give one or the other)");
   const int domain = domain_text.empty() ? 0 : static_cast<int>(to_unsigned("--domain", domain_text, 0, 232));
+  if (!secure.empty() && !recording.empty()) throw UsageError("--secure joins a live run; a RECORDING needs none");
+  if (!secure.empty()) dds::use_identity(secure, "viewer");
 
   view::FrameFeed feed;
   std::unique_ptr<view::Replay> replay;

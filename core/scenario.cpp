@@ -1,5 +1,7 @@
 #include "core/scenario.hpp"
 
+#include "core/json.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -225,6 +227,9 @@ const std::vector<FieldSpec>& schema() {
       bool_field("features.evidence_reward", [](Scenario& s) -> bool& { return s.features.evidence_reward; }),
       integer_field("dds.domain", [](Scenario& s) -> int& { return s.dds_domain; }, 0, 232),
       real_field("dds.tick_hz", [](Scenario& s) -> double& { return s.dds_tick_hz; }, 0, 100000, true),
+      {"dds.security", "a directory made by `swarm pki init` (relative to the scenario file), or empty: not secured",
+       [](Scenario& s, const Leaf& leaf) { s.dds_security = leaf.text; },
+       [](const Scenario& s) { return json_string(s.dds_security); }},  // quoted: YAML reads JSON strings
   };
   return fields;
 }

@@ -83,6 +83,7 @@ struct Scenario {
     return static_cast<double>(target_count) / (static_cast<double>(grid_size) * grid_size);
   }
   double dds_tick_hz = 50; // simulator clock in real-time mode
+  std::string dds_security;  // swarm run --secure's default: a `swarm pki init` directory, "" for none
 };
 
 class ScenarioError : public std::runtime_error {

@@ -231,9 +231,10 @@ int main(int argc, char** argv) {
   return swarm::dds::guarded_main("swarm-gs", [&] {
     const std::vector<std::string> args(argv + 1, argv + argc);
     if (!args.empty() && args[0] == "--help") {
-      std::puts("usage: swarm-gs [--domain D]");
+      std::puts("usage: swarm-gs [--domain D] [--secure DIR]");
       return 0;
     }
+    swarm::dds::secure_if_asked(args, "ground-station");
     swarm::dds::Node node(static_cast<int>(swarm::dds::integer_option(args, "--domain", 0, 0, 232)));
     const auto published = swarm::dds::await_scenario(node, std::chrono::milliseconds(30000));
     return GroundStationProcess(node, published).run();

@@ -2,12 +2,14 @@
 # idlc_generate makes an INTERFACE target whose C sources compile into every
 # target that links it: only this static library links it.
 find_package(CycloneDDS REQUIRED)
+find_package(OpenSSL REQUIRED)  # checks a secured identity's files (security.cpp)
 idlc_generate(TARGET swarm_idl_types FILES swarm.idl DEFAULT_EXTENSIBILITY final)
 
 add_library(swarm_idl STATIC
   dds.cpp
   process.cpp
+  security.cpp
   topics.cpp
   view_msg.cpp)
 target_include_directories(swarm_idl PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(swarm_idl PUBLIC CycloneDDS::ddsc swarm_view swarm_core PRIVATE swarm_idl_types swarm_warnings)
+target_link_libraries(swarm_idl PUBLIC CycloneDDS::ddsc swarm_view swarm_core PRIVATE swarm_idl_types swarm_warnings OpenSSL::Crypto ${CMAKE_DL_LIBS})

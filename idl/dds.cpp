@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cstdlib>
 #include <iterator>
+#include <memory>
+
+#include "idl/security_detail.hpp"
 
 namespace swarm::dds {
 
@@ -70,8 +73,15 @@ std::optional<ParticipantKey> participant_of(dds_entity_t reader, dds_instance_h
   return key;
 }
 
-Participant::Participant(dds_domainid_t domain)
-    : Entity(check(dds_create_participant(domain, nullptr, nullptr), "dds_create_participant")) {}
+namespace {
+dds_entity_t create_participant(dds_domainid_t domain) {
+  const std::unique_ptr<dds_qos_t, decltype(&dds_delete_qos)> qos(dds_create_qos(), &dds_delete_qos);
+  apply_identity(qos.get());  // a secured domain: this process's identity
+  return check(dds_create_participant(domain, qos.get(), nullptr), "dds_create_participant");
+}
+}  // namespace
+
+Participant::Participant(dds_domainid_t domain) : Entity(create_participant(domain)) {}
 
 ParticipantKey Participant::key() const {
   dds_guid_t guid;

@@ -106,13 +106,28 @@ class Participant : public Entity {
   ParticipantKey key() const;
 };
 
+// A topic, created on first use: under access control (docs/security.md) a
+// participant may create only the topics its permissions name, and every
+// process holds the whole set of Topics.
 template <class T>
-class Topic : public Entity {
+class Topic {
  public:
-  Topic(const Participant& participant, const dds_topic_descriptor_t& descriptor, const std::string& name,
-        const Qos& qos)
-      : Entity(check(dds_create_topic(participant.get(), &descriptor, name.c_str(), qos.get(), nullptr),
-                     "dds_create_topic")) {}
+  Topic(const Participant& participant, const dds_topic_descriptor_t& descriptor, std::string name, Qos qos)
+      : participant_(participant.get()), descriptor_(&descriptor), name_(std::move(name)), qos_(std::move(qos)) {}
+  dds_entity_t get() const {
+    if (!entity_.get())
+      entity_ = Entity(check(dds_create_topic(participant_, descriptor_, name_.c_str(), qos_.get(), nullptr),
+                             ("dds_create_topic " + name_).c_str()));
+    return entity_.get();
+  }
+  const std::string& name() const { return name_; }
+
+ private:
+  dds_entity_t participant_;
+  const dds_topic_descriptor_t* descriptor_;
+  std::string name_;
+  Qos qos_;
+  mutable Entity entity_;
 };
 
 // A publisher or subscriber: where the partition is set.

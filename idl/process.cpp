@@ -1,5 +1,7 @@
 #include "idl/process.hpp"
 
+#include "idl/security.hpp"
+
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -76,6 +78,11 @@ long long integer_option(const std::vector<std::string>& args, const std::string
     throw std::invalid_argument(name + " '" + text + "': expected an integer in [" + std::to_string(lo) + ", " +
                                 std::to_string(hi) + "]");
   return value;
+}
+
+void secure_if_asked(const std::vector<std::string>& args, const std::string& identity) {
+  const std::string dir = option(args, "--secure", "");
+  if (!dir.empty()) use_identity(dir, identity);
 }
 
 }  // namespace swarm::dds

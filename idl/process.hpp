@@ -39,4 +39,8 @@ std::string option(const std::vector<std::string>& args, const std::string& name
 long long integer_option(const std::vector<std::string>& args, const std::string& name, long long fallback,
                          long long lo, long long hi);
 
+// `--secure DIR` from argv: join the secured domain as `identity`
+// (idl/security.hpp); nothing without the option. Before the first Node.
+void secure_if_asked(const std::vector<std::string>& args, const std::string& identity);
+
 }  // namespace swarm::dds

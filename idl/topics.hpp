@@ -102,13 +102,23 @@ class Node {
 
   // A writer with the topic's QoS but a bounded history (writer_side): it
   // never waits for a reader that does not acknowledge.
+  // Errors name the topic and partition: under access control, a writer or
+  // reader the permissions do not grant is refused here.
   template <class T>
   Writer<T> writer(const Topic<T>& topic, const std::string& partition, const Qos& qos) {
-    return Writer<T>(publisher(partition), topic, writer_side(qos));
+    try {
+      return Writer<T>(publisher(partition), topic, writer_side(qos));
+    } catch (const Error& e) {
+      throw Error("writing " + topic.name() + " in partition '" + partition + "': dds_create_writer", e.code());
+    }
   }
   template <class T>
   Reader<T> reader(const Topic<T>& topic, const std::string& partition, const Qos& qos) {
-    return Reader<T>(subscriber(partition), topic, qos);
+    try {
+      return Reader<T>(subscriber(partition), topic, qos);
+    } catch (const Error& e) {
+      throw Error("reading " + topic.name() + " in partition '" + partition + "': dds_create_reader", e.code());
+    }
   }
 
  private:

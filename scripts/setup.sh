@@ -10,7 +10,7 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libyaml-cpp-dev catch2
   libcairo2-dev fonts-dejavu-core
-  cyclonedds-dev cyclonedds-tools iproute2
+  cyclonedds-dev cyclonedds-tools iproute2 libssl-dev openssl
   libtorch-dev libopenblas0-pthread python3-torch
   python3-matplotlib python3-scipy
   libcpp-httplib-dev chromium

@@ -36,13 +36,13 @@ catch_discover_tests(swarm_tests WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set(SWARM $<TARGET_FILE:swarm>)
 add_test(NAME cli.help COMMAND ${SWARM} --help)
 set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "episode.*bench.*keys")
-foreach(cmd episode compare bench keys)
+foreach(cmd episode compare bench keys pki)
   add_test(NAME cli.${cmd}_help COMMAND ${SWARM} ${cmd} --help)
   set_tests_properties(cli.${cmd}_help PROPERTIES PASS_REGULAR_EXPRESSION "usage: swarm ${cmd}")
 endforeach()
 # Help texts and docs send no reader outside the repository (docs/model.md is
 # the model's description in the clone).
-foreach(cmd episode compare bench keys run policy view)
+foreach(cmd episode compare bench keys run policy view pki)
   add_test(NAME cli.${cmd}_help_self_contained COMMAND ${SWARM} ${cmd} --help)
   set_tests_properties(cli.${cmd}_help_self_contained PROPERTIES FAIL_REGULAR_EXPRESSION "MODEL\\.md|\\.\\./")
 endforeach()
@@ -248,3 +248,21 @@ if(TARGET swarm_learn)
     dds.realtime.on_time dds.realtime.slow_agents dds.ground_station_fault dds.hot_swap
     PROPERTIES RESOURCE_LOCK cpu_timing)
 endif()
+
+# DDS Security (docs/security.md): a PKI made once by `swarm pki init`, then
+# a secured run's digest, least privilege, a participant without a
+# certificate, and bad identity files refused at start.
+add_test(NAME dds.secure.pki COMMAND ${SWARM} pki init ${CMAKE_CURRENT_BINARY_DIR}/pki --force)
+set_tests_properties(dds.secure.pki PROPERTIES FIXTURES_SETUP secure_pki LABELS "dds;security")
+add_executable(swarm_security_probe_test security_probe_test.cpp)
+target_link_libraries(swarm_security_probe_test PRIVATE swarm_idl swarm_warnings)
+add_test(NAME dds.secure.least_privilege COMMAND swarm_security_probe_test ${CMAKE_CURRENT_BINARY_DIR}/pki 89)
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/unauthenticated)
+add_test(NAME dds.secure.unauthenticated
+  COMMAND swarm_bad_messages_test ${SWARM} ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 90 ${CMAKE_CURRENT_BINARY_DIR}/unauthenticated
+          --secure ${CMAKE_CURRENT_BINARY_DIR}/pki)
+add_test(NAME dds.secure.run
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/security_test.sh ${SWARM} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/pki
+          ${CMAKE_CURRENT_BINARY_DIR}/secure_run 91)
+set_tests_properties(dds.secure.least_privilege dds.secure.unauthenticated dds.secure.run
+  PROPERTIES FIXTURES_REQUIRED secure_pki LABELS "dds;integration;security")

@@ -5,12 +5,17 @@
 // station must reject and count each bad record, the simulator clamp the
 // hello, and the final belief map must be that of a run without them.
 //
-//   swarm_bad_messages_test <swarm> <scenario.yaml> <domain> <out-dir>
+// With --secure DIR the run is secured (swarm pki init DIR) and this
+// participant holds no certificate: it sends the same messages throughout the
+// run, none reaches a process, and nothing is rejected or counted.
+//
+//   swarm_bad_messages_test <swarm> <scenario.yaml> <domain> <out-dir> [--secure DIR]
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -38,7 +43,9 @@ swarm_EvidenceMsg record(std::uint64_t seq, int cell, double t, double n, double
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 5) return fail("usage: swarm_bad_messages_test <swarm> <scenario.yaml> <domain> <out-dir>");
+  const bool secured = argc == 7 && std::string(argv[5]) == "--secure";
+  if (argc != 5 && !secured)
+    return fail("usage: swarm_bad_messages_test <swarm> <scenario.yaml> <domain> <out-dir> [--secure DIR]");
   const std::string swarm = argv[1], scenario_path = argv[2], domain = argv[3], out = argv[4];
   setenv("CYCLONEDDS_URI", swarm::dds::loopback_config(16).c_str(), 1);
 
@@ -49,13 +56,15 @@ int main(int argc, char** argv) {
   posix_spawn_file_actions_addopen(&actions, 1, stdout_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   std::vector<std::string> args{swarm, "run", scenario_path, "--seed", "3", "--domain", domain, "--quiet",
                                 "--json", out + "/run.jsonl"};
+  if (secured) args.insert(args.end(), {"--secure", argv[6]});
   std::vector<char*> argv_run;
   for (auto& a : args) argv_run.push_back(a.data());
   argv_run.push_back(nullptr);
   pid_t pid = -1;
   if (posix_spawn(&pid, swarm.c_str(), &actions, nullptr, argv_run.data(), environ) != 0) return fail("cannot start swarm run");
 
-  int rc = 0;
+  int rc = 0, status = 0;
+  bool reaped = false;
   try {
     swarm::dds::Node node(std::stoi(domain));
     // A hello claiming 2^31 − 1 UAVs (durable: the simulator reads it while it
@@ -68,10 +77,12 @@ int main(int argc, char** argv) {
     waitset.attach(steps);
     int tick = 0;
     // Inject once UAV 0's first records (seq 1..) are fused and the ground
-    // station reads the ground partition.
-    swarm::dds::wait_for(waitset, [&] { steps.take_each([&](const swarm_StepReport& r) { tick = r.t; }); },
-                         [&] { return tick >= 10 && uplink.matched() >= 1; }, std::chrono::seconds(60),
-                         "step 10 of the run");
+    // station reads the ground partition. Unauthenticated, this participant
+    // hears nothing: it sends from the start to the end of the run instead.
+    if (!secured)
+      swarm::dds::wait_for(waitset, [&] { steps.take_each([&](const swarm_StepReport& r) { tick = r.t; }); },
+                           [&] { return tick >= 10 && uplink.matched() >= 1; }, std::chrono::seconds(60),
+                           "step 10 of the run");
     std::vector<swarm_EvidenceMsg> bad_uav{record(900, 5, 0.5, 0.25, 0.25)};
     std::vector<swarm_EvidenceMsg> bad_content{
         record(901, -1, 0.5, 0.25, 0.25),         // cell outside the grid
@@ -89,17 +100,30 @@ int main(int argc, char** argv) {
       swarm::dds::borrow(msg.records, records);
       uplink.write(msg);
     };
-    send(99, bad_uav);
-    send(0, bad_content);
-    send(0, repeated);
-    dds_wait_for_acks(uplink.get(), DDS_SECS(10));
+    int sent = 0, matched = 0;
+    do {
+      send(99, bad_uav);
+      send(0, bad_content);
+      send(0, repeated);
+      ++sent;
+      matched = std::max(matched, static_cast<int>(uplink.matched() + steps.matched()));
+      if (secured) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      reaped = waitpid(pid, &status, WNOHANG) == pid;
+    } while (secured && !reaped && sent < 3000);
+    if (secured) {
+      if (matched != 0) throw std::runtime_error("an unauthenticated participant matched a secured run's endpoint");
+      std::printf("sent the bad messages %d times; no endpoint of the secured run matched\n", sent);
+    }
+    dds_wait_for_acks(uplink.get(), DDS_SECS(secured ? 0 : 10));
   } catch (const std::exception& e) {
     rc = fail(e.what());
   }
 
-  int status = 0;
-  for (int i = 0; i < 1200 && waitpid(pid, &status, WNOHANG) == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  if (kill(pid, 0) == 0) {  // still running: stop it by its pid
+  for (int i = 0; i < 1200 && !reaped; ++i) {
+    reaped = waitpid(pid, &status, WNOHANG) == pid;
+    if (!reaped) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  if (!reaped) {  // still running: stop it by its pid
     kill(pid, SIGTERM);
     waitpid(pid, &status, 0);
     return fail("swarm run did not finish");
@@ -110,8 +134,10 @@ int main(int argc, char** argv) {
   std::ifstream text(stdout_path);
   std::stringstream summary;
   summary << text.rdbuf();
-  if (summary.str().find("ground station: 6 records rejected, 3 duplicates ignored") == std::string::npos)
-    return fail("the ground station did not reject and count every bad record:\n" + summary.str());
+  const std::string counted = secured ? "ground station: 0 records rejected, 0 duplicates ignored"
+                                      : "ground station: 6 records rejected, 3 duplicates ignored";
+  if (summary.str().find(counted) == std::string::npos)
+    return fail("expected '" + counted + "' in\n" + summary.str());
 
   const auto scenario = swarm::core::load_scenario_file(scenario_path);
   swarm::sim::Env env(scenario);
@@ -119,6 +145,6 @@ int main(int argc, char** argv) {
   const std::string expected = swarm::core::to_hex(swarm::policies::run_episode(env, team, 3).digest);
   if (summary.str().find("digest " + expected) == std::string::npos)
     return fail("the map was touched: expected digest " + expected + " in\n" + summary.str());
-  std::printf("6 records rejected, 3 duplicates ignored, digest %s as without them\n", expected.c_str());
+  std::printf("%s, digest %s as without them\n", counted.c_str(), expected.c_str());
   return 0;
 }

@@ -6,6 +6,7 @@ target_link_libraries(swarm_baselines PUBLIC swarm_agents swarm_core PRIVATE swa
 # The policy interface, episode rollouts and the loader of the libtorch
 # plugin (torch_plugin.hpp): nothing here links libtorch.
 add_library(swarm_policies STATIC
+  metrics_csv.cpp
   policy.cpp
   rollout.cpp
   torch_plugin.cpp)
@@ -30,7 +31,8 @@ if(Torch_FOUND)
     trainer.cpp
     vector_env.cpp)
   target_include_directories(swarm_learn PUBLIC ${PROJECT_SOURCE_DIR})
-  target_link_libraries(swarm_learn PUBLIC swarm_baselines swarm_sim swarm_agents ${TORCH_LIBRARIES} PRIVATE swarm_warnings)
+  target_link_libraries(swarm_learn PUBLIC swarm_baselines swarm_sim swarm_agents ${TORCH_LIBRARIES}
+                        PRIVATE swarm_policies swarm_warnings)
   message(STATUS "Learned policies: on (libtorch ${Torch_VERSION})")
 else()
   message(STATUS "Learned policies: off (libtorch not found)")

@@ -14,6 +14,7 @@
 #include "policies/checkpoint.hpp"
 #include "policies/greedy_policy.hpp"
 #include "policies/learner.hpp"
+#include "policies/metrics_csv.hpp"
 #include "policies/networks.hpp"
 #include "policies/ppo.hpp"
 #include "policies/train.hpp"
@@ -584,6 +585,8 @@ TrainResult run_training(Learner& learner, const TrainOptions& options, const Pr
   const fs::path out(options.out);
   fs::create_directories(out);
   const fs::path csv_path = out / "metrics.csv";
+  // Resumed: the rows the interrupted run wrote past its last checkpoint are redone.
+  drop_metrics_after(csv_path.string(), learner.meta.env_steps);
   const bool fresh_csv = !fs::exists(csv_path);
   std::ofstream csv(csv_path, std::ios::app);
   if (!csv) throw std::runtime_error("cannot write " + csv_path.string());

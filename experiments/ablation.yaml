@@ -6,7 +6,8 @@ description: |
   without the AoI parts (`no_aoi`: no ψ weighting, no freshness input, no freshness penalty),
   without belief guidance (`no_belief`: no belief planes, no evidence reward) and without
   both (`vanilla`); each trained from scratch for **3,000,000 env steps** (seed 0, the
-  learning rate annealed over the budget, ~12 minutes each on the 2-core VM, ~50 minutes for
+  learning rate annealed over the budget, 6–41 minutes each on the 2-core VM depending on what
+  else runs (the report lists each), ~1.5–2.5 hours for
   the manifest with `--jobs 2`) on the scenario it is evaluated on, then played on seeds
   0..199 with its own features. Task return (250 · targets found − length) compares across
   rows; return is each variant's own reward.

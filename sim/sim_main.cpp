@@ -44,6 +44,7 @@ class SimProcess {
     last_heard_.assign(scenario.uav_count, std::chrono::steady_clock::now());
     alive_.assign(scenario.uav_count, 1);
     rejoiner_.assign(scenario.uav_count, std::nullopt);
+    host_.assign(scenario.uav_count, std::nullopt);
     const auto& t = node_.topics();
     scenario_writer_ = node_.writer(t.scenario, "", dds::durable_qos());
     start_writer_ = node_.writer(t.episode_start, "", dds::durable_qos());
@@ -118,12 +119,26 @@ class SimProcess {
             const auto agent_ready = [&](const Key& key) {
               return sensor_writers_[k].reaches(key) && downlink_writers_[k].reaches(key) && snapshot_relays_[k].reaches(key);
             };
-            if (std::none_of(hosts[k].begin(), hosts[k].end(), agent_ready)) return false;
+            const auto ready = std::find_if(hosts[k].begin(), hosts[k].end(), agent_ready);
+            if (ready == hosts[k].end()) return false;
+            host_[k] = *ready;
           }
           return true;
         },
         kStepTimeout,
         "the ground station and agents for all " + std::to_string(scenario_.uav_count) + " UAVs to join");
+  }
+
+  // Whether a message about UAV k may be taken: only from the process that
+  // hosts it (said hello for it and was joined or rejoined as its agent). Any
+  // other participant's actions and uplinks for k are ignored and counted: a
+  // second agent for the same UAV, or, on a secured domain, an agent that
+  // names a UAV it does not host (docs/security.md). A sender no longer known
+  // (its writer gone before the take) cannot be checked and is taken.
+  bool from_host(int k, const std::optional<dds::ParticipantKey>& sender, long long& ignored) {
+    if (!sender || !host_[k] || *sender == *host_[k]) return true;
+    ++ignored;
+    return false;
   }
 
   void run_episode(int episode, std::uint64_t seed) {
@@ -174,6 +189,10 @@ class SimProcess {
     over.t = sim_.time() + 1;
     over.episode_over = true;
     close_writer_.write(over);
+    if (ignored_actions_ + ignored_uplinks_ > 0)
+      note("ignored " + std::to_string(ignored_actions_) + " actions and " + std::to_string(ignored_uplinks_) +
+           " uplinks from processes that do not host their UAV");
+    ignored_actions_ = ignored_uplinks_ = 0;
     publish_report(episode, seed);
     if (record_.is_open()) record_.flush();
   }
@@ -269,6 +288,7 @@ class SimProcess {
       actions[k] = core::kStay;
       if (!alive_[k] && reaches_rejoiner(k)) {
         alive_[k] = 1, have[k] = 1;  // it acts from the next step
+        host_[k] = rejoiner_[k];
         rejoiner_[k].reset();
         last_heard_[k] = std::chrono::steady_clock::now();
         view_.rejoined(k, acked_[k]);
@@ -287,8 +307,10 @@ class SimProcess {
           pump_downlink();
           action_reader_.take_each([&](const swarm_Action& a, const dds_sample_info_t& info) {
             if (!valid_uav(a.uav) || a.episode != episode) return;
+            const auto sender = action_reader_.sender(info);
+            if (!alive_[a.uav]) return heard_from_lost(a.uav, sender);  // declared lost, yet it speaks
+            if (!from_host(a.uav, sender, ignored_actions_)) return;
             last_heard_[a.uav] = std::chrono::steady_clock::now();
-            if (!alive_[a.uav]) heard_from_lost(a.uav, action_reader_.sender(info));  // declared lost, yet it speaks
             if (a.t != t || have[a.uav]) return;
             actions[a.uav] = (a.move >= 0 && a.move < core::kActionCount) ? a.move : core::kStay;
             have[a.uav] = 1;
@@ -387,7 +409,9 @@ class SimProcess {
             // The link that counts is the one the UAV had when it sent (a late
             // uplink may arrive while the UAV is already in a blocked zone).
             if (!valid_uav(u.uav) || u.episode != episode || u.t < 1 || u.t > t || !link_history_[u.uav][u.t]) return;
-            if (!alive_[u.uav]) heard_from_lost(u.uav, uplink_reader_.sender(info));  // lost for being late, yet it speaks
+            const auto sender = uplink_reader_.sender(info);
+            if (!alive_[u.uav]) heard_from_lost(u.uav, sender);  // lost for being late, yet it speaks
+            if (!from_host(u.uav, sender, ignored_uplinks_)) return;
             bundle_.push_back({u.uav, u.t, {u.records._buffer, u.records._buffer + u.records._length}});
             if (u.t == t) have[u.uav] = 1;
             else ++late_uplinks_;
@@ -521,6 +545,8 @@ class SimProcess {
   milliseconds agent_timeout_;
   std::vector<std::uint8_t> alive_;
   std::vector<std::optional<dds::ParticipantKey>> rejoiner_;  // who spoke for a lost UAV
+  std::vector<std::optional<dds::ParticipantKey>> host_;      // the process each UAV's messages come from
+  long long ignored_actions_ = 0, ignored_uplinks_ = 0;  // from a process that does not host their UAV
   std::vector<std::chrono::steady_clock::time_point> last_heard_;
   bool realtime_;
   std::chrono::steady_clock::duration period_;

@@ -267,3 +267,8 @@ add_test(NAME dds.secure.run
           ${CMAKE_CURRENT_BINARY_DIR}/secure_run 91)
 set_tests_properties(dds.secure.least_privilege dds.secure.unauthenticated dds.secure.run
   PROPERTIES FIXTURES_REQUIRED secure_pki LABELS "dds;integration;security")
+
+# A second agent for a UAV that has one is ignored (sim/sim_main.cpp from_host).
+add_test(NAME dds.duplicate_agent
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/duplicate_agent_test.sh ${SWARM} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/duplicate_agent 93)
+set_tests_properties(dds.duplicate_agent PROPERTIES LABELS "dds;integration")

@@ -9,7 +9,9 @@ EpisodeGatherer::EpisodeGatherer(int agent_processes, std::chrono::milliseconds 
 
 bool EpisodeGatherer::add(const swarm_EpisodeReport& r, Clock::time_point now) {
   if (r.episode < summed_) {
-    ++late_;
+    // A restarted ground station may report an episode again: only an
+    // agent's late report leaves something out.
+    if (r.role == dds::kAgentRole) ++late_;
     return false;
   }
   GatheredEpisode& g = pending_[r.episode];

@@ -35,7 +35,8 @@ class EpisodeGatherer {
   EpisodeGatherer(int agent_processes, std::chrono::milliseconds agent_grace);
 
   // Takes one report (the message's strings are copied). Returns false when
-  // its episode was already summed: the report is late and ignored.
+  // its episode was already summed: the report is ignored, and counted late
+  // if an agent's (a restarted ground station reports its episode again).
   bool add(const swarm_EpisodeReport& report, Clock::time_point now);
 
   // The next episode in order whose reports are in, or none yet.

@@ -88,6 +88,8 @@ void Launcher::start(const std::string& program, const std::vector<std::string>&
 
 const Child& Launcher::restart(const Child& ended) {
   const Child copy = ended;  // `ended` lives in children_, which start() may move
+  for (auto& child : children_)
+    if (child.pid == copy.pid) child.replaced = true;
   start(copy.program, copy.args, copy.label, copy.prefix);
   children_.back().restarts = copy.restarts + 1;
   return children_.back();
@@ -102,7 +104,12 @@ const Child* Launcher::poll() {
     child.running = false;
     child.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     child.signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
-    if ((child.exit_code != 0 || child.signal != 0) && !failed) failed = &child;
+    // One failure a call: the caller handles it (restarts may add children),
+    // and the next call finds the others.
+    if (child.exit_code != 0 || child.signal != 0) {
+      failed = &child;
+      break;
+    }
   }
   return failed;
 }

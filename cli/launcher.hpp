@@ -31,6 +31,7 @@ struct Child {
   std::string program;
   std::vector<std::string> args, prefix;
   int restarts = 0;
+  bool replaced = false;  // ended and started again (Launcher::restart): a new Child runs in its place
 };
 
 class Launcher {

@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <algorithm>
+#include <map>
 #include <optional>
 #include <sstream>
 #include <thread>
@@ -35,7 +37,7 @@ struct RunOptions {
               per_agent = "1", agent_timeout = "2000", agent_netns, decision_delay = "0",
               record, secure;
   std::vector<std::string> overrides;
-  bool quiet = false;
+  bool quiet = false, respawn = false;
 };
 
 // swarm run's own fields of an episode's JSON line: timing and faults.
@@ -92,6 +94,53 @@ std::vector<std::string> with(std::vector<std::string> a, const std::vector<std:
   return a;
 }
 
+// --respawn's policy: a process that dies is started again after a backoff
+// that doubles from 100 ms to 1.6 s with each death in a row within 30 s;
+// one that dies a 6th time within 30 s is given up on (it fails at start).
+class Supervisor {
+ public:
+  bool may_restart(const Child& child) {
+    auto& deaths = recent_[child.label];
+    const auto now = std::chrono::steady_clock::now();
+    deaths.erase(std::remove_if(deaths.begin(), deaths.end(), [&](auto at) { return now - at > kWindow; }),
+                 deaths.end());
+    deaths.push_back(now);
+    return deaths.size() <= kMaxDeaths;
+  }
+  std::chrono::milliseconds backoff(const Child& child) const {
+    const auto it = recent_.find(child.label);
+    const std::size_t in_row = it == recent_.end() ? 1 : it->second.size();
+    return std::chrono::milliseconds(100 << std::min<std::size_t>(in_row - 1, 4));
+  }
+
+ private:
+  static constexpr auto kWindow = std::chrono::seconds(30);
+  static constexpr std::size_t kMaxDeaths = 5;
+  std::map<std::string, std::vector<std::chrono::steady_clock::time_point>> recent_;
+};
+
+// A temporary folder of this run's (the ground station's journal), removed
+// with the run; none when not `wanted`.
+class RunFolder {
+ public:
+  explicit RunFolder(bool wanted) {
+    if (!wanted) return;
+    std::string pattern = (std::filesystem::temp_directory_path() / "swarm-run-XXXXXX").string();
+    if (!mkdtemp(pattern.data())) throw std::runtime_error("cannot make a folder in " + pattern + " for the journal");
+    path_ = pattern;
+  }
+  ~RunFolder() {
+    std::error_code ignored;
+    if (!path_.empty()) std::filesystem::remove_all(path_, ignored);
+  }
+  RunFolder(const RunFolder&) = delete;
+  RunFolder& operator=(const RunFolder&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
 // The recording's absolute path, checked writable before anything starts.
 std::string recording_path(const std::string& path) {
   const std::string absolute = std::filesystem::absolute(path).string();
@@ -134,6 +183,10 @@ int run_command(const std::vector<std::string>& args) {
                 "DDS Security: every process joins with its own identity from DIR (swarm pki init DIR; default:\n"
                 "      the scenario's dds.security)",
                 &o.secure);
+  parser.flag("--respawn",
+              "supervise: a dead agent or ground station is started again (with backoff) and reported; the\n"
+              "      ground station journals what it fuses and recovers from it, so the run goes on unchanged",
+              &o.respawn);
   parser.flag("--quiet", "print no progress bar", &o.quiet);
   if (!parser.parse(args)) return 0;
   if (o.mode != "lockstep" && o.mode != "realtime")
@@ -180,7 +233,11 @@ int run_command(const std::vector<std::string>& args) {
   signal(SIGTERM, on_signal);
   Launcher launcher({{"CYCLONEDDS_URI", config}});
   const std::string d = std::to_string(domain);
-  launcher.start("swarm-gs", with(secure_args, {"--domain", d}), "swarm-gs");
+  // Supervised, the ground station journals into a folder of this run's own.
+  const RunFolder journal_folder(o.respawn);
+  std::vector<std::string> gs_args = with(secure_args, {"--domain", d});
+  if (o.respawn) gs_args = with(gs_args, {"--journal", journal_folder.path() + "/ground.journal"});
+  launcher.start("swarm-gs", gs_args, "swarm-gs");
   for (int first = 0, index = 0; first < scenario.uav_count; first += per_agent, ++index) {
     const int last = std::min(scenario.uav_count, first + per_agent) - 1;
     const std::string range = first == last ? std::to_string(first) : std::to_string(first) + "-" + std::to_string(last);
@@ -212,7 +269,8 @@ int run_command(const std::vector<std::string>& args) {
   std::vector<policies::EpisodeResult> results;
   long long ticks = 0, rejected = 0, duplicates = 0, fused = 0, acked = 0, misses = 0, late = 0;
   double p50_sum = 0, p99_max = 0, seconds = 0;
-  std::vector<std::string> lost_agents, policy_swaps;
+  std::vector<std::string> lost_agents, policy_swaps, restarts;
+  Supervisor supervisor;
   const auto take_swaps = [&] {
     swaps.take_each([&](const swarm_PolicyAck& a) {
       policy_swaps.push_back("UAV " + std::to_string(a.uav) + ": " + a.message + (a.ok ? " (swapped)" : " (refused)"));
@@ -242,7 +300,16 @@ int run_command(const std::vector<std::string>& args) {
     starts.take_each([&](const swarm_EpisodeStart&) { stepping = true; });
     if (const Child* failed = launcher.poll()) {
       const bool agent = failed->label.rfind("swarm-agent", 0) == 0;
-      if (agent && !stepping && failed->restarts < kStartupRestarts) {
+      const bool ground = failed->label == "swarm-gs";
+      if (o.respawn && (agent || ground) && supervisor.may_restart(*failed)) {
+        const std::string end = describe_end(*failed);
+        std::this_thread::sleep_for(supervisor.backoff(*failed));
+        const Child& again = launcher.restart(*failed);
+        restarts.push_back(end + "; started again (pid " + std::to_string(again.pid) + ")");
+        std::fprintf(stderr, "swarm run: %s; started it again (pid %d, restart %d)%s\n", end.c_str(),
+                     static_cast<int>(again.pid), again.restarts,
+                     ground ? ": it recovers from its journal" : ": its UAVs rejoin");
+      } else if (agent && !stepping && failed->restarts < kStartupRestarts) {
         const std::string end = describe_end(*failed);
         std::this_thread::sleep_for(std::chrono::milliseconds(200 << failed->restarts));  // backoff
         const Child& again = launcher.restart(*failed);
@@ -282,7 +349,7 @@ int run_command(const std::vector<std::string>& args) {
   progress.finish();
   launcher.finish(10.0);
   for (const auto& child : launcher.children())
-    if ((child.exit_code != 0 || child.signal != 0) && child.label.rfind("swarm-agent", 0) != 0) {
+    if ((child.exit_code != 0 || child.signal != 0) && !child.replaced && child.label.rfind("swarm-agent", 0) != 0) {
       std::fprintf(stderr, "swarm run: %s\n", describe_end(child).c_str());
       return 1;
     }
@@ -297,9 +364,10 @@ int run_command(const std::vector<std::string>& args) {
       << summary_table(results) << "\n"
       << "ground station: " << counted(rejected, "record") << " rejected, " << counted(duplicates, "duplicate")
       << " ignored, " << counted(fused, "record") << " fused, acknowledged sequence numbers sum to " << acked << "\n";
-  if (!events.empty() || !lost_agents.empty() || gatherer.late_reports() > 0) {
+  if (!events.empty() || !lost_agents.empty() || !restarts.empty() || gatherer.late_reports() > 0) {
     out << "faults:\n" << events;
     for (const auto& label : lost_agents) out << "  process lost: " << label << "\n";
+    for (const auto& line : restarts) out << "  restarted (--respawn): " << line << "\n";
     if (gatherer.late_reports() > 0)
       out << "  " << counted(gatherer.late_reports(), "agent report") << " came after their episode was summed; "
           << "its records buffered and dropped leave them out\n";

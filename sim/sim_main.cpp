@@ -114,7 +114,9 @@ class SimProcess {
         },
         [&] {
           const auto ground_ready = [&](const Key& key) { return close_writer_.reaches(key); };
-          if (std::none_of(ground_stations.begin(), ground_stations.end(), ground_ready)) return false;
+          const auto ground = std::find_if(ground_stations.begin(), ground_stations.end(), ground_ready);
+          if (ground == ground_stations.end()) return false;
+          ground_ = *ground;
           for (int k = 0; k < scenario_.uav_count; ++k) {
             const auto agent_ready = [&](const Key& key) {
               return sensor_writers_[k].reaches(key) && downlink_writers_[k].reaches(key) && snapshot_relays_[k].reaches(key);
@@ -345,12 +347,28 @@ class SimProcess {
     return out;
   }
 
+  // Hellos after the start: an agent for a lost UAV, or a ground station
+  // started again (swarm run --respawn) that must be sent the open tick.
   void take_hellos() {
     hello_reader_.take_each([&](const swarm_Hello& h, const dds_sample_info_t& info) {
+      const auto sender = hello_reader_.sender(info);
+      if (h.role == dds::kGroundStationRole && sender && sender != ground_) new_ground_ = sender;
       if (h.role != dds::kAgentRole) return;
       for (int k : hosted_uavs(h))
-        if (!alive_[k]) heard_from_lost(k, hello_reader_.sender(info));
+        if (!alive_[k]) heard_from_lost(k, sender);
     });
+  }
+
+  // A restarted ground station recovers from its journal the ticks it had
+  // processed (ground_station/journal.hpp) and answers the last again; a tick
+  // close it never received is sent again once it can hear us.
+  void resend_to_new_ground(int episode, int t) {
+    take_hellos();
+    if (!new_ground_ || !close_writer_.reaches(*new_ground_)) return;
+    ground_ = new_ground_;
+    new_ground_.reset();
+    close_tick(episode, t);
+    note("the ground station rejoined at step " + std::to_string(t) + "; its tick close was sent again");
   }
 
   // A writer already gone (unknown sender) cannot take the UAV back.
@@ -460,6 +478,7 @@ class SimProcess {
         waitset_,
         [&] {
           pump_downlink(t);
+          resend_to_new_ground(episode, t);
           claims_reader_.take_each([&](const swarm_Claims& c) {
             if (c.episode != episode || c.t != t || have) return;
             const int cells = scenario_.grid_size * scenario_.grid_size;
@@ -546,6 +565,7 @@ class SimProcess {
   std::vector<std::uint8_t> alive_;
   std::vector<std::optional<dds::ParticipantKey>> rejoiner_;  // who spoke for a lost UAV
   std::vector<std::optional<dds::ParticipantKey>> host_;      // the process each UAV's messages come from
+  std::optional<dds::ParticipantKey> ground_, new_ground_;    // the ground station, and one started again
   long long ignored_actions_ = 0, ignored_uplinks_ = 0;  // from a process that does not host their UAV
   std::vector<std::chrono::steady_clock::time_point> last_heard_;
   bool realtime_;

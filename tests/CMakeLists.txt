@@ -23,7 +23,8 @@ add_executable(swarm_tests
   test_experiment.cpp
   test_view.cpp
   test_episode_gatherer.cpp
-  test_metrics_csv.cpp)
+  test_metrics_csv.cpp
+  test_journal.cpp)
 target_link_libraries(swarm_tests PRIVATE swarm_cli swarm_policies swarm_idl Catch2::Catch2 swarm_warnings)
 target_compile_definitions(swarm_tests PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET swarm_learn)
@@ -272,3 +273,12 @@ set_tests_properties(dds.secure.least_privilege dds.secure.unauthenticated dds.s
 add_test(NAME dds.duplicate_agent
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/duplicate_agent_test.sh ${SWARM} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/duplicate_agent 93)
 set_tests_properties(dds.duplicate_agent PROPERTIES LABELS "dds;integration")
+
+# The ground station killed 20 times and started again (--respawn): it
+# recovers from its journal and the runs' digests are unchanged.
+add_test(NAME dds.ground_station_restart
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gs_restart_test.sh ${SWARM} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/gs_restart 95)
+set_tests_properties(dds.ground_station_restart PROPERTIES LABELS "dds;integration" RESOURCE_LOCK cpu_timing)
+add_test(NAME dds.agent_respawn
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/agent_respawn_test.sh ${SWARM} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/agent_respawn 96)
+set_tests_properties(dds.agent_respawn PROPERTIES LABELS "dds;integration" RESOURCE_LOCK cpu_timing)

@@ -1,6 +1,7 @@
 #!/bin/bash
 # A secured run (swarm run --secure DIR) gives the digest of the unsecured
-# model, the scenario key dds.security secures it too, and an identity whose
+# model, also with --respawn and its ground station killed once; the scenario
+# key dds.security secures it too; and an identity whose
 # permissions were tampered with or left unsigned, or whose certificate has
 # expired, is refused at start with an error naming the file and the reason.
 #
@@ -21,6 +22,18 @@ echo "secured run: $expected, as in process"
 by_key=$("$swarm" run "$scenario" --episodes 1 --domain "$domain" --quiet --set "dds.security=$pki")
 grep -q "secured with $pki" <<<"$by_key" || fail "dds.security did not secure the run:"$'\n'"$by_key"
 echo "dds.security secures the run too"
+
+# Secured and supervised: the ground station killed once, started again with
+# its identity, recovering from its journal; the digest is unchanged.
+"$swarm" run "$scenario" --episodes 2 --domain "$domain" --quiet --secure "$pki" --respawn --decision-delay-ms 2 \
+  >"$out/respawn.txt" 2>"$out/respawn.err" &
+run=$!
+sleep 1.2
+pkill -KILL -f "swarm-gs .*--domain $domain( |$)" || fail "no ground station to kill"
+wait $run || fail "secured --respawn run failed: $(cat "$out/respawn.err")"
+grep -q "restarted (--respawn): swarm-gs" "$out/respawn.txt" || fail "no restart in: $(cat "$out/respawn.txt")"
+[ "$(grep '^digest' "$out/respawn.txt")" = "$expected" ] || fail "secured --respawn: $(grep '^digest' "$out/respawn.txt")"
+echo "secured, ground station killed and restarted (--respawn): digest unchanged"
 
 # A copy of the PKI with one of agent 1's files spoiled by `$2`; the run and
 # a hand-started agent must both refuse it, naming the file and the reason.

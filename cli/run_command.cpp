@@ -301,7 +301,9 @@ int run_command(const std::vector<std::string>& args) {
     if (const Child* failed = launcher.poll()) {
       const bool agent = failed->label.rfind("swarm-agent", 0) == 0;
       const bool ground = failed->label == "swarm-gs";
-      if (o.respawn && (agent || ground) && supervisor.may_restart(*failed)) {
+      // Supervised while the simulator runs: after it, a process that exits
+      // (as agents do when the simulator leaves) has nothing to rejoin.
+      if (o.respawn && (agent || ground) && launcher.running("swarm-sim") && supervisor.may_restart(*failed)) {
         const std::string end = describe_end(*failed);
         std::this_thread::sleep_for(supervisor.backoff(*failed));
         const Child& again = launcher.restart(*failed);

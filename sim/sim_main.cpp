@@ -354,8 +354,11 @@ class SimProcess {
       const auto sender = hello_reader_.sender(info);
       if (h.role == dds::kGroundStationRole && sender && sender != ground_) new_ground_ = sender;
       if (h.role != dds::kAgentRole) return;
+      // A hello for a live UAV from another process is kept too: if the host
+      // has died (in real time it is declared lost only after the agent
+      // timeout), its UAV comes back with this process as soon as it is lost.
       for (int k : hosted_uavs(h))
-        if (!alive_[k]) heard_from_lost(k, sender);
+        if (!alive_[k] || sender != host_[k]) heard_from_lost(k, sender);
     });
   }
 

@@ -93,6 +93,7 @@ WaitSet::WaitSet(const Participant& participant)
     : waitset_(check(dds_create_waitset(participant.get()), "dds_create_waitset")) {}
 
 bool WaitSet::wait(std::chrono::milliseconds timeout) const {
+  ++wakeups_;
   return check(dds_waitset_wait(waitset_.get(), nullptr, 0, DDS_MSECS(timeout.count())), "dds_waitset_wait") > 0;
 }
 

@@ -218,10 +218,14 @@ class WaitSet {
   }
   // Returns false on timeout.
   bool wait(std::chrono::milliseconds timeout) const;
+  // How often wait returned: a wait that returns at once, again and again,
+  // is a spin (a sample no one takes keeps its condition triggered).
+  long long wakeups() const { return wakeups_; }
 
  private:
   Entity waitset_;
   std::vector<Entity> conditions_;
+  mutable long long wakeups_ = 0;
 };
 
 // Points a C sequence at a vector's storage for writing; nothing is copied.

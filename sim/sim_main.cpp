@@ -32,7 +32,8 @@ class SimProcess {
   SimProcess(const core::Scenario& scenario, std::uint64_t seed, int episodes, int domain, milliseconds agent_timeout,
              bool realtime, const std::string& record_path)
       : scenario_(scenario), seed_(seed), episodes_(episodes), agent_timeout_(agent_timeout), node_(domain),
-        sim_(scenario), view_(scenario), waitset_(node_.participant()) {
+        sim_(scenario), view_(scenario), joining_(node_.participant()), acting_(node_.participant()),
+        relaying_(node_.participant()), closing_(node_.participant()) {
     if (!record_path.empty()) {
       record_.open(record_path, std::ios::trunc);
       if (!record_) throw std::runtime_error("--record " + record_path + ": cannot open it for writing");
@@ -65,11 +66,19 @@ class SimProcess {
     snapshot_reader_ = node_.reader(t.snapshot, dds::kGroundPartition, dds::step_qos());
     action_reader_ = node_.reader(t.action, "", dds::action_qos());
     hello_reader_ = node_.reader(t.hello, "", dds::durable_qos());
-    waitset_.attach(uplink_reader_);
-    waitset_.attach(claims_reader_);
-    waitset_.attach(snapshot_reader_);
-    waitset_.attach(action_reader_);
-    waitset_.attach(hello_reader_);
+    // A waitset a phase, each on the readers that phase takes from: a sample
+    // waiting in a reader the phase does not take (a late uplink while the
+    // actions are collected) would keep a shared waitset triggered, and the
+    // wait would return at once until the phase ends: a spin.
+    joining_.attach(hello_reader_);
+    acting_.attach(action_reader_);
+    acting_.attach(snapshot_reader_);
+    acting_.attach(hello_reader_);
+    relaying_.attach(uplink_reader_);
+    relaying_.attach(snapshot_reader_);
+    closing_.attach(claims_reader_);
+    closing_.attach(snapshot_reader_);
+    closing_.attach(hello_reader_);
   }
 
   int run() {
@@ -102,7 +111,7 @@ class SimProcess {
     std::vector<std::set<Key>> hosts(scenario_.uav_count);
     std::set<Key> ground_stations;
     dds::wait_for(
-        waitset_,
+        joining_,
         [&] {
           hello_reader_.take_each([&](const swarm_Hello& h, const dds_sample_info_t& info) {
             const auto sender = hello_reader_.sender(info);
@@ -304,9 +313,10 @@ class SimProcess {
       return count;
     };
     dds::pump_until(
-        waitset_,
+        acting_,
         [&] {
           pump_downlink();
+          take_hellos();
           action_reader_.take_each([&](const swarm_Action& a, const dds_sample_info_t& info) {
             if (!valid_uav(a.uav) || a.episode != episode) return;
             const auto sender = action_reader_.sender(info);
@@ -423,7 +433,7 @@ class SimProcess {
       return count;
     };
     dds::pump_until(
-        waitset_,
+        relaying_,
         [&] {
           pump_downlink();
           uplink_reader_.take_each([&](const swarm_Uplink& u, const dds_sample_info_t& info) {
@@ -478,7 +488,7 @@ class SimProcess {
     snapshots_seen_ = 0;
     const int expected = expected_snapshots();
     dds::wait_for(
-        waitset_,
+        closing_,
         [&] {
           pump_downlink(t);
           resend_to_new_ground(episode, t);
@@ -531,6 +541,9 @@ class SimProcess {
       report.latency_p99_ms = sorted[std::min(sorted.size() - 1, sorted.size() * 99 / 100)];
     }
     report.deadline_misses = deadline_misses_;
+    const long long wakeups = joining_.wakeups() + acting_.wakeups() + relaying_.wakeups() + closing_.wakeups();
+    report.wakeups = wakeups - wakeups_reported_;
+    wakeups_reported_ = wakeups;
     report.late_uplinks = late_uplinks_;
     report.seconds = stepping_seconds_;
     report_writer_.write(report);
@@ -575,6 +588,7 @@ class SimProcess {
   std::chrono::steady_clock::duration period_;
   std::vector<double> latencies_ms_;
   long long deadline_misses_ = 0, late_uplinks_ = 0;
+  long long wakeups_reported_ = 0;  // the waits' returns up to the last episode report
   double stepping_seconds_ = 0;
   std::string events_;
   dds::Node node_;
@@ -582,7 +596,7 @@ class SimProcess {
   sim::ViewTracker view_;
   std::ofstream record_;
   std::chrono::steady_clock::time_point last_view_{};
-  dds::WaitSet waitset_;
+  dds::WaitSet joining_, acting_, relaying_, closing_;  // await_processes, collect_actions, relay_uplinks, finish_step
   std::vector<std::uint8_t> linked_now_, linked_before_;
   int snapshots_seen_ = 0;
   int episode_now_ = 0;

@@ -282,3 +282,5 @@ set_tests_properties(dds.ground_station_restart PROPERTIES LABELS "dds;integrati
 add_test(NAME dds.agent_respawn
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/agent_respawn_test.sh ${SWARM} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/agent_respawn 96)
 set_tests_properties(dds.agent_respawn PROPERTIES LABELS "dds;integration" RESOURCE_LOCK cpu_timing)
+add_test(NAME dds.realtime.no_spin COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/no_spin_test.sh ${SWARM} ${PROJECT_SOURCE_DIR} 98)
+set_tests_properties(dds.realtime.no_spin PROPERTIES LABELS "dds;integration" RESOURCE_LOCK cpu_timing)

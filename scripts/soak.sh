@@ -1,0 +1,94 @@
+#!/usr/bin/env bash
+# Load and soak (issue 11, item 5): 1,000 lockstep episodes over DDS, then
+# ~10 minutes of real time with random agent and ground-station kills under
+# --respawn. Checks, and prints for BENCHMARKS.md:
+#   - no acknowledged record lost or fused twice: records fused = the sum of
+#     the highest acknowledged sequence numbers (every fused record advanced
+#     its UAV's sequence number); in lockstep also 0 duplicate deliveries and
+#     the digest of `swarm episode` on the same seeds;
+#   - resident memory (VmRSS) of every process within 5% of where it was
+#     after the first minute (in real time: every process that lived through
+#     the whole phase; a restarted one starts a new count).
+# Usage: scripts/soak.sh [build-dir] [realtime-seconds]   (~12 minutes with the defaults)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build} seconds=${2:-600}
+swarm=$build/bin/swarm
+scenario=scenarios/default.yaml
+domain=97
+out=$(mktemp -d)
+trap 'kill $run 2>/dev/null || true; rm -rf "$out"' EXIT
+fail() { echo "FAILED: $*" >&2; exit 1; }
+
+# VmRSS in kB of every process of the run on $domain, "pid label kB" a line.
+rss() {
+  for pid in $(pgrep -f -- "--domain $domain( |$)"); do
+    local label
+    label=$(tr '\0' ' ' </proc/$pid/cmdline 2>/dev/null | awk '{n=split($1,p,"/"); printf "%s %s %s", p[n], $2, $3}') || continue
+    local kb
+    kb=$(awk '/^VmRSS/ {print $2}' /proc/$pid/status 2>/dev/null) || continue
+    [ -n "$kb" ] && echo "$pid $label $kb"
+  done | sort
+}
+
+# Compares two rss() samples: every pid in both within 5%.
+compare_rss() {
+  join <(awk '{print $1, $NF, $2, $3, $4}' "$1" | sort) <(awk '{print $1, $NF}' "$2" | sort) |
+    awk '{d = ($6 - $2) / $2 * 100; printf "  %-28s %7d kB after 1 min, %7d kB at the end (%+.1f%%)\n", $3" "$4" "$5, $2, $6, d;
+          if (d > 5 || d < -5) bad = 1} END {exit bad}'
+}
+
+counts() {  # the ground station's counts line, checked: fused = acknowledged
+  local line
+  line=$(grep '^ground station:' "$1") || fail "no ground-station counts in $1"
+  [[ "$line" =~ ([0-9]+)\ duplicates\ ignored,\ ([0-9]+)\ records\ fused,\ acknowledged\ sequence\ numbers\ sum\ to\ ([0-9]+) ]] ||
+    fail "cannot read: $line"
+  [ "${BASH_REMATCH[2]}" = "${BASH_REMATCH[3]}" ] || fail "fused ${BASH_REMATCH[2]} records but acknowledged ${BASH_REMATCH[3]}"
+  echo "${BASH_REMATCH[1]} ${BASH_REMATCH[2]}"
+}
+
+echo "== 1,000 lockstep episodes over DDS ($(date -u '+%F %H:%M UTC'), $(nproc) cores)"
+expected=$("$swarm" episode "$scenario" --episodes 1000 | grep '^digest')
+start=$(date +%s)
+"$swarm" run "$scenario" --episodes 1000 --domain $domain --quiet --respawn >"$out/lockstep.txt" 2>"$out/lockstep.err" &
+run=$!
+sleep 60
+rss >"$out/rss1"
+while kill -0 $run 2>/dev/null; do rss >"$out/rss2.tmp" && [ -s "$out/rss2.tmp" ] && mv "$out/rss2.tmp" "$out/rss2"; sleep 5; done
+wait $run || fail "the lockstep run failed: $(cat "$out/lockstep.err")"
+read -r duplicates fused < <(counts "$out/lockstep.txt")
+[ "$duplicates" = 0 ] || fail "lockstep: $duplicates duplicate deliveries"
+[ "$(grep '^digest' "$out/lockstep.txt")" = "$expected" ] || fail "lockstep digest differs from swarm episode's"
+echo "$(( $(date +%s) - start )) s; $(grep -o '[0-9]* ticks in [0-9.]* s of stepping = [0-9]* ticks/s' "$out/lockstep.txt")"
+echo "$fused records fused = acknowledged, 0 duplicates; $expected (= swarm episode)"
+compare_rss "$out/rss1" "$out/rss2" || fail "lockstep: resident memory moved by more than 5%"
+
+echo "== real time, $seconds s, random kills under --respawn"
+episodes=$(( seconds * 50 / 160 ))  # ~160 ticks an episode at 50 Hz
+"$swarm" run "$scenario" --mode realtime --episodes $episodes --domain $domain --quiet --respawn \
+  >"$out/realtime.txt" 2>"$out/realtime.err" &
+run=$!
+RANDOM=11
+started=$(date +%s) kills_gs=0 kills_agent=0 sampled=
+while kill -0 $run 2>/dev/null; do
+  sleep $(( 15 + RANDOM % 20 ))
+  now=$(( $(date +%s) - started ))
+  if [ -z "$sampled" ] && [ $now -ge 60 ]; then rss >"$out/rt1"; sampled=1; fi
+  [ $now -ge $(( seconds - 30 )) ] && continue  # the last half-minute without kills
+  if (( RANDOM % 3 == 0 )); then
+    pid=$(pgrep -f "swarm-gs .*--domain $domain( |$)" | head -1) && kill -KILL "$pid" 2>/dev/null && kills_gs=$((kills_gs + 1))
+  else
+    uav=$(( RANDOM % 3 ))
+    pid=$(pgrep -f "swarm-agent --uav $uav .*--domain $domain( |$)" | head -1) && kill -KILL "$pid" 2>/dev/null &&
+      kills_agent=$((kills_agent + 1))
+  fi
+  rss >"$out/rt2.tmp" && [ -s "$out/rt2.tmp" ] && mv "$out/rt2.tmp" "$out/rt2"
+done
+wait $run || fail "the real-time run failed: $(cat "$out/realtime.err")"
+read -r duplicates fused < <(counts "$out/realtime.txt")
+echo "$(( $(date +%s) - started )) s, $episodes episodes; killed the ground station $kills_gs times and an agent $kills_agent times"
+echo "restarts reported: $(grep -c 'restarted (--respawn)' "$out/realtime.txt" || true)"
+echo "$fused records fused = acknowledged; $duplicates deliveries ignored as duplicates (real-time resends of unacknowledged records)"
+grep '^real time' "$out/realtime.txt"
+compare_rss "$out/rt1" "$out/rt2" || fail "real time: resident memory moved by more than 5%"
+echo "soak passed"

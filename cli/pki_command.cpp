@@ -50,7 +50,7 @@ std::vector<Role> roles(int uav_count, int per_agent) {
                  {{{"scenario", "episode_start", "episode_report", "step_report", "view"}, {""}},
                   {{"tick_close"}, {"ground"}},
                   {{"sensor", "downlink", "belief_snapshot"}, uav_partitions(0, uav_count - 1)}},
-                 {{{"policy_ack", "action", "hello"}, {""}},
+                 {{{"policy_ack", "action", "hello", "episode_report"}, {""}},
                   {{"uplink"}, {"air"}},
                   {{"claims", "belief_snapshot"}, {"ground"}}}});
   out.push_back({"ground-station",

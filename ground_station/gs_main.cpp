@@ -194,12 +194,16 @@ class GroundStationProcess {
     const auto& map = ground_.map();
     for (int cell : changed_) changed_cells_.push_back({cell, map.stored_t(cell), map.stored_n(cell)});
     ground_.decay();
+    // Every UAV's acknowledgement, linked or not: a late uplink fused while
+    // its UAV is blocked or lost raises fused_upto_, and the simulator must
+    // know it (it tells only linked UAVs, as the channel allows); else an
+    // agent restarted then would number from a stale count, its first
+    // records would look like duplicates, and the next acknowledgement would
+    // drop them unfused.
     acks_.clear();
     std::vector<std::uint8_t> linked(scenario_.uav_count, 0);
-    for (const int uav : c.linked_uavs) {
-      linked[uav] = 1;
-      acks_.push_back({uav, fused_upto_[uav]});
-    }
+    for (const int uav : c.linked_uavs) linked[uav] = 1;
+    for (int uav = 0; uav < scenario_.uav_count; ++uav) acks_.push_back({uav, fused_upto_[uav]});
     snapshot_uavs_.clear();
     for (int uav = 0; uav < scenario_.uav_count; ++uav)
       if (linked[uav] && !linked_before_[uav]) snapshot_uavs_.push_back(uav);  // it missed deltas

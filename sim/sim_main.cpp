@@ -5,6 +5,7 @@
 //   swarm-sim <scenario.yaml> [--set k=v ...] [--seed S] [--episodes N] [--domain D]
 //             [--agent-timeout-ms T] [--mode lockstep|realtime] [--record FILE]
 #include <algorithm>
+#include <functional>
 #include <cstdio>
 #include <fstream>
 #include <optional>
@@ -33,7 +34,7 @@ class SimProcess {
              bool realtime, const std::string& record_path)
       : scenario_(scenario), seed_(seed), episodes_(episodes), agent_timeout_(agent_timeout), node_(domain),
         sim_(scenario), view_(scenario), joining_(node_.participant()), acting_(node_.participant()),
-        relaying_(node_.participant()), closing_(node_.participant()) {
+        relaying_(node_.participant()), closing_(node_.participant()), ending_(node_.participant()) {
     if (!record_path.empty()) {
       record_.open(record_path, std::ios::trunc);
       if (!record_) throw std::runtime_error("--record " + record_path + ": cannot open it for writing");
@@ -66,6 +67,7 @@ class SimProcess {
     snapshot_reader_ = node_.reader(t.snapshot, dds::kGroundPartition, dds::step_qos());
     action_reader_ = node_.reader(t.action, "", dds::action_qos());
     hello_reader_ = node_.reader(t.hello, "", dds::durable_qos());
+    ground_reports_ = node_.reader(t.episode_report, "", dds::durable_qos());
     // A waitset a phase, each on the readers that phase takes from: a sample
     // waiting in a reader the phase does not take (a late uplink while the
     // actions are collected) would keep a shared waitset triggered, and the
@@ -79,6 +81,8 @@ class SimProcess {
     closing_.attach(claims_reader_);
     closing_.attach(snapshot_reader_);
     closing_.attach(hello_reader_);
+    ending_.attach(ground_reports_);
+    ending_.attach(hello_reader_);
   }
 
   int run() {
@@ -195,11 +199,7 @@ class SimProcess {
       tick_start += period_;
     }
     stepping_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - first_step).count();
-    swarm_TickClose over{};
-    over.episode = episode;
-    over.t = sim_.time() + 1;
-    over.episode_over = true;
-    close_writer_.write(over);
+    close_episode(episode);
     if (ignored_actions_ + ignored_uplinks_ > 0)
       note("ignored " + std::to_string(ignored_actions_) + " actions and " + std::to_string(ignored_uplinks_) +
            " uplinks from processes that do not host their UAV");
@@ -374,14 +374,35 @@ class SimProcess {
 
   // A restarted ground station recovers from its journal the ticks it had
   // processed (ground_station/journal.hpp) and answers the last again; a tick
-  // close it never received is sent again once it can hear us.
-  void resend_to_new_ground(int episode, int t) {
+  // close it never received is sent again once it can hear us (`resend`).
+  void resend_to_new_ground(const std::function<void()>& resend, const std::string& what) {
     take_hellos();
     if (!new_ground_ || !close_writer_.reaches(*new_ground_)) return;
     ground_ = new_ground_;
     new_ground_.reset();
-    close_tick(episode, t);
-    note("the ground station rejoined at step " + std::to_string(t) + "; its tick close was sent again");
+    resend();
+    note("the ground station rejoined at " + what + "; its tick close was sent again");
+  }
+
+  // The episode's end for the ground station, and its report waited for: a
+  // ground station killed then would otherwise never report the episode (the
+  // last of the run in particular), and a restarted one needs the end again.
+  void close_episode(int episode) {
+    swarm_TickClose over{};
+    over.episode = episode;
+    over.t = sim_.time() + 1;
+    over.episode_over = true;
+    close_writer_.write(over);
+    bool reported = false;
+    dds::wait_for(
+        ending_,
+        [&] {
+          ground_reports_.take_each([&](const swarm_EpisodeReport& r) {
+            reported = reported || (r.role == dds::kGroundStationRole && r.episode == episode);
+          });
+          resend_to_new_ground([&] { close_writer_.write(over); }, "the end of episode " + std::to_string(episode));
+        },
+        [&] { return reported; }, kStepTimeout, "the ground station's report of episode " + std::to_string(episode));
   }
 
   // A writer already gone (unknown sender) cannot take the UAV back.
@@ -491,7 +512,7 @@ class SimProcess {
         closing_,
         [&] {
           pump_downlink(t);
-          resend_to_new_ground(episode, t);
+          resend_to_new_ground([&] { close_tick(episode, t); }, "step " + std::to_string(t));
           claims_reader_.take_each([&](const swarm_Claims& c) {
             if (c.episode != episode || c.t != t || have) return;
             const int cells = scenario_.grid_size * scenario_.grid_size;
@@ -541,7 +562,8 @@ class SimProcess {
       report.latency_p99_ms = sorted[std::min(sorted.size() - 1, sorted.size() * 99 / 100)];
     }
     report.deadline_misses = deadline_misses_;
-    const long long wakeups = joining_.wakeups() + acting_.wakeups() + relaying_.wakeups() + closing_.wakeups();
+    const long long wakeups =
+        joining_.wakeups() + acting_.wakeups() + relaying_.wakeups() + closing_.wakeups() + ending_.wakeups();
     report.wakeups = wakeups - wakeups_reported_;
     wakeups_reported_ = wakeups;
     report.late_uplinks = late_uplinks_;
@@ -596,7 +618,8 @@ class SimProcess {
   sim::ViewTracker view_;
   std::ofstream record_;
   std::chrono::steady_clock::time_point last_view_{};
-  dds::WaitSet joining_, acting_, relaying_, closing_;  // await_processes, collect_actions, relay_uplinks, finish_step
+  // await_processes, collect_actions, relay_uplinks, finish_step, close_episode
+  dds::WaitSet joining_, acting_, relaying_, closing_, ending_;
   std::vector<std::uint8_t> linked_now_, linked_before_;
   int snapshots_seen_ = 0;
   int episode_now_ = 0;
@@ -626,6 +649,7 @@ class SimProcess {
   dds::Reader<swarm_BeliefSnapshot> snapshot_reader_;
   dds::Reader<swarm_Action> action_reader_;
   dds::Reader<swarm_Hello> hello_reader_;
+  dds::Reader<swarm_EpisodeReport> ground_reports_;  // every process's; the ground station's end an episode
 };
 
 }  // namespace

@@ -16,6 +16,14 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(SWARM_WERROR "Treat warnings in our own code as errors" ON)
 option(SWARM_BUILD_TESTS "Build the Catch2 test suite" ON)
+# scripts/test.sh --sanitize: AddressSanitizer and UndefinedBehaviorSanitizer
+# on everything we compile, without libtorch (not instrumented; its tests are
+# left out).
+option(SWARM_SANITIZE "Build with ASan and UBSan, without libtorch" OFF)
+if(SWARM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -23,7 +31,9 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 # Optional: learned policies (policies/). Found here so that every directory
 # sees its imported targets.
-find_package(Torch QUIET)
+if(NOT SWARM_SANITIZE)
+  find_package(Torch QUIET)
+endif()
 
 # Our own targets get strict warnings; third-party headers are included as SYSTEM.
 # -ffp-contract=off keeps floating-point results identical whichever code path

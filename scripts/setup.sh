@@ -42,6 +42,7 @@ if [[ ! -d "$BUILD_DIR/browser/node_modules/playwright-core" ]] && command -v np
   cp tests/browser/package.json "$BUILD_DIR/browser/"
   (cd "$BUILD_DIR/browser" && npm install --no-audit --no-fund --loglevel=error)
 fi
-cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE=Release
+# SWARM_CMAKE_ARGS: extra configuration, e.g. scripts/test.sh --sanitize's.
+cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE="${SWARM_BUILD_TYPE:-Release}" ${SWARM_CMAKE_ARGS:-}
 cmake --build "$BUILD_DIR" --parallel "$(nproc)"
 echo "setup: built $BUILD_DIR/bin/swarm"

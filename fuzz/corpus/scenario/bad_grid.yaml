@@ -1,0 +1,2 @@
+grid:
+  size: 0

@@ -1,0 +1,40 @@
+# The paper's setting with docs/model.md's defaults, every key spelled out.
+grid:
+  size: 50
+uavs:
+  count: 3
+targets:
+  count: 15
+  mission: 12
+horizon: 300
+zones:
+  count: 2
+  radius: 4
+seed: 0
+sensor:
+  radius: 4
+  p_hit: 0.9
+  p_false: 0.1
+  falloff: 0.5
+belief:
+  model: ds
+  decay: 0.995
+verify:
+  belief: 0.8
+  undetermined: 0.1
+  probability: 0.95
+aoi:
+  rate: 0.05
+  max: 20
+comms:
+  downlink: gated
+  buffer_limit: 0
+reward:
+  verify: 250
+  evidence: 0.25
+  freshness: 1.0
+  step: 1.0
+features: aoi_ds
+dds:
+  domain: 0
+  tick_hz: 50

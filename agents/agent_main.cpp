@@ -75,7 +75,7 @@ class AgentProcess {
   AgentProcess(dds::Node& node, const dds::PublishedScenario& published, int first, int count,
                const std::string& policy, milliseconds decision_delay)
       : node_(node), scenario_(published.scenario), episodes_(published.episodes), first_(first), count_(count),
-        decision_delay_(decision_delay), waitset_(node.participant()) {
+        decision_delay_(decision_delay), waitset_(node.participant()), trace_("agent-" + std::to_string(first)) {
     const auto& t = node.topics();
     action_writer_ = node.writer(t.action, "", dds::action_qos());
     hello_writer_ = node.writer(t.hello, "", dds::durable_qos());
@@ -234,7 +234,7 @@ class AgentProcess {
     // ground station cannot disagree about it.
     const auto down = u.downs.find(u.waiting_for);
     if (down == u.downs.end() || (down->second.snapshot && !u.have_snapshot)) return;
-    if (finish_step(u, down->second, down->second.snapshot)) act(u, u.waiting_for + 1);
+    if (finish_step(u, u.waiting_for, down->second, down->second.snapshot)) act(u, u.waiting_for + 1);
     u.downs.erase(u.downs.begin(), u.downs.upper_bound(u.waiting_for));
     u.waiting_for = 0;
   }
@@ -254,7 +254,7 @@ class AgentProcess {
 
   void catch_up(Uav& u) {
     const auto down = u.downs.find(u.waiting_for);
-    if (down != u.downs.end()) finish_step(u, down->second, down->second.snapshot && u.have_snapshot);
+    if (down != u.downs.end()) finish_step(u, u.waiting_for, down->second, down->second.snapshot && u.have_snapshot);
     u.downs.erase(u.downs.begin(), u.downs.upper_bound(u.waiting_for));
     u.waiting_for = 0;
   }
@@ -320,7 +320,7 @@ class AgentProcess {
   // The downlink of the awaited step: drop what the ack covers (a late
   // uplink's records wait for a later ack) and bring the replica up to date
   // (a snapshot replaces it). Returns whether the episode goes on.
-  bool finish_step(Uav& u, const Uav::Down& down, bool snapshot) {
+  bool finish_step(Uav& u, int t, const Uav::Down& down, bool snapshot) {
     if (down.has_ack) {
       u.agent.delivered(acknowledged(u.agent.pending(), down.acked));
       u.in_flight.erase(u.in_flight.begin(),
@@ -331,6 +331,7 @@ class AgentProcess {
       for (const auto& c : down.changed) u.replica.set_stored(c.cell, c.t, c.n);
       u.replica.decay(down.decay);
     }
+    if (down.has_delta || snapshot) trace_.write(episode_, t, u.id, u.replica.digest());
     if (down.done) u.done = true;
     return !down.done;
   }
@@ -419,6 +420,7 @@ class AgentProcess {
   dds::Reader<swarm_EpisodeStart> start_reader_;
   dds::Reader<swarm_PolicyCommand> command_reader_;
   dds::Writer<swarm_PolicyAck> policy_ack_writer_;
+  dds::MapTrace trace_;  // SWARM_TRACE_MAPS: each replica's digest a step, for tests
 };
 
 // "3" or "0-15".

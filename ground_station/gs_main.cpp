@@ -208,7 +208,10 @@ class GroundStationProcess {
     for (int uav = 0; uav < scenario_.uav_count; ++uav)
       if (linked[uav] && !linked_before_[uav]) snapshot_uavs_.push_back(uav);  // it missed deltas
     linked_before_ = linked;
-    if (publish) answer_again();
+    if (publish) {
+      answer_again();
+      trace_.write(episode_, tick_, -1, ground_.map().digest());
+    }
   }
 
   // The claims and snapshots of the last tick processed: sent after it, and
@@ -288,6 +291,7 @@ class GroundStationProcess {
   std::vector<std::int32_t> claimed_;
   std::vector<int> snapshot_uavs_;  // UAVs back in range at the last tick: they get the whole map
   std::unique_ptr<gs::Journal> journal_;
+  dds::MapTrace trace_{"gs"};
   long long rejected_ = 0, duplicates_ = 0, fused_ = 0;
   dds::Writer<swarm_Claims> claims_writer_;
   dds::Writer<swarm_BeliefSnapshot> snapshot_writer_;

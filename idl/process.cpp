@@ -85,4 +85,20 @@ void secure_if_asked(const std::vector<std::string>& args, const std::string& id
   if (!dir.empty()) use_identity(dir, identity);
 }
 
+MapTrace::MapTrace(const std::string& name) {
+  const char* prefix = std::getenv("SWARM_TRACE_MAPS");
+  if (!prefix || !*prefix) return;
+  const std::string path = std::string(prefix) + "." + name;
+  file_ = std::fopen(path.c_str(), "a");
+  if (!file_) throw std::runtime_error("SWARM_TRACE_MAPS: cannot write " + path);
+}
+
+MapTrace::~MapTrace() {
+  if (file_) std::fclose(file_);
+}
+
+void MapTrace::write(int episode, int t, int uav, std::uint64_t digest) {
+  if (file_) std::fprintf(file_, "%d %d %d %016llx\n", episode, t, uav, static_cast<unsigned long long>(digest));
+}
+
 }  // namespace swarm::dds

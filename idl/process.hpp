@@ -2,6 +2,8 @@
 // What every emulation process shares: a top-level error guard, waiting on a
 // condition with a deadline, and reading the scenario the simulator published.
 #include <chrono>
+#include <cstdint>
+#include <cstdio>
 #include <functional>
 #include <string>
 #include <vector>
@@ -38,6 +40,23 @@ std::string option(const std::vector<std::string>& args, const std::string& name
 // option, the text and the range.
 long long integer_option(const std::vector<std::string>& args, const std::string& name, long long fallback,
                          long long lo, long long hi);
+
+// For tests: with SWARM_TRACE_MAPS=PREFIX in the environment, the ground
+// station and the agents write a line per step with the digest of the map
+// they hold ("episode t uav digest"; uav −1 for the ground station's) to
+// PREFIX.<name>, so that a test can compare every replica with the ground
+// station's map. Without it, write does nothing.
+class MapTrace {
+ public:
+  explicit MapTrace(const std::string& name);
+  ~MapTrace();
+  MapTrace(const MapTrace&) = delete;
+  MapTrace& operator=(const MapTrace&) = delete;
+  void write(int episode, int t, int uav, std::uint64_t digest);
+
+ private:
+  std::FILE* file_ = nullptr;
+};
 
 // `--secure DIR` from argv: join the secured domain as `identity`
 // (idl/security.hpp); nothing without the option. Before the first Node.

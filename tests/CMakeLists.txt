@@ -284,3 +284,6 @@ add_test(NAME dds.agent_respawn
 set_tests_properties(dds.agent_respawn PROPERTIES LABELS "dds;integration" RESOURCE_LOCK cpu_timing)
 add_test(NAME dds.realtime.no_spin COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/no_spin_test.sh ${SWARM} ${PROJECT_SOURCE_DIR} 98)
 set_tests_properties(dds.realtime.no_spin PROPERTIES LABELS "dds;integration" RESOURCE_LOCK cpu_timing)
+add_test(NAME dds.realtime.replicas COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/replica_test.sh ${SWARM} ${PROJECT_SOURCE_DIR}
+         ${CMAKE_CURRENT_BINARY_DIR}/replicas 99)
+set_tests_properties(dds.realtime.replicas PROPERTIES LABELS "dds;integration" RESOURCE_LOCK cpu_timing)

@@ -47,7 +47,9 @@ pid_t spawn_with_output(const std::string& program, const std::vector<std::strin
   posix_spawn_file_actions_addopen(&actions, 1, output.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
   if (with_stderr) posix_spawn_file_actions_adddup2(&actions, 1, 2);
   pid_t pid = -1;
-  const int error = posix_spawn(&pid, program.c_str(), &actions, nullptr, argv.data(), environ);
+  // A bare name is looked for on PATH (e.g. openssl); a path is taken as it is.
+  const bool bare = program.find('/') == std::string::npos;
+  const int error = (bare ? posix_spawnp : posix_spawn)(&pid, program.c_str(), &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   if (error != 0) throw std::runtime_error("cannot start " + program + ": " + std::strerror(error));
   return pid;

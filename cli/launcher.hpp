@@ -15,7 +15,7 @@ std::string executable_directory();
 // Throws std::invalid_argument naming the places looked in.
 std::string default_scenario_path();
 
-// Starts `program args…` (a path) in this environment with its stdout sent to
+// Starts `program args…` (a path, or a bare name looked for on PATH) in this environment with its stdout sent to
 // `output`, opened for appending (e.g. a log, or /dev/null), and its stderr
 // too when `with_stderr`. Throws std::runtime_error naming the program.
 pid_t spawn_with_output(const std::string& program, const std::vector<std::string>& args, const std::string& output,

@@ -1,7 +1,5 @@
 // `swarm pki init DIR`: the certificates and signed documents of a secured
 // swarm domain (docs/security.md), made with the openssl command.
-#include <fcntl.h>
-#include <spawn.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 
@@ -14,10 +12,9 @@
 
 #include "cli/args.hpp"
 #include "cli/commands.hpp"
+#include "cli/launcher.hpp"
 #include "cli/summary.hpp"
 #include "idl/security.hpp"
-
-extern char** environ;
 
 namespace swarm::cli {
 
@@ -132,22 +129,15 @@ std::string governance_xml() {
          "        </topic_rule>\n      </topic_access_rules>\n    </domain_rule>\n  </domain_access_rules>\n</dds>\n";
 }
 
-// Runs `openssl args…`, its output in `log`; throws with the log on failure.
+// Runs `openssl args…`, its output appended to `log`; throws with the log
+// on failure.
 void openssl(const std::vector<std::string>& args, const fs::path& log) {
-  std::vector<std::string> argv_text{"openssl"};
-  argv_text.insert(argv_text.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : argv_text) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
   pid_t pid = -1;
-  const int error = posix_spawnp(&pid, "openssl", &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (error != 0)
-    throw std::runtime_error(std::string("cannot run openssl (apt-get install openssl): ") + std::strerror(error));
+  try {
+    pid = spawn_with_output("openssl", args, log.string(), true);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string(e.what()) + " (apt-get install openssl)");
+  }
   int status = 0;
   while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }

@@ -171,3 +171,17 @@ TEST_CASE("a recording that is missing, empty or not frames is refused, naming t
   CHECK(cut.cut_off_line() == 3);
   std::remove(path.c_str());
 }
+
+TEST_CASE("a loaded recording reads each frame from the file when it is shown", "[view]") {
+  const std::string path = "test_view_streamed.jsonl";
+  std::ofstream(path) << "{\"t\":1,\"a\":\"x\"}\n\n{\"t\":2}\n{\"t\":3,\"b\":[1,2]}\n";  // a blank line is skipped
+  Replay replay = Replay::load(path);
+  REQUIRE(replay.size() == 3);
+  CHECK(replay.current() == "{\"t\":1,\"a\":\"x\"}");
+  replay.control("seek", "2");
+  CHECK(replay.current() == "{\"t\":3,\"b\":[1,2]}");
+  replay.control("back");
+  CHECK(replay.current() == "{\"t\":2}");
+  std::remove(path.c_str());
+  CHECK_THROWS_WITH(replay.current(), path + ": cannot read frame 1 (was the file changed?)");
+}

@@ -87,32 +87,48 @@ bool FrameFeed::closed() const {
 }
 
 Replay Replay::load(const std::string& path) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(path + ": cannot read it (expected a recording of `swarm run --record FILE`)");
-  std::vector<std::string> frames;
+  std::vector<std::pair<std::streamoff, std::size_t>> index;
   std::string line;
   int bad_line = 0;
+  std::streamoff at = 0;
   for (int number = 1; std::getline(in, line); ++number) {
+    const std::streamoff start = at;
+    at += static_cast<std::streamoff>(line.size()) + 1;
     if (line.empty()) continue;
     if (bad_line)  // a bad line before the last: not a recording
       throw std::runtime_error(path + ":" + std::to_string(bad_line) +
                                ": not a view frame (expected one JSON frame a line, as `swarm run --record` writes)");
     const bool frame = line.front() == '{' && line.back() == '}' && line.find("\"t\":") != std::string::npos;
-    if (frame) frames.push_back(line);
+    if (frame) index.emplace_back(start, line.size());
     else bad_line = number;
   }
   // A bad last line after good frames is a run stopped while writing it.
-  if (bad_line && frames.empty())
+  if (bad_line && index.empty())
     throw std::runtime_error(path + ":" + std::to_string(bad_line) +
                              ": not a view frame (expected one JSON frame a line, as `swarm run --record` writes)");
-  if (frames.empty()) throw std::runtime_error(path + ": holds no frames (expected a recording of `swarm run --record FILE`)");
-  Replay replay(std::move(frames));
+  if (index.empty()) throw std::runtime_error(path + ": holds no frames (expected a recording of `swarm run --record FILE`)");
+  Replay replay({"{}"});
+  replay.frames_.clear();
+  replay.path_ = path;
+  replay.index_ = std::move(index);
   replay.cut_off_line_ = bad_line;
   return replay;
 }
 
 Replay::Replay(std::vector<std::string> frames) : frames_(std::move(frames)) {
   if (frames_.empty()) throw std::invalid_argument("a replay needs at least one frame");
+}
+
+std::string Replay::current() const {
+  if (path_.empty()) return frames_[cursor_];
+  const auto [offset, length] = index_[cursor_];
+  std::ifstream in(path_, std::ios::binary);
+  std::string frame(length, '\0');
+  if (!in.seekg(offset) || !in.read(frame.data(), static_cast<std::streamsize>(length)))
+    throw std::runtime_error(path_ + ": cannot read frame " + std::to_string(cursor_) + " (was the file changed?)");
+  return frame;
 }
 
 namespace {
@@ -134,20 +150,20 @@ double parse_number(const std::string& action, const std::string& text) {
 
 void Replay::control(const std::string& action, const std::string& argument) {
   if (action == "play") {
-    if (cursor_ + 1 >= frames_.size()) cursor_ = 0;  // play again from the start
+    if (cursor_ + 1 >= size()) cursor_ = 0;  // play again from the start
     playing_ = true;
   } else if (action == "pause") {
     playing_ = false;
   } else if (action == "step") {
     playing_ = false;
-    if (cursor_ + 1 < frames_.size()) ++cursor_;
+    if (cursor_ + 1 < size()) ++cursor_;
   } else if (action == "back") {
     playing_ = false;
     if (cursor_ > 0) --cursor_;
   } else if (action == "seek") {
     const double to = parse_number(action, argument);
-    if (to < 0 || to >= static_cast<double>(frames_.size()) || to != static_cast<double>(static_cast<std::size_t>(to)))
-      throw std::invalid_argument("seek " + argument + ": allowed: a frame from 0 to " + std::to_string(frames_.size() - 1));
+    if (to < 0 || to >= static_cast<double>(size()) || to != static_cast<double>(static_cast<std::size_t>(to)))
+      throw std::invalid_argument("seek " + argument + ": allowed: a frame from 0 to " + std::to_string(size() - 1));
     playing_ = false;
     cursor_ = static_cast<std::size_t>(to);
   } else if (action == "speed") {
@@ -161,12 +177,12 @@ void Replay::control(const std::string& action, const std::string& argument) {
 
 bool Replay::advance() {
   if (!playing_) return false;
-  if (cursor_ + 1 >= frames_.size()) {
+  if (cursor_ + 1 >= size()) {
     playing_ = false;
     return false;
   }
   ++cursor_;
-  if (cursor_ + 1 == frames_.size()) playing_ = false;
+  if (cursor_ + 1 == size()) playing_ = false;
   return true;
 }
 
@@ -174,7 +190,7 @@ std::string Replay::state_json() const {
   char speed[32];
   std::snprintf(speed, sizeof speed, "%g", speed_);
   return std::string("{\"playing\":") + (playing_ ? "true" : "false") + ",\"cursor\":" + std::to_string(cursor_) +
-         ",\"frames\":" + std::to_string(frames_.size()) + ",\"speed\":" + speed + "}";
+         ",\"frames\":" + std::to_string(size()) + ",\"speed\":" + speed + "}";
 }
 
 }  // namespace swarm::view

@@ -57,16 +57,18 @@ class FrameFeed {
 // writes them.
 class Replay {
  public:
-  // Throws std::runtime_error naming the file and line when it cannot be read
-  // or a line is not a frame.
+  // Indexes the file's frames (where each line starts) and reads a frame
+  // when it is shown, so a long recording is not held in memory. Throws
+  // std::runtime_error naming the file and line when it cannot be read or a
+  // line is not a frame.
   static Replay load(const std::string& path);
-  explicit Replay(std::vector<std::string> frames);
+  explicit Replay(std::vector<std::string> frames);  // frames in memory
 
-  std::size_t size() const { return frames_.size(); }
+  std::size_t size() const { return path_.empty() ? frames_.size() : index_.size(); }
   std::size_t cursor() const { return cursor_; }
   bool playing() const { return playing_; }
   double speed() const { return speed_; }  // frames a second while playing
-  const std::string& current() const { return frames_[cursor_]; }
+  std::string current() const;
 
   // play, pause, step (one frame on), back (one frame back), seek (to frame
   // `argument`), speed (frames a second, `argument`). Stepping or seeking
@@ -82,7 +84,9 @@ class Replay {
 
  private:
   int cut_off_line_ = 0;
-  std::vector<std::string> frames_;
+  std::vector<std::string> frames_;  // in memory, or
+  std::string path_;                 // read from this file, where index_ says
+  std::vector<std::pair<std::streamoff, std::size_t>> index_;  // each frame's offset and length
   std::size_t cursor_ = 0;
   bool playing_ = false;
   double speed_ = 30.0;

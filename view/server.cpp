@@ -3,6 +3,7 @@
 #include <httplib.h>
 
 #include <atomic>
+#include <condition_variable>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
@@ -16,7 +17,19 @@ struct Server::Impl {
   std::unique_ptr<Replay> replay;
   std::string source;
   std::mutex replay_mutex;
+  // Wakes the player at once on a control (a new speed takes effect now, not
+  // after the old period) or on stop; `controls` counts the controls.
+  std::condition_variable replay_changed;
+  std::uint64_t controls = 0;
   std::atomic<bool> stopping{false};
+
+  void stop_player() {
+    {
+      std::lock_guard<std::mutex> lock(replay_mutex);
+      stopping = true;
+    }
+    replay_changed.notify_all();
+  }
   httplib::Server http;
   int port = 0;
 
@@ -103,6 +116,8 @@ struct Server::Impl {
       replay->control(req.get_param_value("action"), req.get_param_value("value"));
       if (replay->cursor() != before) feed.show_json(replay->current());
       res.set_content(replay->state_json(), "application/json");
+      ++controls;
+      replay_changed.notify_all();
     } catch (const std::invalid_argument& e) {
       res.status = 400;
       res.set_content("{\"error\":" + core::json_string(e.what()) + "}", "application/json");
@@ -111,18 +126,14 @@ struct Server::Impl {
 
   // Plays the replay at its speed while the server runs.
   void play() {
-    {
-      std::lock_guard<std::mutex> lock(replay_mutex);
-      feed.show_json(replay->current());
-    }
+    std::unique_lock<std::mutex> lock(replay_mutex);
+    feed.show_json(replay->current());
     while (!stopping) {
-      double speed = 30;
-      {
-        std::lock_guard<std::mutex> lock(replay_mutex);
-        if (replay->advance()) feed.show_json(replay->current());
-        speed = replay->speed();
-      }
-      std::this_thread::sleep_for(std::chrono::duration<double>(1.0 / speed));
+      const std::uint64_t seen = controls;
+      const auto period = std::chrono::duration<double>(1.0 / replay->speed());
+      // A control or stop meanwhile: start the period again at its speed.
+      if (replay_changed.wait_for(lock, period, [&] { return stopping || controls != seen; })) continue;
+      if (replay->advance()) feed.show_json(replay->current());
     }
   }
 };
@@ -148,13 +159,13 @@ void Server::run() {
   std::thread player;
   if (impl_->replay) player = std::thread([this] { impl_->play(); });
   impl_->http.listen_after_bind();
-  impl_->stopping = true;
+  impl_->stop_player();
   impl_->feed.close();
   if (player.joinable()) player.join();
 }
 
 void Server::stop() {
-  impl_->stopping = true;
+  impl_->stop_player();
   impl_->feed.close();
   impl_->http.stop();
 }

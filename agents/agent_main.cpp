@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <random>
 #include <cstdio>
 #include <map>
 #include <memory>
@@ -50,8 +51,9 @@ struct Uav {
   // Step state.
   int cell = 0;
   int waiting_for = 0;  // the step whose downlink is awaited, 0 when acting
+  int last_frame = 0;   // the step of the last frame taken
+  int applied = 0;      // the last step whose downlink the replica has had
   bool linked = true;
-  bool have_snapshot = false;
   std::uint64_t next_seq = 1;     // seq of the next record recorded
   bool done = false;
   // This step's readings, sent while linked and not yet acknowledged. In real
@@ -66,6 +68,13 @@ struct Uav {
     std::vector<swarm_StoredCell> changed;
   };
   std::map<int, Down> downs{};
+  // A snapshot, kept by step until its downlink is applied: it may come
+  // before its step's frame has been taken.
+  struct Snapshot {
+    double scale, inverse_scale;
+    std::vector<double> stored_t, stored_n;
+  };
+  std::map<int, Snapshot> snaps{};
   std::vector<Frame> held{};
   std::vector<std::pair<int, std::string>> commands{};  // policy commands waiting for a tick
 };
@@ -73,9 +82,10 @@ struct Uav {
 class AgentProcess {
  public:
   AgentProcess(dds::Node& node, const dds::PublishedScenario& published, int first, int count,
-               const std::string& policy, milliseconds decision_delay)
+               const std::string& policy, milliseconds decision_delay, milliseconds decision_jitter)
       : node_(node), scenario_(published.scenario), episodes_(published.episodes), first_(first), count_(count),
-        decision_delay_(decision_delay), waitset_(node.participant()), trace_("agent-" + std::to_string(first)) {
+        decision_delay_(decision_delay), decision_jitter_(decision_jitter), jitter_rng_(static_cast<std::uint32_t>(first) + 1),
+        waitset_(node.participant()), trace_("agent-" + std::to_string(first)) {
     const auto& t = node.topics();
     action_writer_ = node.writer(t.action, "", dds::action_qos());
     hello_writer_ = node.writer(t.hello, "", dds::durable_qos());
@@ -191,6 +201,8 @@ class AgentProcess {
       u->next_seq = 1;
       u->linked = true;
       u->downs.clear();
+      u->snaps.clear();
+      u->last_frame = u->applied = 0;
       u->done = false;
       act(*u, 1);
     }
@@ -199,7 +211,7 @@ class AgentProcess {
   void pump(Uav& u) {
     const int cells = scenario_.grid_size * scenario_.grid_size;
     u.downlinks.take_each([&](const swarm_Downlink& d) {
-      if (d.episode != episode_ || d.t < 1) return;
+      if (d.episode != episode_ || d.t <= u.applied) return;
       for (std::uint32_t i = 0; i < d.changed._length; ++i)
         if (d.changed._buffer[i].cell < 0 || d.changed._buffer[i].cell >= cells) return refuse("a downlink", d.t);
       u.downs[d.t] = {static_cast<bool>(d.done), static_cast<bool>(d.has_ack), static_cast<bool>(d.has_delta),
@@ -207,11 +219,11 @@ class AgentProcess {
                       {d.changed._buffer, d.changed._buffer + d.changed._length}};
     });
     u.snapshots.take_each([&](const swarm_BeliefSnapshot& s) {
-      if (s.t != u.waiting_for) return;
+      if (s.t <= u.applied) return;
       if (s.stored_t._length != static_cast<std::uint32_t>(cells) || s.stored_n._length != static_cast<std::uint32_t>(cells))
         return refuse("a snapshot", s.t);
-      u.replica.assign_stored(s.scale, s.inverse_scale, s.stored_t._buffer, s.stored_n._buffer, cells);
-      u.have_snapshot = true;
+      u.snaps[s.t] = {s.scale, s.inverse_scale, {s.stored_t._buffer, s.stored_t._buffer + cells},
+                      {s.stored_n._buffer, s.stored_n._buffer + cells}};
     });
     u.frames.take_each([&](const swarm_SensorFrame& f) {
       Frame frame{f.episode, f.t, f.cell, static_cast<bool>(f.linked), f.acked,
@@ -224,19 +236,52 @@ class AgentProcess {
       const Frame frame = std::move(u.held.front());
       u.held.erase(u.held.begin());
       if (frame.episode < episode_) continue;
+      apply_downlinks(u);  // what has come, before the next step's frame
       // Real time: a frame of a later step while this step's downlink is still
-      // awaited. Bring the replica up to date with what came, and go on.
-      if (u.waiting_for > 0 && frame.t > u.waiting_for) catch_up(u);
+      // awaited: the UAV goes on (it stayed); the downlink is applied when it comes.
+      if (u.waiting_for > 0 && frame.t > u.waiting_for) u.waiting_for = 0;
       on_frame(u, frame);
     }
-    if (u.waiting_for == 0) return;
-    // The simulator says whether a snapshot follows, so agent, simulator and
-    // ground station cannot disagree about it.
-    const auto down = u.downs.find(u.waiting_for);
-    if (down == u.downs.end() || (down->second.snapshot && !u.have_snapshot)) return;
-    if (finish_step(u, u.waiting_for, down->second, down->second.snapshot)) act(u, u.waiting_for + 1);
-    u.downs.erase(u.downs.begin(), u.downs.upper_bound(u.waiting_for));
+    apply_downlinks(u);
+    if (u.waiting_for == 0 || u.applied < u.waiting_for) return;
+    if (!u.done) act(u, u.waiting_for + 1);
     u.waiting_for = 0;
+  }
+
+  // Brings the replica up to date with the downlinks (and snapshots) that
+  // have come, strictly in step order and each only after its step's frame:
+  // a delta applied out of order, or onto a replica that was to be replaced
+  // by a snapshot, would leave it wrong until the UAV next re-entered
+  // coverage. One writer sends a UAV's downlinks and one its snapshots, each
+  // in order, so a later one come while an earlier is missing means the
+  // earlier was lost (a reader slower than the writer's history): it is
+  // skipped rather than waited for, and counted.
+  void apply_downlinks(Uav& u) {
+    while (u.applied < u.last_frame) {
+      const int t = u.applied + 1;
+      const auto down = u.downs.find(t);
+      if (down == u.downs.end()) {
+        if (u.downs.upper_bound(t) == u.downs.end()) return;  // not come yet
+        ++lost_downlinks_, u.applied = t;
+        continue;
+      }
+      // The simulator says whether a snapshot follows, so agent, simulator
+      // and ground station cannot disagree about it.
+      bool snapshot = down->second.snapshot;
+      if (snapshot) {
+        const auto s = u.snaps.find(t);
+        if (s == u.snaps.end() && u.snaps.upper_bound(t) == u.snaps.end()) return;  // not come yet
+        if (s == u.snaps.end()) ++lost_downlinks_;  // lost: the replica waits for the next snapshot
+        else
+          u.replica.assign_stored(s->second.scale, s->second.inverse_scale, s->second.stored_t.data(),
+                                  s->second.stored_n.data(), static_cast<int>(s->second.stored_t.size()));
+        snapshot = s != u.snaps.end();
+      }
+      finish_step(u, t, down->second, down->second.snapshot, snapshot, t == u.last_frame);
+      u.applied = t;
+      u.downs.erase(u.downs.begin(), u.downs.upper_bound(t));
+      u.snaps.erase(u.snaps.begin(), u.snaps.upper_bound(t));
+    }
   }
 
   bool valid_frame(const Frame& f) const {
@@ -250,13 +295,6 @@ class AgentProcess {
   void refuse(const char* what, int t) {
     ++rejected_;
     std::fprintf(stderr, "swarm-agent: rejected %s for step %d: a cell outside the grid or a bad mass\n", what, t);
-  }
-
-  void catch_up(Uav& u) {
-    const auto down = u.downs.find(u.waiting_for);
-    if (down != u.downs.end()) finish_step(u, u.waiting_for, down->second, down->second.snapshot && u.have_snapshot);
-    u.downs.erase(u.downs.begin(), u.downs.upper_bound(u.waiting_for));
-    u.waiting_for = 0;
   }
 
   // §5.2–4 on board: the frame of step t brings the UAV's position, link and readings.
@@ -281,7 +319,7 @@ class AgentProcess {
     }
     u.agent.end_step(scenario_.belief_decay);
     u.waiting_for = f.t;
-    u.have_snapshot = false;
+    u.last_frame = f.t;
   }
 
   // How many of `records` (oldest first) an acknowledgement up to `acked` covers.
@@ -317,23 +355,25 @@ class AgentProcess {
     u.uplink.write(msg);
   }
 
-  // The downlink of the awaited step: drop what the ack covers (a late
-  // uplink's records wait for a later ack) and bring the replica up to date
-  // (a snapshot replaces it). Returns whether the episode goes on.
-  bool finish_step(Uav& u, int t, const Uav::Down& down, bool snapshot) {
+  // The downlink of step t: drop what the ack covers (a late uplink's
+  // records wait for a later ack) and bring the replica up to date (a
+  // snapshot, when `snapshot_expected`, replaces it: `snapshot_applied` says
+  // whether it came). At the latest frame's step (`current`), this step's
+  // readings no ack covered are held on board; a downlink applied late (in
+  // real time, after the next frame) finds them held already.
+  void finish_step(Uav& u, int t, const Uav::Down& down, bool snapshot_expected, bool snapshot_applied, bool current) {
     if (down.has_ack) {
       u.agent.delivered(acknowledged(u.agent.pending(), down.acked));
       u.in_flight.erase(u.in_flight.begin(),
                         u.in_flight.begin() + static_cast<std::ptrdiff_t>(acknowledged(u.in_flight, down.acked)));
     }
-    hold_unacknowledged(u);
-    if (down.has_delta && !snapshot) {
+    if (current) hold_unacknowledged(u);
+    if (down.has_delta && !snapshot_expected) {
       for (const auto& c : down.changed) u.replica.set_stored(c.cell, c.t, c.n);
       u.replica.decay(down.decay);
     }
-    if (down.has_delta || snapshot) trace_.write(episode_, t, u.id, u.replica.digest());
+    if ((down.has_delta && !snapshot_expected) || snapshot_applied) trace_.write(episode_, t, u.id, u.replica.digest());
     if (down.done) u.done = true;
-    return !down.done;
   }
 
   // A policy command takes effect at a tick boundary, just before a decision.
@@ -372,7 +412,11 @@ class AgentProcess {
       return u.planes.data();
     });
     const int move = u.policy->act(u.agent.observation().view());
-    if (decision_delay_.count() > 0) std::this_thread::sleep_for(decision_delay_);  // a slow on-board computer
+    // A slow on-board computer: a fixed delay, plus a uniform jitter (seeded
+    // per process, so a run's delays repeat) that varies which steps are late.
+    milliseconds delay = decision_delay_;
+    if (decision_jitter_.count() > 0) delay += milliseconds(jitter_rng_() % (decision_jitter_.count() + 1));
+    if (delay.count() > 0) std::this_thread::sleep_for(delay);
     action_writer_.write(swarm_Action{episode_, u.id, t, move});
   }
 
@@ -386,6 +430,12 @@ class AgentProcess {
   }
 
   void publish_report() {
+    if (lost_downlinks_ > 0)
+      std::fprintf(stderr,
+                   "swarm-agent: episode %d: %lld downlinks or snapshots lost (this agent was slower than the writers' "
+                   "history of %d); its replicas waited for the next snapshot\n",
+                   episode_, lost_downlinks_, dds::kWriterDepth);
+    lost_downlinks_ = 0;
     swarm_EpisodeReport report{};
     report.role = dds::kAgentRole;
     report.episode = episode_;
@@ -403,7 +453,8 @@ class AgentProcess {
   core::Scenario scenario_;
   int episodes_;
   int first_, count_;
-  milliseconds decision_delay_;
+  milliseconds decision_delay_, decision_jitter_;
+  std::minstd_rand jitter_rng_;
   dds::WaitSet waitset_;
   std::vector<std::unique_ptr<Uav>> uavs_;
   std::vector<Start> starts_;
@@ -411,6 +462,7 @@ class AgentProcess {
   std::vector<swarm_EvidenceMsg> records_;
   int episode_ = -1;
   long long rejected_ = 0;
+  long long lost_downlinks_ = 0;  // downlinks or snapshots skipped: a later one came first (see apply_downlinks)
   std::uint64_t episode_seed_ = 0;
   bool reported_ = false;
   int finished_episodes_ = 0;
@@ -443,18 +495,19 @@ int main(int argc, char** argv) {
     const std::vector<std::string> args(argv + 1, argv + argc);
     if (!args.empty() && args[0] == "--help") {
       std::puts("usage: swarm-agent --uav K|A-B [--policy random|greedy|torch:PATH|torch-argmax:PATH] [--domain D] "
-                "[--decision-delay-ms T] [--secure DIR]");
+                "[--decision-delay-ms T] [--decision-jitter-ms J] [--secure DIR]");
       return 0;
     }
     const std::string uav = swarm::dds::option(args, "--uav", "");
     if (uav.empty()) throw std::invalid_argument("--uav K|A-B is required");
     const milliseconds delay(swarm::dds::integer_option(args, "--decision-delay-ms", 0, 0, 600000));
+    const milliseconds jitter(swarm::dds::integer_option(args, "--decision-jitter-ms", 0, 0, 600000));
     const std::string policy = swarm::dds::option(args, "--policy", "greedy");
     // The identity of the process whose first UAV is K (parse_range checks the rest).
     swarm::dds::secure_if_asked(args, swarm::dds::agent_identity(std::atoi(uav.c_str())));
     swarm::dds::Node node(static_cast<int>(swarm::dds::integer_option(args, "--domain", 0, 0, 232)));
     const auto published = swarm::dds::await_scenario(node, std::chrono::milliseconds(30000));
     const auto [first, count] = parse_range(uav, published.scenario.uav_count);
-    return AgentProcess(node, published, first, count, policy, delay).run();
+    return AgentProcess(node, published, first, count, policy, delay, jitter).run();
   });
 }

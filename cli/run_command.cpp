@@ -34,7 +34,7 @@ extern "C" void on_signal(int signal) { interrupted = signal; }
 
 struct RunOptions {
   std::string scenario_path, policy = "greedy", episodes = "1", seed, mode = "lockstep", domain, json,
-              per_agent = "1", agent_timeout = "2000", agent_netns, decision_delay = "0",
+              per_agent = "1", agent_timeout = "2000", agent_netns, decision_delay = "0", decision_jitter = "0",
               record, secure;
   std::vector<std::string> overrides;
   bool quiet = false, respawn = false;
@@ -173,6 +173,8 @@ int run_command(const std::vector<std::string>& args) {
                 &o.agent_netns);
   parser.option("--decision-delay-ms", "T", "every agent waits T ms before each action (a slow computer)",
                 &o.decision_delay);
+  parser.option("--decision-jitter-ms", "J",
+                "and a further 0..J ms, drawn per decision (seeded: the same run waits the same)", &o.decision_jitter);
   parser.option("--agent-timeout-ms", "T",
                 "an agent silent this long is lost and its UAV hovers until an agent rejoins (default 2000)",
                 &o.agent_timeout);
@@ -251,7 +253,9 @@ int run_command(const std::vector<std::string>& args) {
     }
     launcher.start("swarm-agent",
                    with(secure_args, {"--uav", range, "--policy", o.policy, "--domain", d, "--decision-delay-ms",
-                                      std::to_string(to_unsigned("--decision-delay-ms", o.decision_delay, 0, 60000))}),
+                                      std::to_string(to_unsigned("--decision-delay-ms", o.decision_delay, 0, 60000)),
+                                      "--decision-jitter-ms",
+                                      std::to_string(to_unsigned("--decision-jitter-ms", o.decision_jitter, 0, 60000))}),
                    "swarm-agent --uav " + range + where, prefix);
   }
   std::vector<std::string> sim_args{o.scenario_path, "--seed", std::to_string(seed), "--episodes",

@@ -1,20 +1,23 @@
 #!/bin/bash
-# Every replica equals the ground station's map: in real time with agents
-# that miss some deadlines, each agent writes its replica's digest whenever it
-# applies a step's downlink (delta or snapshot), and the ground station its
-# map's digest after each step (SWARM_TRACE_MAPS); every replica digest must
-# equal the map's of the same step. (Issue 11 item 7's two agent races, a
-# snapshot dropped when it comes before its step's frame and a downlink
-# overtaken by the next frame, need timings this run does not force: they
-# are for unit tests of the agent's protocol, once it is out of the main.)
+# Every replica equals the ground station's map (issue 11, item 7): in real
+# time, one agent process hosting the three UAVs of the urban scenario and
+# slow (5-11 ms a decision, seeded jitter), so that a UAV's frame, snapshot
+# and downlink pile up while the agent decides for the others. Each agent
+# writes its replica's digest whenever it applies a step's downlink, and the
+# ground station its map's digest after each step (SWARM_TRACE_MAPS); every
+# replica digest must equal the map's of the same step. Before the fix this
+# failed in 4 runs of 4 (4 to 167 replica steps wrong): a snapshot that came
+# before its step's frame was taken was dropped and the step's delta went onto
+# the stale replica, and a downlink overtaken by the next frame was erased
+# unapplied. Now downlinks and snapshots are kept by step and applied in order.
 #
 #   replica_test.sh <swarm> <source-dir> <out-dir> <domain>
 set -euo pipefail
 swarm=$1 source=$2 out=$3 domain=$4
 rm -rf "$out" && mkdir -p "$out"
 fail() { echo "FAILED: $*" >&2; exit 1; }
-SWARM_TRACE_MAPS="$out/maps" "$swarm" run "$source/scenarios/default.yaml" --mode realtime --episodes 2 \
-  --domain "$domain" --quiet --decision-delay-ms 12 >"$out/run.txt" 2>"$out/run.err" ||
+SWARM_TRACE_MAPS="$out/maps" "$swarm" run "$source/scenarios/urban.yaml" --mode realtime --episodes 2 \
+  --domain "$domain" --quiet --uavs-per-agent 3 --decision-delay-ms 5 --decision-jitter-ms 6 >"$out/run.txt" 2>"$out/run.err" ||
   fail "swarm run failed: $(cat "$out/run.err")"
 [ -s "$out/maps.gs" ] || fail "the ground station traced nothing"
 cat "$out"/maps.agent-* >"$out/replicas"

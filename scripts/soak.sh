@@ -8,16 +8,20 @@
 #     the digest of `swarm episode` on the same seeds;
 #   - resident memory (VmRSS) of every process within 5% of where it was
 #     after the first minute (in real time: every process that lived through
-#     the whole phase; a restarted one starts a new count).
-# Usage: scripts/soak.sh [build-dir] [realtime-seconds]   (~12 minutes with the defaults)
+#     the whole phase; a restarted one starts a new count). RSS moves by ±10%
+#     from one second to the next in real time (each tick's messages), so a
+#     phase's figure is the median of samples taken every 5 s: over its
+#     second minute, against over its last minute.
+# Usage: scripts/soak.sh [build-dir] [realtime-seconds] [lockstep-episodes]   (~20 minutes with the defaults)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-build=${1:-build} seconds=${2:-600}
+build=${1:-build} seconds=${2:-600} lockstep_episodes=${3:-1000}
 swarm=$build/bin/swarm
 scenario=scenarios/default.yaml
 domain=97
 out=$(mktemp -d)
-trap 'kill $run 2>/dev/null || true; rm -rf "$out"' EXIT
+[ -z "${SOAK_KEEP:-}" ] || echo "soak: keeping $out"
+trap 'kill $run 2>/dev/null || true; [ -n "${SOAK_KEEP:-}" ] || rm -rf "$out"' EXIT
 fail() { echo "FAILED: $*" >&2; exit 1; }
 
 # VmRSS in kB of every process of the run on $domain, "pid label kB" a line.
@@ -31,11 +35,36 @@ rss() {
   done | sort
 }
 
-# Compares two rss() samples: every pid in both within 5%.
+# The median VmRSS of each pid over the samples in file $1 ("pid w1 w2 w3 kB"
+# lines, many per pid), as "pid kB w1 w2 w3".
+median_rss() {
+  sort -k1,1 -k5,5n "$1" | awk '{n[$1]++; v[$1, n[$1]] = $5; l[$1] = $2 " " $3 " " $4}
+    END {for (p in n) print p, v[p, int((n[p] + 1) / 2)], l[p]}' | sort
+}
+
+# Compares the medians of two sample files: every pid in both within 5%.
 compare_rss() {
-  join <(awk '{print $1, $NF, $2, $3, $4}' "$1" | sort) <(awk '{print $1, $NF}' "$2" | sort) |
-    awk '{d = ($6 - $2) / $2 * 100; printf "  %-28s %7d kB after 1 min, %7d kB at the end (%+.1f%%)\n", $3" "$4" "$5, $2, $6, d;
+  join <(median_rss "$1") <(median_rss "$2" | awk '{print $1, $2}') |
+    awk '{d = ($6 - $2) / $2 * 100; printf "  %-28s %7d kB (median, 2nd minute), %7d kB (median, last minute) (%+.1f%%)\n", $3" "$4" "$5, $2, $6, d;
           if (d > 5 || d < -5) bad = 1} END {exit bad}'
+}
+
+# Samples rss() every 5 s while $1 runs: the second minute into $2, and the
+# last minute of whole samples (every process there; not the ones taken while
+# the run shut down) into $3.
+sample_rss() {
+  local pid=$1 first=$2 last=$3 t=0 n=0
+  : >"$first"; : >"$out/samples"
+  while kill -0 "$pid" 2>/dev/null; do
+    sleep 5; t=$((t + 5)); n=$((n + 1))
+    rss >"$out/sample" || true
+    if [ $t -gt 60 ] && [ $t -le 120 ]; then cat "$out/sample" >>"$first"; fi
+    if [ $t -gt 60 ]; then sed "s/^/$n /" "$out/sample" >>"$out/samples"; fi
+  done
+  awk '{count[$1]++} END {
+         for (n in count) if (count[n] > most) most = count[n]
+         for (n in count) if (count[n] == most) print n}' "$out/samples" | sort -n | tail -12 >"$out/whole"
+  awk 'NR == FNR {keep[$1] = 1; next} ($1 in keep) {sub(/^[0-9]+ /, ""); print}' "$out/whole" "$out/samples" >"$last"
 }
 
 counts() {  # the ground station's counts line, checked: fused = acknowledged
@@ -47,14 +76,12 @@ counts() {  # the ground station's counts line, checked: fused = acknowledged
   echo "${BASH_REMATCH[1]} ${BASH_REMATCH[2]}"
 }
 
-echo "== 1,000 lockstep episodes over DDS ($(date -u '+%F %H:%M UTC'), $(nproc) cores)"
-expected=$("$swarm" episode "$scenario" --episodes 1000 | grep '^digest')
+echo "== $lockstep_episodes lockstep episodes over DDS ($(date -u '+%F %H:%M UTC'), $(nproc) cores)"
+expected=$("$swarm" episode "$scenario" --episodes $lockstep_episodes | grep '^digest')
 start=$(date +%s)
-"$swarm" run "$scenario" --episodes 1000 --domain $domain --quiet --respawn >"$out/lockstep.txt" 2>"$out/lockstep.err" &
+"$swarm" run "$scenario" --episodes $lockstep_episodes --domain $domain --quiet --respawn >"$out/lockstep.txt" 2>"$out/lockstep.err" &
 run=$!
-sleep 60
-rss >"$out/rss1"
-while kill -0 $run 2>/dev/null; do rss >"$out/rss2.tmp" && [ -s "$out/rss2.tmp" ] && mv "$out/rss2.tmp" "$out/rss2"; sleep 5; done
+sample_rss $run "$out/rss1" "$out/rss2"
 wait $run || fail "the lockstep run failed: $(cat "$out/lockstep.err")"
 read -r duplicates fused < <(counts "$out/lockstep.txt")
 [ "$duplicates" = 0 ] || fail "lockstep: $duplicates duplicate deliveries"
@@ -68,12 +95,13 @@ episodes=$(( seconds * 50 / 160 ))  # ~160 ticks an episode at 50 Hz
 "$swarm" run "$scenario" --mode realtime --episodes $episodes --domain $domain --quiet --respawn \
   >"$out/realtime.txt" 2>"$out/realtime.err" &
 run=$!
+sample_rss $run "$out/rt1" "$out/rt2" &
+sampler=$!
 RANDOM=11
-started=$(date +%s) kills_gs=0 kills_agent=0 sampled=
+started=$(date +%s) kills_gs=0 kills_agent=0
 while kill -0 $run 2>/dev/null; do
   sleep $(( 15 + RANDOM % 20 ))
   now=$(( $(date +%s) - started ))
-  if [ -z "$sampled" ] && [ $now -ge 60 ]; then rss >"$out/rt1"; sampled=1; fi
   [ $now -ge $(( seconds - 30 )) ] && continue  # the last half-minute without kills
   if (( RANDOM % 3 == 0 )); then
     pid=$(pgrep -f "swarm-gs .*--domain $domain( |$)" | head -1) && kill -KILL "$pid" 2>/dev/null && kills_gs=$((kills_gs + 1))
@@ -82,8 +110,8 @@ while kill -0 $run 2>/dev/null; do
     pid=$(pgrep -f "swarm-agent --uav $uav .*--domain $domain( |$)" | head -1) && kill -KILL "$pid" 2>/dev/null &&
       kills_agent=$((kills_agent + 1))
   fi
-  rss >"$out/rt2.tmp" && [ -s "$out/rt2.tmp" ] && mv "$out/rt2.tmp" "$out/rt2"
 done
+wait $sampler || true
 wait $run || fail "the real-time run failed: $(cat "$out/realtime.err")"
 read -r duplicates fused < <(counts "$out/realtime.txt")
 echo "$(( $(date +%s) - started )) s, $episodes episodes; killed the ground station $kills_gs times and an agent $kills_agent times"

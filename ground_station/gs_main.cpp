@@ -116,10 +116,7 @@ class GroundStationProcess {
 
   static gs::JournalUplink to_uplink(const swarm_Uplink& u) {
     gs::JournalUplink out{u.uav, u.t, {}};
-    for (std::uint32_t i = 0; i < u.records._length; ++i) {
-      const auto& r = u.records._buffer[i];
-      out.records.push_back({r.seq, r.cell, r.t_obs, r.e.t, r.e.n, r.e.u});
-    }
+    for (std::uint32_t i = 0; i < u.records._length; ++i) out.records.push_back(dds::to_record(u.records._buffer[i]));
     return out;
   }
 
@@ -143,10 +140,9 @@ class GroundStationProcess {
     return ok;
   }
 
-  bool valid_record(const gs::JournalRecord& r, int t) const {
-    const gs::Mass m{r.t, r.n, r.u};
+  bool valid_record(const gs::EvidenceRecord& r, int t) const {
     return r.cell >= 0 && r.cell < scenario_.grid_size * scenario_.grid_size && r.t_obs >= 1 && r.t_obs <= t &&
-           gs::is_valid_mass(m);
+           gs::is_valid_mass(r.evidence);
   }
 
   // Checks every record of an uplink; fuses the new valid ones when `fuse`.
@@ -161,7 +157,7 @@ class GroundStationProcess {
       } else if (r.seq <= fused_upto_[u.uav]) {
         ++duplicates_;  // the same record delivered twice
       } else if (fuse) {
-        ground_.deliver(dds::to_record(swarm_EvidenceMsg{r.seq, r.cell, r.t_obs, {r.t, r.n, r.u}}), tick_);
+        ground_.deliver(r, tick_);
         fused_upto_[u.uav] = r.seq;
         ++fused_;
         mark_changed(r.cell);

@@ -106,9 +106,9 @@ std::string encode(const JournalTick& tick) {
       w.put(r.seq);
       w.put(r.cell);
       w.put(r.t_obs);
-      w.put(r.t);
-      w.put(r.n);
-      w.put(r.u);
+      w.put(r.evidence.t);
+      w.put(r.evidence.n);
+      w.put(r.evidence.u);
     }
   }
   return w.out;
@@ -128,7 +128,8 @@ bool decode(const std::string& payload, JournalTick& tick) {
     if (!r.get(u.uav) || !r.get(u.t) || !r.get_count(records, 40)) return false;
     u.records.assign(records, {});
     for (auto& rec : u.records)
-      if (!r.get(rec.seq) || !r.get(rec.cell) || !r.get(rec.t_obs) || !r.get(rec.t) || !r.get(rec.n) || !r.get(rec.u))
+      if (!r.get(rec.seq) || !r.get(rec.cell) || !r.get(rec.t_obs) || !r.get(rec.evidence.t) || !r.get(rec.evidence.n) ||
+          !r.get(rec.evidence.u))
         return false;
   }
   return r.done();

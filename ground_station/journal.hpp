@@ -18,16 +18,13 @@
 #include <string>
 #include <vector>
 
+#include "ground_station/evidence.hpp"
+
 namespace swarm::gs {
 
-struct JournalRecord {
-  std::uint64_t seq = 0;
-  std::int32_t cell = 0, t_obs = 0;
-  double t = 0, n = 0, u = 0;  // the masses as received
-};
 struct JournalUplink {
   std::int32_t uav = 0, t = 0;
-  std::vector<JournalRecord> records;
+  std::vector<EvidenceRecord> records;  // as received
 };
 // One tick close as the simulator sent it.
 struct JournalTick {

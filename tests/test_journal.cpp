@@ -18,7 +18,7 @@ JournalTick tick(int episode, int t) {
   k.t = t;
   k.linked_uavs = {0, 2};
   k.linked_cells = {17, 2499};
-  k.uplinks = {{0, t, {{5, 17, t, 0.5, 0.25, 0.25}, {6, 18, t, 0.1, 0.2, 0.7}}}, {2, t, {}}};
+  k.uplinks = {{0, t, {{17, t, {0.5, 0.25, 0.25}, 5}, {18, t, {0.1, 0.2, 0.7}, 6}}}, {2, t, {}}};
   return k;
 }
 
@@ -31,7 +31,8 @@ bool same(const JournalTick& a, const JournalTick& b) {
     if (x.uav != y.uav || x.t != y.t || x.records.size() != y.records.size()) return false;
     for (std::size_t j = 0; j < x.records.size(); ++j) {
       const auto &r = x.records[j], &s = y.records[j];
-      if (r.seq != s.seq || r.cell != s.cell || r.t_obs != s.t_obs || r.t != s.t || r.n != s.n || r.u != s.u)
+      if (r.seq != s.seq || r.cell != s.cell || r.t_obs != s.t_obs || r.evidence.t != s.evidence.t ||
+          r.evidence.n != s.evidence.n || r.evidence.u != s.evidence.u)
         return false;
     }
   }

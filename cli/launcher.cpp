@@ -35,6 +35,11 @@ std::string default_scenario_path() {
   throw std::invalid_argument("no default scenario found (looked in " + looked + "); name one with --scenario FILE");
 }
 
+std::vector<std::string> concat(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
 pid_t spawn_with_output(const std::string& program, const std::vector<std::string>& args, const std::string& output,
                         bool with_stderr) {
   std::vector<std::string> argv_text{program};

@@ -15,6 +15,9 @@ std::string executable_directory();
 // Throws std::invalid_argument naming the places looked in.
 std::string default_scenario_path();
 
+// `a` followed by `b`: one argument list from two.
+std::vector<std::string> concat(std::vector<std::string> a, const std::vector<std::string>& b);
+
 // Starts `program args…` (a path, or a bare name looked for on PATH) in this environment with its stdout sent to
 // `output`, opened for appending (e.g. a log, or /dev/null), and its stderr
 // too when `with_stderr`. Throws std::runtime_error naming the program.

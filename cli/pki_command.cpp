@@ -156,13 +156,8 @@ void write_text(const fs::path& file, const std::string& text) {
 
 const std::vector<std::string> kNewKey{"-newkey", "ec", "-pkeyopt", "ec_paramgen_curve:prime256v1", "-nodes"};
 
-std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& b) {
-  a.insert(a.end(), b.begin(), b.end());
-  return a;
-}
-
 void make_ca(const fs::path& ca, const std::string& stem, const std::string& common_name, const fs::path& log) {
-  openssl(with({"req", "-x509"}, with(kNewKey, {"-keyout", (ca / (stem + ".key")).string(), "-out",
+  openssl(concat({"req", "-x509"}, concat(kNewKey, {"-keyout", (ca / (stem + ".key")).string(), "-out",
                                                  (ca / (stem + ".pem")).string(), "-days", "3650", "-subj",
                                                  "/O=swarm-dds/CN=" + common_name})),
           log);
@@ -177,7 +172,7 @@ void sign(const fs::path& document, const fs::path& signed_document, const fs::p
 void make_identity(const fs::path& dir, const Role& role, int days, const fs::path& ca, const fs::path& log) {
   const fs::path own = dir / role.name;
   fs::create_directories(own);
-  openssl(with({"req", "-new"}, with(kNewKey, {"-keyout", (own / "key.pem").string(), "-out",
+  openssl(concat({"req", "-new"}, concat(kNewKey, {"-keyout", (own / "key.pem").string(), "-out",
                                                 (own / "request.csr").string(), "-subj",
                                                 "/O=swarm-dds/CN=" + role.name})),
           log);

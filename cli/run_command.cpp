@@ -90,11 +90,6 @@ void check_identities(const std::string& dir, int uav_count, int per_agent) {
   for (int first = 0; first < uav_count; first += per_agent) dds::check_identity(dir, dds::agent_identity(first));
 }
 
-std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& b) {
-  a.insert(a.end(), b.begin(), b.end());
-  return a;
-}
-
 // --respawn's policy: a process that dies is started again after a backoff
 // that doubles from 100 ms to 1.6 s with each death in a row within 30 s;
 // one that dies a 6th time within 30 s is given up on (it fails at start).
@@ -238,8 +233,8 @@ int run_command(const std::vector<std::string>& args) {
   const std::string d = std::to_string(domain);
   // Supervised, the ground station journals into a folder of this run's own.
   const RunFolder journal_folder(o.respawn);
-  std::vector<std::string> gs_args = with(secure_args, {"--domain", d});
-  if (o.respawn) gs_args = with(gs_args, {"--journal", journal_folder.path() + "/ground.journal"});
+  std::vector<std::string> gs_args = concat(secure_args, {"--domain", d});
+  if (o.respawn) gs_args = concat(gs_args, {"--journal", journal_folder.path() + "/ground.journal"});
   launcher.start("swarm-gs", gs_args, "swarm-gs");
   for (int first = 0, index = 0; first < scenario.uav_count; first += per_agent, ++index) {
     const int last = std::min(scenario.uav_count, first + per_agent) - 1;
@@ -252,7 +247,7 @@ int run_command(const std::vector<std::string>& args) {
       where = " in netns " + ns;
     }
     launcher.start("swarm-agent",
-                   with(secure_args, {"--uav", range, "--policy", o.policy, "--domain", d, "--decision-delay-ms",
+                   concat(secure_args, {"--uav", range, "--policy", o.policy, "--domain", d, "--decision-delay-ms",
                                       std::to_string(to_unsigned("--decision-delay-ms", o.decision_delay, 0, 60000)),
                                       "--decision-jitter-ms",
                                       std::to_string(to_unsigned("--decision-jitter-ms", o.decision_jitter, 0, 60000))}),
@@ -263,7 +258,7 @@ int run_command(const std::vector<std::string>& args) {
                                     std::to_string(agent_timeout), "--mode", o.mode};
   for (const auto& s : o.overrides) sim_args.insert(sim_args.end(), {"--set", s});
   if (!record.empty()) sim_args.insert(sim_args.end(), {"--record", record});
-  launcher.start("swarm-sim", with(sim_args, secure_args), "swarm-sim");
+  launcher.start("swarm-sim", concat(sim_args, secure_args), "swarm-sim");
 
   // A lost agent never reports; its episode waits this long for the others.
   EpisodeGatherer gatherer(agent_processes, std::chrono::seconds(2));

@@ -23,6 +23,7 @@ out=$(mktemp -d)
 [ -z "${SOAK_KEEP:-}" ] || echo "soak: keeping $out"
 trap 'kill $run 2>/dev/null || true; [ -n "${SOAK_KEEP:-}" ] || rm -rf "$out"' EXIT
 fail() { echo "FAILED: $*" >&2; exit 1; }
+source tests/ground_counts.sh
 
 # VmRSS in kB of every process of the run on $domain, "pid label kB" a line.
 rss() {
@@ -70,10 +71,9 @@ sample_rss() {
 counts() {  # the ground station's counts line, checked: fused = acknowledged
   local line
   line=$(grep '^ground station:' "$1") || fail "no ground-station counts in $1"
-  [[ "$line" =~ ([0-9]+)\ duplicates\ ignored,\ ([0-9]+)\ records\ fused,\ acknowledged\ sequence\ numbers\ sum\ to\ ([0-9]+) ]] ||
-    fail "cannot read: $line"
-  [ "${BASH_REMATCH[2]}" = "${BASH_REMATCH[3]}" ] || fail "fused ${BASH_REMATCH[2]} records but acknowledged ${BASH_REMATCH[3]}"
-  echo "${BASH_REMATCH[1]} ${BASH_REMATCH[2]}"
+  ground_counts "$line" || fail "cannot read: $line"
+  [ "$FUSED" = "$ACKED" ] || fail "fused $FUSED records but acknowledged $ACKED"
+  echo "$DUPLICATES $FUSED"
 }
 
 echo "== $lockstep_episodes lockstep episodes over DDS ($(date -u '+%F %H:%M UTC'), $(nproc) cores)"

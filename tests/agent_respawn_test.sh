@@ -7,6 +7,7 @@ set -euo pipefail
 swarm=$1 source=$2 out=$3 domain=$4
 rm -rf "$out" && mkdir -p "$out"
 fail() { echo "FAILED: $*" >&2; exit 1; }
+source "$(dirname "$0")/ground_counts.sh"
 "$swarm" run "$source/scenarios/default.yaml" --episodes 6 --domain "$domain" --quiet --respawn \
   --decision-delay-ms 2 --agent-timeout-ms 1000 >"$out/run.txt" 2>"$out/run.err" &
 run=$!
@@ -19,8 +20,7 @@ summary=$(cat "$out/run.txt")
 grep -q "restarted (--respawn): swarm-agent --uav 1 (pid $agent) was killed by signal 9" <<<"$summary" ||
   fail "the restart is not reported: $summary"
 grep -q "UAV 1 rejoined at step" <<<"$summary" || fail "UAV 1 did not rejoin: $summary"
-[[ "$summary" =~ ([0-9]+)\ duplicates\ ignored,\ ([0-9]+)\ records\ fused,\ acknowledged\ sequence\ numbers\ sum\ to\ ([0-9]+) ]] ||
-  fail "no ground-station counts in: $summary"
-[ "${BASH_REMATCH[1]}" = 0 ] && [ "${BASH_REMATCH[2]}" = "${BASH_REMATCH[3]}" ] ||
-  fail "duplicates ${BASH_REMATCH[1]}, fused ${BASH_REMATCH[2]}, acknowledged ${BASH_REMATCH[3]}"
-echo "agent for UAV 1 killed, started again, rejoined; ${BASH_REMATCH[2]} records fused = acknowledged, 0 duplicates"
+ground_counts "$summary" || fail "no ground-station counts in: $summary"
+[ "$DUPLICATES" = 0 ] && [ "$FUSED" = "$ACKED" ] ||
+  fail "duplicates $DUPLICATES, fused $FUSED, acknowledged $ACKED"
+echo "agent for UAV 1 killed, started again, rejoined; $FUSED records fused = acknowledged, 0 duplicates"

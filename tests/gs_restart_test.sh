@@ -12,6 +12,7 @@ swarm=$1 source=$2 out=$3 domain=$4
 scenario=$source/scenarios/default.yaml
 rm -rf "$out" && mkdir -p "$out"
 fail() { echo "FAILED: $*" >&2; exit 1; }
+source "$(dirname "$0")/ground_counts.sh"
 RANDOM=7  # the same kill moments every time
 run=
 trap '[ -n "$run" ] && kill $run 2>/dev/null || true' EXIT
@@ -35,12 +36,10 @@ for round in 1 2 3 4; do
   summary=$(cat "$out/run$round.txt")
   [ "$(grep '^digest' <<<"$summary")" = "$expected" ] ||
     fail "round $round: $(grep '^digest' <<<"$summary"), uninterrupted: $expected"
-  [[ "$summary" =~ ([0-9]+)\ duplicates\ ignored,\ ([0-9]+)\ records\ fused,\ acknowledged\ sequence\ numbers\ sum\ to\ ([0-9]+) ]] ||
-    fail "round $round: no ground-station counts in: $summary"
-  [ "${BASH_REMATCH[1]}" = 0 ] || fail "round $round: ${BASH_REMATCH[1]} records fused twice"
-  [ "${BASH_REMATCH[2]}" = "${BASH_REMATCH[3]}" ] ||
-    fail "round $round: fused ${BASH_REMATCH[2]} records, acknowledged ${BASH_REMATCH[3]}"
+  ground_counts "$summary" || fail "round $round: no ground-station counts in: $summary"
+  [ "$DUPLICATES" = 0 ] || fail "round $round: $DUPLICATES records fused twice"
+  [ "$FUSED" = "$ACKED" ] || fail "round $round: fused $FUSED records, acknowledged $ACKED"
   restarts=$(grep -c "restarted (--respawn): swarm-gs" <<<"$summary" || true)
   [ "$restarts" = 5 ] || fail "round $round: $restarts restarts reported for 5 kills: $summary"
-  echo "round $round: 5 kills, 5 restarts, ${BASH_REMATCH[2]} records fused = acknowledged, 0 duplicates, $expected"
+  echo "round $round: 5 kills, 5 restarts, $FUSED records fused = acknowledged, 0 duplicates, $expected"
 done

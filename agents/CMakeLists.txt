@@ -1,6 +1,7 @@
 # On-board state of a UAV: evidence buffer, observation.
 add_library(swarm_agents STATIC
   agent.cpp
+  agent_protocol.cpp
   compact_input.cpp
   evidence_buffer.cpp
   observation.cpp)

@@ -3,7 +3,8 @@ add_library(swarm_ground_station STATIC
   belief_map.cpp
   ground_station.cpp
   entropy.cpp
-  journal.cpp)
+  journal.cpp
+  station_protocol.cpp)
 target_include_directories(swarm_ground_station PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_ground_station PUBLIC swarm_core Eigen3::Eigen PRIVATE swarm_warnings)
 # The 4-lane vector helpers are always inlined, so the ABI note GCC gives for

@@ -117,6 +117,7 @@ std::string encode(const JournalTick& tick) {
 bool decode(const std::string& payload, JournalTick& tick) {
   Reader r(payload);
   char kind = 0;
+  tick.episode_over = false;
   if (!r.get(kind) || kind != kTick || !r.get(tick.episode) || !r.get(tick.t) || !r.get_all(tick.linked_uavs) ||
       !r.get_all(tick.linked_cells))
     return false;
@@ -126,6 +127,7 @@ bool decode(const std::string& payload, JournalTick& tick) {
   for (auto& u : tick.uplinks) {
     std::uint32_t records = 0;
     if (!r.get(u.uav) || !r.get(u.t) || !r.get_count(records, 40)) return false;
+    u.episode = tick.episode;
     u.records.assign(records, {});
     for (auto& rec : u.records)
       if (!r.get(rec.seq) || !r.get(rec.cell) || !r.get(rec.t_obs) || !r.get(rec.evidence.t) || !r.get(rec.evidence.n) ||

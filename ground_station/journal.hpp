@@ -18,20 +18,15 @@
 #include <string>
 #include <vector>
 
-#include "ground_station/evidence.hpp"
+#include "ground_station/messages.hpp"
 
 namespace swarm::gs {
 
-struct JournalUplink {
-  std::int32_t uav = 0, t = 0;
-  std::vector<EvidenceRecord> records;  // as received
-};
-// One tick close as the simulator sent it.
-struct JournalTick {
-  std::int32_t episode = 0, t = 0;
-  std::vector<std::int32_t> linked_uavs, linked_cells;
-  std::vector<JournalUplink> uplinks;
-};
+// A journaled tick close, as the simulator sent it. The uplinks' episode and
+// the close's episode_over are not journaled: a journaled tick is one of the
+// journal's episode, and never an episode's end (that has its own entry).
+using JournalUplink = msg::Uplink;
+using JournalTick = msg::TickClose;
 
 std::string encode(const JournalTick& tick);
 // False when `payload` is not a whole tick (it is then left unspecified).

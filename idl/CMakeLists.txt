@@ -7,6 +7,7 @@ idlc_generate(TARGET swarm_idl_types FILES swarm.idl DEFAULT_EXTENSIBILITY final
 
 add_library(swarm_idl STATIC
   dds.cpp
+  messages.cpp
   process.cpp
   security.cpp
   topics.cpp

@@ -24,7 +24,8 @@ add_executable(swarm_tests
   test_view.cpp
   test_episode_gatherer.cpp
   test_metrics_csv.cpp
-  test_journal.cpp)
+  test_journal.cpp
+  test_protocol.cpp)
 target_link_libraries(swarm_tests PRIVATE swarm_cli swarm_policies swarm_idl Catch2::Catch2 swarm_warnings)
 target_compile_definitions(swarm_tests PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET swarm_learn)

@@ -1,0 +1,305 @@
+#include "agents/agent_protocol.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "ground_station/ground_station.hpp"
+
+namespace swarm::agents {
+
+// One hosted UAV: its logic, its replica of the global map as last received,
+// and what it holds between messages.
+struct AgentProtocol::Hosted {
+  int id;
+  Agent agent;
+  gs::BeliefMap replica;
+  std::vector<float> planes;
+  int cell = 0;
+  int waiting_for = 0;  // the step whose downlink is awaited, 0 when acting
+  int last_frame = 0;   // the step of the last frame taken
+  int applied = 0;      // the last step whose downlink the replica has had
+  bool linked = true;
+  std::uint64_t next_seq = 1;  // seq of the next record recorded
+  bool done = false;
+  // This step's readings, sent while linked and not yet acknowledged. In real
+  // time an uplink can come late: then they are kept on board (and counted as
+  // buffered) until an acknowledgement covers them.
+  std::vector<gs::EvidenceRecord> in_flight{};
+  std::map<int, msg::Downlink> downs{};  // by step: a downlink may overtake its step's frame
+  std::map<int, msg::Snapshot> snaps{};  // by step, until its downlink is applied
+  std::vector<msg::SensorFrame> held{};  // frames taken, in order, not yet acted on
+};
+
+namespace {
+
+// How many of `records` (oldest first) an acknowledgement up to `acked` covers.
+template <class Records>
+std::size_t acknowledged(const Records& records, std::uint64_t acked) {
+  std::size_t covered = 0;
+  while (covered < records.size() && records[covered].seq <= acked) ++covered;
+  return covered;
+}
+
+}  // namespace
+
+AgentProtocol::AgentProtocol(const core::Scenario& scenario, int episodes, int first, int count, AgentOutbox& out)
+    : scenario_(scenario), episodes_(episodes), first_(first), count_(count), out_(out) {
+  if (first < 0 || count < 1 || first + count > scenario.uav_count)
+    throw std::invalid_argument("an agent hosts UAVs " + std::to_string(first) + " .. " +
+                                std::to_string(first + count - 1) + ": outside 0 .. " +
+                                std::to_string(scenario.uav_count - 1));
+  const int cells = scenario_.grid_size * scenario_.grid_size;
+  for (int k = first; k < first + count; ++k)
+    uavs_.push_back(std::unique_ptr<Hosted>(new Hosted{k, Agent(scenario_, true),
+                                                       gs::BeliefMap(cells, gs::belief_model(scenario_)),
+                                                       std::vector<float>(3 * static_cast<std::size_t>(cells))}));
+}
+
+AgentProtocol::~AgentProtocol() = default;
+
+const gs::BeliefMap& AgentProtocol::replica(int index) const { return uavs_.at(static_cast<std::size_t>(index))->replica; }
+const Agent& AgentProtocol::agent(int index) const { return uavs_.at(static_cast<std::size_t>(index))->agent; }
+
+void AgentProtocol::on_start(const msg::EpisodeStart& s) {
+  const int cells = scenario_.grid_size * scenario_.grid_size;
+  if (s.blocked.size() != static_cast<std::size_t>(cells) ||
+      s.start_cells.size() != static_cast<std::size_t>(scenario_.uav_count))
+    return refuse("an episode start", 0);
+  for (const auto cell : s.start_cells)
+    if (cell < 0 || cell >= cells) return refuse("an episode start", 0);
+  starts_.push_back(s);
+}
+
+void AgentProtocol::on_downlink(int index, const msg::Downlink& d) {
+  auto& u = *uavs_.at(static_cast<std::size_t>(index));
+  if (d.episode != episode_ || d.t <= u.applied) return;
+  const int cells = scenario_.grid_size * scenario_.grid_size;
+  for (const auto& c : d.changed)
+    if (c.cell < 0 || c.cell >= cells) return refuse("a downlink", d.t);
+  u.downs[d.t] = d;
+}
+
+void AgentProtocol::on_snapshot(int index, const msg::Snapshot& s) {
+  auto& u = *uavs_.at(static_cast<std::size_t>(index));
+  if (s.t <= u.applied) return;
+  const auto cells = static_cast<std::size_t>(scenario_.grid_size) * scenario_.grid_size;
+  if (s.stored_t.size() != cells || s.stored_n.size() != cells) return refuse("a snapshot", s.t);
+  u.snaps[s.t] = s;
+}
+
+void AgentProtocol::on_frame(int index, const msg::SensorFrame& f) {
+  if (!valid_frame(f)) return refuse("a sensor frame", f.t);
+  uavs_.at(static_cast<std::size_t>(index))->held.push_back(f);
+}
+
+void AgentProtocol::advance(int index) {
+  if (episode_ < 0) return;
+  auto& u = *uavs_.at(static_cast<std::size_t>(index));
+  // Frames of a later episode wait until this one is finished on board.
+  while (!u.held.empty() && u.held.front().episode <= episode_) {
+    const msg::SensorFrame frame = std::move(u.held.front());
+    u.held.erase(u.held.begin());
+    if (frame.episode < episode_) continue;
+    apply_downlinks(u);  // what has come, before the next step's frame
+    // Real time: a frame of a later step while this step's downlink is still
+    // awaited: the UAV goes on (it stayed); the downlink is applied when it comes.
+    if (u.waiting_for > 0 && frame.t > u.waiting_for) u.waiting_for = 0;
+    take_frame(u, frame);
+  }
+  apply_downlinks(u);
+  if (u.waiting_for == 0 || u.applied < u.waiting_for) return;
+  if (!u.done) act(u, u.waiting_for + 1);
+  u.waiting_for = 0;
+}
+
+void AgentProtocol::settle() {
+  if (episode_ >= 0 && !reported_ && all_done()) publish_report();
+  // A frame of a later episode whose start is known means the simulator has
+  // moved on: this episode is over on board too (a late joiner may have
+  // started a stale one; a slow agent misses only the last downlink).
+  int newest_frame = -1;
+  for (const auto& u : uavs_)
+    for (const auto& f : u->held) newest_frame = std::max(newest_frame, f.episode);
+  const auto known = std::any_of(starts_.begin(), starts_.end(),
+                                 [&](const msg::EpisodeStart& s) { return s.episode == newest_frame; });
+  if (episode_ >= 0 && newest_frame > episode_ && known) {
+    if (!reported_) publish_report();
+    starts_.erase(std::remove_if(starts_.begin(), starts_.end(),
+                                 [&](const msg::EpisodeStart& s) { return s.episode < newest_frame; }),
+                  starts_.end());
+  }
+  // A late joiner goes straight to the current episode.
+  if (episode_ < 0 && starts_.size() > 1) starts_.erase(starts_.begin(), starts_.end() - 1);
+  // The next episode starts only once this one is finished on board.
+  while ((episode_ < 0 || reported_) && !starts_.empty()) {
+    const msg::EpisodeStart next = std::move(starts_.front());
+    starts_.erase(starts_.begin());
+    if (next.episode > episode_) start_episode(next);
+  }
+}
+
+void AgentProtocol::start_episode(const msg::EpisodeStart& s) {
+  episode_ = s.episode;
+  episode_seed_ = s.seed;
+  reported_ = false;
+  for (auto& u : uavs_) {
+    u->cell = s.start_cells.at(static_cast<std::size_t>(u->id));
+    u->agent.reset(u->cell, s.blocked);
+    u->replica.reset();
+    out_.episode_started(u->id, s.seed);
+    u->next_seq = 1;
+    u->linked = true;
+    u->downs.clear();
+    u->snaps.clear();
+    u->in_flight.clear();
+    u->waiting_for = 0;
+    u->last_frame = u->applied = 0;
+    u->done = false;
+    act(*u, 1);
+  }
+}
+
+// Brings the replica up to date with the downlinks (and snapshots) that have
+// come, strictly in step order and each only after its step's frame: a delta
+// applied out of order, or onto a replica that was to be replaced by a
+// snapshot, would leave it wrong until the UAV next re-entered coverage. One
+// writer sends a UAV's downlinks and one its snapshots, each in order, so a
+// later one come while an earlier is missing means the earlier was lost (a
+// reader slower than the writer's history): it is skipped rather than waited
+// for, and counted.
+void AgentProtocol::apply_downlinks(Hosted& u) {
+  while (u.applied < u.last_frame) {
+    const int t = u.applied + 1;
+    const auto down = u.downs.find(t);
+    if (down == u.downs.end()) {
+      if (u.downs.upper_bound(t) == u.downs.end()) return;  // not come yet
+      ++lost_downlinks_, u.applied = t;
+      continue;
+    }
+    // The simulator says whether a snapshot follows, so agent, simulator and
+    // ground station cannot disagree about it.
+    bool snapshot = down->second.snapshot;
+    if (snapshot) {
+      const auto s = u.snaps.find(t);
+      if (s == u.snaps.end() && u.snaps.upper_bound(t) == u.snaps.end()) return;  // not come yet
+      if (s == u.snaps.end()) ++lost_downlinks_;  // lost: the replica waits for the next snapshot
+      else
+        u.replica.assign_stored(s->second.scale, s->second.inverse_scale, s->second.stored_t.data(),
+                                s->second.stored_n.data(), static_cast<int>(s->second.stored_t.size()));
+      snapshot = s != u.snaps.end();
+    }
+    finish_step(u, t, down->second, down->second.snapshot, snapshot, t == u.last_frame);
+    u.applied = t;
+    u.downs.erase(u.downs.begin(), u.downs.upper_bound(t));
+    u.snaps.erase(u.snaps.begin(), u.snaps.upper_bound(t));
+  }
+}
+
+bool AgentProtocol::valid_frame(const msg::SensorFrame& f) const {
+  const int cells = scenario_.grid_size * scenario_.grid_size;
+  if (f.cell < 0 || f.cell >= cells || f.t < 1) return false;
+  for (const auto& r : f.readings)
+    if (r.cell < 0 || r.cell >= cells || !gs::is_valid_mass(r.evidence)) return false;
+  return true;
+}
+
+void AgentProtocol::refuse(const char* what, int t) {
+  ++rejected_;
+  out_.refused(what, t);
+}
+
+// §5.2–4 on board: the frame of step t brings the UAV's position, link and readings.
+void AgentProtocol::take_frame(Hosted& u, const msg::SensorFrame& f) {
+  // Only a restarted agent numbers below what the ground station has fused:
+  // it goes on from there.
+  if (f.acked >= u.next_seq) u.next_seq = f.acked + 1;
+  u.cell = f.cell;
+  u.linked = f.linked;
+  u.agent.update_link(f.linked, u.replica);
+  fresh_.clear();
+  for (const auto& r : f.readings) {
+    fresh_.push_back(r);
+    fresh_.back().seq = u.next_seq++;
+  }
+  hold_unacknowledged(u);  // the previous step's downlink never came
+  if (f.linked) {
+    send_uplink(u, f.t);
+    u.in_flight = fresh_;
+  } else {
+    u.agent.keep(fresh_.data(), fresh_.size());
+  }
+  u.agent.end_step(scenario_.belief_decay);
+  u.waiting_for = f.t;
+  u.last_frame = f.t;
+}
+
+// Readings sent in an uplink that no acknowledgement covered by the end of
+// their step (a late uplink, in real time): kept on board with the buffered
+// ones, resent with the next uplink, and counted as buffered, as the ground
+// station counts them synchronised when it fuses them late. In lockstep every
+// uplink is fused in its step, so nothing is held.
+void AgentProtocol::hold_unacknowledged(Hosted& u) {
+  if (u.in_flight.empty()) return;
+  u.agent.hold(u.in_flight.data(), u.in_flight.size());
+  u.in_flight.clear();
+}
+
+// Buffered records first, then this step's, each with its seq.
+void AgentProtocol::send_uplink(Hosted& u, int t) {
+  msg::Uplink uplink{u.id, t, {}, episode_};
+  uplink.records.reserve(u.agent.pending().size() + fresh_.size());
+  u.agent.pending().for_each([&](const gs::EvidenceRecord& r) { uplink.records.push_back(r); });
+  uplink.records.insert(uplink.records.end(), fresh_.begin(), fresh_.end());
+  out_.uplink(uplink);
+}
+
+// The downlink of step t: drop what the ack covers (a late uplink's records
+// wait for a later ack) and bring the replica up to date (a snapshot, when
+// `snapshot_expected`, replaces it: `snapshot_applied` says whether it came).
+// At the latest frame's step (`current`), this step's readings no ack covered
+// are held on board; a downlink applied late (in real time, after the next
+// frame) finds them held already.
+void AgentProtocol::finish_step(Hosted& u, int t, const msg::Downlink& down, bool snapshot_expected,
+                                bool snapshot_applied, bool current) {
+  if (down.has_ack) {
+    u.agent.delivered(acknowledged(u.agent.pending(), down.acked));
+    u.in_flight.erase(u.in_flight.begin(),
+                      u.in_flight.begin() + static_cast<std::ptrdiff_t>(acknowledged(u.in_flight, down.acked)));
+  }
+  if (current) hold_unacknowledged(u);
+  if (down.has_delta && !snapshot_expected) {
+    for (const auto& c : down.changed) u.replica.set_stored(c.cell, c.t, c.n);
+    u.replica.decay(down.decay);
+  }
+  if ((down.has_delta && !snapshot_expected) || snapshot_applied) out_.replica_updated(episode_, t, u.id, u.replica);
+  if (down.done) u.done = true;
+}
+
+// §5.9: observe; the process's policy decides and sends the action of step t.
+void AgentProtocol::act(Hosted& u, int t) {
+  u.agent.observe(u.cell, t - 1, [&] {
+    u.replica.write_planes(u.planes.data());
+    return u.planes.data();
+  });
+  out_.act(u.id, t, u.agent.observation().view());
+}
+
+bool AgentProtocol::all_done() const {
+  return std::all_of(uavs_.begin(), uavs_.end(), [](const auto& u) { return u->done; });
+}
+
+void AgentProtocol::publish_report() {
+  AgentReport report;
+  report.episode = episode_;
+  for (const auto& u : uavs_) {
+    report.buffered += u->agent.records_buffered();
+    report.dropped += u->agent.records_dropped();
+  }
+  report.uavs = count_;
+  report.lost_downlinks = lost_downlinks_;
+  lost_downlinks_ = 0;
+  out_.report(report);
+  reported_ = true;
+}
+
+}  // namespace swarm::agents

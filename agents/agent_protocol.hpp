@@ -1,0 +1,111 @@
+#pragma once
+// The agent's side of the per-tick protocol (docs/dds.md), without DDS: the
+// UAVs one agent process hosts, each with its buffer until the ground station
+// acknowledges it, its freshness index and its replica of the global belief;
+// what a received episode start, frame, downlink or snapshot does to them; and
+// what they send. swarm-agent (agents/agent_main.cpp) is a thin adapter
+// between this class and the topics, and owns the policies; tests drive this
+// class directly with scripted message sequences.
+//
+// Messages for a UAV are given as they are taken, in any order: a downlink
+// or snapshot may overtake the frame of its step (different writers), any of
+// them may be lost (a reader slower than the writer's history), and frames of
+// the next episode may come before this one is finished on board.
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <vector>
+
+#include "agents/agent.hpp"
+#include "core/scenario.hpp"
+#include "ground_station/belief_map.hpp"
+#include "ground_station/messages.hpp"
+
+namespace swarm::agents {
+
+// The agent process's episode report.
+struct AgentReport {
+  int episode = 0;
+  long long buffered = 0, dropped = 0;  // over the hosted UAVs
+  int uavs = 0;                         // how many UAVs it covers
+  long long lost_downlinks = 0;         // downlinks or snapshots skipped: a later one came first
+};
+
+class AgentOutbox {
+ public:
+  virtual ~AgentOutbox() = default;
+  virtual void uplink(const msg::Uplink& uplink) = 0;
+  // A new episode for `uav`: its policy is to be reset with `seed`.
+  virtual void episode_started(int uav, std::uint64_t seed) = 0;
+  // UAV `uav` is to decide and send its action of step t from `observation`.
+  virtual void act(int uav, int t, const ObservationView& observation) = 0;
+  virtual void report(const AgentReport& report) = 0;
+  // A replica brought up to date with step t: for SWARM_TRACE_MAPS.
+  virtual void replica_updated(int /*episode*/, int /*t*/, int /*uav*/, const gs::BeliefMap& /*replica*/) {}
+  // A message refused: a cell outside the grid, a bad mass or a bad length.
+  virtual void refused(const char* /*what*/, int /*t*/) {}
+};
+
+class AgentProtocol {
+ public:
+  // Hosts UAVs first .. first + count − 1 of `scenario`.
+  AgentProtocol(const core::Scenario& scenario, int episodes, int first, int count, AgentOutbox& out);
+  ~AgentProtocol();
+  AgentProtocol(const AgentProtocol&) = delete;
+  AgentProtocol& operator=(const AgentProtocol&) = delete;
+
+  void on_start(const msg::EpisodeStart& start);
+  // `index` is the hosted UAV's index (0 .. count − 1): messages are routed
+  // by the partition they came on, not by what they say.
+  void on_downlink(int index, const msg::Downlink& downlink);
+  void on_snapshot(int index, const msg::Snapshot& snapshot);
+  void on_frame(int index, const msg::SensorFrame& frame);
+  // Acts on what has come for UAV `index`: its frames in step order, its
+  // downlinks and snapshots once their step's frame is in, its next action.
+  void advance(int index);
+  // Ends an episode finished on board (or overtaken by the simulator) with
+  // its report, and starts the next once its start is known.
+  void settle();
+
+  // The next message pump: on_* for everything taken, advance(i) for every
+  // hosted UAV, then settle(). Episode-scoped messages are taken only then.
+  bool in_episode() const { return episode_ >= 0; }
+  int episode() const { return episode_; }
+  bool run_over() const { return reported_ && episode_ == episodes_ - 1; }
+  int count() const { return count_; }
+  int first() const { return first_; }
+  const gs::BeliefMap& replica(int index) const;
+  const Agent& agent(int index) const;
+  std::uint64_t episode_seed() const { return episode_seed_; }
+  long long rejected() const { return rejected_; }
+
+ private:
+  struct Hosted;
+  void start_episode(const msg::EpisodeStart& s);
+  void apply_downlinks(Hosted& u);
+  bool valid_frame(const msg::SensorFrame& f) const;
+  void refuse(const char* what, int t);
+  void take_frame(Hosted& u, const msg::SensorFrame& f);
+  void hold_unacknowledged(Hosted& u);
+  void send_uplink(Hosted& u, int t);
+  void finish_step(Hosted& u, int t, const msg::Downlink& down, bool snapshot_expected, bool snapshot_applied,
+                   bool current);
+  void act(Hosted& u, int t);
+  bool all_done() const;
+  void publish_report();
+
+  core::Scenario scenario_;
+  int episodes_;
+  int first_, count_;
+  AgentOutbox& out_;
+  std::vector<std::unique_ptr<Hosted>> uavs_;
+  std::vector<msg::EpisodeStart> starts_;  // kept until the episode before each is finished
+  std::vector<gs::EvidenceRecord> fresh_;
+  int episode_ = -1;
+  std::uint64_t episode_seed_ = 0;
+  bool reported_ = false;
+  long long rejected_ = 0;
+  long long lost_downlinks_ = 0;
+};
+
+}  // namespace swarm::agents

@@ -1,0 +1,185 @@
+#include "ground_station/station_protocol.hpp"
+
+#include <algorithm>
+
+namespace swarm::gs {
+
+StationProtocol::StationProtocol(const core::Scenario& scenario, int episodes, Journal* journal, StationOutbox& out)
+    : scenario_(scenario), episodes_(episodes), journal_(journal), out_(out), ground_(scenario_) {
+  changed_stamp_.assign(static_cast<std::size_t>(scenario_.grid_size) * scenario_.grid_size, 0);
+  if (journal_) recover();
+}
+
+// Replays the journal: the episode it was in, every tick it had processed.
+void StationProtocol::recover() {
+  const auto& r = journal_->recovered();
+  if (r.episode < 0) return;
+  reset_episode(r.episode);
+  for (const auto& tick : r.ticks) {
+    if (tick.t != tick_ + 1) break;  // written only in order; anything else is not ours
+    process_tick(tick, false);
+  }
+  if (r.episode_over) reported_ = true, ++finished_episodes_;
+}
+
+void StationProtocol::resume() {
+  if (tick_ > 0) answer_again();    // the tick the dead ground station may not have answered
+  if (reported_) publish_report();  // its report may have died with it
+}
+
+void StationProtocol::on_tick_close(const msg::TickClose& c) {
+  if (c.episode > episode_) start_episode(c.episode);
+  if (c.episode != episode_) return;
+  if (c.episode_over) {
+    if (!reported_) end_episode();
+  } else if (c.t == tick_ + 1 && valid_close(c)) {
+    process_tick(c, true);
+  } else if (c.t == tick_ && tick_ > 0) {
+    answer_again();  // re-sent to a restarted station
+  }
+}
+
+void StationProtocol::on_foreign_uplink(const msg::Uplink& uplink) { screen(uplink, false); }
+
+void StationProtocol::start_episode(int episode) {
+  if (episode_ >= 0 && !reported_) end_episode();  // the last episode ended
+  if (journal_) journal_->start_episode(episode);
+  reset_episode(episode);
+}
+
+void StationProtocol::reset_episode(int episode) {
+  episode_ = episode;
+  finished_episodes_ = std::max(finished_episodes_, episode);  // the earlier ones were reported
+  reported_ = false;
+  ground_.reset();
+  tick_ = 0;
+  fused_upto_.assign(static_cast<std::size_t>(scenario_.uav_count), 0);
+  linked_before_.assign(static_cast<std::size_t>(scenario_.uav_count), 1);  // every UAV starts in range
+  snapshot_uavs_.clear();
+  rejected_ = duplicates_ = fused_ = 0;
+}
+
+void StationProtocol::end_episode() {
+  if (journal_) journal_->episode_over(episode_);
+  publish_report();
+}
+
+// A tick close names linked UAVs and their cells: both must be in range.
+bool StationProtocol::valid_close(const msg::TickClose& c) {
+  bool ok = c.linked_uavs.size() == c.linked_cells.size();
+  for (std::size_t i = 0; ok && i < c.linked_uavs.size(); ++i)
+    ok = c.linked_uavs[i] >= 0 && c.linked_uavs[i] < scenario_.uav_count && c.linked_cells[i] >= 0 &&
+         c.linked_cells[i] < scenario_.grid_size * scenario_.grid_size;
+  if (!ok) {
+    ++rejected_;
+    out_.refused("a malformed tick close", c.t);
+  }
+  return ok;
+}
+
+bool StationProtocol::valid_record(const EvidenceRecord& r, int t) const {
+  return r.cell >= 0 && r.cell < scenario_.grid_size * scenario_.grid_size && r.t_obs >= 1 && r.t_obs <= t &&
+         is_valid_mass(r.evidence);
+}
+
+// Checks every record of an uplink; fuses the new valid ones when `fuse`.
+void StationProtocol::screen(const msg::Uplink& u, bool fuse) {
+  if (u.uav < 0 || u.uav >= scenario_.uav_count) {
+    rejected_ += static_cast<long long>(u.records.size());
+    return;
+  }
+  auto& upto = fused_upto_[static_cast<std::size_t>(u.uav)];
+  for (const auto& r : u.records) {
+    if (!valid_record(r, std::max(tick_, u.t))) {
+      ++rejected_;
+    } else if (r.seq <= upto) {
+      ++duplicates_;  // the same record delivered twice
+    } else if (fuse) {
+      ground_.deliver(r, tick_);
+      upto = r.seq;
+      ++fused_;
+      mark_changed(r.cell);
+    }
+  }
+}
+
+// One tick: journaled first (a restarted station replays it), then fused; its
+// claims and snapshots are sent when `publish` (not while replaying).
+void StationProtocol::process_tick(const msg::TickClose& c, bool publish) {
+  if (publish && journal_) journal_->append(c);
+  ++tick_;
+  ++stamp_;
+  changed_.clear();
+  ground_.begin_step();
+  // Canonical order: UAV by UAV, each one's uplinks as they came, records as recorded.
+  for (int uav = 0; uav < scenario_.uav_count; ++uav)
+    for (const auto& u : c.uplinks)
+      if (u.uav == uav) screen(u, true);
+  const core::Grid grid(scenario_.grid_size);
+  positions_.clear();
+  for (const auto cell : c.linked_cells) positions_.push_back(grid.cell(cell));
+  claims_.cells.clear();
+  ground_.claim(positions_.data(), positions_.size(), [&](int cell) {
+    claims_.cells.push_back(cell);
+    mark_changed(cell);
+  });
+  claims_.changed.clear();
+  const auto& map = ground_.map();
+  for (int cell : changed_) claims_.changed.push_back({cell, map.stored_t(cell), map.stored_n(cell)});
+  ground_.decay();
+  claims_.episode = episode_;
+  claims_.t = tick_;
+  claims_.evidence_gain = ground_.evidence_gain();
+  claims_.conflicts = ground_.conflicts();
+  claims_.synced = ground_.synced();
+  claims_.decay = scenario_.belief_decay;
+  // Every UAV's acknowledgement, linked or not: a late uplink fused while its
+  // UAV is blocked or lost raises fused_upto_, and the simulator must know it
+  // (it tells only linked UAVs, as the channel allows); else an agent
+  // restarted then would number from a stale count, its first records would
+  // look like duplicates, and the next acknowledgement would drop them unfused.
+  claims_.acks.clear();
+  for (int uav = 0; uav < scenario_.uav_count; ++uav)
+    claims_.acks.push_back({uav, fused_upto_[static_cast<std::size_t>(uav)]});
+  std::vector<std::uint8_t> linked(static_cast<std::size_t>(scenario_.uav_count), 0);
+  for (const int uav : c.linked_uavs) linked[static_cast<std::size_t>(uav)] = 1;
+  snapshot_uavs_.clear();
+  for (int uav = 0; uav < scenario_.uav_count; ++uav)
+    if (linked[uav] && !linked_before_[uav]) snapshot_uavs_.push_back(uav);  // it missed deltas
+  linked_before_ = std::move(linked);
+  if (publish) {
+    answer_again();
+    out_.processed(episode_, tick_, ground_.map());
+  }
+}
+
+// The claims and snapshots of the last tick processed: sent after it, and
+// again when a restarted station recovers it or the simulator re-sends it (the
+// simulator takes the first for each step and ignores the rest).
+void StationProtocol::answer_again() {
+  out_.claims(claims_);
+  for (const int uav : snapshot_uavs_) out_.snapshot(uav, tick_, ground_.map());
+}
+
+void StationProtocol::mark_changed(int cell) {
+  if (changed_stamp_[static_cast<std::size_t>(cell)] == stamp_) return;
+  changed_stamp_[static_cast<std::size_t>(cell)] = stamp_;
+  changed_.push_back(cell);
+}
+
+void StationProtocol::publish_report() {
+  StationReport report;
+  report.episode = episode_;
+  report.digest = ground_.map().digest();
+  report.synced = ground_.synced();
+  report.conflicts = ground_.conflicts();
+  report.rejected = rejected_;
+  report.duplicates = duplicates_;
+  report.fused = fused_;
+  for (const auto upto : fused_upto_) report.acked += static_cast<long long>(upto);
+  out_.report(report);
+  reported_ = true;
+  ++finished_episodes_;
+}
+
+}  // namespace swarm::gs

@@ -1,0 +1,422 @@
+// The per-tick protocol's state machines without DDS (docs/dds.md): the
+// ground station's (gs::StationProtocol) and the agent's
+// (agents::AgentProtocol), driven with scripted message sequences —
+// reordered, lost, duplicated, late. Each defect found reading the old
+// process mains (issue 11, item 7) has its case here, beside its
+// multi-process test.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <map>
+
+#include "agents/agent_protocol.hpp"
+#include "core/scenario.hpp"
+#include "ground_station/station_protocol.hpp"
+
+namespace {
+
+using namespace swarm;
+
+core::Scenario tiny() { return core::load_scenario_file(SWARM_SOURCE_DIR "/scenarios/tiny.yaml"); }  // 12×12, 2 UAVs
+
+gs::EvidenceRecord record(int cell, int t_obs, std::uint64_t seq, double t = 0.6, double n = 0.1) {
+  return {cell, t_obs, {t, n, 1.0 - t - n}, seq};
+}
+
+msg::TickClose close(int episode, int t, std::vector<std::int32_t> uavs, std::vector<std::int32_t> cells,
+                     std::vector<msg::Uplink> uplinks = {}) {
+  return {episode, t, std::move(uavs), std::move(cells), std::move(uplinks), false};
+}
+
+msg::TickClose episode_over(int episode, int t) {
+  msg::TickClose c;
+  c.episode = episode;
+  c.t = t;
+  c.episode_over = true;
+  return c;
+}
+
+// What the ground station sent, in order.
+struct StationLog final : gs::StationOutbox {
+  std::vector<msg::Claims> claims_sent;
+  std::vector<std::pair<int, int>> snapshots;  // (uav, t)
+  std::vector<gs::StationReport> reports;
+  int refusals = 0;
+  void claims(const msg::Claims& c) override { claims_sent.push_back(c); }
+  void snapshot(int uav, int t, const gs::BeliefMap&) override { snapshots.push_back({uav, t}); }
+  void report(const gs::StationReport& r) override { reports.push_back(r); }
+  void refused(const char*, int) override { ++refusals; }
+};
+
+std::uint64_t ack_of(const msg::Claims& c, int uav) {
+  for (const auto& a : c.acks)
+    if (a.uav == uav) return a.upto;
+  FAIL("no acknowledgement for UAV " << uav);
+  return 0;
+}
+
+}  // namespace
+
+TEST_CASE("the ground station acknowledges a late uplink of a UAV that is not linked", "[protocol][station]") {
+  // Item 7: it acknowledged only the UAVs listed in the tick close. A late
+  // uplink fused while its UAV is blocked left the simulator's count behind;
+  // an agent restarted then numbered its records from the stale count, they
+  // looked like duplicates, and the next acknowledgement dropped them unfused.
+  const auto scenario = tiny();
+  StationLog log;
+  gs::StationProtocol station(scenario, 1, nullptr, log);
+  station.on_tick_close(close(0, 1, {0, 1}, {5, 9}, {{0, 1, {record(5, 1, 1)}}, {1, 1, {record(9, 1, 1)}}}));
+  // Step 2: UAV 1 is in a blocked zone; its uplink of step 1 came late, relayed now.
+  station.on_tick_close(close(0, 2, {0}, {5}, {{1, 1, {record(10, 1, 2), record(11, 1, 3)}}}));
+  REQUIRE(log.claims_sent.size() == 2);
+  const auto& claims = log.claims_sent.back();
+  REQUIRE(claims.acks.size() == 2);
+  CHECK(ack_of(claims, 0) == 1);
+  CHECK(ack_of(claims, 1) == 3);
+  CHECK(station.fused() == 4);
+}
+
+TEST_CASE("the ground station fuses a record delivered twice once, and counts the second", "[protocol][station]") {
+  const auto scenario = tiny();
+  StationLog log;
+  gs::StationProtocol station(scenario, 1, nullptr, log);
+  const msg::Uplink uplink{0, 1, {record(5, 1, 1), record(6, 1, 2)}};
+  station.on_tick_close(close(0, 1, {0}, {5}, {uplink}));
+  const auto digest = station.ground().map().digest();
+  // The same records again, bundled in the next step (an agent that resent them).
+  station.on_tick_close(close(0, 2, {0}, {5}, {uplink}));
+  CHECK(station.fused() == 2);
+  CHECK(station.duplicates() == 2);
+  CHECK(ack_of(log.claims_sent.back(), 0) == 2);
+  // Nothing was fused in step 2: the map only decayed.
+  gs::GroundStation reference(scenario);
+  reference.begin_step();
+  reference.deliver(uplink.records[0], 1);
+  reference.deliver(uplink.records[1], 1);
+  reference.decay();
+  CHECK(reference.map().digest() == digest);
+  reference.begin_step();
+  reference.decay();
+  CHECK(reference.map().digest() == station.ground().map().digest());
+}
+
+TEST_CASE("the ground station fuses UAV by UAV whatever order the uplinks came in", "[protocol][station]") {
+  const auto scenario = tiny();
+  const msg::Uplink a{0, 1, {record(7, 1, 1, 0.7, 0.1)}}, b{1, 1, {record(7, 1, 1, 0.2, 0.5)}};
+  StationLog log1, log2;
+  gs::StationProtocol in_order(scenario, 1, nullptr, log1), reordered(scenario, 1, nullptr, log2);
+  in_order.on_tick_close(close(0, 1, {0, 1}, {7, 7}, {a, b}));
+  reordered.on_tick_close(close(0, 1, {0, 1}, {7, 7}, {b, a}));
+  CHECK(in_order.ground().map().digest() == reordered.ground().map().digest());
+}
+
+TEST_CASE("the ground station answers a re-sent tick close again and ignores a close out of order",
+          "[protocol][station]") {
+  const auto scenario = tiny();
+  StationLog log;
+  gs::StationProtocol station(scenario, 1, nullptr, log);
+  station.on_tick_close(close(0, 1, {0}, {5}, {{0, 1, {record(5, 1, 1)}}}));
+  station.on_tick_close(close(0, 1, {0}, {5}, {{0, 1, {record(5, 1, 1)}}}));  // the simulator's resend
+  REQUIRE(log.claims_sent.size() == 2);
+  CHECK(log.claims_sent[1].t == 1);
+  CHECK(log.claims_sent[1].changed.size() == log.claims_sent[0].changed.size());
+  CHECK(station.fused() == 1);
+  CHECK(station.duplicates() == 0);  // answered, not processed again
+  station.on_tick_close(close(0, 3, {0}, {5}));  // step 2 never came: not processed
+  CHECK(station.tick() == 1);
+  CHECK(log.claims_sent.size() == 2);
+}
+
+TEST_CASE("the ground station refuses a malformed tick close and foreign uplinks are never fused",
+          "[protocol][station]") {
+  const auto scenario = tiny();
+  StationLog log;
+  gs::StationProtocol station(scenario, 1, nullptr, log);
+  station.on_tick_close(close(0, 1, {0}, {144}));  // a cell outside the 12×12 grid
+  station.on_tick_close(close(0, 1, {0, 1}, {5}));  // lists of different lengths
+  station.on_tick_close(close(0, 1, {2}, {5}));     // no UAV 2
+  CHECK(log.refusals == 3);
+  CHECK(log.claims_sent.empty());
+  CHECK(station.tick() == 0);
+  station.on_tick_close(close(0, 1, {0}, {5}, {{0, 1, {record(5, 1, 1)}}}));
+  // A forged uplink on the ground partition with a huge seq: screened, not fused,
+  // and the genuine records after it are not taken for duplicates.
+  station.on_foreign_uplink({0, 1, {record(6, 1, 1000000)}});
+  station.on_foreign_uplink({7, 1, {record(6, 1, 1), record(6, 1, 2)}});  // no UAV 7
+  CHECK(station.rejected() == 3 + 2);
+  CHECK(station.fused() == 1);
+  station.on_tick_close(close(0, 2, {0}, {5}, {{0, 2, {record(6, 2, 2)}}}));
+  CHECK(station.fused() == 2);
+  CHECK(station.fused_upto(0) == 2);
+}
+
+TEST_CASE("the ground station reports each episode once, also one that ended without its end",
+          "[protocol][station]") {
+  const auto scenario = tiny();
+  StationLog log;
+  gs::StationProtocol station(scenario, 3, nullptr, log);
+  station.on_tick_close(close(0, 1, {0}, {5}, {{0, 1, {record(5, 1, 1)}}}));
+  station.on_tick_close(episode_over(0, 2));
+  station.on_tick_close(episode_over(0, 2));  // re-sent: reported once
+  REQUIRE(log.reports.size() == 1);
+  CHECK(log.reports[0].episode == 0);
+  CHECK(log.reports[0].fused == 1);
+  CHECK(log.reports[0].acked == 1);
+  station.on_tick_close(close(1, 1, {0}, {5}));
+  station.on_tick_close(close(2, 1, {0}, {5}));  // episode 1's end was lost
+  REQUIRE(log.reports.size() == 2);
+  CHECK(log.reports[1].episode == 1);
+  CHECK_FALSE(station.finished());
+  station.on_tick_close(episode_over(2, 2));
+  CHECK(station.finished());
+}
+
+TEST_CASE("a ground station rebuilt on the journal of a dead one goes on as if it had not died",
+          "[protocol][station][journal]") {
+  const auto scenario = tiny();
+  const auto path = std::filesystem::temp_directory_path() / "swarm_protocol_journal.bin";
+  std::filesystem::remove(path);
+  std::vector<msg::TickClose> ticks;
+  for (int t = 1; t <= 6; ++t)
+    ticks.push_back(close(0, t, {0, 1}, {5, 20 + t},
+                          {{0, t, {record(5 + t, t, static_cast<std::uint64_t>(t))}},
+                           {1, t, {record(30 + t, t, static_cast<std::uint64_t>(t), 0.3, 0.4)}}}));
+  StationLog whole;
+  gs::StationProtocol uninterrupted(scenario, 1, nullptr, whole);
+  for (const auto& c : ticks) uninterrupted.on_tick_close(c);
+
+  StationLog first_life, second_life;
+  {
+    gs::Journal journal(path.string());
+    gs::StationProtocol dies(scenario, 1, &journal, first_life);
+    for (int i = 0; i < 4; ++i) dies.on_tick_close(ticks[i]);
+  }  // killed after step 4
+  gs::Journal journal(path.string());
+  gs::StationProtocol restarted(scenario, 1, &journal, second_life);
+  CHECK(restarted.tick() == 4);
+  CHECK(second_life.claims_sent.empty());  // replaying sends nothing
+  restarted.resume();                      // the simulator can hear it: step 4 answered again
+  REQUIRE(second_life.claims_sent.size() == 1);
+  CHECK(second_life.claims_sent[0].t == 4);
+  CHECK(second_life.claims_sent[0].acks.size() == first_life.claims_sent.back().acks.size());
+  restarted.on_tick_close(ticks[3]);  // the simulator re-sends the open tick: answered, not fused twice
+  for (int i = 4; i < 6; ++i) restarted.on_tick_close(ticks[i]);
+  CHECK(restarted.ground().map().digest() == uninterrupted.ground().map().digest());
+  CHECK(restarted.fused() == uninterrupted.fused());
+  CHECK(restarted.duplicates() == 0);
+  std::filesystem::remove(path);
+}
+
+namespace {
+
+// What the agent sent, in order.
+struct AgentLog final : agents::AgentOutbox {
+  std::vector<msg::Uplink> uplinks;
+  std::vector<std::pair<int, int>> actions;  // (uav, t)
+  std::vector<agents::AgentReport> reports;
+  std::vector<std::pair<int, std::uint64_t>> updates;  // (t, replica digest)
+  int refusals = 0;
+  void uplink(const msg::Uplink& u) override { uplinks.push_back(u); }
+  void episode_started(int, std::uint64_t) override {}
+  void act(int uav, int t, const agents::ObservationView&) override { actions.push_back({uav, t}); }
+  void report(const agents::AgentReport& r) override { reports.push_back(r); }
+  void replica_updated(int, int t, int, const gs::BeliefMap& replica) override { updates.push_back({t, replica.digest()}); }
+  void refused(const char*, int) override { ++refusals; }
+};
+
+msg::EpisodeStart start(const core::Scenario& s, int episode) {
+  return {episode, 42, std::vector<std::uint8_t>(static_cast<std::size_t>(s.grid_size * s.grid_size), 0),
+          std::vector<std::int32_t>(static_cast<std::size_t>(s.uav_count), 0)};
+}
+
+msg::SensorFrame frame(int t, bool linked, std::vector<gs::EvidenceRecord> readings = {}, std::uint64_t acked = 0,
+                       int episode = 0) {
+  return {episode, 0, t, 13, linked, acked, std::move(readings)};
+}
+
+msg::Downlink downlink(int t, std::vector<msg::StoredCell> changed, std::uint64_t acked = 0, bool snapshot = false,
+                       bool done = false) {
+  msg::Downlink d;
+  d.t = t;
+  d.has_ack = true;
+  d.acked = acked;
+  d.has_delta = true;
+  d.snapshot = snapshot;
+  d.decay = 0.99;
+  d.changed = std::move(changed);
+  d.done = done;
+  return d;
+}
+
+// An agent hosting UAV 0 of the tiny scenario, in episode 0, having acted in step 1.
+struct Rig {
+  core::Scenario scenario = tiny();
+  AgentLog log;
+  agents::AgentProtocol agent{scenario, 2, 0, 1, log};
+  Rig() {
+    agent.on_start(start(scenario, 0));
+    agent.settle();
+  }
+  void pump() {
+    agent.advance(0);
+    agent.settle();
+  }
+  gs::BeliefMap fresh_map() const {
+    return gs::BeliefMap(scenario.grid_size * scenario.grid_size, gs::belief_model(scenario));
+  }
+};
+
+}  // namespace
+
+TEST_CASE("an agent applies a downlink overtaken by the next frame", "[protocol][agent]") {
+  // Item 7: a downlink overtaken by the next frame (different writers: no
+  // ordering) was erased without being applied.
+  Rig rig;
+  REQUIRE(rig.log.actions == std::vector<std::pair<int, int>>{{0, 1}});
+  rig.agent.on_frame(0, frame(1, true));
+  rig.agent.on_frame(0, frame(2, true));  // a slow agent: step 2's frame before step 1's downlink
+  rig.pump();
+  rig.agent.on_downlink(0, downlink(1, {{3, 0.5, 0.25}}));
+  rig.agent.on_downlink(0, downlink(2, {{4, 0.125, 0.5}}));
+  rig.pump();
+  auto expected = rig.fresh_map();
+  expected.set_stored(3, 0.5, 0.25);
+  expected.decay(0.99);
+  expected.set_stored(4, 0.125, 0.5);
+  expected.decay(0.99);
+  CHECK(rig.agent.replica(0).digest() == expected.digest());
+  REQUIRE(rig.log.updates.size() == 2);
+  CHECK(rig.log.updates[0].first == 1);
+  CHECK(rig.log.updates[1].first == 2);
+}
+
+TEST_CASE("an agent keeps a snapshot that comes before its step's frame", "[protocol][agent]") {
+  // Item 7: snapshots were kept only when their step equalled the step
+  // awaited; one that came first was dropped, and the next delta went onto a
+  // stale replica, wrong until the UAV next re-entered coverage.
+  Rig rig;
+  rig.agent.on_frame(0, frame(1, false));  // in a blocked zone
+  rig.agent.on_downlink(0, downlink(1, {{3, 0.5, 0.25}}));
+  rig.pump();
+  msg::Snapshot snapshot{0, 2, 1.0, 1.0, std::vector<double>(144, 0.0), std::vector<double>(144, 0.0)};
+  snapshot.stored_t[17] = 0.75, snapshot.stored_n[17] = 0.125;
+  rig.agent.on_snapshot(0, snapshot);  // back in range: the whole map, before the frame
+  rig.pump();
+  rig.agent.on_frame(0, frame(2, true));
+  rig.agent.on_downlink(0, downlink(2, {}, 0, true));
+  rig.pump();
+  auto expected = rig.fresh_map();
+  expected.assign_stored(1.0, 1.0, snapshot.stored_t.data(), snapshot.stored_n.data(), 144);
+  CHECK(rig.agent.replica(0).digest() == expected.digest());
+  // Step 3's delta lands on the snapshot.
+  rig.agent.on_frame(0, frame(3, true));
+  rig.agent.on_downlink(0, downlink(3, {{5, 0.25, 0.25}}));
+  rig.pump();
+  expected.set_stored(5, 0.25, 0.25);
+  expected.decay(0.99);
+  CHECK(rig.agent.replica(0).digest() == expected.digest());
+}
+
+TEST_CASE("an agent applies a duplicated downlink once and skips a lost one, counting it", "[protocol][agent]") {
+  Rig rig;
+  rig.agent.on_frame(0, frame(1, true));
+  rig.agent.on_downlink(0, downlink(1, {{3, 0.5, 0.25}}));
+  rig.agent.on_downlink(0, downlink(1, {{3, 0.5, 0.25}}));
+  rig.pump();
+  rig.agent.on_downlink(0, downlink(1, {{3, 0.5, 0.25}}));  // after it was applied
+  rig.pump();
+  auto expected = rig.fresh_map();
+  expected.set_stored(3, 0.5, 0.25);
+  expected.decay(0.99);
+  CHECK(rig.agent.replica(0).digest() == expected.digest());  // decayed once, not three times
+  // Step 2's downlink is lost; step 3's comes.
+  rig.agent.on_frame(0, frame(2, true));
+  rig.pump();
+  rig.agent.on_frame(0, frame(3, true));
+  rig.agent.on_downlink(0, downlink(3, {{4, 0.25, 0.5}}, 0, false, true));
+  rig.pump();
+  expected.set_stored(4, 0.25, 0.5);
+  expected.decay(0.99);
+  CHECK(rig.agent.replica(0).digest() == expected.digest());
+  REQUIRE(rig.log.reports.size() == 1);  // step 3 ended the episode
+  CHECK(rig.log.reports[0].lost_downlinks == 1);
+}
+
+TEST_CASE("an agent buffers evidence without a link, sends it with the next uplink and drops what is acknowledged",
+          "[protocol][agent]") {
+  Rig rig;
+  rig.agent.on_frame(0, frame(1, false, {record(3, 1, 0), record(4, 1, 0)}));
+  rig.agent.on_downlink(0, downlink(1, {}));
+  rig.pump();
+  CHECK(rig.log.uplinks.empty());
+  CHECK(rig.agent.agent(0).pending().size() == 2);
+  rig.agent.on_frame(0, frame(2, true, {record(5, 2, 0)}));
+  rig.pump();
+  REQUIRE(rig.log.uplinks.size() == 1);
+  const auto& u = rig.log.uplinks[0];
+  REQUIRE(u.records.size() == 3);
+  CHECK(u.records[0].seq == 1);  // buffered first, oldest first, then this step's
+  CHECK(u.records[1].seq == 2);
+  CHECK(u.records[2].seq == 3);
+  CHECK(u.records[2].cell == 5);
+  rig.agent.on_downlink(0, downlink(2, {}, 3));
+  rig.pump();
+  CHECK(rig.agent.agent(0).pending().size() == 0);
+  CHECK(rig.agent.agent(0).records_buffered() == 2);
+}
+
+TEST_CASE("an agent holds an uplink no acknowledgement covered and resends it", "[protocol][agent]") {
+  Rig rig;
+  rig.agent.on_frame(0, frame(1, true, {record(3, 1, 0)}));
+  rig.agent.on_downlink(0, downlink(1, {}, 0));  // real time: the uplink came late, not acknowledged
+  rig.pump();
+  rig.agent.on_frame(0, frame(2, true, {record(4, 2, 0)}));
+  rig.pump();
+  REQUIRE(rig.log.uplinks.size() == 2);
+  REQUIRE(rig.log.uplinks[1].records.size() == 2);
+  CHECK(rig.log.uplinks[1].records[0].seq == 1);  // step 1's, again
+  CHECK(rig.log.uplinks[1].records[1].seq == 2);
+  rig.agent.on_downlink(0, downlink(2, {}, 2));
+  rig.pump();
+  CHECK(rig.agent.agent(0).pending().size() == 0);
+}
+
+TEST_CASE("a restarted agent numbers its records after what the ground station has fused", "[protocol][agent]") {
+  Rig rig;
+  rig.agent.on_frame(0, frame(1, true, {record(3, 1, 0)}, 57));
+  rig.pump();
+  REQUIRE(rig.log.uplinks.size() == 1);
+  CHECK(rig.log.uplinks[0].records[0].seq == 58);
+}
+
+TEST_CASE("an agent refuses bad frames, downlinks, snapshots and starts, and counts them", "[protocol][agent]") {
+  Rig rig;
+  rig.agent.on_frame(0, frame(1, true, {record(144, 1, 0)}));          // a reading off the grid
+  rig.agent.on_frame(0, frame(1, true, {record(3, 1, 0, 0.9, 0.9)}));  // not a mass
+  rig.agent.on_downlink(0, downlink(1, {{-1, 0.5, 0.25}}));
+  rig.agent.on_snapshot(0, {0, 2, 1.0, 1.0, std::vector<double>(3), std::vector<double>(3)});
+  auto bad_start = start(rig.scenario, 1);
+  bad_start.start_cells[1] = 1 << 30;
+  rig.agent.on_start(bad_start);
+  CHECK(rig.log.refusals == 5);
+  CHECK(rig.agent.rejected() == 5);
+  rig.pump();
+  CHECK(rig.log.uplinks.empty());
+}
+
+TEST_CASE("an agent finishes an episode on board before it takes the next one's frames", "[protocol][agent]") {
+  Rig rig;
+  rig.agent.on_frame(0, frame(1, true));
+  rig.agent.on_frame(0, frame(1, true, {}, 0, 1));  // episode 1's first frame, early
+  rig.agent.on_start(start(rig.scenario, 1));
+  rig.pump();
+  // Episode 0's last downlink is lost: the next episode's frame, with its start
+  // known, ends episode 0 on board.
+  REQUIRE(rig.log.reports.size() == 1);
+  CHECK(rig.log.reports[0].episode == 0);
+  CHECK(rig.agent.episode() == 1);
+  rig.pump();  // episode 1's frame is taken now
+  REQUIRE(rig.log.uplinks.size() == 2);
+  CHECK(rig.log.uplinks[1].episode == 1);
+  CHECK(rig.log.uplinks[1].t == 1);
+}

@@ -2,6 +2,7 @@
 add_library(swarm_sim STATIC
   env.cpp
   simulator.cpp
+  sim_protocol.cpp
   sensor.cpp
   view_tracker.cpp
   world.cpp)

@@ -420,3 +420,247 @@ TEST_CASE("an agent finishes an episode on board before it takes the next one's 
   CHECK(rig.log.uplinks[1].episode == 1);
   CHECK(rig.log.uplinks[1].t == 1);
 }
+
+// ---------------------------------------------------------------------------
+// The simulator's side.
+
+#include <climits>
+
+#include "sim/sim_protocol.hpp"
+
+namespace {
+
+msg::Sender process(std::uint8_t id) {
+  msg::Sender s{};
+  s[0] = id;
+  return s;
+}
+
+// What the simulator sent, and whom its writers reach.
+struct SimLog final : sim::SimOutbox {
+  std::vector<msg::EpisodeStart> starts;
+  std::vector<msg::SensorFrame> frames;
+  std::vector<msg::TickClose> closes;
+  std::vector<msg::Downlink> downlinks;
+  std::vector<std::string> notes;
+  std::set<std::pair<int, msg::Sender>> agents_reached;
+  std::set<msg::Sender> grounds_reached;
+  void episode_start(const msg::EpisodeStart& s) override { starts.push_back(s); }
+  void frame(const msg::SensorFrame& f) override { frames.push_back(f); }
+  void tick_close(const msg::TickClose& c) override { closes.push_back(c); }
+  void downlink(const msg::Downlink& d) override { downlinks.push_back(d); }
+  bool reaches_agent(int uav, const msg::Sender& p) const override { return agents_reached.count({uav, p}) > 0; }
+  bool reaches_ground(const msg::Sender& p) const override { return grounds_reached.count(p) > 0; }
+  void note(const std::string& event) override { notes.push_back(event); }
+};
+
+const msg::Sender kGround = process(1), kAgent = process(2), kOther = process(3);
+
+// A simulator of the tiny scenario without blocked zones (every UAV linked),
+// joined by one ground station and one agent hosting both UAVs.
+struct SimRig {
+  core::Scenario scenario = core::load_scenario_file(SWARM_SOURCE_DIR "/scenarios/tiny.yaml", {"zones.count=0"});
+  SimLog log;
+  sim::Clock::time_point now = sim::Clock::now();
+  sim::SimProtocol sim;
+  explicit SimRig(bool realtime = false) : sim(scenario, std::chrono::milliseconds(2000), realtime, log) {
+    log.grounds_reached.insert(kGround);
+    log.agents_reached.insert({{0, kAgent}, {1, kAgent}});
+    sim.on_join_hello({msg::kGroundStationRole, 0, 0, 10}, kGround);
+    sim.on_join_hello({msg::kAgentRole, 0, 2, 11}, kAgent);
+    REQUIRE(sim.joined());
+    sim.start_episode(0, 7);
+  }
+  // Everything up to the close of the next step, every message from its host.
+  void act_and_relay(std::vector<msg::Uplink> uplinks = {}) {
+    sim.begin_actions(now);
+    const int t = sim.step_now();
+    for (int k = 0; k < 2; ++k) sim.on_action({0, k, t, core::kEast}, kAgent, now);
+    sim.end_actions(now);
+    sim.step();
+    if (uplinks.empty())
+      for (int k = 0; k < 2; ++k) uplinks.push_back({k, t, {}, 0});
+    for (const auto& u : uplinks) sim.on_uplink(u, kAgent);
+    sim.end_relay();
+    sim.close_tick();
+  }
+  msg::Claims claims(std::vector<msg::Ack> acks) const { return {0, sim.step_now(), 0, 0, 0, {}, std::move(acks), 1.0, {}}; }
+};
+
+}  // namespace
+
+TEST_CASE("the simulator clamps a hello's UAV range, whatever it says", "[protocol][sim]") {
+  // Item 7: a hello's range was not clamped: overflow, or a huge loop on a bad message.
+  SimRig rig;
+  CHECK(rig.sim.hosted_uavs({msg::kAgentRole, INT_MAX - 1, INT_MAX, 0}).empty());
+  CHECK(rig.sim.hosted_uavs({msg::kAgentRole, INT_MIN, INT_MAX, 0}).empty());
+  CHECK(rig.sim.hosted_uavs({msg::kAgentRole, -5, 7, 0}) == std::vector<int>{0, 1});
+  CHECK(rig.sim.hosted_uavs({msg::kAgentRole, 1, INT_MAX, 0}) == std::vector<int>{1});
+  CHECK(rig.sim.hosted_uavs({msg::kAgentRole, 0, -3, 0}).empty());
+}
+
+TEST_CASE("the simulator joins only processes its writers reach", "[protocol][sim]") {
+  const auto scenario = core::load_scenario_file(SWARM_SOURCE_DIR "/scenarios/tiny.yaml");
+  SimLog log;
+  sim::SimProtocol sim(scenario, std::chrono::milliseconds(2000), false, log);
+  sim.on_join_hello({msg::kGroundStationRole, 0, 0, 1}, kGround);
+  sim.on_join_hello({msg::kAgentRole, 0, 2, 2}, kOther);  // a foreign participant: never matched
+  sim.on_join_hello({msg::kAgentRole, 0, 1, 3}, kAgent);
+  sim.on_join_hello({msg::kAgentRole, 1, 1, 4}, std::nullopt);  // its writer already gone
+  log.grounds_reached.insert(kGround);
+  log.agents_reached.insert({0, kAgent});
+  CHECK_FALSE(sim.joined());  // nobody for UAV 1 that can hear us
+  sim.on_join_hello({msg::kAgentRole, 1, 1, 5}, kAgent);
+  log.agents_reached.insert({1, kAgent});
+  CHECK(sim.joined());
+}
+
+TEST_CASE("the simulator takes actions and uplinks only from their UAV's host", "[protocol][sim]") {
+  SimRig rig;
+  rig.sim.begin_actions(rig.now);
+  rig.sim.on_action({0, 0, 1, core::kNorth}, kOther, rig.now);  // a second agent for UAV 0: ignored
+  CHECK_FALSE(rig.sim.actions_complete());
+  rig.sim.on_action({0, 0, 1, core::kEast}, kAgent, rig.now);
+  rig.sim.on_action({0, 1, 1, 99}, kAgent, rig.now);  // no such move: it stays
+  CHECK(rig.sim.actions_complete());
+  rig.sim.end_actions(rig.now);
+  rig.sim.step();
+  REQUIRE(rig.log.frames.size() == 2);
+  rig.sim.on_uplink({0, 1, {record(5, 1, 1)}, 0}, kOther);
+  rig.sim.on_uplink({0, 1, {record(6, 1, 1)}, 0}, kAgent);
+  rig.sim.on_uplink({1, 1, {}, 0}, kAgent);
+  CHECK(rig.sim.uplinks_complete());
+  rig.sim.end_relay();
+  rig.sim.close_tick();
+  REQUIRE(rig.log.closes.size() == 1);
+  REQUIRE(rig.log.closes[0].uplinks.size() == 2);
+  CHECK(rig.log.closes[0].uplinks[0].records[0].cell == 6);
+  rig.sim.on_claims(rig.claims({{0, 1}, {1, 0}}));
+  rig.sim.finish_step();
+  const auto report = rig.sim.episode_report();
+  CHECK(report.ignored_actions == 1);
+  CHECK(report.ignored_uplinks == 1);
+}
+
+TEST_CASE("the simulator forwards every acknowledgement the ground station gives, linked or not", "[protocol][sim]") {
+  SimRig rig;
+  rig.act_and_relay();
+  rig.sim.on_claims(rig.claims({{0, 4}, {1, 9}}));
+  CHECK(rig.sim.claims_complete());
+  rig.sim.finish_step();
+  REQUIRE(rig.log.downlinks.size() == 2);
+  CHECK(rig.log.downlinks[1].acked == 9);
+  rig.act_and_relay();
+  CHECK(rig.log.frames.back().acked == 9);  // a restarted agent numbers from here
+  CHECK(rig.sim.acked()[0] == 4);
+}
+
+TEST_CASE("the simulator relays a late uplink only if its UAV was linked when it was sent", "[protocol][sim]") {
+  SimRig rig(true);
+  rig.act_and_relay({{0, 1, {record(5, 1, 1)}, 0}});  // UAV 1's uplink is late
+  CHECK(rig.log.closes.back().uplinks.size() == 1);
+  rig.sim.on_claims(rig.claims({{0, 1}, {1, 0}}));
+  rig.sim.finish_step();
+  // Step 2: UAV 1's uplink of step 1 arrives with its own of step 2.
+  rig.act_and_relay({{1, 1, {record(7, 1, 1)}, 0}, {1, 2, {record(8, 2, 2)}, 0}, {0, 2, {}, 0}, {0, 3, {}, 0}});
+  const auto& close = rig.log.closes.back();
+  REQUIRE(close.uplinks.size() == 3);  // step 3 is not yet: refused
+  CHECK(close.uplinks[0].t == 1);
+  rig.sim.on_claims(rig.claims({{0, 1}, {1, 2}}));
+  rig.sim.finish_step();
+  CHECK(rig.sim.episode_report().late_uplinks == 1);
+}
+
+TEST_CASE("in lockstep an agent that misses its action is lost, and rejoins once a new one can hear us",
+          "[protocol][sim]") {
+  SimRig rig;
+  rig.sim.begin_actions(rig.now);
+  rig.sim.on_action({0, 0, 1, core::kEast}, kAgent, rig.now);  // UAV 1's agent died
+  rig.sim.end_actions(rig.now);
+  CHECK(rig.sim.alive()[1] == 0);
+  rig.sim.step();
+  CHECK(rig.log.frames.size() == 1);  // a lost UAV gets no frame
+  rig.sim.on_uplink({0, 1, {}, 0}, kAgent);
+  CHECK(rig.sim.uplinks_complete());
+  rig.sim.end_relay();
+  rig.sim.close_tick();
+  CHECK(rig.log.closes.back().linked_uavs == std::vector<std::int32_t>{0});
+  rig.sim.on_claims(rig.claims({{0, 0}, {1, 0}}));
+  rig.sim.finish_step();
+  // A restarted agent says hello for UAV 1; it rejoins once our writers reach it.
+  rig.sim.on_hello({msg::kAgentRole, 1, 1, 12}, kOther);
+  rig.sim.begin_actions(rig.now);
+  CHECK(rig.sim.alive()[1] == 0);
+  rig.log.agents_reached.insert({1, kOther});
+  rig.sim.on_action({0, 0, 2, core::kEast}, kAgent, rig.now);
+  rig.sim.end_actions(rig.now);
+  rig.sim.step();
+  rig.sim.on_uplink({0, 2, {}, 0}, kAgent);
+  rig.sim.end_relay();
+  rig.sim.close_tick();
+  rig.sim.on_claims(rig.claims({{0, 0}, {1, 0}}));
+  rig.sim.finish_step();
+  rig.sim.begin_actions(rig.now);
+  CHECK(rig.sim.alive()[1] == 1);
+  rig.sim.on_action({0, 1, 3, core::kWest}, kAgent, rig.now);  // the dead host's: not its host any more
+  rig.sim.on_action({0, 1, 3, core::kWest}, kOther, rig.now);
+  rig.sim.on_action({0, 0, 3, core::kWest}, kAgent, rig.now);
+  CHECK(rig.sim.actions_complete());
+  const auto report = rig.sim.episode_report();
+  CHECK(report.events.find("UAV 1 lost at step 1") != std::string::npos);
+  CHECK(report.events.find("UAV 1 rejoined at step 3") != std::string::npos);
+  CHECK(report.ignored_actions == 1);
+}
+
+TEST_CASE("in real time a missing action is a deadline miss, and only an agent silent for the timeout is lost",
+          "[protocol][sim]") {
+  SimRig rig(true);
+  rig.sim.begin_actions(rig.now);
+  rig.sim.on_action({0, 0, 1, core::kEast}, kAgent, rig.now);
+  rig.sim.end_actions(rig.now + std::chrono::milliseconds(100));
+  CHECK(rig.sim.alive()[1] == 1);
+  CHECK(rig.sim.deadline_misses() == 1);
+  rig.sim.step();
+  rig.sim.on_uplink({0, 1, {}, 0}, kAgent);
+  rig.sim.on_uplink({1, 1, {}, 0}, kAgent);
+  rig.sim.end_relay();
+  rig.sim.close_tick();
+  rig.sim.on_claims(rig.claims({{0, 0}, {1, 0}}));
+  rig.sim.finish_step();
+  rig.sim.begin_actions(rig.now);
+  rig.sim.on_action({0, 0, 2, core::kEast}, kAgent, rig.now + std::chrono::milliseconds(2500));
+  rig.sim.end_actions(rig.now + std::chrono::milliseconds(2500));  // UAV 1 silent for 2.5 s > 2 s
+  CHECK(rig.sim.alive()[0] == 1);
+  CHECK(rig.sim.alive()[1] == 0);
+}
+
+TEST_CASE("the simulator sends the open tick again to a restarted ground station once it can hear us",
+          "[protocol][sim]") {
+  SimRig rig;
+  rig.act_and_relay({{0, 1, {record(5, 1, 1)}, 0}, {1, 1, {}, 0}});
+  REQUIRE(rig.log.closes.size() == 1);
+  const msg::Sender restarted = process(9);
+  rig.sim.on_hello({msg::kGroundStationRole, 0, 0, 13}, restarted);
+  rig.sim.resend_to_new_ground();
+  CHECK(rig.log.closes.size() == 1);  // it cannot hear us yet
+  rig.log.grounds_reached.insert(restarted);
+  rig.sim.resend_to_new_ground();
+  REQUIRE(rig.log.closes.size() == 2);
+  CHECK(rig.log.closes[1].t == 1);
+  CHECK(rig.log.closes[1].uplinks.size() == 2);  // the same bundle
+  CHECK(rig.log.closes[1].uplinks[0].records[0].seq == 1);
+  rig.sim.resend_to_new_ground();
+  CHECK(rig.log.closes.size() == 2);  // once
+  // Claims of another step, or a second answer, change nothing.
+  rig.sim.on_claims({0, 5, 0, 0, 0, {}, {{0, 99}}, 1.0, {}});
+  CHECK_FALSE(rig.sim.claims_complete());
+  rig.sim.on_claims(rig.claims({{0, 1}, {1, 0}}));
+  rig.sim.on_claims(rig.claims({{0, 77}, {1, 0}}));
+  rig.sim.finish_step();
+  CHECK(rig.sim.acked()[0] == 1);
+  rig.sim.close_episode();
+  rig.sim.on_ground_report(1);
+  CHECK_FALSE(rig.sim.ground_reported());
+  rig.sim.on_ground_report(0);
+  CHECK(rig.sim.ground_reported());
+}

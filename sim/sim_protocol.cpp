@@ -1,0 +1,337 @@
+#include "sim/sim_protocol.hpp"
+
+#include <algorithm>
+#include <utility>
+
+namespace swarm::sim {
+
+SimProtocol::SimProtocol(const core::Scenario& scenario, std::chrono::milliseconds agent_timeout, bool realtime,
+                         SimOutbox& out)
+    : scenario_(scenario), agent_timeout_(agent_timeout), realtime_(realtime), out_(out), sim_(scenario),
+      view_(scenario) {
+  const auto uavs = static_cast<std::size_t>(scenario.uav_count);
+  actions_.assign(uavs, core::kStay);
+  have_.assign(uavs, 0);
+  alive_.assign(uavs, 1);
+  last_heard_.assign(uavs, Clock::now());
+  rejoiner_.assign(uavs, std::nullopt);
+  host_.assign(uavs, std::nullopt);
+  candidates_.assign(uavs, {});
+  linked_now_.assign(uavs, 1);
+  linked_before_.assign(uavs, 1);
+  acked_.assign(uavs, 0);
+}
+
+std::vector<int> SimProtocol::hosted_uavs(const msg::Hello& h) const {
+  const long long first = std::max<long long>(0, h.uav);
+  const long long last = std::min<long long>(scenario_.uav_count, static_cast<long long>(h.uav) + h.uav_count);
+  std::vector<int> out;
+  for (long long k = first; k < last; ++k) out.push_back(static_cast<int>(k));
+  return out;
+}
+
+void SimProtocol::on_join_hello(const msg::Hello& h, const MaybeSender& sender) {
+  if (!sender) return;
+  if (h.role == msg::kGroundStationRole) ground_candidates_.insert(*sender);
+  if (h.role == msg::kAgentRole)
+    for (const int k : hosted_uavs(h)) candidates_[static_cast<std::size_t>(k)].insert(*sender);
+}
+
+// A hello from a participant that never matches (a foreign one) is a
+// candidate that never comes true; the real agent's still does.
+bool SimProtocol::joined() {
+  const auto ground = std::find_if(ground_candidates_.begin(), ground_candidates_.end(),
+                                   [&](const msg::Sender& key) { return out_.reaches_ground(key); });
+  if (ground == ground_candidates_.end()) return false;
+  ground_ = *ground;
+  for (int k = 0; k < scenario_.uav_count; ++k) {
+    const auto& candidates = candidates_[static_cast<std::size_t>(k)];
+    const auto ready = std::find_if(candidates.begin(), candidates.end(),
+                                    [&](const msg::Sender& key) { return out_.reaches_agent(k, key); });
+    if (ready == candidates.end()) return false;
+    host_[static_cast<std::size_t>(k)] = *ready;
+  }
+  return true;
+}
+
+void SimProtocol::start_episode(int episode, std::uint64_t seed) {
+  sim_.reset(seed);
+  view_.start_episode(episode, seed);
+  episode_ = episode;
+  seed_ = seed;
+  t_ = 0;
+  const auto uavs = static_cast<std::size_t>(scenario_.uav_count);
+  linked_now_.assign(uavs, 1);  // every UAV starts in range
+  acked_.assign(uavs, 0);       // the ground station starts a new count too
+  link_history_.assign(uavs, std::vector<std::uint8_t>(static_cast<std::size_t>(scenario_.horizon) + 2, 0));
+  deadline_misses_ = late_uplinks_ = 0;
+  ground_reported_ = false;
+  const auto& world = sim_.world();
+  msg::EpisodeStart start{episode, seed, world.blocked, {}};
+  for (const auto c : world.starts) start.start_cells.push_back(world.grid.flat(c));
+  out_.episode_start(start);
+}
+
+void SimProtocol::on_hello(const msg::Hello& h, const MaybeSender& sender) {
+  if (h.role == msg::kGroundStationRole && sender && sender != ground_) new_ground_ = sender;
+  if (h.role != msg::kAgentRole) return;
+  // A hello for a live UAV from another process is kept too: if the host has
+  // died (in real time it is declared lost only after the agent timeout), its
+  // UAV comes back with this process as soon as it is lost.
+  for (const int k : hosted_uavs(h))
+    if (!alive_[k] || sender != host_[k]) heard_from_lost(k, sender);
+}
+
+// A writer already gone (unknown sender) cannot take the UAV back.
+void SimProtocol::heard_from_lost(int k, const MaybeSender& sender) {
+  if (sender) rejoiner_[static_cast<std::size_t>(k)] = sender;
+}
+
+// A lost UAV comes back once the process that spoke for it can hear us.
+// Counting matches is not enough: a killed agent's readers stay matched until
+// its lease runs out, and a frame sent before the new reader is matched is lost.
+bool SimProtocol::reaches_rejoiner(int k) const {
+  const auto& key = rejoiner_[static_cast<std::size_t>(k)];
+  return key && out_.reaches_agent(k, *key);
+}
+
+// Whether a message about UAV k may be taken: only from the process that
+// hosts it (said hello for it and was joined or rejoined as its agent). Any
+// other participant's actions and uplinks for k are ignored and counted: a
+// second agent for the same UAV, or, on a secured domain, an agent that names
+// a UAV it does not host (docs/security.md). A sender no longer known (its
+// writer gone before the take) cannot be checked and is taken.
+bool SimProtocol::from_host(int k, const MaybeSender& sender, long long& ignored) const {
+  const auto& host = host_[static_cast<std::size_t>(k)];
+  if (!sender || !host || *sender == *host) return true;
+  ++ignored;
+  return false;
+}
+
+void SimProtocol::begin_actions(Clock::time_point now) {
+  t_ = sim_.time() + 1;
+  for (int k = 0; k < scenario_.uav_count; ++k) {
+    actions_[k] = core::kStay;
+    have_[k] = 0;
+    if (!alive_[k] && reaches_rejoiner(k)) {
+      alive_[k] = 1, have_[k] = 1;  // it acts from the next step
+      host_[k] = rejoiner_[k];
+      rejoiner_[k].reset();
+      last_heard_[k] = now;
+      view_.rejoined(k, acked_[k]);
+      note("UAV " + std::to_string(k) + " rejoined at step " + std::to_string(t_));
+    }
+    if (!alive_[k]) have_[k] = 1;
+  }
+}
+
+void SimProtocol::on_action(const msg::Action& a, const MaybeSender& sender, Clock::time_point now) {
+  if (!valid_uav(a.uav) || a.episode != episode_) return;
+  if (!alive_[a.uav]) return heard_from_lost(a.uav, sender);  // declared lost, yet it speaks
+  if (!from_host(a.uav, sender, ignored_actions_)) return;
+  last_heard_[a.uav] = now;
+  if (a.t != t_ || have_[a.uav]) return;
+  actions_[a.uav] = (a.move >= 0 && a.move < core::kActionCount) ? a.move : core::kStay;
+  have_[a.uav] = 1;
+}
+
+bool SimProtocol::actions_complete() const {
+  return std::all_of(have_.begin(), have_.end(), [](std::uint8_t have) { return have != 0; });
+}
+
+void SimProtocol::end_actions(Clock::time_point now) {
+  std::string late;
+  for (int k = 0; k < scenario_.uav_count; ++k) {
+    if (have_[k]) continue;
+    if (realtime_) {
+      ++deadline_misses_;
+      late += (late.empty() ? "" : ", ") + std::to_string(k);
+    }
+    if (!realtime_ || now - last_heard_[k] > agent_timeout_) lose(k, "no action");
+  }
+  if (!late.empty()) view_.note("step " + std::to_string(t_) + ": deadline missed by UAV " + late + " (it stays)");
+}
+
+void SimProtocol::lose(int k, const std::string& why) {
+  alive_[k] = 0;
+  note("UAV " + std::to_string(k) + " lost at step " + std::to_string(t_) + ": " + why + " within " +
+       std::to_string(agent_timeout_.count()) + " ms; it hovers");
+}
+
+void SimProtocol::step() {
+  sim_.begin_step(actions_);
+  linked_before_ = linked_now_;
+  // A UAV whose agent is lost is out of the protocol: no uplink, no claims.
+  for (int k = 0; k < scenario_.uav_count; ++k) {
+    linked_now_[k] = sim_.linked(k) && alive_[k];
+    link_history_[k][static_cast<std::size_t>(t_)] = linked_now_[k];
+  }
+  for (int k = 0; k < scenario_.uav_count; ++k) {
+    const auto& readings = sim_.sense(k);  // drawn for every UAV: the streams stay aligned
+    if (!alive_[k]) continue;
+    msg::SensorFrame frame{episode_, k, t_, sim_.world().grid.flat(sim_.position(k)), sim_.linked(k), acked_[k],
+                           {readings.begin(), readings.end()}};  // seq 0: the agent numbers them
+    out_.frame(frame);
+    view_.drew(k, readings.size());
+  }
+  // The relay of the step's uplinks begins.
+  std::fill(have_.begin(), have_.end(), 0);
+  close_.uplinks.clear();
+}
+
+void SimProtocol::on_uplink(const msg::Uplink& u, const MaybeSender& sender) {
+  // The link that counts is the one the UAV had when it sent (a late uplink
+  // may arrive while the UAV is already in a blocked zone).
+  if (!valid_uav(u.uav) || u.episode != episode_ || u.t < 1 || u.t > t_ || !link_history_[u.uav][u.t]) return;
+  if (!alive_[u.uav]) heard_from_lost(u.uav, sender);  // lost for being late, yet it speaks
+  if (!from_host(u.uav, sender, ignored_uplinks_)) return;
+  close_.uplinks.push_back({u.uav, u.t, u.records, episode_});
+  if (u.t == t_) have_[u.uav] = 1;
+  else ++late_uplinks_;
+}
+
+bool SimProtocol::uplinks_complete() const {
+  for (int k = 0; k < scenario_.uav_count; ++k)
+    if (linked_now_[k] && !have_[k]) return false;
+  return true;
+}
+
+void SimProtocol::end_relay() {
+  if (realtime_) return;
+  for (int k = 0; k < scenario_.uav_count; ++k)
+    if (linked_now_[k] && !have_[k]) {
+      linked_now_[k] = 0;  // out of this step's close
+      lose(k, "no uplink");
+    }
+}
+
+void SimProtocol::close_tick() {
+  close_.episode = episode_;
+  close_.t = t_;
+  close_.episode_over = false;
+  close_.linked_uavs.clear();
+  close_.linked_cells.clear();
+  for (int k = 0; k < scenario_.uav_count; ++k)
+    if (linked_now_[k]) {
+      close_.linked_uavs.push_back(k);
+      close_.linked_cells.push_back(sim_.world().grid.flat(sim_.position(k)));
+    }
+  out_.tick_close(close_);
+  closing_ = true;
+  have_claims_ = false;
+  snapshots_seen_ = 0;
+  evidence_gain_ = 0;
+}
+
+bool SimProtocol::on_snapshot(int uav, int t) {
+  if (closing_ && t == t_) ++snapshots_seen_;
+  return valid_uav(uav) && linked_now_[uav];
+}
+
+// The ground station snapshots its map for each UAV newly in range.
+int SimProtocol::expected_snapshots() const {
+  int expected = 0;
+  for (int k = 0; k < scenario_.uav_count; ++k) expected += linked_now_[k] && !linked_before_[k];
+  return expected;
+}
+
+void SimProtocol::on_claims(const msg::Claims& c) {
+  if (!closing_ || c.episode != episode_ || c.t != t_ || have_claims_) return;
+  const int cells = scenario_.grid_size * scenario_.grid_size;
+  for (const auto cell : c.cells)
+    if (cell >= 0 && cell < cells) {
+      view_.claimed(sim_, cell);
+      sim_.judge(cell);
+    }
+  for (const auto& ack : c.acks)
+    if (valid_uav(ack.uav)) acked_[ack.uav] = ack.upto;
+  delta_cells_ = c.changed;
+  delta_decay_ = c.decay;
+  for (const auto& d : delta_cells_)
+    if (d.cell >= 0 && d.cell < cells) view_.changed(d.cell, d.t, d.n);
+  view_.decay(c.decay);
+  view_.synced(c.synced);
+  evidence_gain_ = c.evidence_gain;
+  have_claims_ = true;
+}
+
+bool SimProtocol::claims_complete() const { return have_claims_ && snapshots_seen_ >= expected_snapshots(); }
+
+// A restarted ground station recovers from its journal the ticks it had
+// processed (ground_station/journal.hpp) and answers the last again; a tick
+// close it never received is sent again once it can hear us.
+void SimProtocol::resend_to_new_ground() {
+  if (!new_ground_ || !out_.reaches_ground(*new_ground_)) return;
+  ground_ = new_ground_;
+  new_ground_.reset();
+  out_.tick_close(close_);
+  note("the ground station rejoined at " +
+       (close_.episode_over ? "the end of episode " + std::to_string(episode_) : "step " + std::to_string(t_)) +
+       "; its tick close was sent again");
+}
+
+// One message per live UAV: the step's outcome, and the ack and the map's
+// change where the channel reaches it (every UAV with an ideal downlink).
+msg::StepReport SimProtocol::finish_step() {
+  closing_ = false;
+  const auto& r = sim_.finish_step(evidence_gain_);
+  const msg::StepReport report{episode_, t_, r.reward, r.verified, r.false_claims, r.done, r.success};
+  const bool gated = scenario_.downlink == core::Downlink::kGated;
+  for (int k = 0; k < scenario_.uav_count; ++k) {
+    if (!alive_[k]) continue;
+    msg::Downlink d;
+    d.episode = episode_;
+    d.t = t_;
+    d.uav = k;
+    d.reward = report.reward;
+    d.done = report.done;
+    d.success = report.success;
+    d.has_ack = linked_now_[k];
+    d.acked = acked_[k];
+    d.has_delta = !gated || linked_now_[k];
+    d.snapshot = linked_now_[k] && !linked_before_[k];  // as the ground station decides (expected_snapshots)
+    d.decay = delta_decay_;
+    if (d.has_delta) d.changed = delta_cells_;
+    out_.downlink(d);
+  }
+  return report;
+}
+
+// The episode's end for the ground station, and its report waited for: a
+// ground station killed then would otherwise never report the episode (the
+// last of the run in particular), and a restarted one needs the end again.
+void SimProtocol::close_episode() {
+  close_ = msg::TickClose{};
+  close_.episode = episode_;
+  close_.t = sim_.time() + 1;
+  close_.episode_over = true;
+  ground_reported_ = false;
+  out_.tick_close(close_);
+}
+
+void SimProtocol::on_ground_report(int episode) { ground_reported_ = ground_reported_ || episode == episode_; }
+
+SimReport SimProtocol::episode_report() {
+  if (ignored_actions_ + ignored_uplinks_ > 0)
+    note("ignored " + std::to_string(ignored_actions_) + " actions and " + std::to_string(ignored_uplinks_) +
+         " uplinks from processes that do not host their UAV");
+  SimReport report;
+  report.episode = episode_;
+  report.seed = seed_;
+  report.digest = sim_.trajectory().value();
+  report.metrics = sim_.metrics();
+  report.events = std::exchange(events_, {});
+  report.deadline_misses = deadline_misses_;
+  report.late_uplinks = late_uplinks_;
+  report.ignored_actions = std::exchange(ignored_actions_, 0);
+  report.ignored_uplinks = std::exchange(ignored_uplinks_, 0);
+  return report;
+}
+
+void SimProtocol::note(const std::string& event) {
+  out_.note(event);
+  events_ += event + "\n";
+  view_.note(event);
+}
+
+}  // namespace swarm::sim

@@ -61,6 +61,7 @@ const gs::BeliefMap& AgentProtocol::replica(int index) const { return uavs_.at(s
 const Agent& AgentProtocol::agent(int index) const { return uavs_.at(static_cast<std::size_t>(index))->agent; }
 
 void AgentProtocol::on_start(const msg::EpisodeStart& s) {
+  if (s.episode < 0 || s.episode >= episodes_) return refuse("an episode start outside the run", 0);
   const int cells = scenario_.grid_size * scenario_.grid_size;
   if (s.blocked.size() != static_cast<std::size_t>(cells) ||
       s.start_cells.size() != static_cast<std::size_t>(scenario_.uav_count))

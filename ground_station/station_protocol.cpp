@@ -7,6 +7,8 @@ namespace swarm::gs {
 StationProtocol::StationProtocol(const core::Scenario& scenario, int episodes, Journal* journal, StationOutbox& out)
     : scenario_(scenario), episodes_(episodes), journal_(journal), out_(out), ground_(scenario_) {
   changed_stamp_.assign(static_cast<std::size_t>(scenario_.grid_size) * scenario_.grid_size, 0);
+  fused_upto_.assign(static_cast<std::size_t>(scenario_.uav_count), 0);  // read before the first episode too
+  linked_before_.assign(static_cast<std::size_t>(scenario_.uav_count), 1);
   if (journal_) recover();
 }
 
@@ -28,6 +30,12 @@ void StationProtocol::resume() {
 }
 
 void StationProtocol::on_tick_close(const msg::TickClose& c) {
+  // An episode outside the run (a forged or broken close) would end the run
+  // early or overflow the count of finished episodes.
+  if (c.episode < 0 || c.episode >= episodes_) {
+    ++rejected_;
+    return out_.refused("a tick close of an episode outside the run", c.t);
+  }
   if (c.episode > episode_) start_episode(c.episode);
   if (c.episode != episode_) return;
   if (c.episode_over) {

@@ -6,6 +6,7 @@
 // multi-process test.
 #include <catch2/catch.hpp>
 
+#include <climits>
 #include <filesystem>
 #include <map>
 
@@ -148,6 +149,23 @@ TEST_CASE("the ground station refuses a malformed tick close and foreign uplinks
   station.on_tick_close(close(0, 2, {0}, {5}, {{0, 2, {record(6, 2, 2)}}}));
   CHECK(station.fused() == 2);
   CHECK(station.fused_upto(0) == 2);
+}
+
+TEST_CASE("the ground station refuses a tick close of an episode outside the run", "[protocol][station][fuzz]") {
+  // Found by fuzz/fuzz_messages.cpp: episode 2147483647 started an episode
+  // past the run's end, which then overflowed the count of finished episodes
+  // (and, forged, would have ended the run).
+  const auto scenario = tiny();
+  StationLog log;
+  gs::StationProtocol station(scenario, 3, nullptr, log);
+  station.on_tick_close(episode_over(INT_MAX, 1));
+  station.on_tick_close(close(3, 1, {0}, {5}));
+  station.on_tick_close(close(-1, 1, {0}, {5}));
+  CHECK(log.refusals == 3);
+  CHECK(station.rejected() == 3);
+  CHECK(station.episode() == -1);
+  CHECK_FALSE(station.finished());
+  CHECK(log.reports.empty());
 }
 
 TEST_CASE("the ground station reports each episode once, also one that ended without its end",
@@ -398,8 +416,9 @@ TEST_CASE("an agent refuses bad frames, downlinks, snapshots and starts, and cou
   auto bad_start = start(rig.scenario, 1);
   bad_start.start_cells[1] = 1 << 30;
   rig.agent.on_start(bad_start);
-  CHECK(rig.log.refusals == 5);
-  CHECK(rig.agent.rejected() == 5);
+  rig.agent.on_start(start(rig.scenario, 2));  // the run has episodes 0 and 1
+  CHECK(rig.log.refusals == 6);
+  CHECK(rig.agent.rejected() == 6);
   rig.pump();
   CHECK(rig.log.uplinks.empty());
 }
@@ -423,8 +442,6 @@ TEST_CASE("an agent finishes an episode on board before it takes the next one's 
 
 // ---------------------------------------------------------------------------
 // The simulator's side.
-
-#include <climits>
 
 #include "sim/sim_protocol.hpp"
 

@@ -6,10 +6,8 @@
 //   swarm-agent --uav K|A-B [--policy random|greedy] [--domain D] [--decision-delay-ms T]
 #include <unistd.h>
 
-#include <algorithm>
 #include <random>
 #include <cstdio>
-#include <map>
 #include <memory>
 #include <stdexcept>
 #include <string>

@@ -9,7 +9,6 @@
 //   swarm-gs [--domain D] [--journal FILE] [--secure DIR]
 #include <unistd.h>
 
-#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <string>

@@ -6,12 +6,11 @@
 //
 //   swarm-sim <scenario.yaml> [--set k=v ...] [--seed S] [--episodes N] [--domain D]
 //             [--agent-timeout-ms T] [--mode lockstep|realtime] [--record FILE]
+#include <malloc.h>
+
 #include <algorithm>
-#include <functional>
 #include <cstdio>
 #include <fstream>
-#include <optional>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -155,6 +154,12 @@ class SimProcess final : public sim::SimOutbox {
         "the ground station's report of episode " + std::to_string(episode));
     publish_report(protocol_.episode_report());
     if (record_.is_open()) record_.flush();
+    // Agents and ground stations that die and restart are new participants:
+    // Cyclone allocates and frees their proxies' state, and glibc keeps the
+    // freed pages, so the resident size grew ~25 kB a restart while the live
+    // heap did not (heaptrack; BENCHMARKS.md, the soak). Handing them back
+    // between episodes keeps it flat; it takes well under a millisecond.
+    malloc_trim(0);
   }
 
   // Actions for the next step until `deadline` (lockstep: or until every live

@@ -85,9 +85,17 @@ bool StationProtocol::valid_close(const msg::TickClose& c) {
   return ok;
 }
 
-bool StationProtocol::valid_record(const EvidenceRecord& r, int t) const {
+// A record's seq counts its UAV's readings from 1 (docs/dds.md, "Exactly
+// once"): by `step` it cannot exceed `step` times the most cells a sensor
+// covers (the step being processed, or the next for a foreign uplink; not the
+// uplink's own t, which a forger sets too). Its t_obs is at most `t`.
+// A higher one (forged, or a broken agent's) would make every genuine record
+// after it look like a duplicate, and overflow the acknowledged sum.
+bool StationProtocol::valid_record(const EvidenceRecord& r, int t, int step) const {
+  const auto side = static_cast<std::uint64_t>(2 * scenario_.sensor.radius + 1);
+  const std::uint64_t most = static_cast<std::uint64_t>(std::max(step, 0)) * side * side;
   return r.cell >= 0 && r.cell < scenario_.grid_size * scenario_.grid_size && r.t_obs >= 1 && r.t_obs <= t &&
-         is_valid_mass(r.evidence);
+         r.seq >= 1 && r.seq <= most && is_valid_mass(r.evidence);
 }
 
 // Checks every record of an uplink; fuses the new valid ones when `fuse`.
@@ -98,7 +106,7 @@ void StationProtocol::screen(const msg::Uplink& u, bool fuse) {
   }
   auto& upto = fused_upto_[static_cast<std::size_t>(u.uav)];
   for (const auto& r : u.records) {
-    if (!valid_record(r, std::max(tick_, u.t))) {
+    if (!valid_record(r, std::max(tick_, u.t), fuse ? tick_ : tick_ + 1)) {
       ++rejected_;
     } else if (r.seq <= upto) {
       ++duplicates_;  // the same record delivered twice
@@ -184,7 +192,7 @@ void StationProtocol::publish_report() {
   report.rejected = rejected_;
   report.duplicates = duplicates_;
   report.fused = fused_;
-  for (const auto upto : fused_upto_) report.acked += static_cast<long long>(upto);
+  for (const auto upto : fused_upto_) report.acked += static_cast<long long>(upto);  // each ≤ horizon × coverage
   out_.report(report);
   reported_ = true;
   ++finished_episodes_;

@@ -73,7 +73,7 @@ class StationProtocol {
   void reset_episode(int episode);
   void end_episode();
   bool valid_close(const msg::TickClose& c);
-  bool valid_record(const EvidenceRecord& r, int t) const;
+  bool valid_record(const EvidenceRecord& r, int t, int step) const;
   void screen(const msg::Uplink& u, bool fuse);
   void process_tick(const msg::TickClose& c, bool publish);
   void answer_again();

@@ -152,14 +152,18 @@ class SimProcess final : public sim::SimOutbox {
         },
         [&] { return protocol_.ground_reported(); }, kStepTimeout,
         "the ground station's report of episode " + std::to_string(episode));
-    publish_report(protocol_.episode_report());
+    const sim::SimReport report = protocol_.episode_report();
+    publish_report(report);
     if (record_.is_open()) record_.flush();
-    // Agents and ground stations that die and restart are new participants:
-    // Cyclone allocates and frees their proxies' state, and glibc keeps the
-    // freed pages, so the resident size grew ~25 kB a restart while the live
-    // heap did not (heaptrack; BENCHMARKS.md, the soak). Handing them back
-    // between episodes keeps it flat; it takes well under a millisecond.
-    malloc_trim(0);
+    // A process that died and came back is a new participant: Cyclone frees
+    // the dead one's proxies within its 2 s lease, and glibc kept the pages,
+    // so the resident size grew ~30 kB a restart in real time while the live
+    // heap did not (heaptrack; BENCHMARKS.md, the soak). They are handed back
+    // at the end of the episode of a rejoin and of the next (by then the lease
+    // has run out). Not after every episode: trimming an unchanged heap only
+    // makes the resident size jump as pages fault back in.
+    if (report.rejoins > 0 || rejoined_last_episode_) malloc_trim(0);
+    rejoined_last_episode_ = report.rejoins > 0;
   }
 
   // Actions for the next step until `deadline` (lockstep: or until every live
@@ -329,6 +333,7 @@ class SimProcess final : public sim::SimOutbox {
   std::vector<double> latencies_ms_;
   long long wakeups_reported_ = 0;  // the waits' returns up to the last episode report
   double stepping_seconds_ = 0;
+  bool rejoined_last_episode_ = false;
   dds::Node node_;
   std::ofstream record_;
   Clock::time_point last_view_{};

@@ -119,6 +119,7 @@ void SimProtocol::begin_actions(Clock::time_point now) {
       rejoiner_[k].reset();
       last_heard_[k] = now;
       view_.rejoined(k, acked_[k]);
+      ++rejoins_;
       note("UAV " + std::to_string(k) + " rejoined at step " + std::to_string(t_));
     }
     if (!alive_[k]) have_[k] = 1;
@@ -264,6 +265,7 @@ void SimProtocol::resend_to_new_ground() {
   if (!new_ground_ || !out_.reaches_ground(*new_ground_)) return;
   ground_ = new_ground_;
   new_ground_.reset();
+  ++rejoins_;
   out_.tick_close(close_);
   note("the ground station rejoined at " +
        (close_.episode_over ? "the end of episode " + std::to_string(episode_) : "step " + std::to_string(t_)) +
@@ -325,6 +327,7 @@ SimReport SimProtocol::episode_report() {
   report.late_uplinks = late_uplinks_;
   report.ignored_actions = std::exchange(ignored_actions_, 0);
   report.ignored_uplinks = std::exchange(ignored_uplinks_, 0);
+  report.rejoins = std::exchange(rejoins_, 0);
   return report;
 }
 

@@ -57,6 +57,7 @@ struct SimReport {
   std::string events;  // one a line
   long long deadline_misses = 0, late_uplinks = 0;
   long long ignored_actions = 0, ignored_uplinks = 0;  // from processes that do not host their UAV
+  int rejoins = 0;  // UAVs rejoined with a new agent, and ground stations started again
 };
 
 class SimProtocol {
@@ -173,6 +174,7 @@ class SimProtocol {
   std::string events_;
   long long deadline_misses_ = 0, late_uplinks_ = 0;
   long long ignored_actions_ = 0, ignored_uplinks_ = 0;
+  int rejoins_ = 0;
 };
 
 }  // namespace swarm::sim

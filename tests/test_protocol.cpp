@@ -140,11 +140,11 @@ TEST_CASE("the ground station refuses a malformed tick close and foreign uplinks
   CHECK(log.claims_sent.empty());
   CHECK(station.tick() == 0);
   station.on_tick_close(close(0, 1, {0}, {5}, {{0, 1, {record(5, 1, 1)}}}));
-  // A forged uplink on the ground partition with a huge seq: screened, not fused,
-  // and the genuine records after it are not taken for duplicates.
+  // A forged uplink on the ground partition with a huge seq: refused, never
+  // fused, and the genuine records after it are not taken for duplicates.
   station.on_foreign_uplink({0, 1, {record(6, 1, 1000000)}});
   station.on_foreign_uplink({7, 1, {record(6, 1, 1), record(6, 1, 2)}});  // no UAV 7
-  CHECK(station.rejected() == 3 + 2);
+  CHECK(station.rejected() == 3 + 1 + 2);
   CHECK(station.fused() == 1);
   station.on_tick_close(close(0, 2, {0}, {5}, {{0, 2, {record(6, 2, 2)}}}));
   CHECK(station.fused() == 2);
@@ -154,10 +154,12 @@ TEST_CASE("the ground station refuses a malformed tick close and foreign uplinks
 TEST_CASE("the ground station refuses a tick close of an episode outside the run", "[protocol][station][fuzz]") {
   // Found by fuzz/fuzz_messages.cpp: episode 2147483647 started an episode
   // past the run's end, which then overflowed the count of finished episodes
-  // (and, forged, would have ended the run).
+  // (and, forged, would have ended the run). Also found: the acknowledgement
+  // counts did not exist before the first episode.
   const auto scenario = tiny();
   StationLog log;
   gs::StationProtocol station(scenario, 3, nullptr, log);
+  CHECK(station.fused_upto(1) == 0);
   station.on_tick_close(episode_over(INT_MAX, 1));
   station.on_tick_close(close(3, 1, {0}, {5}));
   station.on_tick_close(close(-1, 1, {0}, {5}));
@@ -166,6 +168,25 @@ TEST_CASE("the ground station refuses a tick close of an episode outside the run
   CHECK(station.episode() == -1);
   CHECK_FALSE(station.finished());
   CHECK(log.reports.empty());
+}
+
+TEST_CASE("the ground station refuses a record whose seq its UAV cannot have reached", "[protocol][station][fuzz]") {
+  // Found by fuzz/fuzz_messages.cpp: seqs near 2^63 were fused, and the
+  // episode report's sum of acknowledgements overflowed; one such record
+  // would also have made every genuine record after it a "duplicate".
+  const auto scenario = tiny();  // sensor radius 2: at most 25 readings a step
+  StationLog log;
+  gs::StationProtocol station(scenario, 1, nullptr, log);
+  station.on_tick_close(close(0, 1, {0}, {5}, {{0, 1, {record(5, 1, 4928611496285437962ULL), record(6, 1, 0)}}}));
+  CHECK(station.rejected() == 2);
+  CHECK(station.fused_upto(0) == 0);
+  station.on_tick_close(close(0, 2, {0}, {5}, {{0, 2, {record(5, 2, 50), record(6, 2, 51)}}}));  // 2 × 25 = 50
+  CHECK(station.fused() == 1);
+  CHECK(station.fused_upto(0) == 50);
+  CHECK(station.rejected() == 3);
+  station.on_tick_close(episode_over(0, 3));
+  REQUIRE(log.reports.size() == 1);
+  CHECK(log.reports[0].acked == 50);
 }
 
 TEST_CASE("the ground station reports each episode once, also one that ended without its end",

@@ -74,6 +74,7 @@ void AgentProtocol::on_start(const msg::EpisodeStart& s) {
 void AgentProtocol::on_downlink(int index, const msg::Downlink& d) {
   auto& u = *uavs_.at(static_cast<std::size_t>(index));
   if (d.episode != episode_ || d.t <= u.applied) return;
+  if (d.t > scenario_.horizon) return refuse("a downlink", d.t);
   const int cells = scenario_.grid_size * scenario_.grid_size;
   for (const auto& c : d.changed)
     if (c.cell < 0 || c.cell >= cells) return refuse("a downlink", d.t);
@@ -83,6 +84,7 @@ void AgentProtocol::on_downlink(int index, const msg::Downlink& d) {
 void AgentProtocol::on_snapshot(int index, const msg::Snapshot& s) {
   auto& u = *uavs_.at(static_cast<std::size_t>(index));
   if (s.t <= u.applied) return;
+  if (s.t > scenario_.horizon) return refuse("a snapshot", s.t);
   const auto cells = static_cast<std::size_t>(scenario_.grid_size) * scenario_.grid_size;
   if (s.stored_t.size() != cells || s.stored_n.size() != cells) return refuse("a snapshot", s.t);
   u.snaps[s.t] = s;
@@ -173,8 +175,12 @@ void AgentProtocol::apply_downlinks(Hosted& u) {
     const int t = u.applied + 1;
     const auto down = u.downs.find(t);
     if (down == u.downs.end()) {
-      if (u.downs.upper_bound(t) == u.downs.end()) return;  // not come yet
-      ++lost_downlinks_, u.applied = t;
+      const auto later = u.downs.upper_bound(t);
+      if (later == u.downs.end()) return;  // not come yet
+      // Steps t .. next − 1 were lost: skipped at once, not a step at a time.
+      const int next = std::min(later->first, u.last_frame + 1);
+      lost_downlinks_ += next - t;
+      u.applied = next - 1;
       continue;
     }
     // The simulator says whether a snapshot follows, so agent, simulator and
@@ -198,7 +204,8 @@ void AgentProtocol::apply_downlinks(Hosted& u) {
 
 bool AgentProtocol::valid_frame(const msg::SensorFrame& f) const {
   const int cells = scenario_.grid_size * scenario_.grid_size;
-  if (f.cell < 0 || f.cell >= cells || f.t < 1) return false;
+  // A step past the horizon would make the replica's catch-up walk billions of steps.
+  if (f.cell < 0 || f.cell >= cells || f.t < 1 || f.t > scenario_.horizon) return false;
   for (const auto& r : f.readings)
     if (r.cell < 0 || r.cell >= cells || !gs::is_valid_mass(r.evidence)) return false;
   return true;

@@ -51,8 +51,14 @@ class GroundStationProcess final : public gs::StationOutbox {
     hello_writer_.write(swarm_Hello{dds::kGroundStationRole, 0, 0, static_cast<std::int32_t>(getpid())});
     while (!protocol_.finished()) {
       waitset_.wait(milliseconds(100));
-      close_reader_.take_each([&](const swarm_TickClose& c) { protocol_.on_tick_close(dds::from_dds(c)); });
-      foreign_reader_.take_each([&](const swarm_Uplink& u) { protocol_.on_foreign_uplink(dds::from_dds(u)); });
+      close_reader_.take_each([&](const swarm_TickClose& c) {
+        dds::from_dds(c, close_);
+        protocol_.on_tick_close(close_);
+      });
+      foreign_reader_.take_each([&](const swarm_Uplink& u) {
+        dds::from_dds(u, foreign_);
+        protocol_.on_foreign_uplink(foreign_);
+      });
       if (claims_writer_.matched() == 0 && !protocol_.finished()) {  // nothing would ever come again
         std::fprintf(stderr, "swarm-gs: the simulator left before the run was over (in episode %d); exiting\n",
                      protocol_.episode());
@@ -114,6 +120,8 @@ class GroundStationProcess final : public gs::StationOutbox {
   std::unique_ptr<gs::Journal> journal_;
   dds::WaitSet waitset_;
   dds::Encoder encoder_;
+  msg::TickClose close_;  // the last taken, its storage reused
+  msg::Uplink foreign_;
   std::vector<double> stored_t_, stored_n_;
   dds::MapTrace trace_{"gs"};
   dds::Writer<swarm_Claims> claims_writer_;

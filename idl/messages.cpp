@@ -85,6 +85,53 @@ msg::Downlink from_dds(const swarm_Downlink& d) {
           d.snapshot, d.decay, stored_cells(d.changed)};
 }
 
+namespace {
+
+template <class T, class Sequence>
+void assign(std::vector<T>& out, const Sequence& s) {
+  out.assign(s._buffer, s._buffer + s._length);
+}
+
+template <class Sequence>
+void assign_records(std::vector<gs::EvidenceRecord>& out, const Sequence& s) {
+  out.resize(s._length);
+  for (std::uint32_t i = 0; i < s._length; ++i) out[i] = to_record(s._buffer[i]);
+}
+
+}  // namespace
+
+void from_dds(const swarm_Uplink& u, msg::Uplink& out) {
+  out.uav = u.uav;
+  out.t = u.t;
+  out.episode = u.episode;
+  assign_records(out.records, u.records);
+}
+
+void from_dds(const swarm_TickClose& c, msg::TickClose& out) {
+  out.episode = c.episode;
+  out.t = c.t;
+  out.episode_over = c.episode_over;
+  assign(out.linked_uavs, c.linked_uavs);
+  assign(out.linked_cells, c.linked_cells);
+  out.uplinks.resize(c.uplinks._length);
+  for (std::uint32_t i = 0; i < c.uplinks._length; ++i) from_dds(c.uplinks._buffer[i], out.uplinks[i]);
+}
+
+void from_dds(const swarm_Claims& c, msg::Claims& out) {
+  out.episode = c.episode;
+  out.t = c.t;
+  out.evidence_gain = c.evidence_gain;
+  out.conflicts = c.conflicts;
+  out.synced = c.synced;
+  out.decay = c.decay;
+  assign(out.cells, c.cells);
+  out.acks.resize(c.acks._length);
+  for (std::uint32_t i = 0; i < c.acks._length; ++i) out.acks[i] = {c.acks._buffer[i].uav, c.acks._buffer[i].upto};
+  out.changed.resize(c.changed._length);
+  for (std::uint32_t i = 0; i < c.changed._length; ++i)
+    out.changed[i] = {c.changed._buffer[i].cell, c.changed._buffer[i].t, c.changed._buffer[i].n};
+}
+
 swarm_Hello to_dds(const msg::Hello& h) { return {h.role, h.uav, h.uav_count, h.pid}; }
 
 swarm_Action to_dds(const msg::Action& a) { return {a.episode, a.uav, a.t, a.move}; }

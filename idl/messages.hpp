@@ -23,6 +23,13 @@ msg::Claims from_dds(const swarm_Claims& c);
 msg::Snapshot from_dds(const swarm_BeliefSnapshot& s);
 msg::Downlink from_dds(const swarm_Downlink& d);
 
+// The same into an existing message, reusing its storage: for the messages
+// of every tick, so that a long run does not churn the heap (each fresh
+// vector of a new size fragments it, and the resident size creeps).
+void from_dds(const swarm_Uplink& u, msg::Uplink& out);
+void from_dds(const swarm_TickClose& c, msg::TickClose& out);
+void from_dds(const swarm_Claims& c, msg::Claims& out);
+
 swarm_Hello to_dds(const msg::Hello& h);
 swarm_Action to_dds(const msg::Action& a);
 swarm_StepReport to_dds(const msg::StepReport& r);

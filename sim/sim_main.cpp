@@ -129,7 +129,10 @@ class SimProcess final : public sim::SimOutbox {
             relay_snapshots();
             take_hellos();
             protocol_.resend_to_new_ground();
-            claims_reader_.take_each([&](const swarm_Claims& c) { protocol_.on_claims(dds::from_dds(c)); });
+            claims_reader_.take_each([&](const swarm_Claims& c) {
+              dds::from_dds(c, claims_);
+              protocol_.on_claims(claims_);
+            });
           },
           [&] { return protocol_.claims_complete(); }, kStepTimeout,
           "the ground station's claims and downlink of step " + std::to_string(t));
@@ -191,7 +194,8 @@ class SimProcess final : public sim::SimOutbox {
         [&] {
           relay_snapshots();
           uplink_reader_.take_each([&](const swarm_Uplink& u, const dds_sample_info_t& info) {
-            protocol_.on_uplink(dds::from_dds(u), uplink_reader_.sender(info));
+            dds::from_dds(u, uplink_);
+            protocol_.on_uplink(uplink_, uplink_reader_.sender(info));
           });
         },
         [&] { return protocol_.uplinks_complete(); }, deadline);
@@ -340,6 +344,8 @@ class SimProcess final : public sim::SimOutbox {
   // joining, collect_actions, relay_uplinks, the claims, the episode's end
   dds::WaitSet joining_, acting_, relaying_, closing_, ending_;
   dds::Encoder encoder_;
+  msg::Uplink uplink_;  // the last taken, its storage reused (every tick's messages)
+  msg::Claims claims_;
   dds::Writer<swarm_ScenarioMsg> scenario_writer_;
   dds::Writer<swarm_EpisodeStart> start_writer_;
   dds::Writer<swarm_EpisodeReport> report_writer_;

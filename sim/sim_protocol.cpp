@@ -170,14 +170,19 @@ void SimProtocol::step() {
   for (int k = 0; k < scenario_.uav_count; ++k) {
     const auto& readings = sim_.sense(k);  // drawn for every UAV: the streams stay aligned
     if (!alive_[k]) continue;
-    msg::SensorFrame frame{episode_, k, t_, sim_.world().grid.flat(sim_.position(k)), sim_.linked(k), acked_[k],
-                           {readings.begin(), readings.end()}};  // seq 0: the agent numbers them
-    out_.frame(frame);
+    frame_.episode = episode_;
+    frame_.uav = k;
+    frame_.t = t_;
+    frame_.cell = sim_.world().grid.flat(sim_.position(k));
+    frame_.linked = sim_.linked(k);
+    frame_.acked = acked_[k];
+    frame_.readings.assign(readings.begin(), readings.end());  // seq 0: the agent numbers them
+    out_.frame(frame_);
     view_.drew(k, readings.size());
   }
   // The relay of the step's uplinks begins.
   std::fill(have_.begin(), have_.end(), 0);
-  close_.uplinks.clear();
+  relayed_ = 0;
 }
 
 void SimProtocol::on_uplink(const msg::Uplink& u, const MaybeSender& sender) {
@@ -186,7 +191,19 @@ void SimProtocol::on_uplink(const msg::Uplink& u, const MaybeSender& sender) {
   if (!valid_uav(u.uav) || u.episode != episode_ || u.t < 1 || u.t > t_ || !link_history_[u.uav][u.t]) return;
   if (!alive_[u.uav]) heard_from_lost(u.uav, sender);  // lost for being late, yet it speaks
   if (!from_host(u.uav, sender, ignored_uplinks_)) return;
-  close_.uplinks.push_back({u.uav, u.t, u.records, episode_});
+  // Into the close's slots, reused from step to step (see relayed_).
+  if (relayed_ == close_.uplinks.size()) {
+    close_.uplinks.emplace_back();
+    if (!spare_uplinks_.empty()) {
+      close_.uplinks.back() = std::move(spare_uplinks_.back());
+      spare_uplinks_.pop_back();
+    }
+  }
+  auto& slot = close_.uplinks[relayed_++];
+  slot.uav = u.uav;
+  slot.t = u.t;
+  slot.episode = episode_;
+  slot.records.assign(u.records.begin(), u.records.end());
   if (u.t == t_) have_[u.uav] = 1;
   else ++late_uplinks_;
 }
@@ -207,6 +224,10 @@ void SimProtocol::end_relay() {
 }
 
 void SimProtocol::close_tick() {
+  while (close_.uplinks.size() > relayed_) {  // fewer than last step: the rest wait, storage and all
+    spare_uplinks_.push_back(std::move(close_.uplinks.back()));
+    close_.uplinks.pop_back();
+  }
   close_.episode = episode_;
   close_.t = t_;
   close_.episode_over = false;
@@ -281,7 +302,7 @@ msg::StepReport SimProtocol::finish_step() {
   const bool gated = scenario_.downlink == core::Downlink::kGated;
   for (int k = 0; k < scenario_.uav_count; ++k) {
     if (!alive_[k]) continue;
-    msg::Downlink d;
+    msg::Downlink& d = downlink_;  // reused: its map change keeps its storage
     d.episode = episode_;
     d.t = t_;
     d.uav = k;
@@ -294,6 +315,7 @@ msg::StepReport SimProtocol::finish_step() {
     d.snapshot = linked_now_[k] && !linked_before_[k];  // as the ground station decides (expected_snapshots)
     d.decay = delta_decay_;
     if (d.has_delta) d.changed = delta_cells_;
+    else d.changed.clear();
     out_.downlink(d);
   }
   return report;
@@ -303,10 +325,16 @@ msg::StepReport SimProtocol::finish_step() {
 // ground station killed then would otherwise never report the episode (the
 // last of the run in particular), and a restarted one needs the end again.
 void SimProtocol::close_episode() {
-  close_ = msg::TickClose{};
   close_.episode = episode_;
   close_.t = sim_.time() + 1;
   close_.episode_over = true;
+  close_.linked_uavs.clear();
+  close_.linked_cells.clear();
+  relayed_ = 0;
+  while (!close_.uplinks.empty()) {
+    spare_uplinks_.push_back(std::move(close_.uplinks.back()));
+    close_.uplinks.pop_back();
+  }
   ground_reported_ = false;
   out_.tick_close(close_);
 }

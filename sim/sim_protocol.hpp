@@ -165,6 +165,10 @@ class SimProtocol {
   std::vector<std::vector<std::uint8_t>> link_history_;  // per UAV and step of the episode: linked?
   std::vector<std::uint64_t> acked_;  // per UAV: the highest seq the ground station fused
   msg::TickClose close_;              // the open tick's close, kept to send again
+  std::size_t relayed_ = 0;           // its uplinks so far
+  std::vector<msg::Uplink> spare_uplinks_;  // slots not needed this step, kept with their storage
+  msg::SensorFrame frame_;            // scratch, reused: every tick's messages
+  msg::Downlink downlink_;            // would otherwise churn the heap
   bool have_claims_ = false;
   int snapshots_seen_ = 0;
   double evidence_gain_ = 0;

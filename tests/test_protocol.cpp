@@ -444,6 +444,22 @@ TEST_CASE("an agent refuses bad frames, downlinks, snapshots and starts, and cou
   CHECK(rig.log.uplinks.empty());
 }
 
+TEST_CASE("an agent refuses a step past the horizon and skips lost downlinks at once", "[protocol][agent][fuzz]") {
+  // Found by fuzz/fuzz_messages.cpp: a frame of step 2147483647 made the
+  // replica's catch-up skip two billion lost downlinks one at a time.
+  Rig rig;
+  rig.agent.on_frame(0, frame(INT_MAX, true));
+  rig.agent.on_downlink(0, downlink(INT_MAX, {}));
+  rig.agent.on_snapshot(0, {0, rig.scenario.horizon + 1, 1.0, 1.0, std::vector<double>(144), std::vector<double>(144)});
+  CHECK(rig.agent.rejected() == 3);
+  // Steps 1..5 of 6 lost: skipped together, counted one each.
+  for (int t = 1; t <= 6; ++t) rig.agent.on_frame(0, frame(t, true));
+  rig.agent.on_downlink(0, downlink(6, {}, 0, false, true));
+  rig.pump();
+  REQUIRE(rig.log.reports.size() == 1);
+  CHECK(rig.log.reports[0].lost_downlinks == 5);
+}
+
 TEST_CASE("an agent finishes an episode on board before it takes the next one's frames", "[protocol][agent]") {
   Rig rig;
   rig.agent.on_frame(0, frame(1, true));

@@ -23,6 +23,10 @@ option(SWARM_SANITIZE "Build with ASan and UBSan, without libtorch" OFF)
 if(SWARM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # GCC's instrumentation makes -Wmaybe-uninitialized report false positives
+  # (GCC 12: inside libstdc++'s <regex>, which Catch2 includes); GCC's manual
+  # advises against -Werror with sanitizers. The Release build keeps the check.
+  add_compile_options($<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -29,7 +29,7 @@ source tests/ground_counts.sh
 rss() {
   for pid in $(pgrep -f -- "--domain $domain( |$)"); do
     local label
-    label=$(tr '\0' ' ' </proc/$pid/cmdline 2>/dev/null | awk '{n=split($1,p,"/"); printf "%s %s %s", p[n], $2, $3}') || continue
+    label=$(tr '\0' ' ' 2>/dev/null </proc/$pid/cmdline | awk '{n=split($1,p,"/"); printf "%s %s %s", p[n], $2, $3}') || continue
     local kb
     kb=$(awk '/^VmRSS/ {print $2}' /proc/$pid/status 2>/dev/null) || continue
     [ -n "$kb" ] && echo "$pid $label $kb"

@@ -14,8 +14,16 @@ if [[ "${1:-}" == "--sanitize" ]]; then
   export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
   export LSAN_OPTIONS="suppressions=$PWD/scripts/lsan.supp:print_suppressions=0"
   scripts/setup.sh
+  # catch_discover_tests registers no unit test, silently, when swarm_tests
+  # cannot list its cases (it once crashed before main under ASan).
+  listed=$("$SWARM_BUILD_DIR/bin/swarm_tests" --list-test-names-only 2>/dev/null | grep -c . || true)
+  if [[ "$listed" -eq 0 ]]; then
+    echo "test.sh: $SWARM_BUILD_DIR/bin/swarm_tests lists no test cases; run it to see why" >&2
+    exit 1
+  fi
   # The browser test drives chromium, whose start-up is not ours to sanitize.
-  exec ctest --test-dir "$SWARM_BUILD_DIR" --output-on-failure --parallel "$(nproc)" -LE browser -E "view.browser"
+  # (It is excluded by name: it has no "browser" label.)
+  exec ctest --test-dir "$SWARM_BUILD_DIR" --output-on-failure --parallel "$(nproc)" -E '^view\.browser$'
 fi
 scripts/setup.sh
 ctest --test-dir "${SWARM_BUILD_DIR:-build}" --output-on-failure --parallel "$(nproc)"

@@ -39,8 +39,9 @@ pid_t spawn(std::vector<std::string> args, const std::string& stdout_path) {
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   pid_t pid = -1;
-  if (posix_spawn(&pid, args[0].c_str(), &actions, nullptr, argv.data(), environ) != 0) return -1;
-  return pid;
+  const int error = posix_spawn(&pid, args[0].c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);  // it holds heap memory (LeakSanitizer)
+  return error != 0 ? -1 : pid;
 }
 
 // The pid of a swarm-agent whose command line holds `--uav <uav>` and

@@ -61,7 +61,9 @@ int main(int argc, char** argv) {
   for (auto& a : args) argv_run.push_back(a.data());
   argv_run.push_back(nullptr);
   pid_t pid = -1;
-  if (posix_spawn(&pid, swarm.c_str(), &actions, nullptr, argv_run.data(), environ) != 0) return fail("cannot start swarm run");
+  const int spawn_error = posix_spawn(&pid, swarm.c_str(), &actions, nullptr, argv_run.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);  // it holds heap memory (LeakSanitizer)
+  if (spawn_error != 0) return fail("cannot start swarm run");
 
   int rc = 0, status = 0;
   bool reaped = false;

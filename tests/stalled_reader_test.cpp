@@ -48,7 +48,9 @@ int run(std::vector<std::string> args, const std::string& path, int seconds) {
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   pid_t pid = -1;
-  if (posix_spawn(&pid, args[0].c_str(), &actions, nullptr, argv.data(), environ) != 0) return -2;
+  const int error = posix_spawn(&pid, args[0].c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);  // it holds heap memory (LeakSanitizer)
+  if (error != 0) return -2;
   int status = 0;
   for (int i = 0; i < seconds * 10; ++i) {
     if (waitpid(pid, &status, WNOHANG) == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : 128;

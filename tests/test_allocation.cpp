@@ -12,6 +12,31 @@ std::atomic<bool> counting{false};
 std::atomic<long> allocations{0};
 }  // namespace
 
+#if defined(__SANITIZE_ADDRESS__)
+#define SWARM_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SWARM_ASAN 1
+#endif
+#endif
+
+#ifdef SWARM_ASAN
+// Under AddressSanitizer (scripts/test.sh --sanitize) ASan owns malloc and
+// operator new: replacing them would bypass its allocator (and crash in its
+// start-up, before its shadow memory exists, so that the binary listed no
+// tests). Count through the sanitizer's allocation hook instead, which sees
+// malloc and operator new alike. (Part of the sanitizer allocator interface;
+// GCC ships no header for it.)
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*, std::size_t),
+                                                         void (*free_hook)(const volatile void*));
+namespace {
+void on_malloc(const volatile void*, std::size_t) {
+  if (counting) ++allocations;
+}
+void on_free(const volatile void*) {}
+const int hooks_installed = __sanitizer_install_malloc_and_free_hooks(on_malloc, on_free);
+}  // namespace
+#else
 // Eigen allocates with malloc, not operator new: count both (glibc's
 // __libc_malloc is the real allocator behind our malloc).
 extern "C" void* __libc_malloc(std::size_t size);
@@ -26,12 +51,18 @@ void* operator new(std::size_t size) {
 }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#endif
 
 TEST_CASE("Env::step allocates nothing after the first reset", "[env][allocation]") {
+#ifdef SWARM_ASAN
+  REQUIRE(hooks_installed != 0);
+#endif
   // The counter sees both kinds of allocation.
   counting = true;
   { std::vector<int> by_new(100); }
-  void* by_malloc = std::malloc(64);
+  // volatile: GCC may drop a malloc whose block is only freed (it does at -O2
+  // when malloc is not replaced, as under the sanitizers).
+  void* volatile by_malloc = std::malloc(64);
   counting = false;
   std::free(by_malloc);
   REQUIRE(allocations == 2);

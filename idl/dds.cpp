@@ -112,7 +112,15 @@ std::string config(const std::string& interface_xml, const std::vector<std::stri
          // processes wait for their readers before they exit (with a bound),
          // and a reader that never acknowledges must not hold an exit up for
          // a second per writer.
-         "<Internal><WriterLingerDuration>10ms</WriterLingerDuration></Internal></Domain></CycloneDDS>";
+         "<Internal><WriterLingerDuration>10ms</WriterLingerDuration></Internal>"
+         // Receive buffers of 256 KiB in chunks of 32 KiB, not 1 MiB in 128 KiB:
+         // a buffer is freed only when every sample in it is taken, so in real
+         // time (late samples waiting in readers) whole megabytes stayed
+         // resident at a time and the resident size swung by ±1.5 MB
+         // (BENCHMARKS.md, the soak). Our datagrams are ≤ 14,720 B (Cyclone's
+         // MaxMessageSize), far below either size.
+         "<Sizing><ReceiveBufferSize>256KiB</ReceiveBufferSize><ReceiveBufferChunkSize>32KiB</ReceiveBufferChunkSize>"
+         "</Sizing></Domain></CycloneDDS>";
 }
 }  // namespace
 

@@ -142,23 +142,14 @@ swarm_StepReport to_dds(const msg::StepReport& r) {
 
 const swarm_SensorFrame& Encoder::frame(const msg::SensorFrame& f) {
   encode_records(f.readings, frame_records_);
-  frame_ = {};
-  frame_.episode = f.episode;
-  frame_.uav = f.uav;
-  frame_.t = f.t;
-  frame_.cell = f.cell;
-  frame_.linked = f.linked;
-  frame_.acked = f.acked;
+  frame_ = {f.episode, f.uav, f.t, f.cell, f.linked, f.acked, {}};
   borrow(frame_.readings, frame_records_);
   return frame_;
 }
 
 const swarm_Uplink& Encoder::uplink(const msg::Uplink& u) {
   encode_records(u.records, uplink_records_);
-  uplink_ = {};
-  uplink_.episode = u.episode;
-  uplink_.uav = u.uav;
-  uplink_.t = u.t;
+  uplink_ = {u.episode, u.uav, u.t, {}};
   borrow(uplink_.records, uplink_records_);
   return uplink_;
 }
@@ -170,15 +161,10 @@ const swarm_TickClose& Encoder::tick_close(const msg::TickClose& c) {
   close_uplinks_.assign(c.uplinks.size(), swarm_Uplink{});
   for (std::size_t i = 0; i < c.uplinks.size(); ++i) {
     encode_records(c.uplinks[i].records, close_records_[i]);
-    close_uplinks_[i].episode = c.episode;
-    close_uplinks_[i].uav = c.uplinks[i].uav;
-    close_uplinks_[i].t = c.uplinks[i].t;
+    close_uplinks_[i] = {c.episode, c.uplinks[i].uav, c.uplinks[i].t, {}};
     borrow(close_uplinks_[i].records, close_records_[i]);
   }
-  close_ = {};
-  close_.episode = c.episode;
-  close_.t = c.t;
-  close_.episode_over = c.episode_over;
+  close_ = {c.episode, c.t, {}, {}, {}, c.episode_over};
   borrow(close_.linked_uavs, close_uavs_);
   borrow(close_.linked_cells, close_cells_);
   borrow(close_.uplinks, close_uplinks_);
@@ -190,13 +176,7 @@ const swarm_Claims& Encoder::claims(const msg::Claims& c) {
   claims_acks_.clear();
   for (const auto& a : c.acks) claims_acks_.push_back({a.uav, a.upto});
   encode_cells(c.changed, claims_changed_);
-  claims_ = {};
-  claims_.episode = c.episode;
-  claims_.t = c.t;
-  claims_.evidence_gain = c.evidence_gain;
-  claims_.conflicts = c.conflicts;
-  claims_.synced = c.synced;
-  claims_.decay = c.decay;
+  claims_ = {c.episode, c.t, c.evidence_gain, c.conflicts, c.synced, {}, {}, c.decay, {}};
   borrow(claims_.cells, claims_cells_);
   borrow(claims_.acks, claims_acks_);
   borrow(claims_.changed, claims_changed_);

@@ -27,6 +27,7 @@ if(Torch_FOUND)
     networks.cpp
     ppo.cpp
     qmix.cpp
+    torch_archive.cpp
     torch_policy.cpp
     trainer.cpp
     vector_env.cpp)

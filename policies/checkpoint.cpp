@@ -15,6 +15,12 @@ namespace {
 constexpr std::int64_t kFormat = 2;
 constexpr std::int64_t kOldestFormat = 1;
 
+// The bounds read_meta holds a checkpoint's sizes to: a scenario's grid and
+// UAVs are 1..4096 (core/scenario.cpp), `swarm train --hidden` takes 1..4096,
+// and the compact window (5) and pooled side (8) are fixed.
+constexpr long long kMaxGrid = 4096, kMaxUavs = 4096, kMaxCompactWindow = 64, kMaxCompactPooled = 1024,
+                    kMaxHidden = 4096;
+
 void put(torch::serialize::OutputArchive& a, const std::string& key, const std::string& value) { a.write(key, c10::IValue(value)); }
 void put(torch::serialize::OutputArchive& a, const std::string& key, std::int64_t value) { a.write(key, c10::IValue(value)); }
 void put(torch::serialize::OutputArchive& a, const std::string& key, double value) { a.write(key, c10::IValue(value)); }
@@ -233,6 +239,19 @@ bool read_meta(torch::serialize::InputArchive& archive, CheckpointMeta& meta) {
   for (const auto& f : kInts) meta.hyper.*f.member = static_cast<int>(optional_int(m, f.key, defaults.*f.member));
   for (const auto& f : kLongs) meta.hyper.*f.member = optional_int(m, f.key, defaults.*f.member);
   for (const auto& f : kFlags) meta.hyper.*f.member = optional_int(m, f.key, defaults.*f.member ? 1 : 0) != 0;
+  // What sizes the networks, from a file that may be hostile: out of range,
+  // they overflow the input's arithmetic or allocate without bound.
+  auto within = [](const char* key, long long value, long long low, long long high) {
+    if (value < low || value > high)
+      throw std::invalid_argument("checkpoint's " + std::string(key) + " " + std::to_string(value) + " is outside " +
+                                  std::to_string(low) + ".." + std::to_string(high));
+  };
+  within("grid_size", meta.grid_size, 1, kMaxGrid);
+  within("uavs", meta.uavs, 1, kMaxUavs);
+  within("compact_window", meta.hyper.compact_window, 0, kMaxCompactWindow);
+  within("compact_pooled", meta.hyper.compact_pooled, 1, kMaxCompactPooled);
+  within("hidden", meta.hyper.hidden, 1, kMaxHidden);
+  within("hidden2", meta.hyper.hidden2, 1, kMaxHidden);
   return true;
 }
 

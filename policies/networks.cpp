@@ -250,10 +250,61 @@ template <typename ModuleHolder>
 void load_module(torch::serialize::InputArchive& archive, const std::string& name, ModuleHolder& module) {
   torch::serialize::InputArchive sub;
   if (!archive.try_read(name, sub)) throw std::invalid_argument("checkpoint lacks the network '" + name + "'");
-  module->load(sub);
+  load_checked(*module, sub, name);
+}
+
+std::string sizes_text(c10::IntArrayRef sizes) {
+  std::string text = "[";
+  for (std::size_t i = 0; i < sizes.size(); ++i) text += (i ? ", " : "") + std::to_string(sizes[i]);
+  return text + "]";
 }
 
 }  // namespace
+
+void load_checked(nn::Module& module, torch::serialize::InputArchive& archive, const std::string& name) {
+  struct Expected {
+    std::string key;
+    std::vector<std::int64_t> sizes;
+    c10::ScalarType type;
+  };
+  std::vector<Expected> expected;
+  for (const auto& p : module.named_parameters(/*recurse=*/true))
+    expected.push_back({p.key(), p.value().sizes().vec(), p.value().scalar_type()});
+  for (const auto& b : module.named_buffers(/*recurse=*/true))
+    expected.push_back({b.key(), b.value().sizes().vec(), b.value().scalar_type()});
+  module.load(archive);
+  std::vector<torch::Tensor> loaded;
+  for (const auto& p : module.named_parameters(/*recurse=*/true)) loaded.push_back(p.value());
+  for (const auto& b : module.named_buffers(/*recurse=*/true)) loaded.push_back(b.value());
+  if (loaded.size() != expected.size())
+    throw std::invalid_argument("network '" + name + "' changed its tensors when loaded");
+  for (std::size_t i = 0; i < loaded.size(); ++i) {
+    const auto& t = loaded[i];
+    const auto& e = expected[i];
+    auto bad = [&](const std::string& what) {
+      return std::invalid_argument("network '" + name + "': tensor '" + e.key + "' " + what);
+    };
+    if (!t.defined() || t.layout() != torch::kStrided || !t.device().is_cpu()) throw bad("is not a dense CPU tensor");
+    if (t.scalar_type() != e.type)
+      throw bad(std::string("is ") + c10::toString(t.scalar_type()) + ", not " + c10::toString(e.type));
+    if (t.sizes().vec() != e.sizes) throw bad("has shape " + sizes_text(t.sizes()) + ", not " + sizes_text(e.sizes));
+    if (!t.is_contiguous()) throw bad("is not contiguous");
+    const auto elements = static_cast<std::uint64_t>(t.storage_offset()) + static_cast<std::uint64_t>(t.numel());
+    if (t.numel() > 0 && (t.storage_offset() < 0 || !t.storage().data() ||
+                          elements > t.storage().nbytes() / static_cast<std::uint64_t>(t.element_size())))
+      throw bad("reaches past its storage");
+  }
+}
+
+Actor load_actor(torch::serialize::InputArchive& archive, const std::string& algorithm, const EncoderSpec& spec,
+                 int uav) {
+  if (algorithm != "ppo" && algorithm != "mappo")
+    throw std::invalid_argument("no actor-critic networks for algorithm '" + algorithm + "'; allowed: ppo, mappo");
+  const std::string name = algorithm == "mappo" ? "actor" : "actor_" + std::to_string(uav);
+  Actor actor(spec);
+  load_module(archive, name, actor);
+  return actor;
+}
 
 void ActorCriticSet::save(torch::serialize::OutputArchive& archive) const {
   for (std::size_t k = 0; k < actors.size(); ++k) {

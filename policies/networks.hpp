@@ -129,6 +129,19 @@ struct ActorCriticSet {
   CentralCritic central{nullptr};    // MAPPO
 };
 
+// Module::load, then a check of what it loaded: libtorch's loader replaces
+// each tensor with the file's, whatever its shape. Every parameter and buffer
+// must come back with the shape and type it was built with, on the CPU,
+// contiguous and inside its storage; else std::invalid_argument naming
+// `name` and the first tensor that is not.
+void load_checked(torch::nn::Module& module, torch::serialize::InputArchive& archive, const std::string& name);
+
+// UAV `uav`'s actor alone from a PPO ("actor_<uav>") or MAPPO ("actor")
+// archive, loaded with load_checked: what a policy needs, without building
+// the critics (a MAPPO critic's size grows with the UAVs it was trained on).
+Actor load_actor(torch::serialize::InputArchive& archive, const std::string& algorithm, const EncoderSpec& spec,
+                 int uav);
+
 // Sets libtorch's intra-op threads and, when libtorch runs on OpenBLAS, its
 // own pool too: OpenBLAS otherwise starts a thread per core that spins in
 // sched_yield between the small products of these networks. Also keeps freed

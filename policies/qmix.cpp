@@ -561,7 +561,7 @@ std::unique_ptr<Policy> make_qmix_policy(torch::serialize::InputArchive& archive
   Utility utility(spec, uavs, dueling);
   torch::serialize::InputArchive sub;
   if (!archive.try_read("utility", sub)) throw std::invalid_argument("checkpoint '" + path + "' lacks the QMIX utilities");
-  utility->load(sub);
+  load_checked(*utility, sub, "utility");
   return std::make_unique<QmixPolicy>(std::move(utility), uav, path, spec.input());
 }
 

@@ -14,6 +14,7 @@
 #include "policies/actor_policy.hpp"
 #include "policies/networks.hpp"
 #include "policies/qmix.hpp"
+#include "policies/torch_archive.hpp"
 #include "policies/train.hpp"
 
 namespace swarm::policies {
@@ -21,6 +22,15 @@ namespace swarm::policies {
 namespace {
 
 std::string first_line(const std::string& text) { return text.substr(0, text.find('\n')); }
+
+// What went wrong, in one line: a c10::Error without its backtrace. libtorch
+// throws more than c10::Error on a bad file (the TorchScript compiler's
+// ErrorReport, "Argument passed to at() was not in the map.", ...), so
+// callers catch std::exception.
+std::string reason(const std::exception& e) {
+  if (const auto* c10 = dynamic_cast<const c10::Error*>(&e)) return first_line(c10->what_without_backtrace());
+  return first_line(e.what());
+}
 
 std::string describe(const c10::IValue& value) {
   if (!value.isTensor()) return "a " + value.tagKind();
@@ -57,14 +67,13 @@ class TorchScriptPolicy final : public Policy {
 bool read_swarm_file(const std::string& path, torch::serialize::InputArchive& archive, learn::CheckpointMeta& meta) {
   try {
     archive.load_from(path);
-  } catch (const c10::Error&) {
+  } catch (const std::exception&) {
     return false;
   }
   try {
     return learn::read_meta(archive, meta);
-  } catch (const c10::Error& e) {
-    throw std::invalid_argument("'" + path + "' has a malformed swarm record (" + first_line(e.what_without_backtrace()) +
-                                ")");
+  } catch (const std::exception& e) {
+    throw std::invalid_argument("'" + path + "' has a malformed swarm record (" + reason(e) + ")");
   }
 }
 
@@ -75,14 +84,26 @@ std::unique_ptr<Policy> load_checkpoint_policy(torch::serialize::InputArchive& a
   if (!differences.empty())
     throw std::invalid_argument("checkpoint '" + path + "' (" + meta.algorithm + ", trained on " + meta.scenario +
                                 ") does not fit " + scenario.source + ": " + differences);
-  const learn::EncoderSpec spec = learn::make_encoder_spec(meta.encoder, scenario, meta.hyper);
-  if (meta.algorithm == "qmix") return learn::make_qmix_policy(archive, spec, meta.uavs, meta.hyper.dueling, uav, path);
-  if (meta.algorithm != "ppo" && meta.algorithm != "mappo")
+  if (meta.algorithm != "ppo" && meta.algorithm != "mappo" && meta.algorithm != "qmix")
     throw std::invalid_argument("checkpoint '" + path + "' holds algorithm '" + meta.algorithm +
                                 "', which this build cannot run as a policy");
-  learn::ActorCriticSet nets(meta.algorithm, spec, meta.uavs);
-  nets.load_actors(archive);
-  return std::make_unique<ActorPolicy>(nets.actor(uav), path, spec.input(), argmax);
+  const learn::EncoderSpec spec = learn::make_encoder_spec(meta.encoder, scenario, meta.hyper);
+  // The compact encoder's widths come from the file: its weights must be in
+  // the file too, so a file too small for them lies (and would have us build
+  // networks of any size before loading refuses them).
+  if (spec.kind == learn::EncoderKind::kCompact) {
+    const double weights = static_cast<double>(spec.input().floats()) * spec.hidden +
+                           static_cast<double>(spec.hidden) * spec.hidden2;
+    const auto bytes = static_cast<double>(std::filesystem::file_size(path));
+    if (4.0 * weights > bytes)
+      throw std::invalid_argument("checkpoint '" + path + "' claims networks of " +
+                                  std::to_string(static_cast<long long>(weights)) + " weights (hidden " +
+                                  std::to_string(spec.hidden) + "," + std::to_string(spec.hidden2) +
+                                  ") but holds only " + std::to_string(static_cast<long long>(bytes)) + " bytes");
+  }
+  if (meta.algorithm == "qmix") return learn::make_qmix_policy(archive, spec, meta.uavs, meta.hyper.dueling, uav, path);
+  return std::make_unique<ActorPolicy>(learn::load_actor(archive, meta.algorithm, spec, uav), path, spec.input(),
+                                       argmax);
 }
 
 }  // namespace
@@ -92,18 +113,30 @@ std::unique_ptr<Policy> load_torch_policy(const std::string& given, const core::
   learn::configure_cpu(1);  // inference in agents and episodes runs on one thread
   const std::string path = learn::checkpoint_file(given);
   if (!std::filesystem::exists(path)) throw std::invalid_argument("no policy file '" + path + "'");
+  learn::check_torch_archive(path);  // before libtorch reads a byte of it
   const auto layout = agents::ObservationLayout::make(scenario);
   {
     torch::serialize::InputArchive archive;
     learn::CheckpointMeta meta;
-    if (read_swarm_file(path, archive, meta)) return load_checkpoint_policy(archive, meta, path, scenario, uav, argmax);
+    if (read_swarm_file(path, archive, meta)) {
+      // A hostile file fails anywhere in here (a network it lacks, an encoder
+      // it names wrong, libtorch refusing a tensor): say which file, always.
+      try {
+        return load_checkpoint_policy(archive, meta, path, scenario, uav, argmax);
+      } catch (const std::invalid_argument& e) {
+        if (std::string(e.what()).find(path) != std::string::npos) throw;
+        throw std::invalid_argument("checkpoint '" + path + "' cannot act: " + reason(e));
+      } catch (const std::exception& e) {
+        throw std::invalid_argument("checkpoint '" + path + "' cannot act: " + reason(e));
+      }
+    }
   }  // not an archive of ours: try it as TorchScript below
   torch::jit::Module module;
   try {
     module = torch::jit::load(path);
-  } catch (const c10::Error& e) {
-    throw std::invalid_argument("'" + path + "' is neither a swarm checkpoint nor a TorchScript module (" +
-                                first_line(e.what_without_backtrace()) + ")");
+  } catch (const std::exception& e) {
+    throw std::invalid_argument("'" + path + "' is neither a swarm checkpoint nor a TorchScript module (" + reason(e) +
+                                ")");
   }
   module.eval();
   // The contract, checked once: a batch of two observations gives [2, 5] logits.
@@ -129,6 +162,8 @@ ExportResult export_policy(const std::string& given, const std::string& out) {
   namespace fs = std::filesystem;
   const std::string path = learn::checkpoint_file(given);
   if (!fs::exists(path)) throw std::invalid_argument("no checkpoint '" + path + "'");
+  if (const std::string why = learn::torch_archive_problem(path); !why.empty())
+    throw std::invalid_argument("'" + path + "' is not a swarm checkpoint (" + why + ")");
   torch::serialize::InputArchive archive;
   learn::CheckpointMeta meta;
   if (!read_swarm_file(path, archive, meta)) throw std::invalid_argument("'" + path + "' is not a swarm checkpoint");
@@ -163,6 +198,7 @@ ExportResult export_policy(const std::string& given, const std::string& out) {
 std::string describe_torch_file(const std::string& given) {
   const std::string path = learn::checkpoint_file(given);
   if (!std::filesystem::exists(path)) throw std::invalid_argument("no policy file '" + path + "'");
+  learn::check_torch_archive(path);
   torch::serialize::InputArchive archive;
   learn::CheckpointMeta meta;
   if (read_swarm_file(path, archive, meta)) {
@@ -178,9 +214,9 @@ std::string describe_torch_file(const std::string& given) {
   }
   try {
     torch::jit::load(path);
-  } catch (const c10::Error& e) {
-    throw std::invalid_argument("'" + path + "' is neither a swarm checkpoint nor a TorchScript module (" +
-                                first_line(e.what_without_backtrace()) + ")");
+  } catch (const std::exception& e) {
+    throw std::invalid_argument("'" + path + "' is neither a swarm checkpoint nor a TorchScript module (" + reason(e) +
+                                ")");
   }
   return "TorchScript module (forward: [B, C, L, L] observation planes -> [B, 5] logits)";
 }

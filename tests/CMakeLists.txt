@@ -29,7 +29,7 @@ add_executable(swarm_tests
 target_link_libraries(swarm_tests PRIVATE swarm_cli swarm_policies swarm_idl Catch2::Catch2 swarm_warnings)
 target_compile_definitions(swarm_tests PRIVATE SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(TARGET swarm_learn)
-  target_sources(swarm_tests PRIVATE test_learning.cpp test_qmix.cpp)
+  target_sources(swarm_tests PRIVATE test_learning.cpp test_qmix.cpp test_policy_file.cpp)
   target_link_libraries(swarm_tests PRIVATE swarm_learn)
   add_dependencies(swarm_tests swarm_torch)
 endif()

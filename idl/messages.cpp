@@ -14,24 +14,25 @@ static_assert(static_cast<int>(msg::kSimulatorRole) == kSimulatorRole &&
 namespace {
 
 template <class T, class Sequence>
+void assign(std::vector<T>& out, const Sequence& s) {
+  out.assign(s._buffer, s._buffer + s._length);
+}
+
+template <class T, class Sequence>
 std::vector<T> copy(const Sequence& s) {
   return std::vector<T>(s._buffer, s._buffer + s._length);
 }
 
 template <class Sequence>
-std::vector<gs::EvidenceRecord> records(const Sequence& s) {
-  std::vector<gs::EvidenceRecord> out;
-  out.reserve(s._length);
-  for (std::uint32_t i = 0; i < s._length; ++i) out.push_back(to_record(s._buffer[i]));
-  return out;
+void assign_records(std::vector<gs::EvidenceRecord>& out, const Sequence& s) {
+  out.resize(s._length);
+  for (std::uint32_t i = 0; i < s._length; ++i) out[i] = to_record(s._buffer[i]);
 }
 
 template <class Sequence>
-std::vector<msg::StoredCell> stored_cells(const Sequence& s) {
-  std::vector<msg::StoredCell> out;
-  out.reserve(s._length);
-  for (std::uint32_t i = 0; i < s._length; ++i) out.push_back({s._buffer[i].cell, s._buffer[i].t, s._buffer[i].n});
-  return out;
+void assign_cells(std::vector<msg::StoredCell>& out, const Sequence& s) {
+  out.resize(s._length);
+  for (std::uint32_t i = 0; i < s._length; ++i) out[i] = {s._buffer[i].cell, s._buffer[i].t, s._buffer[i].n};
 }
 
 void encode_records(const std::vector<gs::EvidenceRecord>& in, std::vector<swarm_EvidenceMsg>& out) {
@@ -53,52 +54,23 @@ msg::EpisodeStart from_dds(const swarm_EpisodeStart& s) {
 }
 
 msg::SensorFrame from_dds(const swarm_SensorFrame& f) {
-  return {f.episode, f.uav, f.t, f.cell, f.linked, f.acked, records(f.readings)};
+  msg::SensorFrame out{f.episode, f.uav, f.t, f.cell, f.linked, f.acked, {}};
+  assign_records(out.readings, f.readings);
+  return out;
 }
 
 msg::Action from_dds(const swarm_Action& a) { return {a.episode, a.uav, a.t, a.move}; }
-
-msg::Uplink from_dds(const swarm_Uplink& u) { return {u.uav, u.t, records(u.records), u.episode}; }
-
-msg::TickClose from_dds(const swarm_TickClose& c) {
-  msg::TickClose out{c.episode, c.t, copy<std::int32_t>(c.linked_uavs), copy<std::int32_t>(c.linked_cells), {},
-                     static_cast<bool>(c.episode_over)};
-  out.uplinks.reserve(c.uplinks._length);
-  for (std::uint32_t i = 0; i < c.uplinks._length; ++i) out.uplinks.push_back(from_dds(c.uplinks._buffer[i]));
-  return out;
-}
-
-msg::Claims from_dds(const swarm_Claims& c) {
-  msg::Claims out{c.episode, c.t, c.evidence_gain, c.conflicts, c.synced, copy<std::int32_t>(c.cells), {}, c.decay,
-                  stored_cells(c.changed)};
-  out.acks.reserve(c.acks._length);
-  for (std::uint32_t i = 0; i < c.acks._length; ++i) out.acks.push_back({c.acks._buffer[i].uav, c.acks._buffer[i].upto});
-  return out;
-}
 
 msg::Snapshot from_dds(const swarm_BeliefSnapshot& s) {
   return {s.uav, s.t, s.scale, s.inverse_scale, copy<double>(s.stored_t), copy<double>(s.stored_n)};
 }
 
 msg::Downlink from_dds(const swarm_Downlink& d) {
-  return {d.episode, d.t,       d.uav,       d.reward,    d.done, d.success, d.has_ack, d.acked, d.has_delta,
-          d.snapshot, d.decay, stored_cells(d.changed)};
+  msg::Downlink out{d.episode, d.t, d.uav, d.reward, d.done, d.success, d.has_ack, d.acked, d.has_delta, d.snapshot,
+                    d.decay, {}};
+  assign_cells(out.changed, d.changed);
+  return out;
 }
-
-namespace {
-
-template <class T, class Sequence>
-void assign(std::vector<T>& out, const Sequence& s) {
-  out.assign(s._buffer, s._buffer + s._length);
-}
-
-template <class Sequence>
-void assign_records(std::vector<gs::EvidenceRecord>& out, const Sequence& s) {
-  out.resize(s._length);
-  for (std::uint32_t i = 0; i < s._length; ++i) out[i] = to_record(s._buffer[i]);
-}
-
-}  // namespace
 
 void from_dds(const swarm_Uplink& u, msg::Uplink& out) {
   out.uav = u.uav;
@@ -127,9 +99,7 @@ void from_dds(const swarm_Claims& c, msg::Claims& out) {
   assign(out.cells, c.cells);
   out.acks.resize(c.acks._length);
   for (std::uint32_t i = 0; i < c.acks._length; ++i) out.acks[i] = {c.acks._buffer[i].uav, c.acks._buffer[i].upto};
-  out.changed.resize(c.changed._length);
-  for (std::uint32_t i = 0; i < c.changed._length; ++i)
-    out.changed[i] = {c.changed._buffer[i].cell, c.changed._buffer[i].t, c.changed._buffer[i].n};
+  assign_cells(out.changed, c.changed);
 }
 
 swarm_Hello to_dds(const msg::Hello& h) { return {h.role, h.uav, h.uav_count, h.pid}; }

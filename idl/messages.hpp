@@ -2,10 +2,10 @@
 // The protocol's plain messages (ground_station/messages.hpp) to and from the
 // topics' types: the one place the process mains translate.
 //
-// from_dds copies a received sample into a plain message. An Encoder turns a
-// plain message into a sample to write; the sample's sequences borrow the
-// encoder's scratch storage, so it is valid until that encoder's next call
-// of the same kind.
+// from_dds copies a received sample into a plain message (every tick's into
+// one kept by the caller). An Encoder turns a plain message into a sample to
+// write; the sample's sequences borrow the encoder's scratch storage, so it is
+// valid until that encoder's next call of the same kind.
 #include <vector>
 
 #include "ground_station/messages.hpp"
@@ -17,15 +17,12 @@ msg::Hello from_dds(const swarm_Hello& h);
 msg::EpisodeStart from_dds(const swarm_EpisodeStart& s);
 msg::SensorFrame from_dds(const swarm_SensorFrame& f);
 msg::Action from_dds(const swarm_Action& a);
-msg::Uplink from_dds(const swarm_Uplink& u);
-msg::TickClose from_dds(const swarm_TickClose& c);
-msg::Claims from_dds(const swarm_Claims& c);
 msg::Snapshot from_dds(const swarm_BeliefSnapshot& s);
 msg::Downlink from_dds(const swarm_Downlink& d);
 
-// The same into an existing message, reusing its storage: for the messages
-// of every tick, so that a long run does not churn the heap (each fresh
-// vector of a new size fragments it, and the resident size creeps).
+// Into an existing message, reusing its storage: the messages of every
+// tick, so that a long run does not churn the heap (each fresh vector of a
+// new size fragments it, and the resident size creeps).
 void from_dds(const swarm_Uplink& u, msg::Uplink& out);
 void from_dds(const swarm_TickClose& c, msg::TickClose& out);
 void from_dds(const swarm_Claims& c, msg::Claims& out);

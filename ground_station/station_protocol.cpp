@@ -9,6 +9,7 @@ StationProtocol::StationProtocol(const core::Scenario& scenario, int episodes, J
   changed_stamp_.assign(static_cast<std::size_t>(scenario_.grid_size) * scenario_.grid_size, 0);
   fused_upto_.assign(static_cast<std::size_t>(scenario_.uav_count), 0);  // read before the first episode too
   linked_before_.assign(static_cast<std::size_t>(scenario_.uav_count), 1);
+  linked_now_.assign(static_cast<std::size_t>(scenario_.uav_count), 0);
   if (journal_) recover();
 }
 
@@ -157,12 +158,12 @@ void StationProtocol::process_tick(const msg::TickClose& c, bool publish) {
   claims_.acks.clear();
   for (int uav = 0; uav < scenario_.uav_count; ++uav)
     claims_.acks.push_back({uav, fused_upto_[static_cast<std::size_t>(uav)]});
-  std::vector<std::uint8_t> linked(static_cast<std::size_t>(scenario_.uav_count), 0);
-  for (const int uav : c.linked_uavs) linked[static_cast<std::size_t>(uav)] = 1;
+  std::fill(linked_now_.begin(), linked_now_.end(), 0);
+  for (const int uav : c.linked_uavs) linked_now_[static_cast<std::size_t>(uav)] = 1;
   snapshot_uavs_.clear();
   for (int uav = 0; uav < scenario_.uav_count; ++uav)
-    if (linked[uav] && !linked_before_[uav]) snapshot_uavs_.push_back(uav);  // it missed deltas
-  linked_before_ = std::move(linked);
+    if (linked_now_[uav] && !linked_before_[uav]) snapshot_uavs_.push_back(uav);  // it missed deltas
+  std::swap(linked_before_, linked_now_);
   if (publish) {
     answer_again();
     out_.processed(episode_, tick_, ground_.map());

@@ -90,7 +90,7 @@ class StationProtocol {
   int tick_ = 0;
   int finished_episodes_ = 0;
   std::vector<std::uint64_t> fused_upto_;
-  std::vector<std::uint8_t> linked_before_;
+  std::vector<std::uint8_t> linked_before_, linked_now_;  // per UAV, in the last tick's close and this one's
   std::vector<std::uint64_t> changed_stamp_;
   std::uint64_t stamp_ = 0;
   std::vector<int> changed_;

@@ -193,9 +193,10 @@ void SimProtocol::on_uplink(const msg::Uplink& u, const MaybeSender& sender) {
   if (!from_host(u.uav, sender, ignored_uplinks_)) return;
   // Into the close's slots, reused from step to step (see relayed_).
   if (relayed_ == close_.uplinks.size()) {
-    close_.uplinks.emplace_back();
-    if (!spare_uplinks_.empty()) {
-      close_.uplinks.back() = std::move(spare_uplinks_.back());
+    if (spare_uplinks_.empty()) {
+      close_.uplinks.emplace_back();
+    } else {
+      close_.uplinks.push_back(std::move(spare_uplinks_.back()));
       spare_uplinks_.pop_back();
     }
   }
@@ -223,11 +224,17 @@ void SimProtocol::end_relay() {
     }
 }
 
-void SimProtocol::close_tick() {
-  while (close_.uplinks.size() > relayed_) {  // fewer than last step: the rest wait, storage and all
+// The close's uplink slots past those relayed this step wait in
+// spare_uplinks_, storage and all, for a step with more.
+void SimProtocol::shelve_uplinks() {
+  while (close_.uplinks.size() > relayed_) {
     spare_uplinks_.push_back(std::move(close_.uplinks.back()));
     close_.uplinks.pop_back();
   }
+}
+
+void SimProtocol::close_tick() {
+  shelve_uplinks();
   close_.episode = episode_;
   close_.t = t_;
   close_.episode_over = false;
@@ -331,10 +338,7 @@ void SimProtocol::close_episode() {
   close_.linked_uavs.clear();
   close_.linked_cells.clear();
   relayed_ = 0;
-  while (!close_.uplinks.empty()) {
-    spare_uplinks_.push_back(std::move(close_.uplinks.back()));
-    close_.uplinks.pop_back();
-  }
+  shelve_uplinks();
   ground_reported_ = false;
   out_.tick_close(close_);
 }

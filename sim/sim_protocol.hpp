@@ -140,6 +140,7 @@ class SimProtocol {
   bool reaches_rejoiner(int uav) const;
   int expected_snapshots() const;
   void lose(int uav, const std::string& why);
+  void shelve_uplinks();
   void note(const std::string& event);
 
   core::Scenario scenario_;

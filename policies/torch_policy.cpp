@@ -106,6 +106,16 @@ std::unique_ptr<Policy> load_checkpoint_policy(torch::serialize::InputArchive& a
                                        argmax);
 }
 
+// A file that is not one of our archives, loaded as TorchScript, or refused.
+torch::jit::Module load_torchscript(const std::string& path) {
+  try {
+    return torch::jit::load(path);
+  } catch (const std::exception& e) {
+    throw std::invalid_argument("'" + path + "' is neither a swarm checkpoint nor a TorchScript module (" + reason(e) +
+                                ")");
+  }
+}
+
 }  // namespace
 
 std::unique_ptr<Policy> load_torch_policy(const std::string& given, const core::Scenario& scenario, int uav,
@@ -123,21 +133,15 @@ std::unique_ptr<Policy> load_torch_policy(const std::string& given, const core::
       // it names wrong, libtorch refusing a tensor): say which file, always.
       try {
         return load_checkpoint_policy(archive, meta, path, scenario, uav, argmax);
-      } catch (const std::invalid_argument& e) {
-        if (std::string(e.what()).find(path) != std::string::npos) throw;
-        throw std::invalid_argument("checkpoint '" + path + "' cannot act: " + reason(e));
       } catch (const std::exception& e) {
+        const bool names_it = dynamic_cast<const std::invalid_argument*>(&e) &&
+                              std::string(e.what()).find(path) != std::string::npos;
+        if (names_it) throw;
         throw std::invalid_argument("checkpoint '" + path + "' cannot act: " + reason(e));
       }
     }
   }  // not an archive of ours: try it as TorchScript below
-  torch::jit::Module module;
-  try {
-    module = torch::jit::load(path);
-  } catch (const std::exception& e) {
-    throw std::invalid_argument("'" + path + "' is neither a swarm checkpoint nor a TorchScript module (" + reason(e) +
-                                ")");
-  }
+  torch::jit::Module module = load_torchscript(path);
   module.eval();
   // The contract, checked once: a batch of two observations gives [2, 5] logits.
   std::ostringstream expected;
@@ -212,12 +216,7 @@ std::string describe_torch_file(const std::string& given) {
         << (meta.init.empty() ? "" : ", from " + meta.init);
     return out.str();
   }
-  try {
-    torch::jit::load(path);
-  } catch (const std::exception& e) {
-    throw std::invalid_argument("'" + path + "' is neither a swarm checkpoint nor a TorchScript module (" + reason(e) +
-                                ")");
-  }
+  load_torchscript(path);
   return "TorchScript module (forward: [B, C, L, L] observation planes -> [B, 5] logits)";
 }
 

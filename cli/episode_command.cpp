@@ -62,8 +62,7 @@ int episode_command(const std::vector<std::string>& args) {
   JsonLines json(o.json, {o.scenario_path, o.overrides, o.policy});
 
   sim::Env env(scenario);
-  std::vector<policies::EpisodeResult> results;
-  results.reserve(episodes);
+  EpisodeSummary summary;
   std::vector<std::string> unrendered;
   ProgressBar progress("episodes", static_cast<long long>(episodes), !o.quiet);
   for (std::uint64_t i = 0; i < episodes; ++i) {
@@ -75,9 +74,10 @@ int episode_command(const std::vector<std::string>& args) {
         if (!pending.erase(e.time())) return;
         render_step(e, o.render_dir + "/seed" + std::to_string(seed) + "_t" + std::to_string(e.time()) + ".png");
       };
-    results.push_back(policies::run_episode(env, team, seed, observer));
+    const policies::EpisodeResult result = policies::run_episode(env, team, seed, observer);
+    summary.add(result);
     for (int t : pending) unrendered.push_back("seed " + std::to_string(seed) + " step " + std::to_string(t));
-    json.write(results.back());
+    json.write(result);
     progress.update(static_cast<long long>(i + 1));
   }
   progress.finish();
@@ -88,8 +88,8 @@ int episode_command(const std::vector<std::string>& args) {
   report << "scenario " << o.scenario_path << "  policy " << o.policy << "  downlink "
             << core::to_string(scenario.downlink) << "  " << counted(static_cast<long long>(episodes), "episode") << "  seeds " << first_seed << ".."
             << first_seed + episodes - 1 << "\n\n"
-            << summary_table(results) << "\n"
-            << digest_line(results);
+            << summary.table() << "\n"
+            << summary.digest_line();
   if (!unrendered.empty()) {
     std::cerr << "note: " << counted(static_cast<long long>(unrendered.size()), "chosen step was", "chosen steps were")
               << " not reached (the episode ended first), e.g. "

@@ -266,7 +266,8 @@ int run_command(const std::vector<std::string>& args) {
   // are in flight: wait this long for them, then say which never came.
   constexpr auto kReportsAfterExit = std::chrono::seconds(5);
   std::optional<std::chrono::steady_clock::time_point> both_gone_at;
-  std::vector<policies::EpisodeResult> results;
+  EpisodeSummary summary;  // running sums: a run of any length holds a few numbers a metric
+  const auto summed = [&] { return static_cast<int>(summary.episodes()); };
   long long ticks = 0, rejected = 0, duplicates = 0, fused = 0, acked = 0, misses = 0, late = 0;
   double p50_sum = 0, p99_max = 0, seconds = 0;
   std::vector<std::string> lost_agents, policy_swaps, restarts;
@@ -291,7 +292,7 @@ int run_command(const std::vector<std::string>& args) {
     acked += g.ground.acked;
   };
   ProgressBar progress("episodes", episodes, !o.quiet);
-  while (static_cast<int>(results.size()) < episodes) {
+  while (summed() < episodes) {
     if (interrupted) {
       launcher.stop_all();
       std::fprintf(stderr, "swarm run: interrupted; stopped every process it started\n");
@@ -333,18 +334,19 @@ int run_command(const std::vector<std::string>& args) {
     reports.take_each([&](const swarm_EpisodeReport& r) { gatherer.add(r, now); });
     while (const auto g = gatherer.next(now)) {
       sum_up(*g);
-      results.push_back(episode_result(*g));
-      json.write(results.back(), run_json(o.mode, *g));
-      progress.update(static_cast<long long>(results.size()));
+      const policies::EpisodeResult result = episode_result(*g);
+      summary.add(result);
+      json.write(result, run_json(o.mode, *g));
+      progress.update(summary.episodes());
     }
     if (launcher.running("swarm-sim") || launcher.running("swarm-gs")) continue;
     if (!both_gone_at) both_gone_at = now;
-    if (static_cast<int>(results.size()) < episodes && now - *both_gone_at > kReportsAfterExit) {
+    if (summed() < episodes && now - *both_gone_at > kReportsAfterExit) {
       launcher.stop_all();
       std::fprintf(stderr,
                    "swarm run: swarm-sim and swarm-gs finished, but %d of %d episodes were never reported in full "
                    "(waiting for %s); stopped the others\n",
-                   episodes - static_cast<int>(results.size()), episodes, gatherer.waiting_for().c_str());
+                   episodes - summed(), episodes, gatherer.waiting_for().c_str());
       return 1;
     }
   }
@@ -363,7 +365,7 @@ int run_command(const std::vector<std::string>& args) {
       << seed + static_cast<std::uint64_t>(episodes) - 1 << "  mode " << o.mode << " over DDS (domain " << domain
       << ", " << counted(agent_processes, "agent process", "agent processes")
       << (secure.empty() ? "" : ", secured with " + secure) << ")\n\n"
-      << summary_table(results) << "\n"
+      << summary.table() << "\n"
       << "ground station: " << counted(rejected, "record") << " rejected, " << counted(duplicates, "duplicate")
       << " ignored, " << counted(fused, "record") << " fused, acknowledged sequence numbers sum to " << acked << "\n";
   if (!events.empty() || !lost_agents.empty() || !restarts.empty() || gatherer.late_reports() > 0) {
@@ -393,7 +395,7 @@ int run_command(const std::vector<std::string>& args) {
                   scenario.dds_tick_hz, counted(misses, "action").c_str(), counted(late, "uplink came", "uplinks came").c_str());
     out << line;
   }
-  out << digest_line(results);
+  out << summary.digest_line();
   std::fputs(out.str().c_str(), report);
   return 0;
 }

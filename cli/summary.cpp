@@ -6,62 +6,95 @@
 #include <cstdio>
 #include <cstring>
 #include <iostream>
+#include <iterator>
 #include <stdexcept>
-#include <functional>
 
-#include "core/digest.hpp"
 
 namespace swarm::cli {
 
-Statistic summarise(const std::vector<double>& values) {
+void RunningStatistic::add(double value) {
+  ++count_;
+  sum_ += value;
+  const double delta = value - running_mean_;
+  running_mean_ += delta / static_cast<double>(count_);
+  squared_deviations_ += delta * (value - running_mean_);
+  min_ = count_ == 1 ? value : std::min(min_, value);
+  max_ = count_ == 1 ? value : std::max(max_, value);
+}
+
+Statistic RunningStatistic::value() const {
   Statistic s;
-  if (values.empty()) return s;
-  double sum = 0;
-  for (double v : values) sum += v;
-  s.mean = sum / static_cast<double>(values.size());
-  double squares = 0;
-  for (double v : values) squares += (v - s.mean) * (v - s.mean);
-  // Sample standard deviation; 0 for a single episode.
-  s.std = values.size() > 1 ? std::sqrt(squares / static_cast<double>(values.size() - 1)) : 0.0;
-  s.min = *std::min_element(values.begin(), values.end());
-  s.max = *std::max_element(values.begin(), values.end());
+  if (count_ == 0) return s;
+  s.mean = sum_ / static_cast<double>(count_);
+  // Sample standard deviation; 0 for a single value.
+  s.std = count_ > 1 ? std::sqrt(std::max(0.0, squared_deviations_) / static_cast<double>(count_ - 1)) : 0.0;
+  s.min = min_;
+  s.max = max_;
   return s;
+}
+
+Statistic summarise(const std::vector<double>& values) {
+  RunningStatistic running;
+  for (double v : values) running.add(v);
+  return running.value();
 }
 
 namespace {
 
-using Metric = std::function<double(const sim::EpisodeMetrics&)>;
+struct MetricRow {
+  const char* label;
+  double (*metric)(const sim::EpisodeMetrics&);
+  int decimals;
+};
 
-std::string row(const char* label, const std::vector<policies::EpisodeResult>& results, const Metric& metric,
-                int decimals) {
-  std::vector<double> values;
-  for (const auto& r : results) values.push_back(metric(r.metrics));
-  const Statistic s = summarise(values);
-  char line[160];
-  std::snprintf(line, sizeof line, "%-22s %12.*f %12.*f %12.*f %12.*f\n", label, decimals, s.mean, decimals, s.std,
-                decimals, s.min, decimals, s.max);
-  return line;
-}
+// The rows of the summary table, in order.
+const MetricRow kMetricRows[] = {
+    {"return", [](const sim::EpisodeMetrics& m) { return m.episode_return; }, 2},
+    {"success rate", [](const sim::EpisodeMetrics& m) { return m.success ? 1.0 : 0.0; }, 3},
+    {"targets verified", [](const sim::EpisodeMetrics& m) { return double(m.verified); }, 2},
+    {"length", [](const sim::EpisodeMetrics& m) { return double(m.length); }, 2},
+    {"false claims", [](const sim::EpisodeMetrics& m) { return double(m.false_claims); }, 2},
+    {"blocked UAV-steps", [](const sim::EpisodeMetrics& m) { return double(m.blocked_steps); }, 2},
+    {"peak AoI (steps)", [](const sim::EpisodeMetrics& m) { return double(m.peak_freshness); }, 2},
+    {"mean AoI (steps)", [](const sim::EpisodeMetrics& m) { return m.mean_freshness; }, 3},
+    {"records buffered", [](const sim::EpisodeMetrics& m) { return double(m.records_buffered); }, 1},
+    {"records synchronised", [](const sim::EpisodeMetrics& m) { return double(m.records_synced); }, 1},
+    {"records dropped", [](const sim::EpisodeMetrics& m) { return double(m.records_dropped); }, 1},
+    {"conflict events", [](const sim::EpisodeMetrics& m) { return double(m.conflicts); }, 2},
+};
 
 }  // namespace
 
-std::string summary_table(const std::vector<policies::EpisodeResult>& results) {
-  char header[160];
-  std::snprintf(header, sizeof header, "%-22s %12s %12s %12s %12s\n", "metric", "mean", "std", "min", "max");
-  std::string out = header;
-  out += row("return", results, [](const auto& m) { return m.episode_return; }, 2);
-  out += row("success rate", results, [](const auto& m) { return m.success ? 1.0 : 0.0; }, 3);
-  out += row("targets verified", results, [](const auto& m) { return double(m.verified); }, 2);
-  out += row("length", results, [](const auto& m) { return double(m.length); }, 2);
-  out += row("false claims", results, [](const auto& m) { return double(m.false_claims); }, 2);
-  out += row("blocked UAV-steps", results, [](const auto& m) { return double(m.blocked_steps); }, 2);
-  out += row("peak AoI (steps)", results, [](const auto& m) { return double(m.peak_freshness); }, 2);
-  out += row("mean AoI (steps)", results, [](const auto& m) { return m.mean_freshness; }, 3);
-  out += row("records buffered", results, [](const auto& m) { return double(m.records_buffered); }, 1);
-  out += row("records synchronised", results, [](const auto& m) { return double(m.records_synced); }, 1);
-  out += row("records dropped", results, [](const auto& m) { return double(m.records_dropped); }, 1);
-  out += row("conflict events", results, [](const auto& m) { return double(m.conflicts); }, 2);
+EpisodeSummary::EpisodeSummary() : metrics_(std::size(kMetricRows)) {}
+
+void EpisodeSummary::add(const policies::EpisodeResult& result) {
+  for (std::size_t i = 0; i < metrics_.size(); ++i) metrics_[i].add(kMetricRows[i].metric(result.metrics));
+  if (episodes_ == 0) first_digest_ = result.digest;
+  combined_.add(result.digest);
+  ++episodes_;
+}
+
+std::string EpisodeSummary::table() const {
+  char line[160];
+  std::snprintf(line, sizeof line, "%-22s %12s %12s %12s %12s\n", "metric", "mean", "std", "min", "max");
+  std::string out = line;
+  for (std::size_t i = 0; i < metrics_.size(); ++i) {
+    const Statistic s = metrics_[i].value();
+    const int d = kMetricRows[i].decimals;
+    std::snprintf(line, sizeof line, "%-22s %12.*f %12.*f %12.*f %12.*f\n", kMetricRows[i].label, d, s.mean, d, s.std,
+                  d, s.min, d, s.max);
+    out += line;
+  }
   return out;
+}
+
+std::string EpisodeSummary::digest() const {
+  return core::to_hex(episodes_ == 1 ? first_digest_ : combined_.value());
+}
+
+std::string EpisodeSummary::digest_line() const {
+  return "digest " + digest() +
+         (episodes_ == 1 ? "  (trajectory and final belief map)\n" : "  (of every episode's digest, in seed order)\n");
 }
 
 std::string episode_json(const policies::EpisodeResult& r) {
@@ -98,18 +131,6 @@ std::string run_context_json(const RunContext& context) {
 
 std::string counted(long long n, const std::string& singular, const std::string& plural) {
   return std::to_string(n) + " " + (n == 1 ? singular : plural.empty() ? singular + "s" : plural);
-}
-
-std::string combined_digest(const std::vector<policies::EpisodeResult>& results) {
-  if (results.size() == 1) return core::to_hex(results.front().digest);
-  core::Digest digest;
-  for (const auto& r : results) digest.add(r.digest);
-  return core::to_hex(digest.value());
-}
-
-std::string digest_line(const std::vector<policies::EpisodeResult>& results) {
-  return "digest " + combined_digest(results) +
-         (results.size() == 1 ? "  (trajectory and final belief map)\n" : "  (of every episode's digest, in seed order)\n");
 }
 
 JsonLines::JsonLines(const std::string& target, const RunContext& context) : context_(run_context_json(context)) {

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "core/digest.hpp"
 #include "core/json.hpp"
 #include "policies/rollout.hpp"
 
@@ -14,9 +15,46 @@ namespace swarm::cli {
 struct Statistic {
   double mean = 0, std = 0, min = 0, max = 0;
 };
+
+// Mean, sample standard deviation, min and max of values taken one at a
+// time, so that a run of any length keeps four numbers, not its values. The
+// mean is the sum over the count (exact for the integer metrics); the spread
+// is Welford's running sum of squared deviations.
+class RunningStatistic {
+ public:
+  void add(double value);
+  Statistic value() const;
+  long long count() const { return count_; }
+
+ private:
+  long long count_ = 0;
+  double sum_ = 0, running_mean_ = 0, squared_deviations_ = 0, min_ = 0, max_ = 0;
+};
 Statistic summarise(const std::vector<double>& values);
 
-std::string summary_table(const std::vector<policies::EpisodeResult>& results);
+// The table and digest of many episodes, taken as each ends: what `swarm
+// episode` and `swarm run` print after the last one. Holds a few numbers a
+// metric, whatever the number of episodes.
+class EpisodeSummary {
+ public:
+  EpisodeSummary();
+  void add(const policies::EpisodeResult& result);
+  long long episodes() const { return episodes_; }
+  // The metric table: mean, std, min and max of each metric.
+  std::string table() const;
+  // A digest over all episodes' digests, in the order added (one episode's
+  // own digest when there is one).
+  std::string digest() const;
+  // The closing "digest ..." line.
+  std::string digest_line() const;
+
+ private:
+  std::vector<RunningStatistic> metrics_;  // one per row of the table
+  core::Digest combined_;
+  std::uint64_t first_digest_ = 0;
+  long long episodes_ = 0;
+};
+
 // One episode's metrics as a JSON object.
 std::string episode_json(const policies::EpisodeResult& result);
 using core::json_string;  // core/json.hpp
@@ -27,11 +65,6 @@ std::string csv_field(const std::string& text);
 std::string joined(const std::vector<std::string>& items, const std::string& separator);
 // "1 episode", "3 episodes": `plural` defaults to singular + "s".
 std::string counted(long long n, const std::string& singular, const std::string& plural = "");
-
-// A digest over all episodes' digests, in the order given.
-std::string combined_digest(const std::vector<policies::EpisodeResult>& results);
-// The closing "digest ..." line both `swarm episode` and `swarm run` print.
-std::string digest_line(const std::vector<policies::EpisodeResult>& results);
 
 // What every JSON line repeats, so that each stands alone: the scenario
 // file, its --set overrides and the policy spec.

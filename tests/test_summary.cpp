@@ -15,6 +15,51 @@ TEST_CASE("Summary statistics use the sample standard deviation", "[cli]") {
   CHECK(swarm::cli::summarise({4.0}).std == 0.0);
 }
 
+TEST_CASE("The running statistic keeps its spread on values far from zero", "[cli]") {
+  // A naive sum of squares loses every digit of the spread here; Welford's
+  // update keeps it.
+  const auto s = swarm::cli::summarise({1e9 + 1, 1e9 + 2, 1e9 + 3, 1e9 + 6});
+  CHECK(s.mean == 1e9 + 3);
+  CHECK(s.std == Approx(std::sqrt(14.0 / 3.0)).epsilon(1e-9));
+  CHECK(s.min == 1e9 + 1);
+  CHECK(s.max == 1e9 + 6);
+  CHECK(swarm::cli::summarise({}).mean == 0.0);
+}
+
+TEST_CASE("An episode summary tabulates and digests the episodes it was given, in order", "[cli]") {
+  swarm::policies::EpisodeResult a, b;
+  a.digest = 0x1111;
+  a.metrics.length = 100;
+  a.metrics.success = true;
+  a.metrics.episode_return = 10.5;
+  b.digest = 0x2222;
+  b.metrics.length = 300;
+  b.metrics.episode_return = -4.5;
+  swarm::cli::EpisodeSummary one;
+  one.add(a);
+  CHECK(one.digest() == "0000000000001111");  // one episode: its own digest
+  CHECK_THAT(one.digest_line(), Catch::Contains("(trajectory and final belief map)"));
+
+  swarm::cli::EpisodeSummary both;
+  both.add(a);
+  both.add(b);
+  CHECK(both.episodes() == 2);
+  swarm::core::Digest expected;
+  expected.add(std::uint64_t{0x1111});
+  expected.add(std::uint64_t{0x2222});
+  CHECK(both.digest() == swarm::core::to_hex(expected.value()));
+  swarm::cli::EpisodeSummary reversed;
+  reversed.add(b);
+  reversed.add(a);
+  CHECK(reversed.digest() != both.digest());
+
+  const std::string table = both.table();
+  // length: mean 200, sample std sqrt(20000) = 141.42, min 100, max 300.
+  CHECK_THAT(table, Catch::Contains("length                       200.00       141.42       100.00       300.00\n"));
+  CHECK_THAT(table, Catch::Contains("success rate                  0.500        0.707        0.000        1.000\n"));
+  CHECK_THAT(table, Catch::Contains("return                         3.00        10.61        -4.50        10.50\n"));
+}
+
 TEST_CASE("Episode JSON lines carry the required fields", "[cli]") {
   swarm::policies::EpisodeResult r;
   r.seed = 12;

@@ -144,9 +144,13 @@ Actor load_actor(torch::serialize::InputArchive& archive, const std::string& alg
 
 // Sets libtorch's intra-op threads and, when libtorch runs on OpenBLAS, its
 // own pool too: OpenBLAS otherwise starts a thread per core that spins in
-// sched_yield between the small products of these networks. Also keeps freed
-// tensors' memory in the heap, where glibc would unmap and fault it back in.
+// sched_yield between the small products of these networks.
 void configure_cpu(int threads);
+
+// For training: keeps freed tensors' memory in the heap, where glibc would
+// unmap and fault it back in at every minibatch. Not for agents and other
+// long-lived processes, whose freed memory this would keep resident.
+void keep_freed_tensor_memory();
 
 // 2 × the weights of a module's linear layers (its 2-D parameters): the FLOPs
 // of one sample's forward pass through networks made of linear layers.

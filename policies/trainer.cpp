@@ -659,6 +659,7 @@ std::unique_ptr<Learner> make_ppo_learner(const TrainOptions& options) { return 
 TrainResult train(const TrainOptions& options, const ProgressCallback& progress) {
   g_stop.store(false);
   learn::configure_cpu(1);  // intra-op threads made these small networks slower; the update has workers
+  learn::keep_freed_tensor_memory();
   std::unique_ptr<learn::Learner> learner;
   if (options.algorithm == "ppo" || options.algorithm == "mappo") learner = learn::make_ppo_learner(options);
   else if (options.algorithm == "qmix") learner = learn::make_qmix_learner(options);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <iterator>
+#include <malloc.h>
 #include <memory>
 
 #include "idl/security_detail.hpp"
@@ -74,7 +75,17 @@ std::optional<ParticipantKey> participant_of(dds_entity_t reader, dds_instance_h
 }
 
 namespace {
+// Cyclone frees a receive buffer (256 KiB, see config()) once every sample in
+// it is taken. glibc's dynamic mmap threshold rises to the size of the first
+// mapped block freed, so from then on these buffers came from the heap, where
+// one freed below a live block stays resident: in the soak the simulator's
+// and the launcher's resident size crept by 5% in 10 minutes while their live
+// heap moved by under 0.3 MB (massif, heaptrack). A fixed threshold keeps
+// every such buffer mapped, and unmapped whole when freed.
+void keep_receive_buffers_mapped() { mallopt(M_MMAP_THRESHOLD, 128 << 10); }
+
 dds_entity_t create_participant(dds_domainid_t domain) {
+  keep_receive_buffers_mapped();
   const std::unique_ptr<dds_qos_t, decltype(&dds_delete_qos)> qos(dds_create_qos(), &dds_delete_qos);
   apply_identity(qos.get());  // a secured domain: this process's identity
   return check(dds_create_participant(domain, qos.get(), nullptr), "dds_create_participant");

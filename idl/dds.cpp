@@ -76,12 +76,13 @@ std::optional<ParticipantKey> participant_of(dds_entity_t reader, dds_instance_h
 
 namespace {
 // Cyclone frees a receive buffer (256 KiB, see config()) once every sample in
-// it is taken. glibc's dynamic mmap threshold rises to the size of the first
-// mapped block freed, so from then on these buffers came from the heap, where
-// one freed below a live block stays resident: in the soak the simulator's
-// and the launcher's resident size crept by 5% in 10 minutes while their live
-// heap moved by under 0.3 MB (massif, heaptrack). A fixed threshold keeps
-// every such buffer mapped, and unmapped whole when freed.
+// it is taken. glibc's dynamic thresholds rise when the first mapped block is
+// freed (mmap to its size, trim to twice that), so from then on these buffers
+// came from the heap, where one freed below a live block stays resident: in
+// the soak the simulator's and the launcher's resident size crept by 5% in 10
+// minutes while their live heap moved by under 0.3 MB (massif, heaptrack).
+// Fixed thresholds map such a buffer whenever the heap must grow for it, and
+// unmap it whole when freed.
 void keep_receive_buffers_mapped() { mallopt(M_MMAP_THRESHOLD, 128 << 10); }
 
 dds_entity_t create_participant(dds_domainid_t domain) {

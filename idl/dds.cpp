@@ -79,11 +79,15 @@ namespace {
 // it is taken. glibc's dynamic thresholds rise when the first mapped block is
 // freed (mmap to its size, trim to twice that), so from then on these buffers
 // came from the heap, where one freed below a live block stays resident: in
-// the soak the simulator's and the launcher's resident size crept by 5% in 10
-// minutes while their live heap moved by under 0.3 MB (massif, heaptrack).
-// Fixed thresholds map such a buffer whenever the heap must grow for it, and
-// unmap it whole when freed.
-void keep_receive_buffers_mapped() { mallopt(M_MMAP_THRESHOLD, 128 << 10); }
+// the soak the launcher's resident size crept by 5.5% in 10 minutes while its
+// live heap moved by under 0.3 MB (massif; BENCHMARKS.md). Fixed thresholds map
+// such a buffer whenever the heap must grow for it, unmap it whole when freed,
+// and hand a heap top over 128 KiB back. Both are set: setting one stops glibc
+// adjusting either, but the trim threshold may have risen already.
+void keep_receive_buffers_mapped() {
+  mallopt(M_MMAP_THRESHOLD, 128 << 10);
+  mallopt(M_TRIM_THRESHOLD, 128 << 10);
+}
 
 dds_entity_t create_participant(dds_domainid_t domain) {
   keep_receive_buffers_mapped();

@@ -1,5 +1,6 @@
 #include "cli/experiment.hpp"
 
+#include <signal.h>
 #include <sys/wait.h>
 #include <yaml-cpp/yaml.h>
 
@@ -411,13 +412,34 @@ long long steps_done(const Job& job) {
 
 namespace {
 
+volatile sig_atomic_t g_stop_signals = 0;
+extern "C" void on_stop_signal(int) { g_stop_signals = g_stop_signals + 1; }
+
 // Runs `swarm args…` with stdout and stderr appended to `log`; its exit code.
+// A SIGINT or SIGTERM to this process (from `swarm experiment run`, or from
+// whoever stops a planned job: kill, timeout, a batch scheduler) is passed on
+// to the command as SIGINT, on which `swarm train` saves a checkpoint, and the
+// command is waited for: a stopped job never leaves its training running on,
+// orphaned, where a resumed run would train into the same folder beside it.
 int run_logged(const std::string& swarm, const std::vector<std::string>& args, const std::string& log) {
   fs::create_directories(fs::path(log).parent_path());
+  struct sigaction forward {};
+  forward.sa_handler = on_stop_signal;
+  sigemptyset(&forward.sa_mask);
+  forward.sa_flags = 0;  // no SA_RESTART: the wait below returns on a signal
+  struct sigaction old_int {}, old_term {};
+  sigaction(SIGINT, &forward, &old_int);
+  sigaction(SIGTERM, &forward, &old_term);
   const pid_t pid = spawn_with_output(swarm, args, log, /*with_stderr=*/true);
   int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
+  sig_atomic_t forwarded = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR)
+    if (g_stop_signals != forwarded) {
+      forwarded = g_stop_signals;
+      kill(pid, SIGINT);
+    }
+  sigaction(SIGINT, &old_int, nullptr);
+  sigaction(SIGTERM, &old_term, nullptr);
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
 }

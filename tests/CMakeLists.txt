@@ -225,6 +225,10 @@ if(TARGET swarm_learn)
   add_test(NAME experiment.tiny
     COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSOURCE=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/experiment_tiny
             -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_experiment.cmake)
+  # Stopped by a signal to it alone, a run stops its training too (checkpoint
+  # saved, nothing orphaned), and the same command resumes it.
+  add_test(NAME experiment.interrupt
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/experiment_interrupt_test.sh ${SWARM} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
   # An agent killed while the run starts is started again; the run completes.
   add_test(NAME dds.agent_killed_starting
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/startup_kill_test.sh ${SWARM} ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 88
@@ -243,7 +247,8 @@ if(TARGET swarm_learn)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/learning_test.sh ${SWARM} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}
             qmix 100 0.20 --steps 98304 --epsilon-steps 20000)
   set_tests_properties(learning.train_cli learning.mappo_beats_random learning.qmix_beats_random experiment.tiny
-    PROPERTIES LABELS "torch;learning")
+    experiment.interrupt PROPERTIES LABELS "torch;learning")
+  set_tests_properties(experiment.interrupt PROPERTIES TIMEOUT 180)
   # Training keeps a core busy for minutes; the DDS tests that time agents out
   # or tick in real time must not share the 2-core machine with it (an agent
   # starved of CPU was once declared lost in dds.agent_fault).

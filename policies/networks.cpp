@@ -245,8 +245,10 @@ std::vector<torch::Tensor> ActorCriticSet::critic_parameters(int group) const {
 
 namespace {
 
-std::string key(const char* what, const ActorCriticSet& set, std::size_t k) {
-  return set.shared() ? std::string(what) : std::string(what) + "_" + std::to_string(k);
+// A network's name in an archive: one for all UAVs when they share it
+// (MAPPO), else one per UAV.
+std::string key(const char* what, bool shared, std::size_t k) {
+  return shared ? std::string(what) : std::string(what) + "_" + std::to_string(k);
 }
 
 template <typename ModuleHolder>
@@ -303,9 +305,8 @@ Actor load_actor(torch::serialize::InputArchive& archive, const std::string& alg
                  int uav) {
   if (algorithm != "ppo" && algorithm != "mappo")
     throw std::invalid_argument("no actor-critic networks for algorithm '" + algorithm + "'; allowed: ppo, mappo");
-  const std::string name = algorithm == "mappo" ? "actor" : "actor_" + std::to_string(uav);
   Actor actor(spec);
-  load_module(archive, name, actor);
+  load_module(archive, key("actor", /*shared=*/algorithm == "mappo", static_cast<std::size_t>(uav)), actor);
   return actor;
 }
 
@@ -313,9 +314,9 @@ void ActorCriticSet::save(torch::serialize::OutputArchive& archive) const {
   for (std::size_t k = 0; k < actors.size(); ++k) {
     torch::serialize::OutputArchive actor, critic;
     actors[k]->save(actor);
-    archive.write(key("actor", *this, k), actor);
+    archive.write(key("actor", shared(), k), actor);
     if (shared()) central->save(critic); else critics[k]->save(critic);
-    archive.write(key("critic", *this, k), critic);
+    archive.write(key("critic", shared(), k), critic);
   }
 }
 
@@ -323,19 +324,19 @@ void ActorCriticSet::save_actors(torch::serialize::OutputArchive& archive) const
   for (std::size_t k = 0; k < actors.size(); ++k) {
     torch::serialize::OutputArchive actor;
     actors[k]->save(actor);
-    archive.write(key("actor", *this, k), actor);
+    archive.write(key("actor", shared(), k), actor);
   }
 }
 
 void ActorCriticSet::load_actors(torch::serialize::InputArchive& archive) {
-  for (std::size_t k = 0; k < actors.size(); ++k) load_module(archive, key("actor", *this, k), actors[k]);
+  for (std::size_t k = 0; k < actors.size(); ++k) load_module(archive, key("actor", shared(), k), actors[k]);
 }
 
 void ActorCriticSet::load(torch::serialize::InputArchive& archive) {
   load_actors(archive);
   for (std::size_t k = 0; k < actors.size(); ++k) {
-    if (shared()) load_module(archive, key("critic", *this, k), central);
-    else load_module(archive, key("critic", *this, k), critics[k]);
+    if (shared()) load_module(archive, key("critic", shared(), k), central);
+    else load_module(archive, key("critic", shared(), k), critics[k]);
   }
 }
 

@@ -556,13 +556,18 @@ void QmixLearner::learn() {
 
 std::unique_ptr<Learner> make_qmix_learner(const TrainOptions& options) { return std::make_unique<QmixLearner>(options); }
 
-std::unique_ptr<Policy> make_qmix_policy(torch::serialize::InputArchive& archive, const EncoderSpec& spec, int uavs,
-                                         bool dueling, int uav, const std::string& path) {
+Utility load_utility(torch::serialize::InputArchive& archive, const EncoderSpec& spec, int uavs, bool dueling,
+                     const std::string& path) {
   Utility utility(spec, uavs, dueling);
   torch::serialize::InputArchive sub;
   if (!archive.try_read("utility", sub)) throw std::invalid_argument("checkpoint '" + path + "' lacks the QMIX utilities");
   load_checked(*utility, sub, "utility");
-  return std::make_unique<QmixPolicy>(std::move(utility), uav, path, spec.input());
+  return utility;
+}
+
+std::unique_ptr<Policy> make_qmix_policy(torch::serialize::InputArchive& archive, const EncoderSpec& spec, int uavs,
+                                         bool dueling, int uav, const std::string& path) {
+  return std::make_unique<QmixPolicy>(load_utility(archive, spec, uavs, dueling, path), uav, path, spec.input());
 }
 
 }  // namespace swarm::policies::learn

@@ -153,6 +153,11 @@ class TransitionReplay {
 // Refuses a replay whose memory would exceed half of this machine's, naming the estimate.
 void check_replay_memory(long long capacity, int uavs, std::size_t input_floats);
 
+// A QMIX checkpoint's utilities, loaded with load_checked; `path` names the
+// file in the error when the archive has none.
+Utility load_utility(torch::serialize::InputArchive& archive, const EncoderSpec& spec, int uavs, bool dueling,
+                     const std::string& path);
+
 // A QMIX checkpoint's utilities as UAV k's policy: the greedy action of
 // Q_k(o_k, ·), ties to the lowest action.
 std::unique_ptr<Policy> make_qmix_policy(torch::serialize::InputArchive& archive, const EncoderSpec& spec, int uavs,

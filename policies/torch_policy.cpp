@@ -181,10 +181,7 @@ ExportResult export_policy(const std::string& given, const std::string& out) {
   meta.contents = "policy";
   learn::write_meta(policy, meta);
   if (meta.algorithm == "qmix") {
-    learn::Utility utility(spec, meta.uavs, meta.hyper.dueling);
-    torch::serialize::InputArchive sub;
-    if (!archive.try_read("utility", sub)) throw std::invalid_argument("checkpoint '" + path + "' lacks the QMIX utilities");
-    utility->load(sub);
+    const learn::Utility utility = learn::load_utility(archive, spec, meta.uavs, meta.hyper.dueling, path);
     torch::serialize::OutputArchive saved;
     utility->save(saved);
     policy.write("utility", saved);

@@ -33,12 +33,6 @@ Statistic RunningStatistic::value() const {
   return s;
 }
 
-Statistic summarise(const std::vector<double>& values) {
-  RunningStatistic running;
-  for (double v : values) running.add(v);
-  return running.value();
-}
-
 namespace {
 
 struct MetricRow {

@@ -30,7 +30,6 @@ class RunningStatistic {
   long long count_ = 0;
   double sum_ = 0, running_mean_ = 0, squared_deviations_ = 0, min_ = 0, max_ = 0;
 };
-Statistic summarise(const std::vector<double>& values);
 
 // The table and digest of many episodes, taken as each ends: what `swarm
 // episode` and `swarm run` print after the last one. Holds a few numbers a

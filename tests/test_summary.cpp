@@ -6,24 +6,32 @@
 #include "cli/args.hpp"
 #include "cli/summary.hpp"
 
+namespace {
+swarm::cli::Statistic summarise(const std::vector<double>& values) {
+  swarm::cli::RunningStatistic running;
+  for (double v : values) running.add(v);
+  return running.value();
+}
+}  // namespace
+
 TEST_CASE("Summary statistics use the sample standard deviation", "[cli]") {
-  const auto s = swarm::cli::summarise({1.0, 2.0, 3.0, 6.0});
+  const auto s = summarise({1.0, 2.0, 3.0, 6.0});
   CHECK(s.mean == 3.0);
   CHECK(s.std == Approx(std::sqrt(14.0 / 3.0)));
   CHECK(s.min == 1.0);
   CHECK(s.max == 6.0);
-  CHECK(swarm::cli::summarise({4.0}).std == 0.0);
+  CHECK(summarise({4.0}).std == 0.0);
 }
 
 TEST_CASE("The running statistic keeps its spread on values far from zero", "[cli]") {
   // A naive sum of squares loses every digit of the spread here; Welford's
   // update keeps it.
-  const auto s = swarm::cli::summarise({1e9 + 1, 1e9 + 2, 1e9 + 3, 1e9 + 6});
+  const auto s = summarise({1e9 + 1, 1e9 + 2, 1e9 + 3, 1e9 + 6});
   CHECK(s.mean == 1e9 + 3);
   CHECK(s.std == Approx(std::sqrt(14.0 / 3.0)).epsilon(1e-9));
   CHECK(s.min == 1e9 + 1);
   CHECK(s.max == 1e9 + 6);
-  CHECK(swarm::cli::summarise({}).mean == 0.0);
+  CHECK(summarise({}).mean == 0.0);
 }
 
 TEST_CASE("An episode summary tabulates and digests the episodes it was given, in order", "[cli]") {

@@ -13,12 +13,15 @@
 #     phase's figure is the median of samples taken every 5 s: over its
 #     second minute, against over its last minute.
 # Usage: scripts/soak.sh [build-dir] [realtime-seconds] [lockstep-episodes]   (~20 minutes with the defaults)
+#   lockstep-episodes 0 runs the real-time phase alone; SOAK_DOMAIN picks the
+#   DDS domain (97), so that two soaks can run side by side; SOAK_KEEP=1 keeps
+#   the samples and logs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build} seconds=${2:-600} lockstep_episodes=${3:-1000}
 swarm=$build/bin/swarm
 scenario=scenarios/default.yaml
-domain=97
+domain=${SOAK_DOMAIN:-97}
 out=$(mktemp -d)
 [ -z "${SOAK_KEEP:-}" ] || echo "soak: keeping $out"
 trap 'kill $run 2>/dev/null || true; [ -n "${SOAK_KEEP:-}" ] || rm -rf "$out"' EXIT
@@ -50,15 +53,29 @@ compare_rss() {
           if (d > 5 || d < -5) bad = 1} END {exit bad}'
 }
 
-# Samples rss() every 5 s while $1 runs: the second minute into $2, and the
-# last minute of whole samples (every process there; not the ones taken while
-# the run shut down) into $3.
+# The median VmRSS of each process in each minute, in MB, a line a process:
+# from file $1 ("n pid w1 w2 w3 kB" lines, sample n taken 5n s into the
+# phase), for the processes in file $2 (pids in its first column).
+minute_series() {
+  awk 'NR == FNR {keep[$1] = 1; next}
+       ($2 in keep) {printf "%s %d %s %s %s %s\n", $2, int(($1 * 5 - 1) / 60) + 1, $6, $3, $4, $5}' "$2" "$1" |
+    sort -k1,1n -k2,2n -k3,3n |
+    awk '{key = $1 " " $2; if (!(key in n)) order[++keys] = key; n[key]++; v[key, n[key]] = $3; label[$1] = $4 " " $5 " " $6}
+         END {for (i = 1; i <= keys; i++) {split(order[i], f, " ")
+                line[f[1]] = line[f[1]] sprintf(" %.2f", v[order[i], int((n[order[i]] + 1) / 2)] / 1000)}
+              for (p in line) printf "  %-28s%s\n", label[p], line[p]}' | sort
+}
+
+# Samples rss() every 5 s while $1 runs: the second minute into $2, the last
+# minute of whole samples (every process there; not the ones taken while the
+# run shut down) into $3, and every sample, numbered, into $4.
 sample_rss() {
-  local pid=$1 first=$2 last=$3 t=0 n=0
-  : >"$first"; : >"$out/samples"
+  local pid=$1 first=$2 last=$3 all=$4 t=0 n=0
+  : >"$first"; : >"$out/samples"; : >"$all"
   while kill -0 "$pid" 2>/dev/null; do
     sleep 5; t=$((t + 5)); n=$((n + 1))
     rss >"$out/sample" || true
+    sed "s/^/$n /" "$out/sample" >>"$all"
     if [ $t -gt 60 ] && [ $t -le 120 ]; then cat "$out/sample" >>"$first"; fi
     if [ $t -gt 60 ]; then sed "s/^/$n /" "$out/sample" >>"$out/samples"; fi
   done
@@ -76,26 +93,31 @@ counts() {  # the ground station's counts line, checked: fused = acknowledged
   echo "$DUPLICATES $FUSED"
 }
 
-echo "== $lockstep_episodes lockstep episodes over DDS ($(date -u '+%F %H:%M UTC'), $(nproc) cores)"
-expected=$("$swarm" episode "$scenario" --episodes $lockstep_episodes | grep '^digest')
-start=$(date +%s)
-"$swarm" run "$scenario" --episodes $lockstep_episodes --domain $domain --quiet --respawn >"$out/lockstep.txt" 2>"$out/lockstep.err" &
-run=$!
-sample_rss $run "$out/rss1" "$out/rss2"
-wait $run || fail "the lockstep run failed: $(cat "$out/lockstep.err")"
-read -r duplicates fused < <(counts "$out/lockstep.txt")
-[ "$duplicates" = 0 ] || fail "lockstep: $duplicates duplicate deliveries"
-[ "$(grep '^digest' "$out/lockstep.txt")" = "$expected" ] || fail "lockstep digest differs from swarm episode's"
-echo "$(( $(date +%s) - start )) s; $(grep -o '[0-9]* ticks in [0-9.]* s of stepping = [0-9]* ticks/s' "$out/lockstep.txt")"
-echo "$fused records fused = acknowledged, 0 duplicates; $expected (= swarm episode)"
-compare_rss "$out/rss1" "$out/rss2" || fail "lockstep: resident memory moved by more than 5%"
+lockstep_phase() {
+  echo "== $lockstep_episodes lockstep episodes over DDS ($(date -u '+%F %H:%M UTC'), $(nproc) cores)"
+  expected=$("$swarm" episode "$scenario" --episodes $lockstep_episodes | grep '^digest')
+  start=$(date +%s)
+  "$swarm" run "$scenario" --episodes $lockstep_episodes --domain $domain --quiet --respawn >"$out/lockstep.txt" 2>"$out/lockstep.err" &
+  run=$!
+  sample_rss $run "$out/rss1" "$out/rss2" "$out/rss_all"
+  wait $run || fail "the lockstep run failed: $(cat "$out/lockstep.err")"
+  read -r duplicates fused < <(counts "$out/lockstep.txt")
+  [ "$duplicates" = 0 ] || fail "lockstep: $duplicates duplicate deliveries"
+  [ "$(grep '^digest' "$out/lockstep.txt")" = "$expected" ] || fail "lockstep digest differs from swarm episode's"
+  echo "$(( $(date +%s) - start )) s; $(grep -o '[0-9]* ticks in [0-9.]* s of stepping = [0-9]* ticks/s' "$out/lockstep.txt")"
+  echo "$fused records fused = acknowledged, 0 duplicates; $expected (= swarm episode)"
+  echo "resident size by minute (median of its 5-s samples, MB):"
+  minute_series "$out/rss_all" <(join <(median_rss "$out/rss1") <(median_rss "$out/rss2"))
+  compare_rss "$out/rss1" "$out/rss2" || fail "lockstep: resident memory moved by more than 5%"
+}
+[ "$lockstep_episodes" = 0 ] || lockstep_phase
 
-echo "== real time, $seconds s, random kills under --respawn"
+echo "== real time, $seconds s, random kills under --respawn ($(date -u '+%F %H:%M UTC'), $(nproc) cores)"
 episodes=$(( seconds * 50 / 160 ))  # ~160 ticks an episode at 50 Hz
 "$swarm" run "$scenario" --mode realtime --episodes $episodes --domain $domain --quiet --respawn \
   >"$out/realtime.txt" 2>"$out/realtime.err" &
 run=$!
-sample_rss $run "$out/rt1" "$out/rt2" &
+sample_rss $run "$out/rt1" "$out/rt2" "$out/rt_all" &
 sampler=$!
 RANDOM=11
 started=$(date +%s) kills_gs=0 kills_agent=0
@@ -118,5 +140,7 @@ echo "$(( $(date +%s) - started )) s, $episodes episodes; killed the ground stat
 echo "restarts reported: $(grep -c 'restarted (--respawn)' "$out/realtime.txt" || true)"
 echo "$fused records fused = acknowledged; $duplicates deliveries ignored as duplicates (real-time resends of unacknowledged records)"
 grep '^real time' "$out/realtime.txt"
+echo "resident size by minute (median of its 5-s samples, MB), every process that lived through the phase:"
+minute_series "$out/rt_all" <(join <(median_rss "$out/rt1") <(median_rss "$out/rt2"))
 compare_rss "$out/rt1" "$out/rt2" || fail "real time: resident memory moved by more than 5%"
 echo "soak passed"

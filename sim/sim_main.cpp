@@ -158,15 +158,21 @@ class SimProcess final : public sim::SimOutbox {
     const sim::SimReport report = protocol_.episode_report();
     publish_report(report);
     if (record_.is_open()) record_.flush();
-    // A process that died and came back is a new participant: Cyclone frees
-    // the dead one's proxies within its 2 s lease, and glibc kept the pages,
-    // so the resident size grew ~30 kB a restart in real time while the live
-    // heap did not (heaptrack; BENCHMARKS.md, the soak). They are handed back
-    // at the end of the episode of a rejoin and of the next (by then the lease
-    // has run out). Not after every episode: trimming an unchanged heap only
-    // makes the resident size jump as pages fault back in.
-    if (report.rejoins > 0 || rejoined_last_episode_) malloc_trim(0);
-    rejoined_last_episode_ = report.rejoins > 0;
+    release_storage();
+  }
+
+  // What an episode's messages needed is given back at its end: the uplink
+  // scratch and the encoder's copies (like the protocol's slots, see
+  // SimProtocol::start_episode) would otherwise stay at the largest uplink
+  // ever seen, and glibc keeps freed pages (a dead participant's proxies too,
+  // freed by Cyclone within its 2 s lease) until asked. Without this the
+  // resident size climbed for ~7 minutes of real time (BENCHMARKS.md, the
+  // soak). Trimming a heap of this size takes ~0.2 ms, once an episode.
+  void release_storage() {
+    uplink_ = msg::Uplink{};
+    claims_ = msg::Claims{};
+    encoder_ = dds::Encoder{};
+    malloc_trim(0);
   }
 
   // Actions for the next step until `deadline` (lockstep: or until every live
@@ -337,7 +343,6 @@ class SimProcess final : public sim::SimOutbox {
   std::vector<double> latencies_ms_;
   long long wakeups_reported_ = 0;  // the waits' returns up to the last episode report
   double stepping_seconds_ = 0;
-  bool rejoined_last_episode_ = false;
   dds::Node node_;
   std::ofstream record_;
   Clock::time_point last_view_{};

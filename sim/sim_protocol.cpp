@@ -60,6 +60,7 @@ void SimProtocol::start_episode(int episode, std::uint64_t seed) {
   episode_ = episode;
   seed_ = seed;
   t_ = 0;
+  release_uplink_storage();
   const auto uavs = static_cast<std::size_t>(scenario_.uav_count);
   linked_now_.assign(uavs, 1);  // every UAV starts in range
   acked_.assign(uavs, 0);       // the ground station starts a new count too
@@ -222,6 +223,17 @@ void SimProtocol::end_relay() {
       linked_now_[k] = 0;  // out of this step's close
       lose(k, "no uplink");
     }
+}
+
+// The uplink slots' storage goes with the episode that needed it. Kept from
+// episode to episode, each slot stayed at the largest uplink it ever held (one
+// after a long blockage or an agent's restart carries thousands of records),
+// so in real time the simulator's resident size climbed for minutes, a little
+// at each new largest, while nothing leaked (heaptrack; BENCHMARKS.md, the soak).
+void SimProtocol::release_uplink_storage() {
+  std::vector<msg::Uplink>().swap(close_.uplinks);
+  std::vector<msg::Uplink>().swap(spare_uplinks_);
+  relayed_ = 0;
 }
 
 // The close's uplink slots past those relayed this step wait in

@@ -141,6 +141,7 @@ class SimProtocol {
   int expected_snapshots() const;
   void lose(int uav, const std::string& why);
   void shelve_uplinks();
+  void release_uplink_storage();
   void note(const std::string& event);
 
   core::Scenario scenario_;

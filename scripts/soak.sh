@@ -7,11 +7,12 @@
 #     its UAV's sequence number); in lockstep also 0 duplicate deliveries and
 #     the digest of `swarm episode` on the same seeds;
 #   - resident memory (VmRSS) of every process within 5% of where it was
-#     after the first minute (in real time: every process that lived through
-#     the whole phase; a restarted one starts a new count). RSS moves by ±10%
-#     from one second to the next in real time (each tick's messages), so a
-#     phase's figure is the median of samples taken every 5 s: over its
-#     second minute, against over its last minute.
+#     after its first minute: every process sampled for 2 minutes or more (a
+#     process restarted under --respawn is a new one, with a count of its
+#     own). RSS moves by ±10% from one second to the next in real time (each
+#     tick's messages), so a figure is the median of samples taken every 5 s:
+#     over the process's second minute, against over its last minute. The
+#     processes that lived through a phase get a minute-by-minute series too.
 # Usage: scripts/soak.sh [build-dir] [realtime-seconds] [lockstep-episodes]   (~20 minutes with the defaults)
 #   lockstep-episodes 0 runs the real-time phase alone; SOAK_DOMAIN picks the
 #   DDS domain (97), so that two soaks can run side by side; SOAK_KEEP=1 keeps
@@ -39,26 +40,12 @@ rss() {
   done | sort
 }
 
-# The median VmRSS of each pid over the samples in file $1 ("pid w1 w2 w3 kB"
-# lines, many per pid), as "pid kB w1 w2 w3".
-median_rss() {
-  sort -k1,1 -k5,5n "$1" | awk '{n[$1]++; v[$1, n[$1]] = $5; l[$1] = $2 " " $3 " " $4}
-    END {for (p in n) print p, v[p, int((n[p] + 1) / 2)], l[p]}' | sort
-}
-
-# Compares the medians of two sample files: every pid in both within 5%.
-compare_rss() {
-  join <(median_rss "$1") <(median_rss "$2" | awk '{print $1, $2}') |
-    awk '{d = ($6 - $2) / $2 * 100; printf "  %-28s %7d kB (median, 2nd minute), %7d kB (median, last minute) (%+.1f%%)\n", $3" "$4" "$5, $2, $6, d;
-          if (d > 5 || d < -5) bad = 1} END {exit bad}'
-}
-
 # The median VmRSS of each process in each minute, in MB, a line a process:
-# from file $1 ("n pid w1 w2 w3 kB" lines, sample n taken 5n s into the
-# phase), for the processes in file $2 (pids in its first column).
+# from file $1 ("t pid w1 w2 w3 kB" lines, t: seconds into the phase), for
+# the processes in file $2 (pids in its first column).
 minute_series() {
   awk 'NR == FNR {keep[$1] = 1; next}
-       ($2 in keep) {printf "%s %d %s %s %s %s\n", $2, int(($1 * 5 - 1) / 60) + 1, $6, $3, $4, $5}' "$2" "$1" |
+       ($2 in keep) {printf "%s %d %s %s %s %s\n", $2, int(($1 - 1) / 60) + 1, $6, $3, $4, $5}' "$2" "$1" |
     sort -k1,1n -k2,2n -k3,3n |
     awk '{key = $1 " " $2; if (!(key in n)) order[++keys] = key; n[key]++; v[key, n[key]] = $3; label[$1] = $4 " " $5 " " $6}
          END {for (i = 1; i <= keys; i++) {split(order[i], f, " ")
@@ -66,23 +53,51 @@ minute_series() {
               for (p in line) printf "  %-28s%s\n", label[p], line[p]}' | sort
 }
 
-# Samples rss() every 5 s while $1 runs: the second minute into $2, the last
-# minute of whole samples (every process there; not the ones taken while the
-# run shut down) into $3, and every sample, numbered, into $4.
+# Each process's resident size early and late in its own life, from the
+# samples in $1 up to second $2 of the phase: for every process sampled over
+# 2 minutes or more, the median over its second minute and over its last
+# (which overlap when it lived under 3), as "pid kB kB from to w1 w2 w3"
+# (from, to: the seconds of its first and last sample). A process restarted
+# under --respawn is a new process, with a count of its own.
+lifetime_medians() {
+  awk -v end="$2" '$1 <= end {if (!($2 in from)) from[$2] = $1; to[$2] = $1; line[NR] = $0}
+    END {for (i in line) {split(line[i], f, " "); p = f[2]; age = f[1] - from[p]
+           if (to[p] - from[p] < 120) continue
+           if (age > 60 && age <= 120) print p, "a", f[6], from[p], to[p], f[3], f[4], f[5]
+           if (f[1] > to[p] - 60) print p, "b", f[6], from[p], to[p], f[3], f[4], f[5]}}' "$1" |
+    sort -k1,1n -k2,2 -k3,3n |
+    awk '{key = $1 " " $2; n[key]++; v[key, n[key]] = $3; rest[$1] = $4 " " $5 " " $6 " " $7 " " $8}
+      END {for (p in rest) {a = p " a"; b = p " b"
+             print p, v[a, int((n[a] + 1) / 2)], v[b, int((n[b] + 1) / 2)], rest[p]}}' | sort -n
+}
+
+# Prints the phase's memory figures from its samples $1 and fails if a process
+# moved by more than 5%: the minute-by-minute series of the processes that
+# lived through the phase, then every process's own comparison.
+report_memory() {
+  local end
+  # The time of the last sample with every process in it; later ones were
+  # taken while the run shut down.
+  end=$(awk '{count[$1]++} END {for (n in count) if (count[n] > most) most = count[n]
+                                for (n in count) if (count[n] == most && n + 0 > last) last = n + 0; print last}' "$1")
+  lifetime_medians "$1" "$end" >"$1.medians"
+  echo "resident size by minute (median of its 5-s samples, MB), every process that lived through the phase:"
+  minute_series "$1" <(awk -v end="$end" '$4 <= 10 && $5 == end' "$1.medians")
+  echo "resident size late against early in each process's life (every process sampled for 2 minutes or more):"
+  awk '{d = ($3 - $2) / $2 * 100
+        printf "  %-28s %7d kB (median, its 2nd minute), %7d kB (median, its last) (%+.1f%%), sampled %d-%d s\n", $6" "$7" "$8, $2, $3, d, $4, $5
+        if (d > 5 || d < -5) bad = 1} END {exit bad}' "$1.medians"
+}
+
+# Samples rss() every 5 s while $1 runs into $2 ("t pid w1 w2 w3 kB" lines,
+# t: seconds into the phase).
 sample_rss() {
-  local pid=$1 first=$2 last=$3 all=$4 t=0 n=0
-  : >"$first"; : >"$out/samples"; : >"$all"
+  local pid=$1 all=$2 start=$SECONDS
+  : >"$all"
   while kill -0 "$pid" 2>/dev/null; do
-    sleep 5; t=$((t + 5)); n=$((n + 1))
-    rss >"$out/sample" || true
-    sed "s/^/$n /" "$out/sample" >>"$all"
-    if [ $t -gt 60 ] && [ $t -le 120 ]; then cat "$out/sample" >>"$first"; fi
-    if [ $t -gt 60 ]; then sed "s/^/$n /" "$out/sample" >>"$out/samples"; fi
+    sleep 5
+    rss | sed "s/^/$((SECONDS - start)) /" >>"$all" || true
   done
-  awk '{count[$1]++} END {
-         for (n in count) if (count[n] > most) most = count[n]
-         for (n in count) if (count[n] == most) print n}' "$out/samples" | sort -n | tail -12 >"$out/whole"
-  awk 'NR == FNR {keep[$1] = 1; next} ($1 in keep) {sub(/^[0-9]+ /, ""); print}' "$out/whole" "$out/samples" >"$last"
 }
 
 counts() {  # the ground station's counts line, checked: fused = acknowledged
@@ -99,16 +114,14 @@ lockstep_phase() {
   start=$(date +%s)
   "$swarm" run "$scenario" --episodes $lockstep_episodes --domain $domain --quiet --respawn >"$out/lockstep.txt" 2>"$out/lockstep.err" &
   run=$!
-  sample_rss $run "$out/rss1" "$out/rss2" "$out/rss_all"
+  sample_rss $run "$out/rss_all"
   wait $run || fail "the lockstep run failed: $(cat "$out/lockstep.err")"
   read -r duplicates fused < <(counts "$out/lockstep.txt")
   [ "$duplicates" = 0 ] || fail "lockstep: $duplicates duplicate deliveries"
   [ "$(grep '^digest' "$out/lockstep.txt")" = "$expected" ] || fail "lockstep digest differs from swarm episode's"
   echo "$(( $(date +%s) - start )) s; $(grep -o '[0-9]* ticks in [0-9.]* s of stepping = [0-9]* ticks/s' "$out/lockstep.txt")"
   echo "$fused records fused = acknowledged, 0 duplicates; $expected (= swarm episode)"
-  echo "resident size by minute (median of its 5-s samples, MB):"
-  minute_series "$out/rss_all" <(join <(median_rss "$out/rss1") <(median_rss "$out/rss2"))
-  compare_rss "$out/rss1" "$out/rss2" || fail "lockstep: resident memory moved by more than 5%"
+  report_memory "$out/rss_all" || fail "lockstep: resident memory moved by more than 5%"
 }
 [ "$lockstep_episodes" = 0 ] || lockstep_phase
 
@@ -117,7 +130,7 @@ episodes=$(( seconds * 50 / 160 ))  # ~160 ticks an episode at 50 Hz
 "$swarm" run "$scenario" --mode realtime --episodes $episodes --domain $domain --quiet --respawn \
   >"$out/realtime.txt" 2>"$out/realtime.err" &
 run=$!
-sample_rss $run "$out/rt1" "$out/rt2" "$out/rt_all" &
+sample_rss $run "$out/rt_all" &
 sampler=$!
 RANDOM=11
 started=$(date +%s) kills_gs=0 kills_agent=0
@@ -140,7 +153,5 @@ echo "$(( $(date +%s) - started )) s, $episodes episodes; killed the ground stat
 echo "restarts reported: $(grep -c 'restarted (--respawn)' "$out/realtime.txt" || true)"
 echo "$fused records fused = acknowledged; $duplicates deliveries ignored as duplicates (real-time resends of unacknowledged records)"
 grep '^real time' "$out/realtime.txt"
-echo "resident size by minute (median of its 5-s samples, MB), every process that lived through the phase:"
-minute_series "$out/rt_all" <(join <(median_rss "$out/rt1") <(median_rss "$out/rt2"))
-compare_rss "$out/rt1" "$out/rt2" || fail "real time: resident memory moved by more than 5%"
+report_memory "$out/rt_all" || fail "real time: resident memory moved by more than 5%"
 echo "soak passed"

@@ -4,8 +4,8 @@ name: convergence
 description: |
   Figure 7, Figure 8 and Table 5 of the paper on this model: AoI-DS-PPO, AoI-DS-MAPPO and
   AoI-DS-QMIX, each trained from scratch with seeds 0, 1, 2 and 3 for **3,000,000 env steps**
-  (the learning rate annealed over the budget; 11–53 minutes a run on the 2-core VM beside
-  another, 255 minutes of training jobs in all: ~2.1 hours for the manifest with `--jobs 2`). `curves.png` is Figures 7 and 8 in one: each
+  (the learning rate annealed over the budget; 11–20 minutes a run on the 2-core VM beside
+  another, 180 minutes of training jobs in all: ~1.6 hours for the manifest with `--jobs 2`). `curves.png` is Figures 7 and 8 in one: each
   learner's mean curve over its seeds with a 95% band across seeds (Student's t, 3 degrees
   of freedom, so the bands are wide). Table 5: the IQR of the reward (the mean return of the
   recent 20 training episodes, as metrics.csv logs it) over the final 10% of training steps,

@@ -6,6 +6,8 @@
 // multi-process test.
 #include <catch2/catch.hpp>
 
+#include <malloc.h>
+
 #include <climits>
 #include <filesystem>
 #include <map>
@@ -594,6 +596,38 @@ TEST_CASE("the simulator takes actions and uplinks only from their UAV's host", 
   const auto report = rig.sim.episode_report();
   CHECK(report.ignored_actions == 1);
   CHECK(report.ignored_uplinks == 1);
+}
+
+#if defined(__SANITIZE_ADDRESS__)
+#define SWARM_OWN_ALLOCATOR 1  // ASan's allocator: glibc's mallinfo2 does not see it
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define SWARM_OWN_ALLOCATOR 1
+#endif
+#endif
+
+TEST_CASE("the simulator gives an episode's uplink storage back when the next episode starts", "[protocol][sim]") {
+  // Kept from episode to episode, each uplink slot stayed at the largest
+  // uplink it had held, and in real time the simulator's resident size crept
+  // up for minutes (BENCHMARKS.md, the soak).
+#ifdef SWARM_OWN_ALLOCATOR
+  SUCCEED("glibc's heap figures are not ASan's");
+#else
+  const auto in_use = [] {
+    const struct mallinfo2 m = mallinfo2();
+    return static_cast<long long>(m.uordblks + m.hblkhd);
+  };
+  SimRig rig;
+  msg::Uplink large{0, 1, std::vector<gs::EvidenceRecord>(50000, record(5, 1, 1)), 0};
+  rig.act_and_relay({large, {1, 1, {}, 0}});
+  REQUIRE(rig.log.closes.at(0).uplinks.at(0).records.size() == 50000);
+  large = {};
+  std::vector<msg::TickClose>().swap(rig.log.closes);  // only the simulator's own copy is left
+  const long long before = in_use();
+  rig.sim.start_episode(1, 8);
+  const long long freed = before - in_use();
+  CHECK(freed >= static_cast<long long>(50000 * sizeof(gs::EvidenceRecord)));
+#endif
 }
 
 TEST_CASE("the simulator forwards every acknowledgement the ground station gives, linked or not", "[protocol][sim]") {

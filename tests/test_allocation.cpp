@@ -6,19 +6,12 @@
 
 #include "core/rng.hpp"
 #include "sim/env.hpp"
+#include "sanitizer.hpp"
 
 namespace {
 std::atomic<bool> counting{false};
 std::atomic<long> allocations{0};
 }  // namespace
-
-#if defined(__SANITIZE_ADDRESS__)
-#define SWARM_ASAN 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define SWARM_ASAN 1
-#endif
-#endif
 
 #ifdef SWARM_ASAN
 // Under AddressSanitizer (scripts/test.sh --sanitize) ASan owns malloc and

@@ -15,6 +15,7 @@
 #include "agents/agent_protocol.hpp"
 #include "core/scenario.hpp"
 #include "ground_station/station_protocol.hpp"
+#include "sanitizer.hpp"
 
 namespace {
 
@@ -598,20 +599,12 @@ TEST_CASE("the simulator takes actions and uplinks only from their UAV's host", 
   CHECK(report.ignored_uplinks == 1);
 }
 
-#if defined(__SANITIZE_ADDRESS__)
-#define SWARM_OWN_ALLOCATOR 1  // ASan's allocator: glibc's mallinfo2 does not see it
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define SWARM_OWN_ALLOCATOR 1
-#endif
-#endif
-
 TEST_CASE("the simulator gives an episode's uplink storage back when the next episode starts", "[protocol][sim]") {
   // Kept from episode to episode, each uplink slot stayed at the largest
   // uplink it had held, and in real time the simulator's resident size crept
   // up for minutes (BENCHMARKS.md, the soak).
-#ifdef SWARM_OWN_ALLOCATOR
-  SUCCEED("glibc's heap figures are not ASan's");
+#ifdef SWARM_ASAN
+  SUCCEED("glibc's heap figures (mallinfo2) do not see ASan's allocator");
 #else
   const auto in_use = [] {
     const struct mallinfo2 m = mallinfo2();

@@ -40,17 +40,25 @@ rss() {
   done | sort
 }
 
+# The median of the third field for each pair of the first two, from
+# "pid group kB rest…" lines (group a number), as "pid group kB rest…": the
+# pairs in order of pid and group.
+group_medians() {
+  sort -k1,1n -k2,2n -k3,3n |
+    awk '{key = $1 " " $2; if (!(key in n)) order[++keys] = key; n[key]++; v[key, n[key]] = $3
+          $1 = $2 = $3 = ""; rest[key] = $0}
+         END {for (i = 1; i <= keys; i++) print order[i], v[order[i], int((n[order[i]] + 1) / 2)] rest[order[i]]}'
+}
+
 # The median VmRSS of each process in each minute, in MB, a line a process:
 # from file $1 ("t pid w1 w2 w3 kB" lines, t: seconds into the phase), for
 # the processes in file $2 (pids in its first column).
 minute_series() {
   awk 'NR == FNR {keep[$1] = 1; next}
        ($2 in keep) {printf "%s %d %s %s %s %s\n", $2, int(($1 - 1) / 60) + 1, $6, $3, $4, $5}' "$2" "$1" |
-    sort -k1,1n -k2,2n -k3,3n |
-    awk '{key = $1 " " $2; if (!(key in n)) order[++keys] = key; n[key]++; v[key, n[key]] = $3; label[$1] = $4 " " $5 " " $6}
-         END {for (i = 1; i <= keys; i++) {split(order[i], f, " ")
-                line[f[1]] = line[f[1]] sprintf(" %.2f", v[order[i], int((n[order[i]] + 1) / 2)] / 1000)}
-              for (p in line) printf "  %-28s%s\n", label[p], line[p]}' | sort
+    group_medians |
+    awk '{if (!($1 in line)) label[$1] = $4 " " $5 " " $6; line[$1] = line[$1] sprintf(" %.2f", $3 / 1000)}
+         END {for (p in line) printf "  %-28s%s\n", label[p], line[p]}' | sort
 }
 
 # Each process's resident size early and late in its own life, from the
@@ -63,12 +71,10 @@ lifetime_medians() {
   awk -v end="$2" '$1 <= end {if (!($2 in from)) from[$2] = $1; to[$2] = $1; line[NR] = $0}
     END {for (i in line) {split(line[i], f, " "); p = f[2]; age = f[1] - from[p]
            if (to[p] - from[p] < 120) continue
-           if (age > 60 && age <= 120) print p, "a", f[6], from[p], to[p], f[3], f[4], f[5]
-           if (f[1] > to[p] - 60) print p, "b", f[6], from[p], to[p], f[3], f[4], f[5]}}' "$1" |
-    sort -k1,1n -k2,2 -k3,3n |
-    awk '{key = $1 " " $2; n[key]++; v[key, n[key]] = $3; rest[$1] = $4 " " $5 " " $6 " " $7 " " $8}
-      END {for (p in rest) {a = p " a"; b = p " b"
-             print p, v[a, int((n[a] + 1) / 2)], v[b, int((n[b] + 1) / 2)], rest[p]}}' | sort -n
+           if (age > 60 && age <= 120) print p, 1, f[6], from[p], to[p], f[3], f[4], f[5]
+           if (f[1] > to[p] - 60) print p, 2, f[6], from[p], to[p], f[3], f[4], f[5]}}' "$1" |
+    group_medians |
+    awk '$2 == 1 {early[$1] = $3; next} {$2 = early[$1]; print}'  # the second minute, then the last
 }
 
 # Prints the phase's memory figures from its samples $1 and fails if a process

@@ -15,7 +15,8 @@ description: |
   - **blocked zones ∈ {1, 2, 3}** (Figure 5) and **sensor radius ∈ {2, 3, 4, 5, 6}**
     (Figure 6): every policy **evaluated as trained** on the default (2 zones, radius 4).
 
-  ~1.2 hours with `--jobs 2` on the 2-core VM (the four retrainings). What differs from the
+  ~35 minutes with `--jobs 2` on the 2-core VM from a clean clone (56 minutes of training
+  jobs, 10–19 minutes each beside another, then ~4 minutes of evaluations). What differs from the
   paper: policies trained once on the default rather than per setting (except as stated),
   and the model (docs/model.md).
 trainings:

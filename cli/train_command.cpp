@@ -20,7 +20,7 @@ struct TrainArgs {
   std::string algorithm, scenario_path, features, steps, envs, seed, out, encoder, threads = "2",
                                                          checkpoint_every = "100000";
   std::string time_limit, imitate, init, lr_anneal;
-  std::string lr, rollout, epochs, batch, entropy, gamma, gae_lambda, grad_norm, hidden;
+  std::string lr, rollout, epochs, batch, entropy, gamma, gae_lambda, grad_norm, hidden, window_radius, pooled;
   std::string replay, epsilon_steps, target_interval, n_step;
   bool single_q = false, plain_utilities = false, joint_clip = false, no_time_left = false, replay_by_episode = false;
   std::vector<std::string> overrides;
@@ -61,6 +61,18 @@ void refuse_ignored_flags(const TrainArgs& a) {
     if (f.given)
       throw UsageError(std::string(f.flag) + (qmix ? " is for PPO and MAPPO; QMIX has no use for it"
                                                    : " is for QMIX; " + a.algorithm + " has no use for it"));
+}
+
+// The compact input's window and pooled map, which the other encoders do not read.
+void set_compact_input(const TrainArgs& a, int grid_size, policies::Hyperparameters& h) {
+  if (a.window_radius.empty() && a.pooled.empty()) return;
+  if (!a.encoder.empty() && a.encoder != "compact")
+    throw UsageError("--window-radius and --pooled shape the compact encoder's input; --encoder " + a.encoder +
+                     " has no use for them");
+  const int largest_radius = std::min(grid_size, 64);
+  if (!a.window_radius.empty())
+    h.compact_window = static_cast<int>(to_unsigned("--window-radius", a.window_radius, 0, largest_radius));
+  if (!a.pooled.empty()) h.compact_pooled = static_cast<int>(to_unsigned("--pooled", a.pooled, 1, grid_size));
 }
 
 std::string describe(const policies::TrainProgress& p) {
@@ -110,6 +122,10 @@ int train_command(const std::vector<std::string>& args) {
   parser.option("--gamma", "X", "discount factor (default 0.9; QMIX 0.95)", &a.gamma);
   parser.option("--gae-lambda", "X", "PPO/MAPPO: λ of the advantage estimate (default 0.95)", &a.gae_lambda);
   parser.option("--hidden", "N,M", "the compact encoder's two layer widths (default 128,64)", &a.hidden);
+  parser.option("--window-radius", "R", "the compact input's egocentric window: (2R+1)² cells (default 5)",
+                &a.window_radius);
+  parser.option("--pooled", "P", "the compact input's pooled map: P × P blocks, P at most the grid side (default 8)",
+                &a.pooled);
   parser.option("--max-grad-norm", "X", "gradient clipping norm (default 0.5; QMIX 10)", &a.grad_norm);
   parser.option("--replay", "N", "QMIX: joint steps the replay keeps as network inputs (default 100000)", &a.replay);
   parser.option("--epsilon-steps", "N", "QMIX: env steps over which ε falls from 1 to 0.05 (default 200000)",
@@ -165,6 +181,7 @@ int train_command(const std::vector<std::string>& args) {
     h.hidden = widths[0];
     h.hidden2 = widths[1];
   }
+  set_compact_input(a, o.scenario.grid_size, h);
   if (!a.grad_norm.empty()) h.max_grad_norm = to_real("--max-grad-norm", a.grad_norm, 1e-6, 1e6);
   if (!a.replay.empty()) h.replay_capacity = static_cast<int>(to_unsigned("--replay", a.replay, 1, 10'000'000));
   if (!a.epsilon_steps.empty())
@@ -194,6 +211,8 @@ int train_command(const std::vector<std::string>& args) {
       {"--gae-lambda", {"gae_lambda", !a.gae_lambda.empty()}},
       {"--hidden", {"hidden", !a.hidden.empty()}},
       {"--hidden", {"hidden2", !a.hidden.empty()}},
+      {"--window-radius", {"compact_window", !a.window_radius.empty()}},
+      {"--pooled", {"compact_pooled", !a.pooled.empty()}},
       {"--max-grad-norm", {"max_grad_norm", !a.grad_norm.empty()}},
       {"--replay", {"replay_capacity", !a.replay.empty()}},
       {"--epsilon-steps", {"epsilon_steps", !a.epsilon_steps.empty()}},

@@ -569,6 +569,10 @@ void log_start(const fs::path& out, const TrainOptions& options, const Checkpoin
       << " gamma=" << h.gamma << " hidden=" << h.hidden << "," << h.hidden2 << " rollout=" << h.rollout
       << " epochs=" << h.epochs << " batch=" << h.batch << " max_grad_norm=" << h.max_grad_norm
       << (h.no_time_left ? " no_time_left=1" : "");
+  const Hyperparameters defaults;
+  if (meta.encoder == "compact" &&
+      (h.compact_window != defaults.compact_window || h.compact_pooled != defaults.compact_pooled))
+    run << " window_radius=" << h.compact_window << " pooled=" << h.compact_pooled;
   if (meta.algorithm == "qmix")
     run << " epsilon=" << h.epsilon_start << "->" << h.epsilon_end << "/" << h.epsilon_steps
         << " replay=" << h.replay_capacity << " target_interval=" << h.target_interval << " n_step=" << h.n_step

@@ -55,6 +55,20 @@ expect_error "no checkpoint at" "$swarm" train --algo mappo "${small[@]}" --step
 expect_error "unknown algorithm 'dqn'; allowed: ppo, mappo, qmix" "$swarm" train --algo dqn "${small[@]}" --steps 64 --out "$out/x"
 expect_error "unknown encoder 'vit'; allowed: compact, window, paper" \
   "$swarm" train --algo mappo "${small[@]}" --encoder vit --steps 64 --out "$out/y"
+expect_error "--pooled '13': expected an integer in [1, 12]" \
+  "$swarm" train --algo mappo "${small[@]}" --pooled 13 --steps 64 --out "$out/y"
+expect_error "--window-radius and --pooled shape the compact encoder's input; --encoder paper has no use for them" \
+  "$swarm" train --algo mappo "${small[@]}" --encoder paper --window-radius 2 --steps 64 --out "$out/y"
+# The compact input's window and pooled map are the run's: recorded, kept in
+# its checkpoints and read back when they act.
+"$swarm" train --algo mappo "${small[@]}" --window-radius 2 --pooled 4 --steps 64 --out "$out/wp" >/dev/null ||
+  fail "a run with --window-radius 2 --pooled 4"
+grep -q " window_radius=2 pooled=4 " "$out/wp/run.txt" || fail "run.txt lacks the compact input's shape: $(cat "$out/wp/run.txt")"
+"$swarm" info "$out/wp/checkpoint.pt" | grep -q "compact_pooled = 4" || fail "swarm info: $("$swarm" info "$out/wp/checkpoint.pt")"
+"$swarm" episode "$tiny" --policy "torch:$out/wp" --episodes 2 --quiet >/dev/null || fail "episode with --pooled 4"
+expect_error "--pooled gives 6, the run has 4" \
+  "$swarm" train --algo mappo "${small[@]}" --pooled 6 --steps 128 --out "$out/wp" --resume
+grep -q " pooled=" "$out/a/run.txt" && fail "run.txt names the default compact input: $(cat "$out/a/run.txt")"
 
 # A checkpoint is a policy; the wrong scenario is refused naming what differs.
 in_process=$("$swarm" episode "$tiny" --policy "torch:$out/a" --episodes 3 --quiet | grep '^digest') ||

@@ -69,10 +69,11 @@ void set_compact_input(const TrainArgs& a, int grid_size, policies::Hyperparamet
   if (!a.encoder.empty() && a.encoder != "compact")
     throw UsageError("--window-radius and --pooled shape the compact encoder's input; --encoder " + a.encoder +
                      " has no use for them");
-  const int largest_radius = std::min(grid_size, 64);
+  const int largest_radius = std::min(grid_size, policies::kMaxCompactWindow);
+  const int largest_pooled = std::min(grid_size, policies::kMaxCompactPooled);
   if (!a.window_radius.empty())
     h.compact_window = static_cast<int>(to_unsigned("--window-radius", a.window_radius, 0, largest_radius));
-  if (!a.pooled.empty()) h.compact_pooled = static_cast<int>(to_unsigned("--pooled", a.pooled, 1, grid_size));
+  if (!a.pooled.empty()) h.compact_pooled = static_cast<int>(to_unsigned("--pooled", a.pooled, 1, largest_pooled));
 }
 
 std::string describe(const policies::TrainProgress& p) {
@@ -176,7 +177,7 @@ int train_command(const std::vector<std::string>& args) {
   if (!a.gamma.empty()) h.gamma = to_real("--gamma", a.gamma, 0.0, 1.0);
   if (!a.gae_lambda.empty()) h.gae_lambda = to_real("--gae-lambda", a.gae_lambda, 0.0, 1.0);
   if (!a.hidden.empty()) {
-    const auto widths = to_int_list("--hidden", a.hidden, 1, 4096);
+    const auto widths = to_int_list("--hidden", a.hidden, 1, policies::kMaxHidden);
     if (widths.size() != 2) throw UsageError("--hidden takes two widths, e.g. 128,64; got '" + a.hidden + "'");
     h.hidden = widths[0];
     h.hidden2 = widths[1];

@@ -16,10 +16,9 @@ constexpr std::int64_t kFormat = 2;
 constexpr std::int64_t kOldestFormat = 1;
 
 // The bounds read_meta holds a checkpoint's sizes to: a scenario's grid and
-// UAVs are 1..4096 (core/scenario.cpp), `swarm train --hidden` takes 1..4096,
-// and the compact window (5) and pooled side (8) are fixed.
-constexpr long long kMaxGrid = 4096, kMaxUavs = 4096, kMaxCompactWindow = 64, kMaxCompactPooled = 1024,
-                    kMaxHidden = 4096;
+// UAVs are 1..4096 (core/scenario.cpp); the compact encoder's sizes are those
+// `swarm train` takes (policies/train.hpp).
+constexpr long long kMaxGrid = 4096, kMaxUavs = 4096;
 
 void put(torch::serialize::OutputArchive& a, const std::string& key, const std::string& value) { a.write(key, c10::IValue(value)); }
 void put(torch::serialize::OutputArchive& a, const std::string& key, std::int64_t value) { a.write(key, c10::IValue(value)); }

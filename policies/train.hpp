@@ -12,6 +12,10 @@
 
 namespace swarm::policies {
 
+// The largest compact-encoder sizes a run may take and a checkpoint may hold:
+// `swarm train` refuses more, and loading a checkpoint refuses more.
+constexpr int kMaxCompactWindow = 64, kMaxCompactPooled = 1024, kMaxHidden = 4096;
+
 struct Hyperparameters {
   double learning_rate = 5e-4;
   double gamma = 0.99;
@@ -36,7 +40,8 @@ struct Hyperparameters {
   bool dueling = false;           // utilities as V + A − mean A
   int mixer_hidden = 32;
   int n_step = 5;                 // QMIX: the TD target bootstraps after n steps of reward
-  // The compact encoder: input window radius and pooled side, MLP widths.
+  // The compact encoder: input window radius and pooled side, MLP widths
+  // (bounded by kMaxCompactWindow, kMaxCompactPooled and kMaxHidden).
   int compact_window = 5;
   int compact_pooled = 8;
   int hidden = 128;

@@ -19,7 +19,7 @@ namespace {
 struct TrainArgs {
   std::string algorithm, scenario_path, features, steps, envs, seed, out, encoder, threads = "2",
                                                          checkpoint_every = "100000";
-  std::string time_limit, imitate, init, lr_anneal;
+  std::string time_limit, imitate, init, lr_anneal, entropy_anneal;
   std::string lr, rollout, epochs, batch, entropy, gamma, gae_lambda, grad_norm, hidden, window_radius, pooled;
   std::string replay, epsilon_steps, target_interval, n_step;
   bool single_q = false, plain_utilities = false, joint_clip = false, no_time_left = false, replay_by_episode = false;
@@ -55,6 +55,7 @@ void refuse_ignored_flags(const TrainArgs& a) {
   const std::vector<GivenFlag> ppo_only = {{"--imitate", !a.imitate.empty()},
                                            {"--gae-lambda", !a.gae_lambda.empty()},
                                            {"--entropy-coef", !a.entropy.empty()},
+                                           {"--entropy-anneal", !a.entropy_anneal.empty()},
                                            {"--joint-clip", a.joint_clip}};
   const bool qmix = a.algorithm == "qmix";
   for (const auto& f : qmix ? ppo_only : qmix_only)
@@ -120,6 +121,8 @@ int train_command(const std::vector<std::string>& args) {
   parser.option("--epochs", "N", "passes over each rollout (default 4)", &a.epochs);
   parser.option("--batch", "N", "transitions per minibatch (default 256; joint steps for MAPPO and QMIX)", &a.batch);
   parser.option("--entropy-coef", "X", "entropy bonus coefficient (default 0.01)", &a.entropy);
+  parser.option("--entropy-anneal", "N", "PPO/MAPPO: the entropy coefficient falls linearly to 0 at N env steps (default: constant)",
+                &a.entropy_anneal);
   parser.option("--gamma", "X", "discount factor (default 0.9; QMIX 0.95)", &a.gamma);
   parser.option("--gae-lambda", "X", "PPO/MAPPO: λ of the advantage estimate (default 0.95)", &a.gae_lambda);
   parser.option("--hidden", "N,M", "the compact encoder's two layer widths (default 128,64)", &a.hidden);
@@ -174,6 +177,9 @@ int train_command(const std::vector<std::string>& args) {
   if (!a.epochs.empty()) h.epochs = static_cast<int>(to_unsigned("--epochs", a.epochs, 1, 1000));
   if (!a.batch.empty()) h.batch = static_cast<int>(to_unsigned("--batch", a.batch, 1, 1000000));
   if (!a.entropy.empty()) h.entropy_coef = to_real("--entropy-coef", a.entropy, 0.0, 10.0);
+  if (!a.entropy_anneal.empty())
+    h.entropy_anneal_steps =
+        static_cast<long long>(to_unsigned("--entropy-anneal", a.entropy_anneal, 1, 1'000'000'000'000ULL));
   if (!a.gamma.empty()) h.gamma = to_real("--gamma", a.gamma, 0.0, 1.0);
   if (!a.gae_lambda.empty()) h.gae_lambda = to_real("--gae-lambda", a.gae_lambda, 0.0, 1.0);
   if (!a.hidden.empty()) {
@@ -208,6 +214,7 @@ int train_command(const std::vector<std::string>& args) {
       {"--epochs", {"epochs", !a.epochs.empty()}},
       {"--batch", {"batch", !a.batch.empty()}},
       {"--entropy-coef", {"entropy_coef", !a.entropy.empty()}},
+      {"--entropy-anneal", {"entropy_anneal_steps", !a.entropy_anneal.empty()}},
       {"--gamma", {"gamma", !a.gamma.empty()}},
       {"--gae-lambda", {"gae_lambda", !a.gae_lambda.empty()}},
       {"--hidden", {"hidden", !a.hidden.empty()}},

@@ -56,7 +56,8 @@ constexpr Field<int> kInts[] = {
     {"hidden2", &Hyperparameters::hidden2}};
 constexpr Field<long long> kLongs[] = {{"epsilon_steps", &Hyperparameters::epsilon_steps},
                                        {"imitation_steps", &Hyperparameters::imitation_steps},
-                                       {"lr_anneal_steps", &Hyperparameters::lr_anneal_steps}};
+                                       {"lr_anneal_steps", &Hyperparameters::lr_anneal_steps},
+                                       {"entropy_anneal_steps", &Hyperparameters::entropy_anneal_steps}};
 constexpr Field<bool> kFlags[] = {{"double_q", &Hyperparameters::double_q},
                                   {"dueling", &Hyperparameters::dueling},
                                   {"joint_clip", &Hyperparameters::joint_clip},

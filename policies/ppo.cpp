@@ -70,6 +70,12 @@ double clip_gradients(const std::vector<torch::Tensor>& parameters, double max_n
   return torch::nn::utils::clip_grad_norm_(parameters, max_norm);
 }
 
+double entropy_coef_at(const Hyperparameters& hyper, long long env_steps) {
+  if (hyper.entropy_anneal_steps <= 0) return hyper.entropy_coef;
+  const double left = 1.0 - static_cast<double>(env_steps) / static_cast<double>(hyper.entropy_anneal_steps);
+  return hyper.entropy_coef * std::max(0.0, left);
+}
+
 void anneal_learning_rate(torch::optim::Adam& adam, const Hyperparameters& hyper, long long env_steps) {
   if (hyper.lr_anneal_steps <= 0) return;
   const double left = 1.0 - static_cast<double>(env_steps) / static_cast<double>(hyper.lr_anneal_steps);

@@ -50,6 +50,10 @@ double clip_gradients(const std::vector<torch::Tensor>& parameters, double max_n
 // at lr_anneal_steps env steps; leaves it alone when the run does not anneal.
 void anneal_learning_rate(torch::optim::Adam& adam, const Hyperparameters& hyper, long long env_steps);
 
+// --entropy-anneal: entropy_coef falling linearly to 0 at entropy_anneal_steps
+// env steps; entropy_coef itself when the run does not anneal it.
+double entropy_coef_at(const Hyperparameters& hyper, long long env_steps);
+
 // Behaviour cloning: mean −log π(a) of the teacher's actions.
 torch::Tensor imitation_loss(const torch::Tensor& logits, const torch::Tensor& teacher_actions);
 

@@ -30,6 +30,7 @@ struct Hyperparameters {
   int batch = 64;              // transitions per minibatch (paper Table 3)
   long long imitation_steps = 0;  // PPO/MAPPO: the first N env steps follow greedy; the actor clones it
   long long lr_anneal_steps = 0;  // the learning rate falls linearly to 0 at N env steps (0: constant)
+  long long entropy_anneal_steps = 0;  // PPO/MAPPO: entropy_coef falls linearly to 0 at N env steps (0: constant)
   // QMIX
   double epsilon_start = 1.0;     // ε-greedy exploration, linear in env steps
   double epsilon_end = 0.05;

@@ -377,6 +377,7 @@ void PpoLearner::run_task(const UpdateTask& task, const torch::Tensor& advantage
   const bool shared = nets_->shared();
   const bool imitating = imitating_now();
   const int g = task.group;
+  const double entropy_coef = entropy_coef_at(hyper_, meta_.env_steps);
   for (int epoch = 0; epoch < hyper_.epochs; ++epoch) {
     const auto order = shuffled(samples, rng);
     for (std::int64_t start = 0; start < samples; start += hyper_.batch) {
@@ -404,7 +405,7 @@ void PpoLearner::run_task(const UpdateTask& task, const torch::Tensor& advantage
           }
           terms = policy_terms(logits, actions, old_log_probs, adv, hyper_.clip);
           if (imitating) terms.surrogate_loss = imitation_loss(logits, actions);
-          loss = loss + terms.surrogate_loss - hyper_.entropy_coef * terms.entropy;
+          loss = loss + terms.surrogate_loss - entropy_coef * terms.entropy;
         }
         if (task.critic) {
           const auto predicted = shared ? nets_->central->forward(obs) : nets_->critics[g]->forward(obs.select(1, g));
@@ -579,7 +580,9 @@ void log_start(const fs::path& out, const TrainOptions& options, const Checkpoin
         << " dueling=" << h.dueling << " double_q=" << h.double_q << " mixer_hidden=" << h.mixer_hidden
         << (h.replay_by_episode ? " replay_by_episode=1" : "");
   else
-    run << " gae_lambda=" << h.gae_lambda << " entropy_coef=" << h.entropy_coef << " clip=" << h.clip
+    run << " gae_lambda=" << h.gae_lambda << " entropy_coef=" << h.entropy_coef
+        << (h.entropy_anneal_steps > 0 ? " entropy_anneal_steps=" + std::to_string(h.entropy_anneal_steps) : "")
+        << " clip=" << h.clip
         << " value_coef=" << h.value_coef << " imitation_steps=" << h.imitation_steps
         << (h.joint_clip ? " joint_clip=1" : "");
   run << " from_step=" << meta.env_steps << (meta.init.empty() ? "" : " init=" + meta.init) << "\n";

@@ -92,6 +92,19 @@ TEST_CASE("The clipped surrogate, the value loss and the entropy on hand-compute
   CHECK(total.item<double>() == Approx(-(1.2 - 1.6 + 3.0) / 3.0 + 0.5 * 4.25 / 3.0 - 0.01 * std::log(5.0)).epsilon(1e-6));
 }
 
+TEST_CASE("--entropy-anneal lowers the entropy bonus linearly to 0, and only when asked", "[learning][ppo]") {
+  learn::Hyperparameters hyper;
+  hyper.entropy_coef = 0.5;
+  CHECK(learn::entropy_coef_at(hyper, 0) == 0.5);
+  CHECK(learn::entropy_coef_at(hyper, 1'000'000) == 0.5);  // no schedule: constant
+  hyper.entropy_anneal_steps = 1024;
+  CHECK(learn::entropy_coef_at(hyper, 0) == 0.5);
+  CHECK(learn::entropy_coef_at(hyper, 256) == 0.375);  // 0.5 · (1 − 256/1024), exact in binary
+  CHECK(learn::entropy_coef_at(hyper, 768) == 0.125);
+  CHECK(learn::entropy_coef_at(hyper, 1024) == 0.0);
+  CHECK(learn::entropy_coef_at(hyper, 4096) == 0.0);  // past the end it stays at 0, never negative
+}
+
 TEST_CASE("Imitation is the mean negative log-likelihood of the teacher's actions", "[learning][imitation]") {
   CHECK(learn::imitation_loss(torch::zeros({2, 5}), torch::tensor({0, 4}, torch::kInt64)).item<double>() ==
         Approx(std::log(5.0)).epsilon(1e-6));

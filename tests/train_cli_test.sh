@@ -135,6 +135,23 @@ at_64=$("$swarm" episode "$tiny" --policy "torch-argmax:$out/an/checkpoint-00000
 at_256=$("$swarm" episode "$tiny" --policy "torch-argmax:$out/an/checkpoint-000000256.pt" --episodes 3 --quiet | grep '^digest')
 [[ -n "$at_64" && "$at_64" == "$at_256" ]] || fail "updates after the annealing ended moved the policy"
 
+# --entropy-anneal N: the entropy bonus falls to 0 at N steps, set each update from the steps
+# before it. 64 steps an update, N = 128: the first update (at 0) has the full 0.5 and
+# matches a constant-bonus run, the second (at 64) has 0.25 and does not.
+"$swarm" train --algo mappo "${small[@]}" --steps 128 --entropy-coef 0.5 --out "$out/ec" >/dev/null ||
+  fail "--entropy-coef 0.5"
+"$swarm" train --algo mappo "${small[@]}" --steps 128 --entropy-coef 0.5 --entropy-anneal 128 --out "$out/ea" >/dev/null ||
+  fail "--entropy-anneal"
+grep -q "entropy_coef=0.5 entropy_anneal_steps=128 " "$out/ea/run.txt" || fail "run.txt does not record --entropy-anneal"
+[[ "$(sed -n 2p "$out/ea/metrics.csv" | cut -d, -f10-)" == "$(sed -n 2p "$out/ec/metrics.csv" | cut -d, -f10-)" ]] ||
+  fail "the first update should have the full entropy bonus"
+[[ "$(sed -n 3p "$out/ea/metrics.csv" | cut -d, -f10-)" != "$(sed -n 3p "$out/ec/metrics.csv" | cut -d, -f10-)" ]] ||
+  fail "the second update's entropy bonus should be halved"
+expect_error "--entropy-anneal is for PPO and MAPPO; QMIX has no use for it" \
+  "$swarm" train --algo qmix "${small[@]}" --entropy-anneal 64 --steps 64 --out "$out/eq"
+expect_error "--entropy-anneal gives 256, the run has 128" \
+  "$swarm" train --algo mappo "${small[@]}" --entropy-coef 0.5 --entropy-anneal 256 --steps 256 --out "$out/ea" --resume
+
 # swarm export: a small policy file that acts as its checkpoint, refused where a full one is needed.
 for run in a p q; do
   "$swarm" export "$out/$run" --out "$out/$run.policy.pt" >/dev/null || fail "export $run"

@@ -217,7 +217,7 @@ if(TARGET swarm_learn)
   set_tests_properties(cli.train_help_learners PROPERTIES PASS_REGULAR_EXPRESSION "the learner: ppo, mappo, qmix")
   add_test(NAME cli.info COMMAND ${SWARM} info ${PROJECT_SOURCE_DIR}/policies/trained/aoi_ds_mappo.pt)
   set_tests_properties(cli.info PROPERTIES PASS_REGULAR_EXPRESSION
-    "mappo policy file, format 2, encoder compact.*env_steps = 5500928.*gamma = 0.9\n.*hidden = 128")
+    "mappo policy file, format 2, encoder compact.*env_steps = 9000960.*gamma = 0.9\n.*entropy_coef = 0.03\n.*hidden = 128\n.*entropy_anneal_steps = 7000000")
   add_test(NAME cli.info_not_a_policy COMMAND ${SWARM} info ${PROJECT_SOURCE_DIR}/scenarios/default.yaml)
   set_tests_properties(cli.info_not_a_policy PROPERTIES PASS_REGULAR_EXPRESSION
     "default.yaml' is neither a swarm checkpoint nor a TorchScript module")

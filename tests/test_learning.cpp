@@ -93,7 +93,7 @@ TEST_CASE("The clipped surrogate, the value loss and the entropy on hand-compute
 }
 
 TEST_CASE("--entropy-anneal lowers the entropy bonus linearly to 0, and only when asked", "[learning][ppo]") {
-  learn::Hyperparameters hyper;
+  swarm::policies::Hyperparameters hyper;
   hyper.entropy_coef = 0.5;
   CHECK(learn::entropy_coef_at(hyper, 0) == 0.5);
   CHECK(learn::entropy_coef_at(hyper, 1'000'000) == 0.5);  // no schedule: constant

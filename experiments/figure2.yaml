@@ -11,7 +11,7 @@ description: |
   table below plays the same two policies on seeds 0..19 for context.
 
   What differs from the paper: on this model most episodes end before t = 200 (AoI-DS-MAPPO
-  takes ~154 steps on average); a column whose step the episode never reached shows its last
+  takes ~144 steps on average); a column whose step the episode never reached shows its last
   step instead, and says so. The seed was not chosen for its pictures: it is the first.
   Seconds to run, no training.
 evaluations:

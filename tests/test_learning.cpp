@@ -92,7 +92,7 @@ TEST_CASE("The clipped surrogate, the value loss and the entropy on hand-compute
   CHECK(total.item<double>() == Approx(-(1.2 - 1.6 + 3.0) / 3.0 + 0.5 * 4.25 / 3.0 - 0.01 * std::log(5.0)).epsilon(1e-6));
 }
 
-TEST_CASE("--entropy-anneal lowers the entropy bonus linearly to 0, and only when asked", "[learning][ppo]") {
+TEST_CASE("The entropy schedule of --entropy-anneal falls linearly to 0, and only when asked", "[learning][ppo]") {
   swarm::policies::Hyperparameters hyper;
   hyper.entropy_coef = 0.5;
   CHECK(learn::entropy_coef_at(hyper, 0) == 0.5);

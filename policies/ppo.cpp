@@ -70,16 +70,23 @@ double clip_gradients(const std::vector<torch::Tensor>& parameters, double max_n
   return torch::nn::utils::clip_grad_norm_(parameters, max_norm);
 }
 
+namespace {
+// `start` falling linearly to 0 at `end_steps` env steps, and 0 after; the
+// shared shape of --lr-anneal and --entropy-anneal (end_steps > 0).
+double linearly_to_zero(double start, long long end_steps, long long env_steps) {
+  const double left = 1.0 - static_cast<double>(env_steps) / static_cast<double>(end_steps);
+  return start * std::max(0.0, left);
+}
+}  // namespace
+
 double entropy_coef_at(const Hyperparameters& hyper, long long env_steps) {
   if (hyper.entropy_anneal_steps <= 0) return hyper.entropy_coef;
-  const double left = 1.0 - static_cast<double>(env_steps) / static_cast<double>(hyper.entropy_anneal_steps);
-  return hyper.entropy_coef * std::max(0.0, left);
+  return linearly_to_zero(hyper.entropy_coef, hyper.entropy_anneal_steps, env_steps);
 }
 
 void anneal_learning_rate(torch::optim::Adam& adam, const Hyperparameters& hyper, long long env_steps) {
   if (hyper.lr_anneal_steps <= 0) return;
-  const double left = 1.0 - static_cast<double>(env_steps) / static_cast<double>(hyper.lr_anneal_steps);
-  const double rate = hyper.learning_rate * std::max(0.0, left);
+  const double rate = linearly_to_zero(hyper.learning_rate, hyper.lr_anneal_steps, env_steps);
   for (auto& group : adam.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(rate);
 }
 

@@ -3,7 +3,7 @@
 // which keeps each UAV's buffer, freshness index and replica of the belief and
 // builds its observation; this process runs its policy.
 //
-//   swarm-agent --uav K|A-B [--policy random|greedy] [--domain D] [--decision-delay-ms T]
+//   swarm-agent --uav K|A-B [--policy SPEC] [--domain D] [--decision-delay-ms T]
 #include <unistd.h>
 
 #include <random>
@@ -226,7 +226,7 @@ int main(int argc, char** argv) {
   return swarm::dds::guarded_main("swarm-agent", [&] {
     const std::vector<std::string> args(argv + 1, argv + argc);
     if (!args.empty() && args[0] == "--help") {
-      std::puts("usage: swarm-agent --uav K|A-B [--policy random|greedy|torch:PATH|torch-argmax:PATH] [--domain D] "
+      std::puts("usage: swarm-agent --uav K|A-B [--policy least-visited|coverage-greedy|random|torch:PATH|torch-argmax:PATH] [--domain D] "
                 "[--decision-delay-ms T] [--decision-jitter-ms J] [--secure DIR]");
       return 0;
     }
@@ -234,7 +234,7 @@ int main(int argc, char** argv) {
     if (uav.empty()) throw std::invalid_argument("--uav K|A-B is required");
     const milliseconds delay(swarm::dds::integer_option(args, "--decision-delay-ms", 0, 0, 600000));
     const milliseconds jitter(swarm::dds::integer_option(args, "--decision-jitter-ms", 0, 0, 600000));
-    const std::string policy = swarm::dds::option(args, "--policy", "greedy");
+    const std::string policy = swarm::dds::option(args, "--policy", "coverage-greedy");
     // The identity of the process whose first UAV is K (parse_range checks the rest).
     swarm::dds::secure_if_asked(args, swarm::dds::agent_identity(std::atoi(uav.c_str())));
     swarm::dds::Node node(static_cast<int>(swarm::dds::integer_option(args, "--domain", 0, 0, 232)));

@@ -133,7 +133,7 @@ int bench_command(const std::vector<std::string>& args) {
   parser.option("--threads", "N", "with --train: update workers (default 2)", &threads_text);
   parser.flag("--startup",
               "instead: start-up time and peak memory of swarm --help, swarm keys and a swarm-agent joining a\n"
-              "      one-episode run over DDS, greedy and with each --policy",
+              "      one-episode run over DDS, coverage-greedy and with each --policy",
               &startup);
   parser.option("--rounds", "N", "with --startup: measurements of each (default 5)", &rounds_text);
   parser.option("--domain", "D", "with --startup: the DDS domain of its runs (default 97)", &domain_text);

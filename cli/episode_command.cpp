@@ -20,7 +20,7 @@ namespace swarm::cli {
 namespace {
 
 struct EpisodeOptions {
-  std::string scenario_path, policy = "greedy", episodes = "1", seed, json, render_dir, render_steps;
+  std::string scenario_path, policy = "coverage-greedy", episodes = "1", seed, json, render_dir, render_steps;
   std::vector<std::string> overrides;
   bool quiet = false;
 };
@@ -33,7 +33,7 @@ int episode_command(const std::vector<std::string>& args) {
                    "Runs episodes of the in-process environment and prints their statistics.\n"
                    "Episode i uses seed S+i, where S is --seed or the scenario's seed.");
   parser.positional("<scenario.yaml>", "the scenario file (see scenarios/)", &o.scenario_path);
-  parser.option("--policy", "SPEC", std::string("the policy of every UAV (default greedy): ") + policies::kPolicyNames,
+  parser.option("--policy", "SPEC", std::string("the policy of every UAV (default coverage-greedy): ") + policies::kPolicyNames,
                 &o.policy);
   parser.option("--episodes", "N", "how many episodes to run (default 1)", &o.episodes);
   parser.option("--seed", "S", "seed of the first episode (default: the scenario's seed key)", &o.seed);

@@ -33,7 +33,7 @@ std::atomic<int> interrupted{0};
 extern "C" void on_signal(int signal) { interrupted = signal; }
 
 struct RunOptions {
-  std::string scenario_path, policy = "greedy", episodes = "1", seed, mode = "lockstep", domain, json,
+  std::string scenario_path, policy = "coverage-greedy", episodes = "1", seed, mode = "lockstep", domain, json,
               per_agent = "1", agent_timeout = "2000", agent_netns, decision_delay = "0", decision_jitter = "0",
               record, secure;
   std::vector<std::string> overrides;
@@ -153,7 +153,7 @@ int run_command(const std::vector<std::string>& args) {
                    "gate), swarm-gs (global belief) and swarm-agent (one per UAV, or --uavs-per-agent). In lockstep\n"
                    "mode it prints the same summary and digest as `swarm episode` for the same seeds.");
   parser.positional("<scenario.yaml>", "the scenario file", &o.scenario_path);
-  parser.option("--policy", "SPEC", std::string("policy of every UAV (default greedy): ") + policies::kPolicyNames,
+  parser.option("--policy", "SPEC", std::string("policy of every UAV (default coverage-greedy): ") + policies::kPolicyNames,
                 &o.policy);
   parser.option("--episodes", "N", "episodes to run (default 1)", &o.episodes);
   parser.option("--seed", "S", "seed of the first episode (default: the scenario's seed key)", &o.seed);

@@ -117,13 +117,13 @@ int startup_benchmark(const std::string& scenario, int uav_count, const std::vec
   std::vector<Row> rows{{"swarm --help", {}},
                         {"swarm keys", {}},
                         {"swarm-agent --help (exec to exit)", {}},
-                        {"swarm-agent --policy greedy (exec to joined)", {}}};
+                        {"swarm-agent --policy coverage-greedy (exec to joined)", {}}};
   for (const auto& p : torch_policies) rows.push_back({"swarm-agent --policy " + p + " (exec to joined)", {}});
   for (int r = 0; r < rounds; ++r) {
     rows[0].samples.push_back(time_command(swarm, {"--help"}));
     rows[1].samples.push_back(time_command(swarm, {"keys"}));
     rows[2].samples.push_back(time_command(directory + "/swarm-agent", {"--help"}));
-    rows[3].samples.push_back(time_agent(directory, scenario, uav_count, "greedy", domain));
+    rows[3].samples.push_back(time_agent(directory, scenario, uav_count, "coverage-greedy", domain));
     for (std::size_t p = 0; p < torch_policies.size(); ++p)
       rows[4 + p].samples.push_back(time_agent(directory, scenario, uav_count, torch_policies[p], domain));
   }

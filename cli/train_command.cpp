@@ -112,7 +112,7 @@ int train_command(const std::vector<std::string>& args) {
   parser.option("--checkpoint-every", "N", "environment steps between numbered checkpoints (default 100000)",
                 &a.checkpoint_every);
   parser.option("--time-limit", "MIN", "stop (with a checkpoint) after the first update past MIN minutes", &a.time_limit);
-  parser.option("--imitate", "N", "PPO/MAPPO: for the first N env steps act as greedy and clone it (default 0)",
+  parser.option("--imitate", "N", "PPO/MAPPO: for the first N env steps act as coverage-greedy and clone it (default 0)",
                 &a.imitate);
   parser.option("--lr", "X", "Adam learning rate (default 5e-4)", &a.lr);
   parser.option("--lr-anneal", "N", "the learning rate falls linearly to 0 at N env steps (default: constant)",

@@ -1,5 +1,6 @@
-# The baselines (greedy; random is header-only), the teachers of imitation.
-add_library(swarm_baselines STATIC greedy_policy.cpp)
+# The baselines (least-visited, coverage-greedy; random is header-only), and
+# imitation's teacher (coverage-greedy).
+add_library(swarm_baselines STATIC baseline_moves.cpp coverage_greedy_policy.cpp least_visited_policy.cpp)
 target_include_directories(swarm_baselines PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_baselines PUBLIC swarm_agents swarm_core PRIVATE swarm_warnings)
 

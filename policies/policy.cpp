@@ -3,7 +3,8 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "policies/greedy_policy.hpp"
+#include "policies/coverage_greedy_policy.hpp"
+#include "policies/least_visited_policy.hpp"
 #include "policies/random_policy.hpp"
 #include "policies/torch_plugin.hpp"
 #include "policies/train.hpp"
@@ -15,21 +16,34 @@ namespace swarm::policies {
 const char* const kAlgorithms = "ppo, mappo, qmix";
 
 const char* const kPolicyNames =
-    "random, greedy, torch:PATH (a swarm checkpoint, a training run's folder or a TorchScript module; actions drawn "
-    "from its policy), torch-argmax:PATH (its most likely action)";
+    "least-visited (the paper's Least-Visited Greedy), coverage-greedy (ours: the most undetermined mass), greedy "
+    "(an alias of coverage-greedy, its name before; not the paper's greedy), random, torch:PATH (a swarm checkpoint, "
+    "a training run's folder or a TorchScript module; actions drawn from its policy), torch-argmax:PATH (its most "
+    "likely action)";
+
+namespace {
+
+bool is_baseline(const std::string& spec) {
+  return spec == "random" || spec == "least-visited" || spec == "coverage-greedy" || spec == "greedy";
+}
+
+std::unique_ptr<Policy> make_coverage_greedy(const std::string& spec, const core::Scenario& scenario) {
+  if (!scenario.features.belief_obs)
+    throw std::invalid_argument("policy '" + spec + "' reads the belief channels, but features.belief_obs is off in " +
+                                scenario.source + "; least-visited needs no belief");
+  if (scenario.observes_probability())
+    throw std::invalid_argument("policy '" + spec + "' follows the undetermined mass m_U, which the Bayesian map the "
+                                "UAVs observe in " + scenario.source + " (belief.model or belief.observed bayes) does "
+                                "not have; allowed there: least-visited, random, torch:PATH, torch-argmax:PATH");
+  return std::make_unique<CoverageGreedyPolicy>(scenario.sensor.radius);
+}
+
+}  // namespace
 
 std::unique_ptr<Policy> make_policy(const std::string& spec, const core::Scenario& scenario, int uav) {
   if (spec == "random") return std::make_unique<RandomPolicy>();
-  if (spec == "greedy") {
-    if (!scenario.features.belief_obs)
-      throw std::invalid_argument("policy 'greedy' reads the belief channels, but features.belief_obs is off in " +
-                                  scenario.source);
-    if (scenario.belief_model == core::BeliefModel::kBayes)
-      throw std::invalid_argument("policy 'greedy' follows the undetermined mass m_U, which belief.model bayes (in " +
-                                  scenario.source + ") does not have; allowed with bayes: random, torch:PATH, "
-                                  "torch-argmax:PATH");
-    return std::make_unique<GreedyPolicy>(scenario.sensor.radius);
-  }
+  if (spec == "least-visited") return std::make_unique<LeastVisitedPolicy>(scenario.sensor.radius);
+  if (spec == "coverage-greedy" || spec == "greedy") return make_coverage_greedy(spec, scenario);
   const bool argmax = spec.rfind("torch-argmax:", 0) == 0;
   if (argmax || spec.rfind("torch:", 0) == 0) {
     return torch_plugin("policy '" + spec + "'").load_policy(spec.substr(spec.find(':') + 1), scenario, uav, argmax);
@@ -38,7 +52,7 @@ std::unique_ptr<Policy> make_policy(const std::string& spec, const core::Scenari
 }
 
 std::string resolve_policy_spec(const std::string& spec) {
-  if (spec == "random" || spec == "greedy") return spec;
+  if (is_baseline(spec)) return spec;
   const bool argmax = spec.rfind("torch-argmax:", 0) == 0;
   if (!argmax && spec.rfind("torch:", 0) != 0)
     throw std::invalid_argument("unknown policy '" + spec + "'; allowed: " + kPolicyNames);
@@ -54,8 +68,13 @@ std::string resolve_policy_spec(const std::string& spec) {
 
 std::string describe_policy(const std::string& spec) {
   if (spec == "random") return "Random: uniform over the five actions (docs/model.md §8)";
-  if (spec == "greedy")
-    return "Least-Visited Greedy: the move whose coverage zone holds the most undetermined mass (docs/model.md §8)";
+  if (spec == "least-visited")
+    return "Least-Visited Greedy (the paper's): the neighbour or stay whose cell has been least often inside the "
+           "UAV's own coverage zone, by its on-board counts (docs/model.md §8)";
+  if (spec == "coverage-greedy" || spec == "greedy")
+    return std::string(spec == "greedy" ? "greedy, an alias of coverage-greedy: " : "") +
+           "Coverage greedy (ours, not the paper's): the move whose coverage zone holds the most undetermined mass "
+           "in the belief the UAV holds (docs/model.md §8)";
   const bool argmax = spec.rfind("torch-argmax:", 0) == 0;
   if (argmax || spec.rfind("torch:", 0) == 0) {
     const std::string description =

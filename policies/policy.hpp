@@ -18,10 +18,12 @@ class Policy {
   virtual int act(const agents::ObservationView& observation) = 0;
 };
 
-// "random", "greedy" or "torch:PATH", for UAV `uav` (independent-PPO
-// checkpoints hold an actor per UAV). Throws std::invalid_argument naming what
-// is allowed, or when the scenario lacks what the policy needs (greedy needs
-// belief_obs; a checkpoint must fit the scenario).
+// One of kPolicyNames ("least-visited", "coverage-greedy" and its alias
+// "greedy", "random", "torch:PATH", "torch-argmax:PATH"), for UAV `uav`
+// (independent-PPO checkpoints hold an actor per UAV). Throws
+// std::invalid_argument naming what is allowed, or when the scenario lacks
+// what the policy needs (coverage-greedy needs the DS belief planes; a
+// checkpoint must fit the scenario).
 std::unique_ptr<Policy> make_policy(const std::string& spec, const core::Scenario& scenario, int uav = 0);
 extern const char* const kPolicyNames;
 

@@ -28,7 +28,7 @@ struct Hyperparameters {
   int rollout = 64;            // steps per environment between updates
   int epochs = 4;
   int batch = 64;              // transitions per minibatch (paper Table 3)
-  long long imitation_steps = 0;  // PPO/MAPPO: the first N env steps follow greedy; the actor clones it
+  long long imitation_steps = 0;  // PPO/MAPPO: the first N env steps follow coverage-greedy; the actor clones it
   long long lr_anneal_steps = 0;  // the learning rate falls linearly to 0 at N env steps (0: constant)
   long long entropy_anneal_steps = 0;  // PPO/MAPPO: entropy_coef falls linearly to 0 at N env steps (0: constant)
   // QMIX

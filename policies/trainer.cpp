@@ -12,7 +12,7 @@
 #include "core/rng.hpp"
 #include "policies/actor_policy.hpp"
 #include "policies/checkpoint.hpp"
-#include "policies/greedy_policy.hpp"
+#include "policies/coverage_greedy_policy.hpp"
 #include "policies/learner.hpp"
 #include "policies/metrics_csv.hpp"
 #include "policies/networks.hpp"
@@ -151,7 +151,7 @@ class PpoLearner final : public Learner {
   std::vector<std::uint8_t> dones_;    // [T, E]
   std::vector<double> last_values_;
   UpdateStats stats_;
-  std::vector<GreedyPolicy> teachers_;  // one per UAV, for imitation
+  std::vector<CoverageGreedyPolicy> teachers_;  // one per UAV, for imitation
 };
 
 PpoLearner::PpoLearner(const TrainOptions& options) {
@@ -192,9 +192,10 @@ PpoLearner::PpoLearner(const TrainOptions& options) {
   dones_.resize(samples);
   envs_ = std::make_unique<VectorEnv>(options.scenario, env_count_, meta_.seed, meta_.started, meta_.episodes);
   if (hyper_.imitation_steps > 0) {
-    if (!options.scenario.features.belief_obs)
-      throw std::invalid_argument("--imitate follows greedy, which reads the belief channels; features.belief_obs is off");
-    teachers_.assign(static_cast<std::size_t>(uavs_), GreedyPolicy(options.scenario.sensor.radius));
+    if (!options.scenario.features.belief_obs || options.scenario.observes_probability())
+      throw std::invalid_argument("--imitate follows coverage-greedy, which reads the Dempster-Shafer belief channels; "
+                                  "this scenario's UAVs observe none (features.belief_obs off, or a Bayesian map)");
+    teachers_.assign(static_cast<std::size_t>(uavs_), CoverageGreedyPolicy(options.scenario.sensor.radius));
   }
 }
 
@@ -237,7 +238,7 @@ bool PpoLearner::collect() {
   core::Rng rng(core::derive_seed(meta_.seed, core::Stream::kPolicy, static_cast<std::uint64_t>(meta_.updates)));
   const int agents = env_count_ * uavs_;
   std::vector<int> joint(static_cast<std::size_t>(uavs_));
-  // Imitation: the first imitation_steps follow greedy, the actor learns its choices.
+  // Imitation: the first imitation_steps follow coverage-greedy, the actor learns its choices.
   const bool imitating = imitating_now();
   for (std::size_t k = 0; k < teachers_.size(); ++k)
     teachers_[k].reset(core::derive_seed(meta_.seed ^ 0x544541434845ULL, core::Stream::kPolicy, meta_.updates * 64 + k));

@@ -20,7 +20,7 @@ run() {
   line=$("$BIN/swarm" run "$@" --domain 202 --quiet | grep '^lockstep:')
   echo "$label  $line"
 }
-echo "== swarm run, lockstep, greedy"
+echo "== swarm run, lockstep, coverage-greedy (the default policy)"
 run "K=3  (default, 20 episodes)       " scenarios/default.yaml --episodes 20
 run "K=16 (large, 1 episode)           " scenarios/large.yaml --episodes 1
 run "K=64 (large, 64 UAVs, 8 per agent)" scenarios/large.yaml --episodes 1 --set uavs.count=64 --uavs-per-agent 8

@@ -3,13 +3,13 @@
 # --jobs, and a bad policy refused before anything runs.
 file(REMOVE_RECURSE ${OUT})
 file(MAKE_DIRECTORY ${OUT})
-set(common ${SOURCE}/scenarios/default.yaml --policy greedy --policy random --episodes 12 --seed 3 --quiet)
+set(common ${SOURCE}/scenarios/default.yaml --policy least-visited --policy random --episodes 12 --seed 3 --quiet)
 execute_process(COMMAND ${SWARM} compare ${common} --jobs 1 --json ${OUT}/one.json --csv ${OUT}/one.csv
   RESULT_VARIABLE rc OUTPUT_VARIABLE table ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "swarm compare failed (${rc}): ${err}")
 endif()
-foreach(word "seeds 3..14" "success rate" "targets found" "false claims" "− A, paired" "Least-Visited Greedy")
+foreach(word "seeds 3..14" "success rate" "targets found" "false claims" "− A, paired" "Least-Visited Greedy (the paper's)")
   string(FIND "${table}" "${word}" at)
   if(at EQUAL -1)
     message(FATAL_ERROR "the table lacks '${word}':\n${table}")
@@ -24,8 +24,8 @@ string(FIND "${err}" "success rate" at)
 if(at EQUAL -1)
   message(FATAL_ERROR "with --json -, the table belongs on stderr:\n${err}")
 endif()
-# Greedy's episodes are swarm episode's, seed by seed.
-execute_process(COMMAND ${SWARM} episode ${SOURCE}/scenarios/default.yaml --policy greedy --episodes 12 --seed 3
+# Least-visited's episodes are swarm episode's, seed by seed.
+execute_process(COMMAND ${SWARM} episode ${SOURCE}/scenarios/default.yaml --policy least-visited --episodes 12 --seed 3
                         --quiet --json ${OUT}/episode.jsonl RESULT_VARIABLE rc OUTPUT_QUIET)
 file(STRINGS ${OUT}/episode.jsonl lines)
 foreach(i 0 5 11)
@@ -41,7 +41,7 @@ endforeach()
 string(JSON spec GET "${one}" policies 1 spec)
 string(JSON difference GET "${one}" policies 1 difference success mean)
 if(NOT spec STREQUAL "random" OR difference GREATER_EQUAL 0)
-  message(FATAL_ERROR "random should trail greedy's success, got spec ${spec} difference ${difference}")
+  message(FATAL_ERROR "random should trail least-visited's success, got spec ${spec} difference ${difference}")
 endif()
 file(STRINGS ${OUT}/one.csv rows)
 list(LENGTH rows count)
@@ -51,7 +51,7 @@ endif()
 # A bad policy fails at once, naming it and what is allowed.
 execute_process(COMMAND ${SWARM} compare ${SOURCE}/scenarios/default.yaml --policy greedy --policy greedyy
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-string(FIND "${err}" "unknown policy 'greedyy'; allowed: random, greedy" at)
+string(FIND "${err}" "unknown policy 'greedyy'; allowed: least-visited (the paper's Least-Visited Greedy), coverage-greedy" at)
 if(NOT rc EQUAL 2 OR at EQUAL -1 OR NOT out STREQUAL "")
   message(FATAL_ERROR "a bad policy should fail with 2 before any output (${rc}): ${out}${err}")
 endif()

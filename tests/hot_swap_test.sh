@@ -15,7 +15,7 @@ stop() { kill "$run" 2>/dev/null; wait "$run" 2>/dev/null; }
 swapped=$("$swarm" policy --uav 1 --policy random --domain "$domain") || { echo "FAILED: swap: $swapped"; stop; exit 1; }
 [[ "$swapped" == *"policy random in force from step"*"(swapped)"* ]] || { echo "FAILED: $swapped"; stop; exit 1; }
 unknown=$("$swarm" policy --uav 1 --policy nonsense --domain "$domain" 2>&1)
-[[ $? -eq 2 && "$unknown" == *"unknown policy 'nonsense'; allowed: random, greedy, torch:PATH"* ]] ||
+[[ $? -eq 2 && "$unknown" == *"unknown policy 'nonsense'; allowed: least-visited (the paper's Least-Visited Greedy), coverage-greedy"* ]] ||
   { echo "FAILED: a spec that cannot parse was not refused at once: $unknown"; stop; exit 1; }
 missing_uav=$("$swarm" policy --uav 7 --policy random --domain "$domain" 2>&1)
 [[ $? -eq 2 && "$missing_uav" == *"--uav 7: the run on domain $domain has 3 UAVs (0..2)"* ]] ||

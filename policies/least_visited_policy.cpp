@@ -1,0 +1,31 @@
+#include "policies/least_visited_policy.hpp"
+
+#include "core/grid.hpp"
+#include "policies/baseline_moves.hpp"
+
+namespace swarm::policies {
+
+LeastVisitedPolicy::LeastVisitedPolicy(int sensor_radius) : radius_(sensor_radius) {}
+
+void LeastVisitedPolicy::reset(std::uint64_t seed) {
+  rng_.reseed(seed);
+  visits_.clear();  // sized by the first observation of the episode
+}
+
+int LeastVisitedPolicy::act(const agents::ObservationView& observation) {
+  const Whereabouts at = whereabouts(observation, "least-visited");
+  const core::Grid grid(observation.layout->size);
+  if (visits_.size() != static_cast<std::size_t>(grid.cells())) visits_.assign(static_cast<std::size_t>(grid.cells()), 0);
+  core::for_each_in_ball(grid, at.here, radius_, [&](int cell, int) { ++visits_[static_cast<std::size_t>(cell)]; });
+  if (at.blocked) return way_out_of_blockage(observation, at.here, rng_);
+  MoveScores moves;
+  for (int action = 0; action < core::kActionCount; ++action) {
+    const core::Cell next{at.here.x + core::kActionDx[action], at.here.y + core::kActionDy[action]};
+    if (!grid.contains(next)) continue;  // same as staying
+    moves.allowed[action] = true;
+    moves.score[action] = visits_[static_cast<std::size_t>(grid.flat(next))];
+  }
+  return pick_best(moves, false, rng_);
+}
+
+}  // namespace swarm::policies

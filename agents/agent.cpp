@@ -17,7 +17,7 @@ Agent::Agent(const core::Scenario& scenario, bool with_observation)
   const std::size_t coverage = core::manhattan_ball(scenario.sensor.radius).size();
   const std::size_t peak = std::min<std::size_t>(coverage * scenario.horizon, std::size_t{1} << 20);
   state_.buffer.configure(static_cast<std::size_t>(scenario.buffer_limit), peak);
-  if (gated_) state_.local = gs::BeliefMap(cells, gs::belief_model(scenario));
+  if (gated_) state_.local = gs::BeliefMap(cells, gs::observed_model(scenario));
   if (with_observation) observation_.configure(ObservationLayout::make(scenario));
 }
 

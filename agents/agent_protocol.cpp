@@ -51,7 +51,7 @@ AgentProtocol::AgentProtocol(const core::Scenario& scenario, int episodes, int f
   const int cells = scenario_.grid_size * scenario_.grid_size;
   for (int k = first; k < first + count; ++k)
     uavs_.push_back(std::unique_ptr<Hosted>(new Hosted{k, Agent(scenario_, true),
-                                                       gs::BeliefMap(cells, gs::belief_model(scenario_)),
+                                                       gs::BeliefMap(cells, gs::observed_model(scenario_)),
                                                        std::vector<float>(3 * static_cast<std::size_t>(cells))}));
 }
 

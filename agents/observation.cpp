@@ -5,7 +5,7 @@
 namespace swarm::agents {
 
 ObservationLayout ObservationLayout::make(const core::Scenario& scenario) {
-  const bool bayes = scenario.belief_model == core::BeliefModel::kBayes;
+  const bool bayes = scenario.observes_probability();
   ObservationLayout layout = make(scenario.grid_size, scenario.features, bayes ? 1 : 3);
   if (bayes) layout.prior = scenario.target_prior();
   return layout;

@@ -1,6 +1,7 @@
 #pragma once
 // The observation of one UAV (docs/model.md §6): L×L float planes, channel-major.
-// Order: m_T, m_N, m_U (feature belief_obs; p alone with belief.model bayes),
+// Order: m_T, m_N, m_U (feature belief_obs; p alone when the UAVs observe a
+// Bayesian map: belief.model or belief.observed bayes),
 // blockage B, own-cell one-hot, freshness min(Δ/Δmax, 1) (feature
 // freshness_obs).
 #include <cstddef>

@@ -261,13 +261,15 @@ std::string training_folder(const Manifest& m, const std::string& id, std::uint6
 }
 
 // What a trained policy takes from its training into an evaluation: the
-// belief model and the five feature switches of its resolved scenario.
+// belief models (the ground station's and the one its UAVs observed) and the
+// five feature switches of its resolved scenario.
 std::vector<std::string> trained_overrides(const Training& t) {
   auto overrides = t.overrides;
   if (!t.features.empty()) overrides.push_back("features=" + t.features);
   const core::Scenario s = core::load_scenario_file(t.scenario, overrides);
   const auto flag = [](bool on) { return std::string(on ? "true" : "false"); };
   return {"belief.model=" + std::string(core::to_string(s.belief_model)),
+          "belief.observed=" + std::string(core::to_string(s.observed_belief)),
           "features.aoi_weighting=" + flag(s.features.aoi_weighting),
           "features.freshness_obs=" + flag(s.features.freshness_obs),
           "features.freshness_penalty=" + flag(s.features.freshness_penalty),

@@ -29,6 +29,8 @@ const char* to_string(Downlink downlink) {
 
 const char* to_string(BeliefModel model) { return model == BeliefModel::kBayes ? "bayes" : "ds"; }
 
+const char* to_string(ObservedBelief observed) { return observed == ObservedBelief::kBayes ? "bayes" : "ground"; }
+
 Features features_preset(const std::string& name) {
   // Columns of docs/model.md §7.
   if (name == "aoi_ds") return Features{true, true, true, true, true};
@@ -185,13 +187,24 @@ const std::vector<FieldSpec>& schema() {
       real_field("sensor.p_hit", [](Scenario& s) -> double& { return s.sensor.p_hit; }, 0, 1),
       real_field("sensor.p_false", [](Scenario& s) -> double& { return s.sensor.p_false; }, 0, 1),
       real_field("sensor.falloff", [](Scenario& s) -> double& { return s.sensor.falloff; }, 0, 1),
-      {"belief.model", "ds (Dempster-Shafer masses) or bayes (MARL-DSC: a target probability per cell)",
+      {"belief.model",
+       "ds (Dempster-Shafer masses, claims at verify.belief and verify.undetermined) or bayes (a target probability "
+       "per cell, claims at verify.probability; not MARL-DSC, see belief.observed)",
        [](Scenario& s, const Leaf& leaf) {
          if (leaf.text == "ds") s.belief_model = BeliefModel::kDempsterShafer;
          else if (leaf.text == "bayes") s.belief_model = BeliefModel::kBayes;
          else fail(leaf, "'" + leaf.text + "' is not a belief model", "ds or bayes");
        },
        [](const Scenario& s) { return std::string(to_string(s.belief_model)); }},
+      {"belief.observed",
+       "ground (the UAVs are sent and observe the ground station's map) or bayes (MARL-DSC: they observe a Bayesian "
+       "target probability per cell, fed the same readings without freshness weighting; claims stay on belief.model)",
+       [](Scenario& s, const Leaf& leaf) {
+         if (leaf.text == "ground") s.observed_belief = ObservedBelief::kGround;
+         else if (leaf.text == "bayes") s.observed_belief = ObservedBelief::kBayes;
+         else fail(leaf, "'" + leaf.text + "' is not an observed belief", "ground or bayes");
+       },
+       [](const Scenario& s) { return std::string(to_string(s.observed_belief)); }},
       real_field("belief.decay", [](Scenario& s) -> double& { return s.belief_decay; }, 0, 1),
       real_field("verify.belief", [](Scenario& s) -> double& { return s.verify_belief; }, 0, 1),
       real_field("verify.undetermined", [](Scenario& s) -> double& { return s.verify_undetermined; }, 0, 1),
@@ -390,8 +403,9 @@ namespace {
 // batches come on top.
 double memory_estimate(const Scenario& s) {
   const double cells = static_cast<double>(s.grid_size) * s.grid_size;
-  constexpr double kGround = 16, kWorld = 5, kPerUavMap = 16, kPerUavObservation = 6 * 4;
-  return cells * (kGround + kWorld + s.uav_count * (kPerUavMap + kPerUavObservation));
+  constexpr double kGroundMap = 16, kWorld = 5, kPerUavMap = 16, kPerUavObservation = 6 * 4;
+  const double ground = kGroundMap * (s.observed_belief == ObservedBelief::kBayes ? 2 : 1);
+  return cells * (ground + kWorld + s.uav_count * (kPerUavMap + kPerUavObservation));
 }
 
 double machine_memory() {
@@ -417,7 +431,7 @@ void validate(const Scenario& s) {
   if (available > 0 && needed > 0.8 * available)
     fail_relation("this scenario needs at least " + gigabytes(needed) + " of memory (grid.size^2 = " +
                   std::to_string(cells) + " cells, each held by the ground station and by every one of uavs.count = " +
-                  std::to_string(s.uav_count) + " UAVs: ~" + std::to_string(static_cast<long long>(16 + 5 + 40 * s.uav_count)) +
+                  std::to_string(s.uav_count) + " UAVs: ~" + std::to_string(static_cast<long long>(needed / static_cast<double>(cells))) +
                   " bytes a cell), more than 80% of this machine's " + gigabytes(available) +
                   "; allowed: a smaller grid.size or uavs.count");
   if (s.mission > s.target_count)
@@ -427,9 +441,14 @@ void validate(const Scenario& s) {
     fail_relation("belief.model bayes (MARL-DSC) fuses buffered readings without freshness weighting, but "
                   "features.aoi_weighting is on; allowed: features.aoi_weighting: false with bayes (e.g. features: "
                   "no_aoi, or --features no_aoi)");
-  if (s.belief_model == BeliefModel::kBayes && s.target_count == cells)
-    fail_relation("belief.model bayes needs a target prior below 1, but targets.count = grid.size^2 = " +
-                  std::to_string(cells) + "; allowed: targets.count < grid.size^2 with bayes");
+  if (s.belief_model == BeliefModel::kBayes && s.observed_belief == ObservedBelief::kBayes)
+    fail_relation("belief.observed bayes keeps a Bayesian map beside a Dempster-Shafer ground station, but "
+                  "belief.model is bayes already (the UAVs observe its p); allowed: belief.observed: ground with "
+                  "belief.model: bayes, or belief.model: ds with belief.observed: bayes (MARL-DSC)");
+  if (s.observes_probability() && s.target_count == cells)
+    fail_relation("a Bayesian map (belief.model or belief.observed bayes) needs a target prior below 1, but "
+                  "targets.count = grid.size^2 = " + std::to_string(cells) +
+                  "; allowed: targets.count < grid.size^2 with bayes");
   for (int d = 0; d <= s.sensor.radius; ++d) {
     const double hit = s.sensor.hit_rate(d), false_alarm = s.sensor.false_rate(d);
     if (!(hit > false_alarm))

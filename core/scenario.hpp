@@ -11,11 +11,18 @@ namespace swarm::core {
 enum class Downlink { kGated, kIdeal };
 const char* to_string(Downlink downlink);
 
-// How the ground station holds belief (docs/model.md §3, §8): Dempster–Shafer
-// masses (the paper's model), or MARL-DSC's per-cell target probability,
-// updated by Bayes' rule.
+// How the ground station holds the belief that claims are judged on
+// (docs/model.md §3, belief.model): Dempster–Shafer masses (the paper's
+// model), or a per-cell target probability updated by Bayes' rule, claimed
+// at p ≥ verify.probability (an option of ours, not MARL-DSC: §8).
 enum class BeliefModel { kDempsterShafer, kBayes };
 const char* to_string(BeliefModel model);  // "ds" or "bayes"
+
+// Which map the UAVs are sent and observe (belief.observed, docs/model.md §8):
+// the ground station's own map, or MARL-DSC's Bayesian target-probability map
+// kept beside it, fed the same readings without freshness weighting.
+enum class ObservedBelief { kGround, kBayes };
+const char* to_string(ObservedBelief observed);  // "ground" or "bayes"
 
 // The ablation switches of docs/model.md §7.
 struct Features {
@@ -67,6 +74,7 @@ struct Scenario {
   std::uint64_t seed = 0;
   SensorConfig sensor;
   BeliefModel belief_model = BeliefModel::kDempsterShafer;
+  ObservedBelief observed_belief = ObservedBelief::kGround;
   double belief_decay = 0.995;
   double verify_belief = 0.8;
   double verify_undetermined = 0.1;
@@ -78,6 +86,11 @@ struct Scenario {
   RewardConfig reward;
   Features features;
   int dds_domain = 0;      // DDS domain id of the emulation (swarm run)
+  // Whether the UAVs observe a Bayesian target probability p (belief.model
+  // bayes, or belief.observed bayes) rather than Dempster–Shafer masses.
+  bool observes_probability() const {
+    return belief_model == BeliefModel::kBayes || observed_belief == ObservedBelief::kBayes;
+  }
   // bayes: the probability of a target in a cell before any reading, H / L².
   double target_prior() const {
     return static_cast<double>(target_count) / (static_cast<double>(grid_size) * grid_size);

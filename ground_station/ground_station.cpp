@@ -9,10 +9,13 @@ GroundStation::GroundStation(const core::Scenario& scenario)
       claim_(claim_rule(scenario)),
       decay_(scenario.belief_decay),
       map_(grid_.cells(), belief_model(scenario)),
+      separate_observed_(scenario.observed_belief == core::ObservedBelief::kBayes),
+      observed_(separate_observed_ ? grid_.cells() : 0, observed_model(scenario)),
       judged_in_(grid_.cells(), 0) {}
 
 void GroundStation::reset() {
   map_.reset();
+  observed_.reset();
   ledger_.clear();
   conflicts_ = 0;
   synced_ = 0;

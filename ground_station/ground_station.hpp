@@ -1,6 +1,10 @@
 #pragma once
 // The ground station's logic (docs/model.md §3–5): the only global belief map, the
 // fusion of delivered evidence with its freshness weight, claims and decay.
+// With belief.observed bayes (MARL-DSC, §8) it also keeps the map the UAVs
+// observe: a Bayesian target probability fed the same records unweighted,
+// cleared by the same claims and decayed alike; claims, the evidence gain
+// and the digest stay on the main map.
 // The in-process Env and the swarm-gs process both drive this class, so the
 // two compute the same map bit for bit.
 #include <algorithm>
@@ -16,9 +20,17 @@
 
 namespace swarm::gs {
 
-// The scenario's belief model (belief.model, and the prior H/L² for bayes).
+// The model of the map claims are judged on (belief.model, and the prior H/L²
+// for bayes).
 inline BeliefModel belief_model(const core::Scenario& scenario) {
   const bool bayes = scenario.belief_model == core::BeliefModel::kBayes;
+  return {bayes, bayes ? scenario.target_prior() : 0.0};
+}
+
+// The model of the map the UAVs are sent and observe: the ground station's
+// own, or MARL-DSC's Bayesian map (belief.observed bayes).
+inline BeliefModel observed_model(const core::Scenario& scenario) {
+  const bool bayes = scenario.observes_probability();
   return {bayes, bayes ? scenario.target_prior() : 0.0};
 }
 
@@ -43,6 +55,9 @@ class GroundStation {
     const bool buffered = record.t_obs < now;
     synced_ += buffered ? 1 : 0;
     if (!map_.fuse(record.cell, buffered ? sync_.weighted(record, now) : record.evidence, &ledger_)) ++conflicts_;
+    // Bayes' rule on p cannot meet a total conflict from a valid reading
+    // unless p is exactly 0 or 1, and then it leaves p alone: nothing to count.
+    if (separate_observed_) observed_.fuse(record.cell, record.evidence);
   }
   // G_t: Σ E(before) − E(after) over the step's fusions.
   double evidence_gain() noexcept { return ledger_.gain(); }
@@ -61,12 +76,19 @@ class GroundStation {
         if (!claim_.qualifies(map_.at(cell))) return;
         judge(cell);
         map_.set(cell, kCleared);
+        if (separate_observed_) observed_.set(cell, kCleared);  // p = 0
       });
   }
 
-  void decay() noexcept { map_.decay(decay_); }  // §5.6
+  void decay() noexcept {  // §5.6
+    map_.decay(decay_);
+    if (separate_observed_) observed_.decay(decay_);
+  }
 
+  // The map claims are judged on: its digest is the run's.
   const BeliefMap& map() const { return map_; }
+  // The map the UAVs are sent (as deltas and snapshots) and observe.
+  const BeliefMap& observed() const { return separate_observed_ ? observed_ : map_; }
   long long conflicts() const { return conflicts_; }
   long long synced() const { return synced_; }
 
@@ -77,6 +99,8 @@ class GroundStation {
   ClaimRule claim_;
   double decay_;
   BeliefMap map_;
+  bool separate_observed_;
+  BeliefMap observed_;  // empty unless separate_observed_
   GainLedger ledger_;
   std::vector<std::uint64_t> judged_in_;  // per cell: the judging round that last saw it
   std::uint64_t judging_round_ = 0;

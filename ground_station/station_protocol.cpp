@@ -141,7 +141,7 @@ void StationProtocol::process_tick(const msg::TickClose& c, bool publish) {
     mark_changed(cell);
   });
   claims_.changed.clear();
-  const auto& map = ground_.map();
+  const auto& map = ground_.observed();  // the map the UAVs replicate
   for (int cell : changed_) claims_.changed.push_back({cell, map.stored_t(cell), map.stored_n(cell)});
   ground_.decay();
   claims_.episode = episode_;
@@ -166,7 +166,7 @@ void StationProtocol::process_tick(const msg::TickClose& c, bool publish) {
   std::swap(linked_before_, linked_now_);
   if (publish) {
     answer_again();
-    out_.processed(episode_, tick_, ground_.map());
+    out_.processed(episode_, tick_, ground_.observed());
   }
 }
 
@@ -175,7 +175,7 @@ void StationProtocol::process_tick(const msg::TickClose& c, bool publish) {
 // simulator takes the first for each step and ignores the rest).
 void StationProtocol::answer_again() {
   out_.claims(claims_);
-  for (const int uav : snapshot_uavs_) out_.snapshot(uav, tick_, ground_.map());
+  for (const int uav : snapshot_uavs_) out_.snapshot(uav, tick_, ground_.observed());
 }
 
 void StationProtocol::mark_changed(int cell) {

@@ -1,8 +1,10 @@
-# MARL-DSC's world (docs/model.md §8): the default scenario with the ground
-# station's Dempster-Shafer map replaced by a per-cell target probability
-# (prior H / L², Bayes updates, claims at p >= verify.probability), buffered
-# readings fused without freshness weighting, and no freshness inputs or
-# penalty: the paper's "w/o AoI" switches. Everything else as in default.yaml.
+# MARL-DSC (docs/model.md §8), on the task of every other method: the ground
+# station keeps its Dempster-Shafer map, judges claims on it and rewards as in
+# default.yaml. What changes is MARL-DSC's side: its UAVs are sent and observe
+# a Bayesian target probability per cell (prior H / L², Bayes' rule with p_h
+# and p_f, decay toward the prior), fed the same readings, buffered ones
+# without freshness weighting; and they have no freshness inputs or penalty:
+# the paper's "w/o AoI" switches.
 belief:
-  model: bayes
+  observed: bayes
 features: no_aoi

@@ -33,7 +33,7 @@ void Env::start_episode() {
 const StepResult& Env::step(const std::vector<int>& actions) {
   const int t = sim_.time() + 1;
   sim_.begin_step(actions);  // §5.1–2
-  for (int k = 0; k < uav_count(); ++k) agents_[k].update_link(sim_.linked(k), ground_.map());
+  for (int k = 0; k < uav_count(); ++k) agents_[k].update_link(sim_.linked(k), ground_.observed());
   ground_.begin_step();
   for (int k = 0; k < uav_count(); ++k) {
     const Readings& readings = sim_.sense(k);  // §5.3
@@ -59,7 +59,7 @@ void Env::observe() {
   bool planes_ready = false;
   auto global_planes = [&]() {
     if (!planes_ready) {
-      ground_.map().write_planes(global_planes_.data());
+      ground_.observed().write_planes(global_planes_.data());
       planes_ready = true;
     }
     return global_planes_.data();

@@ -39,9 +39,12 @@ class Env {
 
   const core::Scenario& scenario() const { return scenario_; }
   const World& world() const { return sim_.world(); }
+  // The ground station's map, which claims are judged on.
   const gs::BeliefMap& belief() const { return ground_.map(); }
+  // The map the UAVs are sent: belief() itself, or MARL-DSC's Bayesian map.
+  const gs::BeliefMap& observed_belief() const { return ground_.observed(); }
   // The belief UAV k holds now (docs/model.md §6).
-  const gs::BeliefMap& held_belief(int uav) const { return agents_[uav].held(ground_.map()); }
+  const gs::BeliefMap& held_belief(int uav) const { return agents_[uav].held(ground_.observed()); }
   const agents::OnboardState& onboard(int uav) const { return agents_[uav].state(); }
   core::Cell position(int uav) const { return sim_.position(uav); }
   bool linked(int uav) const { return sim_.linked(uav); }

@@ -103,6 +103,18 @@ foreach(scenario default urban)
     endforeach()
   endforeach()
 endforeach()
+# The paper's greedy keeps its visit counts in the agent process: the same
+# choices there as in process, through the urban scenario's blockages too.
+set(domain 49)
+foreach(scenario default urban)
+  math(EXPR domain "${domain} + 1")
+  set(name dds.equivalence.${scenario}.least_visited.gated)
+  add_test(NAME ${name}
+    COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/${scenario}.yaml
+            -DPOLICY=least-visited -DSEED=11 -DEPISODES=3 -DDOMAIN=${domain}
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/${name} -P ${CMAKE_CURRENT_SOURCE_DIR}/dds_equivalence.cmake)
+  set_tests_properties(${name} PROPERTIES LABELS "dds;integration")
+endforeach()
 add_test(NAME dds.equivalence.urban.limited_buffer
   COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/urban.yaml
           -DPOLICY=random -DSEED=5 -DEPISODES=2 -DDOMAIN=60 -DSETS=comms.buffer_limit=10
@@ -111,7 +123,14 @@ add_test(NAME dds.equivalence.large.hosted
   COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/large.yaml
           -DPOLICY=greedy -DSEED=2 -DEPISODES=1 -DDOMAIN=61 -DEXTRA=--uavs-per-agent=4
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/dds.large -P ${CMAKE_CURRENT_SOURCE_DIR}/dds_equivalence.cmake)
-# MARL-DSC's Bayesian map over DDS: the ground station's and the agents' copies.
+# MARL-DSC over DDS (belief.observed bayes): the ground station's Bayesian map
+# beside its DS map, and the agents' copies of it; and the Bayes-verified
+# option (belief.model bayes), whose ground station map is itself Bayesian.
+add_test(NAME dds.equivalence.bayes_verified.random
+  COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/default.yaml
+          -DPOLICY=random -DSEED=4 -DEPISODES=2 -DDOMAIN=52 -DSETS=belief.model=bayes,features=no_aoi
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/dds.bayes_verified -P ${CMAKE_CURRENT_SOURCE_DIR}/dds_equivalence.cmake)
+set_tests_properties(dds.equivalence.bayes_verified.random PROPERTIES LABELS "dds;integration")
 foreach(downlink gated ideal)
   if(downlink STREQUAL gated)
     set(domain 81)
@@ -236,16 +255,17 @@ if(TARGET swarm_learn)
   set_tests_properties(dds.agent_killed_starting PROPERTIES LABELS "dds;integration;torch" TIMEOUT 120)
   add_test(NAME learning.train_cli
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/train_cli_test.sh ${SWARM} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR} 76)
-  # Random on tiny.yaml (seeds 1000..1099): return ~480, success 0.43. Measured
-  # at today's defaults (docs/learning.md): MAPPO 736.6 / 0.96 after 49,152
-  # steps, QMIX 623.4 / 0.73 after 98,304; the thresholds sit at about half to
-  # two thirds of those margins.
+  # Random on tiny.yaml (seeds 1000..1099): return 376.1, success 0.43 (w_v =
+  # 200). Measured at today's defaults (docs/learning.md): MAPPO 584.3 / 0.94
+  # after 49,152 steps, QMIX 525.0 / 0.78 after 196,608 (0.52 after 98,304,
+  # its budget under w_v = 250); the thresholds sit at about half to two
+  # thirds of those margins.
   add_test(NAME learning.mappo_beats_random
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/learning_test.sh ${SWARM} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}
             mappo 120 0.25 --steps 49152)
   add_test(NAME learning.qmix_beats_random
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/learning_test.sh ${SWARM} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}
-            qmix 100 0.20 --steps 98304 --epsilon-steps 20000)
+            qmix 100 0.20 --steps 196608 --epsilon-steps 20000)
   set_tests_properties(learning.train_cli learning.mappo_beats_random learning.qmix_beats_random experiment.tiny
     experiment.interrupt PROPERTIES LABELS "torch;learning")
   set_tests_properties(experiment.interrupt PROPERTIES TIMEOUT 180)
@@ -293,3 +313,9 @@ set_tests_properties(dds.realtime.no_spin PROPERTIES LABELS "dds;integration" RE
 add_test(NAME dds.realtime.replicas COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/replica_test.sh ${SWARM} ${PROJECT_SOURCE_DIR}
          ${CMAKE_CURRENT_BINARY_DIR}/replicas 99)
 set_tests_properties(dds.realtime.replicas PROPERTIES LABELS "dds;integration" RESOURCE_LOCK cpu_timing)
+# MARL-DSC's replicas: the Bayesian map the agents are sent, not the DS map.
+add_test(NAME dds.realtime.replicas.marl_dsc
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/replica_test.sh ${SWARM} ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/replicas_marl_dsc 53 --set belief.observed=bayes --set features=no_aoi
+          --policy least-visited)
+set_tests_properties(dds.realtime.replicas.marl_dsc PROPERTIES LABELS "dds;integration" RESOURCE_LOCK cpu_timing)

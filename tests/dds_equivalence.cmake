@@ -1,8 +1,9 @@
 # Lockstep equivalence: `swarm run` over DDS and `swarm episode` in process must
 # write identical JSON lines (every metric and the digest) for the same
 # scenario, seeds and policy. Arguments: SWARM, SCENARIO, POLICY, SEED,
-# EPISODES, DOMAIN, OUT, and optionally SETS (a ;-list of key=value) and EXTRA.
+# EPISODES, DOMAIN, OUT, and optionally SETS (a ;- or ,-list of key=value) and EXTRA.
 set(common ${SCENARIO} --policy ${POLICY} --seed ${SEED} --episodes ${EPISODES} --quiet)
+string(REPLACE "," ";" SETS "${SETS}")  # a ,-list may stand for a ;-list (add_test splits on ;)
 foreach(s IN LISTS SETS)
   list(APPEND common --set ${s})
 endforeach()

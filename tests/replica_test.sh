@@ -11,13 +11,18 @@
 # the stale replica, and a downlink overtaken by the next frame was erased
 # unapplied. Now downlinks and snapshots are kept by step and applied in order.
 #
-#   replica_test.sh <swarm> <source-dir> <out-dir> <domain>
+# With more arguments for swarm run after the domain (e.g. --set
+# belief.observed=bayes, MARL-DSC), the same holds for the map the UAVs are
+# then sent.
+#
+#   replica_test.sh <swarm> <source-dir> <out-dir> <domain> [swarm run arguments ...]
 set -euo pipefail
 swarm=$1 source=$2 out=$3 domain=$4
+shift 4
 rm -rf "$out" && mkdir -p "$out"
 fail() { echo "FAILED: $*" >&2; exit 1; }
 SWARM_TRACE_MAPS="$out/maps" "$swarm" run "$source/scenarios/urban.yaml" --mode realtime --episodes 2 \
-  --domain "$domain" --quiet --uavs-per-agent 3 --decision-delay-ms 5 --decision-jitter-ms 6 >"$out/run.txt" 2>"$out/run.err" ||
+  --domain "$domain" --quiet --uavs-per-agent 3 --decision-delay-ms 5 --decision-jitter-ms 6 "$@" >"$out/run.txt" 2>"$out/run.err" ||
   fail "swarm run failed: $(cat "$out/run.err")"
 [ -s "$out/maps.gs" ] || fail "the ground station traced nothing"
 cat "$out"/maps.agent-* >"$out/replicas"

@@ -105,6 +105,7 @@ TEST_CASE("A manifest's jobs: one training per seed, evaluations after what they
   // A trained policy plays with its training's belief model and features (B and C: mappo@0, mappo@3).
   const auto& eval_args = jobs[2].args;
   CHECK(std::find(eval_args.begin(), eval_args.end(), "B:belief.model=ds") != eval_args.end());
+  CHECK(std::find(eval_args.begin(), eval_args.end(), "B:belief.observed=ground") != eval_args.end());
   CHECK(std::find(eval_args.begin(), eval_args.end(), "C:features.aoi_weighting=true") != eval_args.end());
   CHECK(std::find(eval_args.begin(), eval_args.end(), "A:belief.model=ds") == eval_args.end());  // greedy: the scenario's
   CHECK_THROWS_WITH(ex::find_job(jobs, "train/ppo/seed0"), Contains("no job 'train/ppo/seed0'; the manifest's jobs:"));
@@ -149,7 +150,7 @@ TEST_CASE("Bad manifests are refused before anything runs, saying what is allowe
   CHECK_THAT(error_of(t + "}\n  - {id: a, algo: ppo, scenario: " + kScenario + ", steps: 1}\n"),
              Contains("id 'a' is given twice"));
   CHECK_THAT(error_of(t + "}\nevaluations:\n  - {id: e, scenario: " + kScenario + ", policies: [greedy, b]}\n"),
-             Contains("unknown policy 'b'; allowed: random, greedy, torch:PATH"));
+             Contains("unknown policy 'b'; allowed: least-visited"));
   CHECK_THAT(error_of(t + "}\nevaluations:\n  - {id: e, scenario: " + kScenario + ", policies: [a@7]}\n"),
              Contains("policy 'a@7': training 'a' has no seed 7"));
   CHECK_THAT(error_of(t + "}\nevaluations:\n  - {id: e, scenario: " + kScenario +

@@ -304,7 +304,7 @@ struct Rig {
     agent.settle();
   }
   gs::BeliefMap fresh_map() const {
-    return gs::BeliefMap(scenario.grid_size * scenario.grid_size, gs::belief_model(scenario));
+    return gs::BeliefMap(scenario.grid_size * scenario.grid_size, gs::observed_model(scenario));
   }
 };
 

@@ -56,7 +56,7 @@ struct SensorConfig {
 };
 
 struct RewardConfig {
-  double verify = 250.0;
+  double verify = 200.0;
   double evidence = 0.25;
   double freshness = 1.0;
   double step = 1.0;

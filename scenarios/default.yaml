@@ -18,6 +18,7 @@ sensor:
   falloff: 0.5
 belief:
   model: ds
+  observed: ground
   decay: 0.995
 verify:
   belief: 0.8
@@ -30,7 +31,7 @@ comms:
   downlink: gated
   buffer_limit: 0
 reward:
-  verify: 250
+  verify: 200
   evidence: 0.25
   freshness: 1.0
   step: 1.0

@@ -100,10 +100,10 @@ TEST_CASE("swarm compare: intervals per policy and paired differences against th
   CHECK(std::string(metrics[0].key) == "return");
   CHECK(std::string(metrics[1].key) == "success");
   CHECK(std::string(metrics[5].key) == "task_return");
-  // Task return 250·found − length: {2900, 1950, 2800, 2850} for the first, mean 2625.
-  CHECK(results[0][5].value.mean == Approx(2625.0));
-  // The second: {2910, 2750, 2450, 2860}; differences {10, 800, −350, 10}, mean 117.5.
-  CHECK(results[1][5].difference.mean == Approx(117.5));
+  // Task return 200·found − length: {2300, 1500, 2200, 2250} for the first, mean 2062.5.
+  CHECK(results[0][5].value.mean == Approx(2062.5));
+  // The second: {2310, 2150, 1900, 2260}; differences {10, 650, −300, 10}, mean 92.5.
+  CHECK(results[1][5].difference.mean == Approx(92.5));
   // Return of the first: {10, 20, 30, 40}, mean 25, s = √(500/3), t(3): half 20.5427.
   CHECK(results[0][0].value.mean == 25.0);
   CHECK(results[0][0].value.high - 25.0 == Approx(3.1824463053 * std::sqrt(500.0 / 3.0) / 2.0));

@@ -139,7 +139,7 @@ TEST_CASE("Verification: a claimed target is verified and its cell reset", "[env
   require_mass(env.belief().at(cell_of(env, 3, 5)), 0, 0.995, 0.005);
   const double gain = std::log(3.0) - deng_entropy({0.9, 0, 0.1});
   CHECK_THAT(r.evidence_gain, WithinAbs(gain, 1e-12));
-  CHECK_THAT(r.reward, WithinAbs(250.0 + 0.25 * gain - 1.0, 1e-12));
+  CHECK_THAT(r.reward, WithinAbs(200.0 + 0.25 * gain - 1.0, 1e-12));
   CHECK_FALSE(r.done);
   CHECK(env.metrics().verified == 1);
 }
@@ -261,8 +261,18 @@ TEST_CASE("Fixed-seed digests", "[env][determinism]") {
   swarm::sim::Env env(scenario);
   auto greedy = swarm::policies::make_team("greedy", scenario);
   auto random = swarm::policies::make_team("random", scenario);
+  auto least_visited = swarm::policies::make_team("least-visited", scenario);
   const auto g = swarm::policies::run_episode(env, greedy, 0);
   const auto r = swarm::policies::run_episode(env, random, 0);
-  CHECK(swarm::core::to_hex(g.digest) == "0adacf0c4097f9fe");
-  CHECK(swarm::core::to_hex(r.digest) == "c4ee4a9edea3092d");
+  const auto v = swarm::policies::run_episode(env, least_visited, 0);
+  CHECK(swarm::core::to_hex(g.digest) == "0dae5031e5c54373");
+  CHECK(swarm::core::to_hex(r.digest) == "e2a7df3922595db2");
+  CHECK(swarm::core::to_hex(v.digest) == "9a1444533ac6d51c");
+  // Under the verification weight before issue 24 (w_v = 250) the digests
+  // recorded then come back: only the reward changed, not the trajectories.
+  auto before = scenario;
+  before.reward.verify = 250;
+  swarm::sim::Env old_env(before);
+  CHECK(swarm::core::to_hex(swarm::policies::run_episode(old_env, greedy, 0).digest) == "0adacf0c4097f9fe");
+  CHECK(swarm::core::to_hex(swarm::policies::run_episode(old_env, random, 0).digest) == "c4ee4a9edea3092d");
 }

@@ -46,7 +46,7 @@ TEST_CASE("Defaults are docs/model.md's", "[scenario]") {
   CHECK(s.aoi_max == 20);
   CHECK(s.downlink == swarm::core::Downlink::kGated);
   CHECK(s.buffer_limit == 0);
-  CHECK(s.reward.verify == 250);
+  CHECK(s.reward.verify == 200);
   CHECK(s.reward.evidence == 0.25);
   CHECK(s.reward.freshness == 1.0);
   CHECK(s.reward.step == 1.0);
@@ -93,7 +93,7 @@ TEST_CASE("Resolved YAML reads back to the same scenario", "[scenario]") {
 
 TEST_CASE("Defaults print as scenarios/default.yaml writes them", "[scenario]") {
   const std::string text = swarm::core::to_yaml(Scenario{});
-  for (const char* line : {"  max: 20\n", "  verify: 250\n", "  tick_hz: 50\n", "  freshness: 1\n", "  decay: 0.995\n",
+  for (const char* line : {"  max: 20\n", "  verify: 200\n", "  tick_hz: 50\n", "  freshness: 1\n", "  decay: 0.995\n",
                            "  rate: 0.05\n", "  p_hit: 0.9\n"})
     CHECK_THAT(text, Catch::Contains(line));
   CHECK_THAT(text, !Catch::Contains("e+"));

@@ -1,6 +1,7 @@
-# The baselines (least-visited, coverage-greedy; random is header-only), and
+# The baselines (least-visited, coverage-greedy, lawnmower; random is header-only), and
 # imitation's teacher (coverage-greedy).
-add_library(swarm_baselines STATIC baseline_moves.cpp coverage_greedy_policy.cpp least_visited_policy.cpp)
+add_library(swarm_baselines STATIC baseline_moves.cpp coverage_greedy_policy.cpp lawnmower_policy.cpp
+            least_visited_policy.cpp)
 target_include_directories(swarm_baselines PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_baselines PUBLIC swarm_agents swarm_core PRIVATE swarm_warnings)
 

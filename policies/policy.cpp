@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "policies/coverage_greedy_policy.hpp"
+#include "policies/lawnmower_policy.hpp"
 #include "policies/least_visited_policy.hpp"
 #include "policies/random_policy.hpp"
 #include "policies/torch_plugin.hpp"
@@ -17,14 +18,16 @@ const char* const kAlgorithms = "ppo, mappo, qmix";
 
 const char* const kPolicyNames =
     "least-visited (the paper's Least-Visited Greedy), coverage-greedy (ours: the most undetermined mass), greedy "
-    "(an alias of coverage-greedy, its name before; not the paper's greedy), random, torch:PATH (a swarm checkpoint, "
+    "(an alias of coverage-greedy, its name before; not the paper's greedy), lawnmower (ours: a memoryless sweep), "
+    "random, torch:PATH (a swarm checkpoint, "
     "a training run's folder or a TorchScript module; actions drawn from its policy), torch-argmax:PATH (its most "
     "likely action)";
 
 namespace {
 
 bool is_baseline(const std::string& spec) {
-  return spec == "random" || spec == "least-visited" || spec == "coverage-greedy" || spec == "greedy";
+  return spec == "random" || spec == "least-visited" || spec == "coverage-greedy" || spec == "greedy" ||
+         spec == "lawnmower";
 }
 
 std::unique_ptr<Policy> make_coverage_greedy(const std::string& spec, const core::Scenario& scenario) {
@@ -43,6 +46,7 @@ std::unique_ptr<Policy> make_coverage_greedy(const std::string& spec, const core
 std::unique_ptr<Policy> make_policy(const std::string& spec, const core::Scenario& scenario, int uav) {
   if (spec == "random") return std::make_unique<RandomPolicy>();
   if (spec == "least-visited") return std::make_unique<LeastVisitedPolicy>(scenario.sensor.radius);
+  if (spec == "lawnmower") return std::make_unique<LawnmowerPolicy>(scenario.sensor.radius);
   if (spec == "coverage-greedy" || spec == "greedy") return make_coverage_greedy(spec, scenario);
   const bool argmax = spec.rfind("torch-argmax:", 0) == 0;
   if (argmax || spec.rfind("torch:", 0) == 0) {
@@ -71,6 +75,9 @@ std::string describe_policy(const std::string& spec) {
   if (spec == "least-visited")
     return "Least-Visited Greedy (the paper's): the neighbour or stay whose cell has been least often inside the "
            "UAV's own coverage zone, by its on-board counts (docs/model.md §8)";
+  if (spec == "lawnmower")
+    return "Lawnmower (ours, not the paper's): a memoryless back-and-forth sweep, lanes 2r + 1 rows apart in a "
+           "closed loop, a function of the UAV's cell alone (docs/model.md §8)";
   if (spec == "coverage-greedy" || spec == "greedy")
     return std::string(spec == "greedy" ? "greedy, an alias of coverage-greedy: " : "") +
            "Coverage greedy (ours, not the paper's): the move whose coverage zone holds the most undetermined mass "

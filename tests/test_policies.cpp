@@ -1,9 +1,11 @@
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <set>
 
 #include "agents/observation.hpp"
 #include "core/grid.hpp"
 #include "policies/coverage_greedy_policy.hpp"
+#include "policies/lawnmower_policy.hpp"
 #include "policies/least_visited_policy.hpp"
 #include "policies/policy.hpp"
 #include "policies/random_policy.hpp"
@@ -236,4 +238,76 @@ TEST_CASE("Least-visited is reproducible from its seed", "[policy][least-visited
   }
   CHECK(from_a == from_b);
   CHECK(from_a != from_c);
+}
+
+namespace {
+
+// An L × L observation with only the planes a position-only policy reads.
+struct PositionObservation {
+  swarm::agents::ObservationLayout layout;
+  std::vector<float> data;
+  explicit PositionObservation(int size)
+      : layout(swarm::agents::ObservationLayout::make(size, swarm::core::features_preset("vanilla"))),
+        data(layout.floats(), 0.0f) {}
+  swarm::agents::ObservationView at(int x, int y) {
+    std::fill(data.begin(), data.end(), 0.0f);
+    data[layout.plane() * layout.position + y * layout.size + x] = 1.0f;
+    return {data.data(), &layout};
+  }
+};
+
+}  // namespace
+
+TEST_CASE("Lawnmower: lanes 2r + 1 apart in a closed loop, by hand", "[policy][lawnmower]") {
+  using namespace swarm::core;
+  swarm::policies::LawnmowerPolicy mower(1);
+  // 12 × 12, r = 1: four lanes (an even number), the first and last r rows in.
+  CHECK(mower.lanes(12) == std::vector<int>{1, 4, 7, 10});
+  // 50 × 50, r = 4: six lanes, no gap over 9 rows.
+  CHECK(swarm::policies::LawnmowerPolicy(4).lanes(50) == std::vector<int>{4, 12, 20, 29, 37, 45});
+  CHECK(mower.lanes(2).empty());
+  PositionObservation o(12);
+  const struct {
+    int x, y, action;
+    const char* why;
+  } moves[] = {
+      {5, 1, kEast, "lane 0 runs east"},
+      {11, 1, kSouth, "lane 0's end: down to lane 1"},
+      {11, 2, kSouth, "under lane 0's end, on the way down"},
+      {11, 4, kWest, "lane 1 runs west"},
+      {1, 4, kSouth, "lane 1's end is column 1"},
+      {1, 5, kSouth, "under lane 1's end"},
+      {1, 7, kEast, "lane 2 runs east"},
+      {4, 10, kWest, "the last lane runs west"},
+      {1, 10, kWest, "the last lane's end: into the return column"},
+      {0, 10, kNorth, "the return column, back to lane 0"},
+      {0, 1, kEast, "the return column meets lane 0"},
+      {0, 0, kSouth, "above lane 0 in the return column"},
+      {5, 0, kSouth, "above the first lane"},
+      {5, 11, kNorth, "below the last lane"},
+      {5, 2, kNorth, "between lanes 0 and 1, nearer lane 0"},
+      {5, 3, kSouth, "between lanes 0 and 1, nearer lane 1"},
+  };
+  for (const auto& m : moves) {
+    INFO(m.why);
+    CHECK(mower.act(o.at(m.x, m.y)) == m.action);
+  }
+}
+
+TEST_CASE("Lawnmower: from any cell it joins the loop, and one lap covers the whole grid", "[policy][lawnmower][property]") {
+  const int size = 50, radius = 4;
+  swarm::policies::LawnmowerPolicy mower(radius);
+  PositionObservation o(size);
+  const swarm::core::Grid grid(size);
+  for (const swarm::core::Cell start : {swarm::core::Cell{0, 0}, {49, 49}, {25, 25}, {7, 33}, {0, 48}, {49, 16}}) {
+    swarm::core::Cell here = start;
+    std::vector<std::uint8_t> covered(static_cast<std::size_t>(grid.cells()), 0);
+    // 60 steps to reach the loop at most, then a lap of 6 × 48 + 41 + 41 + 2 < 400.
+    for (int step = 0; step < 460; ++step) {
+      swarm::core::for_each_in_ball(grid, here, radius, [&](int cell, int) { covered[static_cast<std::size_t>(cell)] = 1; });
+      here = grid.moved(here, mower.act(o.at(here.x, here.y)));
+    }
+    INFO("start " << start.x << "," << start.y);
+    CHECK(std::count(covered.begin(), covered.end(), 1) == grid.cells());
+  }
 }

@@ -30,5 +30,5 @@ evaluations:
     scenario: scenarios/default.yaml
     episodes: 200
     seed: 0
-    policies: [greedy, marl_dsc, ppo, qmix, mappo, aoi_ds_ppo, aoi_ds_mappo, aoi_ds_qmix]
+    policies: [least-visited, coverage-greedy, marl_dsc, ppo, qmix, mappo, aoi_ds_ppo, aoi_ds_mappo, aoi_ds_qmix]
     per_step: true

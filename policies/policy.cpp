@@ -37,7 +37,7 @@ std::unique_ptr<Policy> make_coverage_greedy(const std::string& spec, const core
   if (scenario.observes_probability())
     throw std::invalid_argument("policy '" + spec + "' follows the undetermined mass m_U, which the Bayesian map the "
                                 "UAVs observe in " + scenario.source + " (belief.model or belief.observed bayes) does "
-                                "not have; allowed there: least-visited, random, torch:PATH, torch-argmax:PATH");
+                                "not have; allowed there: least-visited, lawnmower, random, torch:PATH, torch-argmax:PATH");
   return std::make_unique<CoverageGreedyPolicy>(scenario.sensor.radius);
 }
 

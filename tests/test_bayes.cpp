@@ -37,6 +37,15 @@ swarm::core::Scenario bayes_scenario() {
   return swarm::core::parse_scenario("belief: {model: bayes}\nfeatures: no_aoi\n", "bayes.yaml");
 }
 
+// One UAV's sensor on a 5 × 5 grid with one target, seeing its own cell only.
+swarm::core::Scenario one_cell(swarm::core::Scenario s) {
+  s.grid_size = 5;
+  s.target_count = 1;
+  s.mission = 1;
+  s.sensor.radius = 0;
+  return s;
+}
+
 swarm::core::Scenario marl_dsc_scenario() {
   return swarm::core::load_scenario_file(SWARM_SOURCE_DIR "/scenarios/marl_dsc.yaml");
 }
@@ -114,11 +123,7 @@ TEST_CASE("The evidence gain on a Bayesian map is the binary Shannon entropy rem
 }
 
 TEST_CASE("A Bayesian cell is claimed once p reaches verify.probability", "[bayes][verify]") {
-  auto s = bayes_scenario();
-  s.grid_size = 5;
-  s.target_count = 1;
-  s.mission = 1;
-  s.sensor.radius = 0;
+  const auto s = one_cell(bayes_scenario());
   const double prior = 1.0 / 25.0;
   swarm::gs::GroundStation ground(s);
   ground.reset();
@@ -178,11 +183,8 @@ TEST_CASE("MARL-DSC's scenario: the DS task, a Bayesian map observed, no AoI", "
 }
 
 TEST_CASE("MARL-DSC's ground station: DS claims, a Bayesian map fed unweighted beside it", "[bayes][marl_dsc][verify]") {
-  auto s = swarm::core::parse_scenario("belief: {observed: bayes}\n", "x.yaml");  // ψ on, to tell the maps apart
-  s.grid_size = 5;
-  s.target_count = 1;
-  s.mission = 1;
-  s.sensor.radius = 0;
+  // ψ on, to tell the maps apart.
+  const auto s = one_cell(swarm::core::parse_scenario("belief: {observed: bayes}\n", "x.yaml"));
   const double prior = 1.0 / 25.0;
   swarm::gs::GroundStation ground(s);
   ground.reset();

@@ -26,6 +26,14 @@ struct HandObservation {
   swarm::agents::ObservationView view() const { return {data.data(), &layout}; }
 };
 
+// The first `count` actions a policy takes on one observation after reset(seed).
+std::vector<int> actions_from(swarm::policies::Policy& policy, std::uint64_t seed, const HandObservation& o, int count) {
+  policy.reset(seed);
+  std::vector<int> actions;
+  for (int i = 0; i < count; ++i) actions.push_back(policy.act(o.view()));
+  return actions;
+}
+
 }  // namespace
 
 TEST_CASE("Coverage greedy moves towards the most undetermined mass", "[policy][coverage-greedy]") {
@@ -77,17 +85,9 @@ TEST_CASE("Coverage greedy is reproducible from its seed", "[policy][coverage-gr
   HandObservation o;  // at the centre with radius 1 every action sees 5 cells: a five-way tie
   for (int i = 0; i < 81; ++i) o.data[o.layout.plane() * (o.layout.belief + 2) + i] = 1.0f;
   swarm::policies::CoverageGreedyPolicy a(1), b(1), c(1);
-  a.reset(9);
-  b.reset(9);
-  c.reset(10);
-  std::vector<int> from_a, from_b, from_c;
-  for (int i = 0; i < 50; ++i) {
-    from_a.push_back(a.act(o.view()));
-    from_b.push_back(b.act(o.view()));
-    from_c.push_back(c.act(o.view()));
-  }
-  CHECK(from_a == from_b);
-  CHECK(from_a != from_c);
+  const auto from_a = actions_from(a, 9, o, 50);
+  CHECK(actions_from(b, 9, o, 50) == from_a);
+  CHECK(actions_from(c, 10, o, 50) != from_a);
   CHECK(std::set<int>(from_a.begin(), from_a.end()).size() == 5);
 }
 
@@ -226,18 +226,10 @@ TEST_CASE("Least-visited reads neither the belief nor the freshness planes", "[p
 TEST_CASE("Least-visited is reproducible from its seed", "[policy][least-visited][determinism]") {
   HandObservation o;
   swarm::policies::LeastVisitedPolicy a(1), b(1), c(1);
-  a.reset(9);
-  b.reset(9);
-  c.reset(10);
-  std::vector<int> from_a, from_b, from_c;
   // The same observation every time: the counts grow alike, the ties are drawn.
-  for (int i = 0; i < 50; ++i) {
-    from_a.push_back(a.act(o.view()));
-    from_b.push_back(b.act(o.view()));
-    from_c.push_back(c.act(o.view()));
-  }
-  CHECK(from_a == from_b);
-  CHECK(from_a != from_c);
+  const auto from_a = actions_from(a, 9, o, 50);
+  CHECK(actions_from(b, 9, o, 50) == from_a);
+  CHECK(actions_from(c, 10, o, 50) != from_a);
 }
 
 namespace {

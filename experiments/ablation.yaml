@@ -9,12 +9,16 @@ description: |
   learning rate annealed over the budget, 6–41 minutes each on the 2-core VM depending on what
   else runs (the report lists each), ~1.5–2.5 hours for
   the manifest with `--jobs 2`) on the scenario it is evaluated on, then played on seeds
-  0..199 with its own features. Task return (250 · targets found − length) compares across
-  rows; return is each variant's own reward.
+  0..199 with its own features. Task return (200 · targets found − length) compares across
+  rows; return is each variant's own reward. Each scenario is evaluated twice on the same
+  seeds: the variants paired against the full features (`default`, `urban`: Table 6's
+  comparison), and with the paper's greedy first (`default_baselines`, `urban_baselines`:
+  `least-visited`, then our `coverage-greedy`, then the variants, paired against
+  least-visited).
 
   What differs from the paper: one training seed per variant, the budget, and the model
   (docs/model.md); urban is this project's harder setting for the AoI parts (the default
-  scenario blocks ~11 UAV-steps an episode under greedy, urban ~66).
+  scenario blocks ~12 UAV-steps an episode under coverage-greedy, urban ~66).
 trainings:
   - {id: full, algo: mappo, scenario: scenarios/default.yaml, features: aoi_ds, steps: 3000000,
      options: {lr-anneal: 3000000, checkpoint-every: 1000000}}
@@ -38,8 +42,18 @@ evaluations:
     episodes: 200
     seed: 0
     policies: [full, no_aoi, no_belief, vanilla]
+  - id: default_baselines
+    scenario: scenarios/default.yaml
+    episodes: 200
+    seed: 0
+    policies: [least-visited, coverage-greedy, full, no_aoi, no_belief, vanilla]
   - id: urban
     scenario: scenarios/urban.yaml
     episodes: 200
     seed: 0
     policies: [urban_full, urban_no_aoi, urban_no_belief, urban_vanilla]
+  - id: urban_baselines
+    scenario: scenarios/urban.yaml
+    episodes: 200
+    seed: 0
+    policies: [least-visited, coverage-greedy, urban_full, urban_no_aoi, urban_no_belief, urban_vanilla]

@@ -27,4 +27,4 @@ evaluations:
     scenario: scenarios/default.yaml
     episodes: 200
     seed: 0
-    policies: [greedy, aoi_ds_ppo, aoi_ds_mappo, aoi_ds_qmix]
+    policies: [least-visited, coverage-greedy, aoi_ds_ppo, aoi_ds_mappo, aoi_ds_qmix]

@@ -4,8 +4,9 @@ name: sensitivity
 description: |
   Figures 4–6 of the paper on this model, for the shipped AoI-DS policies
   (`policies/trained/aoi_ds_{ppo,mappo,qmix}.pt`, trained on the default scenario; their
-  commands and budgets are in policies/trained/README.md) and greedy, each point on seeds
-  0..199:
+  commands and budgets are in policies/trained/README.md; trained under w_v = 250, the reward
+  before issue 24), the paper's greedy (`least-visited`, first: every difference is paired
+  against it) and our `coverage-greedy`, each point on seeds 0..199:
 
   - **fleet size K ∈ {2, 3, 4}** (Figure 4): MAPPO's shared actor plays any K and is
     **evaluated as trained** on K = 3. PPO (an actor per UAV) and QMIX (utilities that take
@@ -31,26 +32,26 @@ trainings:
 evaluations:
   - id: fleet_mappo
     scenario: scenarios/default.yaml
-    policies: [greedy, torch:policies/trained/aoi_ds_mappo.pt]
+    policies: [least-visited, coverage-greedy, torch:policies/trained/aoi_ds_mappo.pt]
     sweep: {key: uavs.count, values: [2, 3, 4]}
   - id: fleet_k2
     scenario: scenarios/default.yaml
     set: [uavs.count=2]
-    policies: [greedy, ppo_k2, qmix_k2]
+    policies: [least-visited, coverage-greedy, ppo_k2, qmix_k2]
   - id: fleet_k3
     scenario: scenarios/default.yaml
-    policies: [greedy, torch:policies/trained/aoi_ds_ppo.pt, torch:policies/trained/aoi_ds_qmix.pt]
+    policies: [least-visited, coverage-greedy, torch:policies/trained/aoi_ds_ppo.pt, torch:policies/trained/aoi_ds_qmix.pt]
   - id: fleet_k4
     scenario: scenarios/default.yaml
     set: [uavs.count=4]
-    policies: [greedy, ppo_k4, qmix_k4]
+    policies: [least-visited, coverage-greedy, ppo_k4, qmix_k4]
   - id: zones
     scenario: scenarios/default.yaml
-    policies: [greedy, torch:policies/trained/aoi_ds_ppo.pt, torch:policies/trained/aoi_ds_mappo.pt,
+    policies: [least-visited, coverage-greedy, torch:policies/trained/aoi_ds_ppo.pt, torch:policies/trained/aoi_ds_mappo.pt,
                torch:policies/trained/aoi_ds_qmix.pt]
     sweep: {key: zones.count, values: [1, 2, 3]}
   - id: radius
     scenario: scenarios/default.yaml
-    policies: [greedy, torch:policies/trained/aoi_ds_ppo.pt, torch:policies/trained/aoi_ds_mappo.pt,
+    policies: [least-visited, coverage-greedy, torch:policies/trained/aoi_ds_ppo.pt, torch:policies/trained/aoi_ds_mappo.pt,
                torch:policies/trained/aoi_ds_qmix.pt]
     sweep: {key: sensor.radius, values: [2, 3, 4, 5, 6]}

@@ -226,7 +226,7 @@ int main(int argc, char** argv) {
   return swarm::dds::guarded_main("swarm-agent", [&] {
     const std::vector<std::string> args(argv + 1, argv + argc);
     if (!args.empty() && args[0] == "--help") {
-      std::puts("usage: swarm-agent --uav K|A-B [--policy least-visited|coverage-greedy|random|torch:PATH|torch-argmax:PATH] [--domain D] "
+      std::puts("usage: swarm-agent --uav K|A-B [--policy least-visited|coverage-greedy|lawnmower|random|torch:PATH|torch-argmax:PATH] [--domain D] "
                 "[--decision-delay-ms T] [--decision-jitter-ms J] [--secure DIR]");
       return 0;
     }

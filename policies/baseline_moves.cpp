@@ -53,15 +53,11 @@ int way_out_of_blockage(const agents::ObservationView& observation, core::Cell h
   const auto& layout = *observation.layout;
   const core::Grid grid(layout.size);
   const float* blocked = observation.channel(layout.blockage);
-  MoveScores moves;
+  // Staying never leads out.
+  const MoveScores moves = score_moves(grid, here, core::kNorth, [&](core::Cell next) { return distance_out(grid, blocked, next); });
   bool any = false;
-  for (int action = 1; action < core::kActionCount; ++action) {  // staying never leads out
-    const core::Cell next{here.x + core::kActionDx[action], here.y + core::kActionDy[action]};
-    if (!grid.contains(next)) continue;
-    moves.allowed[action] = true;
-    moves.score[action] = distance_out(grid, blocked, next);
-    any = any || moves.score[action] < kUnreachable;
-  }
+  for (int action = core::kNorth; action < core::kActionCount; ++action)
+    any = any || (moves.allowed[action] && moves.score[action] < kUnreachable);
   if (!any) return core::kStay;  // the whole grid is blocked
   return pick_best(moves, false, rng);
 }

@@ -25,6 +25,21 @@ struct MoveScores {
   bool allowed[core::kActionCount] = {};
 };
 
+// Scores the actions from `first_action` on (kStay to include staying):
+// score(cell) for each whose cell is on the grid; a move off the grid is left
+// out, being the same as staying.
+template <class Score>
+MoveScores score_moves(const core::Grid& grid, core::Cell here, int first_action, Score&& score) {
+  MoveScores moves;
+  for (int action = first_action; action < core::kActionCount; ++action) {
+    const core::Cell next{here.x + core::kActionDx[action], here.y + core::kActionDy[action]};
+    if (!grid.contains(next)) continue;
+    moves.allowed[action] = true;
+    moves.score[action] = score(next);
+  }
+  return moves;
+}
+
 // The allowed action with the highest (or lowest) score; scores within 1e-9
 // tie, and ties go to `rng`, uniformly (no draw when one action is best).
 int pick_best(const MoveScores& moves, bool maximise, core::Rng& rng);

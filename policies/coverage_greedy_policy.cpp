@@ -17,13 +17,11 @@ int CoverageGreedyPolicy::act(const agents::ObservationView& observation) {
   if (at.blocked) return way_out_of_blockage(observation, at.here, rng_);
   const core::Grid grid(layout.size);
   const float* undetermined = observation.channel(layout.belief + 2);
-  MoveScores moves;
-  for (int action = 0; action < core::kActionCount; ++action) {
-    const core::Cell next{at.here.x + core::kActionDx[action], at.here.y + core::kActionDy[action]};
-    if (!grid.contains(next)) continue;  // same as staying
-    moves.allowed[action] = true;
-    core::for_each_in_ball(grid, next, radius_, [&](int cell, int) { moves.score[action] += undetermined[cell]; });
-  }
+  const MoveScores moves = score_moves(grid, at.here, core::kStay, [&](core::Cell next) {
+    double undetermined_mass = 0.0;
+    core::for_each_in_ball(grid, next, radius_, [&](int cell, int) { undetermined_mass += undetermined[cell]; });
+    return undetermined_mass;
+  });
   return pick_best(moves, true, rng_);
 }
 

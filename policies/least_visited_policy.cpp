@@ -18,13 +18,9 @@ int LeastVisitedPolicy::act(const agents::ObservationView& observation) {
   if (visits_.size() != static_cast<std::size_t>(grid.cells())) visits_.assign(static_cast<std::size_t>(grid.cells()), 0);
   core::for_each_in_ball(grid, at.here, radius_, [&](int cell, int) { ++visits_[static_cast<std::size_t>(cell)]; });
   if (at.blocked) return way_out_of_blockage(observation, at.here, rng_);
-  MoveScores moves;
-  for (int action = 0; action < core::kActionCount; ++action) {
-    const core::Cell next{at.here.x + core::kActionDx[action], at.here.y + core::kActionDy[action]};
-    if (!grid.contains(next)) continue;  // same as staying
-    moves.allowed[action] = true;
-    moves.score[action] = visits_[static_cast<std::size_t>(grid.flat(next))];
-  }
+  const MoveScores moves = score_moves(grid, at.here, core::kStay, [&](core::Cell next) {
+    return static_cast<double>(visits_[static_cast<std::size_t>(grid.flat(next))]);
+  });
   return pick_best(moves, false, rng_);
 }
 

@@ -25,11 +25,6 @@ const char* const kPolicyNames =
 
 namespace {
 
-bool is_baseline(const std::string& spec) {
-  return spec == "random" || spec == "least-visited" || spec == "coverage-greedy" || spec == "greedy" ||
-         spec == "lawnmower";
-}
-
 std::unique_ptr<Policy> make_coverage_greedy(const std::string& spec, const core::Scenario& scenario) {
   if (!scenario.features.belief_obs)
     throw std::invalid_argument("policy '" + spec + "' reads the belief channels, but features.belief_obs is off in " +
@@ -41,13 +36,48 @@ std::unique_ptr<Policy> make_coverage_greedy(const std::string& spec, const core
   return std::make_unique<CoverageGreedyPolicy>(scenario.sensor.radius);
 }
 
+// The rule-based baselines: each spec, what it is (or the spec it is an alias
+// of), and how it is made.
+struct Baseline {
+  const char* spec;
+  const char* description;
+  std::unique_ptr<Policy> (*make)(const std::string& spec, const core::Scenario& scenario);
+  const char* alias_of = nullptr;
+};
+const Baseline kBaselines[] = {
+    {"random", "Random: uniform over the five actions (docs/model.md §8)",
+     [](const std::string&, const core::Scenario&) -> std::unique_ptr<Policy> {
+       return std::make_unique<RandomPolicy>();
+     }},
+    {"least-visited",
+     "Least-Visited Greedy (the paper's): the neighbour or stay whose cell has been least often inside the UAV's own "
+     "coverage zone, by its on-board counts (docs/model.md §8)",
+     [](const std::string&, const core::Scenario& s) -> std::unique_ptr<Policy> {
+       return std::make_unique<LeastVisitedPolicy>(s.sensor.radius);
+     }},
+    {"lawnmower",
+     "Lawnmower (ours, not the paper's): a memoryless back-and-forth sweep, lanes 2r + 1 rows apart in a closed loop, "
+     "a function of the UAV's cell alone (docs/model.md §8)",
+     [](const std::string&, const core::Scenario& s) -> std::unique_ptr<Policy> {
+       return std::make_unique<LawnmowerPolicy>(s.sensor.radius);
+     }},
+    {"coverage-greedy",
+     "Coverage greedy (ours, not the paper's): the move whose coverage zone holds the most undetermined mass in the "
+     "belief the UAV holds (docs/model.md §8)",
+     make_coverage_greedy},
+    {"greedy", nullptr, make_coverage_greedy, "coverage-greedy"},
+};
+
+const Baseline* find_baseline(const std::string& spec) {
+  for (const auto& baseline : kBaselines)
+    if (spec == baseline.spec) return &baseline;
+  return nullptr;
+}
+
 }  // namespace
 
 std::unique_ptr<Policy> make_policy(const std::string& spec, const core::Scenario& scenario, int uav) {
-  if (spec == "random") return std::make_unique<RandomPolicy>();
-  if (spec == "least-visited") return std::make_unique<LeastVisitedPolicy>(scenario.sensor.radius);
-  if (spec == "lawnmower") return std::make_unique<LawnmowerPolicy>(scenario.sensor.radius);
-  if (spec == "coverage-greedy" || spec == "greedy") return make_coverage_greedy(spec, scenario);
+  if (const Baseline* baseline = find_baseline(spec)) return baseline->make(spec, scenario);
   const bool argmax = spec.rfind("torch-argmax:", 0) == 0;
   if (argmax || spec.rfind("torch:", 0) == 0) {
     return torch_plugin("policy '" + spec + "'").load_policy(spec.substr(spec.find(':') + 1), scenario, uav, argmax);
@@ -56,7 +86,7 @@ std::unique_ptr<Policy> make_policy(const std::string& spec, const core::Scenari
 }
 
 std::string resolve_policy_spec(const std::string& spec) {
-  if (is_baseline(spec)) return spec;
+  if (find_baseline(spec)) return spec;
   const bool argmax = spec.rfind("torch-argmax:", 0) == 0;
   if (!argmax && spec.rfind("torch:", 0) != 0)
     throw std::invalid_argument("unknown policy '" + spec + "'; allowed: " + kPolicyNames);
@@ -71,17 +101,10 @@ std::string resolve_policy_spec(const std::string& spec) {
 }
 
 std::string describe_policy(const std::string& spec) {
-  if (spec == "random") return "Random: uniform over the five actions (docs/model.md §8)";
-  if (spec == "least-visited")
-    return "Least-Visited Greedy (the paper's): the neighbour or stay whose cell has been least often inside the "
-           "UAV's own coverage zone, by its on-board counts (docs/model.md §8)";
-  if (spec == "lawnmower")
-    return "Lawnmower (ours, not the paper's): a memoryless back-and-forth sweep, lanes 2r + 1 rows apart in a "
-           "closed loop, a function of the UAV's cell alone (docs/model.md §8)";
-  if (spec == "coverage-greedy" || spec == "greedy")
-    return std::string(spec == "greedy" ? "greedy, an alias of coverage-greedy: " : "") +
-           "Coverage greedy (ours, not the paper's): the move whose coverage zone holds the most undetermined mass "
-           "in the belief the UAV holds (docs/model.md §8)";
+  if (const Baseline* baseline = find_baseline(spec)) {
+    if (!baseline->alias_of) return baseline->description;
+    return spec + ", an alias of " + baseline->alias_of + ": " + find_baseline(baseline->alias_of)->description;
+  }
   const bool argmax = spec.rfind("torch-argmax:", 0) == 0;
   if (argmax || spec.rfind("torch:", 0) == 0) {
     const std::string description =

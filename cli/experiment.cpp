@@ -186,16 +186,42 @@ Training read_training(const Manifest& manifest, const YAML::Node& node, std::si
   return t;
 }
 
+// A training's policy as an evaluation names it: ID, ID@SEED (one seed of
+// it), either followed by /STEPS (a numbered checkpoint instead of the final).
+struct TrainedName {
+  std::string id;
+  std::string seed;   // empty: every seed
+  std::string steps;  // empty: the final checkpoint
+};
+
+TrainedName parse_trained_name(const std::string& policy) {
+  TrainedName name;
+  const auto slash = policy.find('/');
+  const std::string head = policy.substr(0, slash);
+  if (slash != std::string::npos) name.steps = policy.substr(slash + 1);
+  const auto at = head.find('@');
+  name.id = head.substr(0, at);
+  if (at != std::string::npos) name.seed = head.substr(at + 1);
+  return name;
+}
+
+bool all_digits(const std::string& text, std::size_t max_length) {
+  return !text.empty() && text.size() <= max_length && text.find_first_not_of("0123456789") == std::string::npos;
+}
+
 // A policy of an evaluation: a baseline, a file, or trainings of this manifest.
 void check_policy(const Section& s, const Manifest& manifest, const std::string& policy) {
-  const std::string id = policy.substr(0, policy.find('@'));
+  const TrainedName name = parse_trained_name(policy);
   for (const auto& t : manifest.trainings) {
-    if (t.id != id) continue;
-    if (policy.size() == id.size()) return;
-    const std::string seed = policy.substr(id.size() + 1);
-    for (auto k : t.seeds)
-      if (std::to_string(k) == seed) return;
-    s.fail(s.node("policies"), "policy '" + policy + "': training '" + id + "' has no seed " + seed);
+    if (t.id != name.id) continue;
+    if (!name.seed.empty() && std::none_of(t.seeds.begin(), t.seeds.end(),
+                                           [&](std::uint64_t k) { return std::to_string(k) == name.seed; }))
+      s.fail(s.node("policies"), "policy '" + policy + "': training '" + name.id + "' has no seed " + name.seed);
+    if (policy.find('/') != std::string::npos &&
+        (!all_digits(name.steps, 12) || std::stoll(name.steps) < 1 || std::stoll(name.steps) > t.steps))
+      s.fail(s.node("policies"), "policy '" + policy + "': after '/' comes the env steps of one of the training's "
+                                 "numbered checkpoints, 1 to its " + std::to_string(t.steps) + " steps");
+    return;
   }
   try {
     policies::resolve_policy_spec(policy);
@@ -203,7 +229,8 @@ void check_policy(const Section& s, const Manifest& manifest, const std::string&
     std::vector<std::string> ids;
     for (const auto& t : manifest.trainings) ids.push_back(t.id);
     s.fail(s.node("policies"), std::string(e.what()) + ", or a training of this manifest (" +
-                                   (ids.empty() ? std::string("none") : listed(ids)) + ", optionally @seed)");
+                                   (ids.empty() ? std::string("none") : listed(ids)) +
+                                   ", optionally @seed, then optionally /steps for a numbered checkpoint)");
   }
 }
 
@@ -280,18 +307,24 @@ std::vector<std::string> trained_overrides(const Training& t) {
 std::vector<PolicyEntry> policy_entries(const Manifest& m, const Evaluation& e, std::vector<std::string>& needs) {
   std::vector<PolicyEntry> entries;
   for (const auto& policy : e.policies) {
-    const std::string id = policy.substr(0, policy.find('@'));
+    const TrainedName name = parse_trained_name(policy);
     const Training* trained = nullptr;
     for (const auto& t : m.trainings)
-      if (t.id == id) trained = &t;
+      if (t.id == name.id) trained = &t;
     if (!trained) {
-      entries.push_back({policy, policy, {}});
+      entries.push_back({policy, policy, {}, 0});
       continue;
     }
     for (auto seed : trained->seeds) {
-      if (policy.size() > id.size() && policy.substr(id.size() + 1) != std::to_string(seed)) continue;
-      entries.push_back({id + "@" + std::to_string(seed), "torch:" + training_folder(m, id, seed), trained_overrides(*trained)});
-      needs.push_back("train/" + id + "/seed" + std::to_string(seed));
+      if (!name.seed.empty() && name.seed != std::to_string(seed)) continue;
+      PolicyEntry entry{name.id + "@" + std::to_string(seed), "torch:" + training_folder(m, name.id, seed),
+                        trained_overrides(*trained)};
+      if (!name.steps.empty()) {
+        entry.label += "/" + name.steps;
+        entry.at_steps = std::stoll(name.steps);
+      }
+      entries.push_back(entry);
+      needs.push_back("train/" + name.id + "/seed" + std::to_string(seed));
     }
   }
   return entries;
@@ -330,6 +363,38 @@ Manifest load_manifest(const std::string& path) {
   if (m.trainings.empty() && m.evaluations.empty())
     throw ManifestError(path + ": the manifest has neither trainings nor evaluations");
   return m;
+}
+
+std::string resolved_spec(const PolicyEntry& policy) {
+  if (policy.at_steps <= 0) return policy.spec;
+  const std::string folder = policy.spec.substr(std::string("torch:").size());
+  const std::string prefix = "checkpoint-", suffix = ".pt";
+  std::vector<std::string> numbered;
+  std::string chosen;
+  long long chosen_steps = -1;
+  std::error_code error;
+  for (const auto& file : fs::directory_iterator(folder, error)) {
+    const std::string name = file.path().filename().string();
+    if (name.size() <= prefix.size() + suffix.size() || name.rfind(prefix, 0) != 0 ||
+        name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
+      continue;
+    const std::string digits = name.substr(prefix.size(), name.size() - prefix.size() - suffix.size());
+    if (!all_digits(digits, 15)) continue;
+    numbered.push_back(name);
+    const long long steps = std::stoll(digits);
+    if (steps >= policy.at_steps && (chosen_steps < 0 || steps < chosen_steps)) {
+      chosen_steps = steps;
+      chosen = name;
+    }
+  }
+  if (chosen.empty()) {
+    std::sort(numbered.begin(), numbered.end());
+    throw ManifestError("policy '" + policy.label + "': " + folder + " has no numbered checkpoint at or after " +
+                        std::to_string(policy.at_steps) + " env steps (it has " +
+                        (numbered.empty() ? std::string("none") : listed(numbered)) +
+                        "; the training's checkpoint-every option sets them)");
+  }
+  return "torch:" + folder + "/" + chosen;
 }
 
 std::vector<Job> jobs_of(const Manifest& m, int threads) {
@@ -477,6 +542,10 @@ int run_job(const Manifest& m, const Job& job, const std::string& swarm) {
   }
   fs::create_directories(fs::path(job.out).parent_path());
   std::vector<std::string> args = job.args;
+  // The k-th --policy is job.policies[k]; a numbered checkpoint is named now
+  // that its training is done.
+  for (std::size_t i = 0, k = 0; i + 1 < args.size() && k < job.policies.size(); ++i)
+    if (args[i] == "--policy") args[i + 1] = resolved_spec(job.policies[k++]);
   args.insert(args.end(), {"--json", job.out + ".json.partial", "--csv", job.out + ".csv.partial"});
   if (job.per_step) args.insert(args.end(), {"--steps-csv", job.out + ".steps.csv.partial"});
   const std::string figures = job.out + "_figures";

@@ -37,6 +37,8 @@ struct Evaluation {
   // greedy, random, torch:PATH, torch-argmax:PATH, or a training's id
   // (every seed of it) or id@seed (one), which plays with its training's
   // belief model and features; the others with the evaluation scenario's.
+  // Either form of a training may end in /STEPS: its numbered checkpoint
+  // first at or after STEPS env steps instead of its final one.
   std::vector<std::string> policies;
   int episodes = 200;
   std::uint64_t seed = 0;
@@ -63,12 +65,16 @@ Manifest load_manifest(const std::string& path);
 
 // One policy of an evaluation, as swarm compare gets it.
 struct PolicyEntry {
-  std::string label;  // greedy, or mappo@0 for a trained one
+  std::string label;  // greedy, or mappo@0 (mappo@0/1000000) for a trained one
   std::string spec;   // greedy, or torch:<out>/train/mappo/seed0
   // A trained policy plays with its training's belief model and feature
   // switches (what it observes, how stale evidence is weighted, what it was
   // rewarded for): swarm compare --policy-set.
   std::vector<std::string> overrides;
+  // A numbered checkpoint of the run in `spec` instead of its final one: the
+  // first at or after this many env steps (0: the final checkpoint). Which
+  // file that is is known once the training is done (resolved_spec).
+  long long at_steps = 0;
 };
 
 struct Job {
@@ -105,6 +111,12 @@ int run_job(const Manifest& manifest, const Job& job, const std::string& swarm);
 // The shell command that runs one job, resumable: `swarm experiment job …`,
 // its trainings with `threads` update workers.
 std::string job_command(const Manifest& manifest, const Job& job, const std::string& swarm, int threads);
+
+// What swarm compare is given for the policy: its spec, or for a numbered
+// checkpoint torch:<run>/checkpoint-<steps>.pt, the first at or after
+// at_steps. Throws ManifestError naming the run's checkpoints when it has none
+// that late.
+std::string resolved_spec(const PolicyEntry& policy);
 
 // A training's progress: env steps in its metrics.csv (0 when none).
 long long steps_done(const Job& job);

@@ -106,7 +106,7 @@ Table read_comparison(const Job& job) {
     const std::string& spec = row.at("policy");
     std::string label = spec;
     for (const auto& p : job.policies)
-      if (p.spec == spec) label = p.label;
+      if (resolved_spec(p) == spec) label = p.label;
     table[label][row.at("metric")] = row;
   }
   return table;

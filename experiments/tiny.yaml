@@ -1,6 +1,6 @@
 # A seconds-long experiment on scenarios/tiny.yaml (a 12 × 12 grid) that runs
 # every part of the pipeline: two MAPPO seeds, a comparison on the same seeds,
-# and a sweep. CI runs it end to end (tests/cli_experiment.cmake).
+# and a sweep (with a numbered checkpoint, mappo@0/4096). CI runs it end to end (tests/cli_experiment.cmake).
 name: tiny
 description: |
   The smallest experiment: MAPPO (AoI-DS features) trained for 8,192 env steps with two
@@ -26,5 +26,5 @@ evaluations:
     scenario: scenarios/tiny.yaml
     episodes: 20
     seed: 5000
-    policies: [greedy, mappo@0]
+    policies: [greedy, mappo@0, mappo@0/4096]
     sweep: {key: sensor.radius, values: [1, 2]}

@@ -43,7 +43,7 @@ foreach(file README.md curves.csv convergence.csv main.csv radius.csv main_steps
   endif()
 endforeach()
 file(READ ${OUT}/results/tiny/README.md readme)
-foreach(word "| mappo@1 |" "| greedy |" "### sensor.radius = 2" "IQR, final 10%" "](main_mappo@1.png)")
+foreach(word "| mappo@1 |" "| greedy |" "| mappo@0/4096 |" "### sensor.radius = 2" "IQR, final 10%" "](main_mappo@1.png)")
   string(FIND "${readme}" "${word}" at)
   if(at EQUAL -1)
     message(FATAL_ERROR "the report's README lacks '${word}':\n${readme}")

@@ -111,6 +111,45 @@ TEST_CASE("A manifest's jobs: one training per seed, evaluations after what they
   CHECK_THROWS_WITH(ex::find_job(jobs, "train/ppo/seed0"), Contains("no job 'train/ppo/seed0'; the manifest's jobs:"));
 }
 
+TEST_CASE("A numbered checkpoint of a training: the first at or after the steps named", "[experiment]") {
+  const fs::path out = fs::temp_directory_path() / "swarm_experiment_checkpoints";
+  fs::remove_all(out);
+  ScratchManifest m("name: small\nout: " + out.string() +
+                        "\ntrainings:\n"
+                        "  - {id: mappo, algo: mappo, scenario: " + kScenario + ", seeds: [0, 3], steps: 4096}\n"
+                        "evaluations:\n"
+                        "  - {id: budgets, scenario: " + kScenario + ", policies: [mappo@3/1000, mappo/2048, mappo@3]}\n",
+                    "checkpoints");
+  const auto jobs = ex::jobs_of(ex::load_manifest(m.path), 1);
+  REQUIRE(jobs.size() == 3);
+  const auto& policies = jobs[2].policies;
+  REQUIRE(policies.size() == 4);  // mappo/2048 is both seeds
+  CHECK(policies[0].label == "mappo@3/1000");
+  CHECK(policies[0].at_steps == 1000);
+  CHECK(policies[1].label == "mappo@0/2048");
+  CHECK(policies[2].label == "mappo@3/2048");
+  CHECK(policies[3].label == "mappo@3");
+  CHECK(policies[3].at_steps == 0);
+  CHECK(jobs[2].needs ==
+        std::vector<std::string>{"train/mappo/seed3", "train/mappo/seed0", "train/mappo/seed3", "train/mappo/seed3"});
+  const std::string run = out.string() + "/train/mappo/seed3";
+  CHECK(ex::resolved_spec(policies[3]) == "torch:" + run);  // the final checkpoint: the run's folder
+  CHECK_THROWS_WITH(ex::resolved_spec(policies[0]),
+                    Contains("policy 'mappo@3/1000': " + run + " has no numbered checkpoint at or after 1000 env steps "
+                             "(it has none;"));
+  fs::create_directories(run);
+  for (const char* name : {"checkpoint-000001024.pt", "checkpoint-000000512.pt", "checkpoint-000002560.pt",
+                           "checkpoint.pt", "checkpoint-x.pt"})
+    std::ofstream(run + "/" + name) << "x";
+  CHECK(ex::resolved_spec(policies[0]) == "torch:" + run + "/checkpoint-000001024.pt");
+  CHECK(ex::resolved_spec(policies[2]) == "torch:" + run + "/checkpoint-000002560.pt");
+  ex::PolicyEntry late = policies[0];
+  late.at_steps = 4096;
+  CHECK_THROWS_WITH(ex::resolved_spec(late), Contains("it has checkpoint-000000512.pt, checkpoint-000001024.pt, "
+                                                      "checkpoint-000002560.pt;"));
+  fs::remove_all(out);
+}
+
 TEST_CASE("What is done is skipped, what was interrupted resumes", "[experiment]") {
   const fs::path out = fs::temp_directory_path() / "swarm_experiment_state";
   fs::remove_all(out);
@@ -153,6 +192,10 @@ TEST_CASE("Bad manifests are refused before anything runs, saying what is allowe
              Contains("unknown policy 'b'; allowed: least-visited"));
   CHECK_THAT(error_of(t + "}\nevaluations:\n  - {id: e, scenario: " + kScenario + ", policies: [a@7]}\n"),
              Contains("policy 'a@7': training 'a' has no seed 7"));
+  for (const std::string checkpoint : {"a/0", "a@0/101", "a/", "a/1e5", "a@0/-5"})
+    CHECK_THAT(error_of(t + "}\nevaluations:\n  - {id: e, scenario: " + kScenario + ", policies: [" + checkpoint + "]}\n"),
+               Contains("policy '" + checkpoint + "': after '/' comes the env steps of one of the training's numbered "
+                        "checkpoints, 1 to its 100 steps"));
   CHECK_THAT(error_of(t + "}\nevaluations:\n  - {id: e, scenario: " + kScenario +
                       ", policies: [greedy], sweep: {key: sensor.radius, values: [1, -1]}}\n"),
              Contains("sweep sensor.radius=-1"));

@@ -1,0 +1,96 @@
+# Issue 24, item 4: the vanilla learners' fair chance. Each vanilla learner's
+# encoder, budget and the recipe settings most likely to hold it back, chosen
+# on validation seeds; the choice then played once on seeds 0..199. Shares
+# table4's folder, so its three vanilla trainings (the equal-recipe rows) are
+# table4's own.
+name: vanilla
+description: |
+  Issue 24, item 4: vanilla PPO, MAPPO and QMIX (`features: vanilla`: the blockage map and
+  the UAV's own cell; no belief, no freshness, no evidence reward) given a fair chance.
+  Candidates for each learner, every one trained with seed 0 on the default scenario and
+  **chosen on validation seeds 10000..10199** by success rate (then task return):
+
+  - **budget**: table4's recipe (3,000,000 env steps, the rate annealed to 0 over them) and
+    its numbered checkpoints at 1M and 2M (`id/1000000`, `id/2000000`): the run stopped
+    early;
+  - **discount**: γ = 0.99 instead of the default (0.9; QMIX 0.95), because the vanilla
+    reward is sparse (200 a verified target, −1 a step) and a sweep pays only many steps
+    later;
+  - **exploration** (PPO, MAPPO): the entropy bonus 0.05 instead of 0.01, because table4's
+    vanilla policies fall to 0.1–0.4 nats (of ln 5 = 1.61) early and stay there;
+  - **encoder**: the CNN encoders train at 113 (`paper`) to 266 (`window`) env steps/s on
+    this VM against ~6,000 for `compact` (BENCHMARKS.md), so 3M steps would take 3.1 and
+    7.4 hours, more than a session; they are screened against `compact` at **equal small
+    budgets** instead: MAPPO `window` and `compact` at 500k (and their 250k checkpoints),
+    MAPPO `paper` and `compact` at 250k, PPO `window` and `compact` at 250k. QMIX is not
+    screened with a CNN: its replay of plane observations (180 KB a step) and its
+    throughput (~120 env steps/s with `window`) put even 250k out of reach beside the rest.
+
+  Evaluation `chosen` plays each learner's choice on seeds 0..199, with least-visited
+  first (every difference paired against it) and `lawnmower` (a memoryless sweep of the
+  position alone: what the vanilla inputs allow). ~1.8 hours of training jobs (about 55
+  minutes of them the CNN screen), ~1 hour at `--jobs 2`, beside table4's three vanilla
+  trainings if they are not done.
+out: runs/experiments/table4
+trainings:
+  # The encoder screen, at equal small budgets (first: the CNN runs are the longest jobs).
+  - {id: vanilla_mappo_compact_500k, algo: mappo, scenario: scenarios/default.yaml, features: vanilla, steps: 500000,
+     options: {lr-anneal: 500000, checkpoint-every: 250000}}
+  - {id: vanilla_mappo_window_500k, algo: mappo, scenario: scenarios/default.yaml, features: vanilla, steps: 500000,
+     options: {lr-anneal: 500000, checkpoint-every: 250000, encoder: window}}
+  - {id: vanilla_mappo_compact_250k, algo: mappo, scenario: scenarios/default.yaml, features: vanilla, steps: 250000,
+     options: {lr-anneal: 250000, checkpoint-every: 250000}}
+  - {id: vanilla_mappo_paper_250k, algo: mappo, scenario: scenarios/default.yaml, features: vanilla, steps: 250000,
+     options: {lr-anneal: 250000, checkpoint-every: 250000, encoder: paper}}
+  - {id: vanilla_ppo_compact_250k, algo: ppo, scenario: scenarios/default.yaml, features: vanilla, steps: 250000,
+     options: {lr-anneal: 250000, checkpoint-every: 250000}}
+  - {id: vanilla_ppo_window_250k, algo: ppo, scenario: scenarios/default.yaml, features: vanilla, steps: 250000,
+     options: {lr-anneal: 250000, checkpoint-every: 250000, encoder: window}}
+, the same recipe as every AoI-DS row.
+  - {id: mappo, algo: mappo, scenario: scenarios/default.yaml, features: vanilla, steps: 3000000,
+     options: {lr-anneal: 3000000, checkpoint-every: 1000000}}
+  - {id: ppo, algo: ppo, scenario: scenarios/default.yaml, features: vanilla, steps: 3000000,
+     options: {lr-anneal: 3000000, checkpoint-every: 1000000}}
+  - {id: qmix, algo: qmix, scenario: scenarios/default.yaml, features: vanilla, steps: 3000000,
+     options: {lr-anneal: 3000000, checkpoint-every: 1000000}}
+  # A longer horizon.
+  - {id: vanilla_mappo_gamma99, algo: mappo, scenario: scenarios/default.yaml, features: vanilla, steps: 3000000,
+     options: {lr-anneal: 3000000, checkpoint-every: 1000000, gamma: 0.99}}
+  - {id: vanilla_ppo_gamma99, algo: ppo, scenario: scenarios/default.yaml, features: vanilla, steps: 3000000,
+     options: {lr-anneal: 3000000, checkpoint-every: 1000000, gamma: 0.99}}
+  - {id: vanilla_qmix_gamma99, algo: qmix, scenario: scenarios/default.yaml, features: vanilla, steps: 3000000,
+     options: {lr-anneal: 3000000, checkpoint-every: 1000000, gamma: 0.99}}
+  # More exploration.
+  - {id: vanilla_mappo_entropy05, algo: mappo, scenario: scenarios/default.yaml, features: vanilla, steps: 3000000,
+     options: {lr-anneal: 3000000, checkpoint-every: 1000000, entropy-coef: 0.05}}
+  - {id: vanilla_ppo_entropy05, algo: ppo, scenario: scenarios/default.yaml, features: vanilla, steps: 3000000,
+     options: {lr-anneal: 3000000, checkpoint-every: 1000000, entropy-coef: 0.05}}
+evaluations:
+  - id: validation_mappo
+    scenario: scenarios/default.yaml
+    episodes: 200
+    seed: 10000
+    policies: [least-visited, mappo/1000000, mappo/2000000, mappo,
+               vanilla_mappo_gamma99/1000000, vanilla_mappo_gamma99/2000000, vanilla_mappo_gamma99,
+               vanilla_mappo_entropy05/1000000, vanilla_mappo_entropy05/2000000, vanilla_mappo_entropy05]
+  - id: validation_ppo
+    scenario: scenarios/default.yaml
+    episodes: 200
+    seed: 10000
+    policies: [least-visited, ppo/1000000, ppo/2000000, ppo,
+               vanilla_ppo_gamma99/1000000, vanilla_ppo_gamma99/2000000, vanilla_ppo_gamma99,
+               vanilla_ppo_entropy05/1000000, vanilla_ppo_entropy05/2000000, vanilla_ppo_entropy05]
+  - id: validation_qmix
+    scenario: scenarios/default.yaml
+    episodes: 200
+    seed: 10000
+    policies: [least-visited, qmix/1000000, qmix/2000000, qmix,
+               vanilla_qmix_gamma99/1000000, vanilla_qmix_gamma99/2000000, vanilla_qmix_gamma99]
+  - id: validation_encoders
+    scenario: scenarios/default.yaml
+    episodes: 200
+    seed: 10000
+    policies: [least-visited, vanilla_mappo_compact_250k, vanilla_mappo_paper_250k,
+               vanilla_mappo_compact_500k/250000, vanilla_mappo_window_500k/250000,
+               vanilla_mappo_compact_500k, vanilla_mappo_window_500k,
+               vanilla_ppo_compact_250k, vanilla_ppo_window_250k]

@@ -46,7 +46,7 @@ trainings:
      options: {lr-anneal: 250000, checkpoint-every: 250000}}
   - {id: vanilla_ppo_window_250k, algo: ppo, scenario: scenarios/default.yaml, features: vanilla, steps: 250000,
      options: {lr-anneal: 250000, checkpoint-every: 250000, encoder: window}}
-, the same recipe as every AoI-DS row.
+  # table4's vanilla rows, the same recipe as every AoI-DS row.
   - {id: mappo, algo: mappo, scenario: scenarios/default.yaml, features: vanilla, steps: 3000000,
      options: {lr-anneal: 3000000, checkpoint-every: 1000000}}
   - {id: ppo, algo: ppo, scenario: scenarios/default.yaml, features: vanilla, steps: 3000000,

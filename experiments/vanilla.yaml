@@ -1,5 +1,5 @@
 # Issue 24, item 4: the vanilla learners' fair chance. Each vanilla learner's
-# encoder, budget and the recipe settings most likely to hold it back, chosen
+# encoder, budget and discount (the recipe setting most likely to hold it back), chosen
 # on validation seeds; the choice then played once on seeds 0..199. Shares
 # table4's folder, so its three vanilla trainings (the equal-recipe rows) are
 # table4's own.
@@ -16,8 +16,6 @@ description: |
   - **discount**: γ = 0.99 instead of the default (0.9; QMIX 0.95), because the vanilla
     reward is sparse (200 a verified target, −1 a step) and a sweep pays only many steps
     later;
-  - **exploration** (PPO, MAPPO): the entropy bonus 0.05 instead of 0.01, because table4's
-    vanilla policies fall to 0.1–0.4 nats (of ln 5 = 1.61) early and stay there;
   - **encoder**: the CNN encoders train at 113 (`paper`) to 266 (`window`) env steps/s on
     this VM against ~6,000 for `compact` (BENCHMARKS.md), so 3M steps would take 3.1 and
     7.4 hours, more than a session; they are screened against `compact` at **equal small
@@ -60,26 +58,19 @@ trainings:
      options: {lr-anneal: 3000000, checkpoint-every: 1000000, gamma: 0.99}}
   - {id: vanilla_qmix_gamma99, algo: qmix, scenario: scenarios/default.yaml, features: vanilla, steps: 3000000,
      options: {lr-anneal: 3000000, checkpoint-every: 1000000, gamma: 0.99}}
-  # More exploration.
-  - {id: vanilla_mappo_entropy05, algo: mappo, scenario: scenarios/default.yaml, features: vanilla, steps: 3000000,
-     options: {lr-anneal: 3000000, checkpoint-every: 1000000, entropy-coef: 0.05}}
-  - {id: vanilla_ppo_entropy05, algo: ppo, scenario: scenarios/default.yaml, features: vanilla, steps: 3000000,
-     options: {lr-anneal: 3000000, checkpoint-every: 1000000, entropy-coef: 0.05}}
 evaluations:
   - id: validation_mappo
     scenario: scenarios/default.yaml
     episodes: 200
     seed: 10000
     policies: [least-visited, mappo/1000000, mappo/2000000, mappo,
-               vanilla_mappo_gamma99/1000000, vanilla_mappo_gamma99/2000000, vanilla_mappo_gamma99,
-               vanilla_mappo_entropy05/1000000, vanilla_mappo_entropy05/2000000, vanilla_mappo_entropy05]
+               vanilla_mappo_gamma99/1000000, vanilla_mappo_gamma99/2000000, vanilla_mappo_gamma99]
   - id: validation_ppo
     scenario: scenarios/default.yaml
     episodes: 200
     seed: 10000
     policies: [least-visited, ppo/1000000, ppo/2000000, ppo,
-               vanilla_ppo_gamma99/1000000, vanilla_ppo_gamma99/2000000, vanilla_ppo_gamma99,
-               vanilla_ppo_entropy05/1000000, vanilla_ppo_entropy05/2000000, vanilla_ppo_entropy05]
+               vanilla_ppo_gamma99/1000000, vanilla_ppo_gamma99/2000000, vanilla_ppo_gamma99]
   - id: validation_qmix
     scenario: scenarios/default.yaml
     episodes: 200

@@ -19,10 +19,10 @@ description: |
   - **encoder**: the CNN encoders train at 113 (`paper`) to 266 (`window`) env steps/s on
     this VM against ~6,000 for `compact` (BENCHMARKS.md), so 3M steps would take 3.1 and
     7.4 hours, more than a session; they are screened against `compact` at **equal small
-    budgets** instead: MAPPO `window` and `compact` at 500k (and their 250k checkpoints),
-    MAPPO `paper` and `compact` at 250k, PPO `window` and `compact` at 250k. QMIX is not
-    screened with a CNN: its replay of plane observations (180 KB a step) and its
-    throughput (~120 env steps/s with `window`) put even 250k out of reach beside the rest.
+    budgets** instead, on MAPPO, the fastest learner: `window` and `compact` at 500k (and
+    their 250k checkpoints), `paper` and `compact` at 250k. PPO and QMIX take the screen's
+    answer (the same inputs and encoders; the CNN runs cost 20–50 times compact's time a
+    step, and QMIX's replay of plane observations 180 KB a step).
 
   Evaluation `chosen` plays each learner's choice on seeds 0..199, with least-visited
   first (every difference paired against it) and `lawnmower` (a memoryless sweep of the
@@ -40,10 +40,6 @@ trainings:
      options: {lr-anneal: 250000, checkpoint-every: 250000}}
   - {id: vanilla_mappo_paper_250k, algo: mappo, scenario: scenarios/default.yaml, features: vanilla, steps: 250000,
      options: {lr-anneal: 250000, checkpoint-every: 250000, encoder: paper}}
-  - {id: vanilla_ppo_compact_250k, algo: ppo, scenario: scenarios/default.yaml, features: vanilla, steps: 250000,
-     options: {lr-anneal: 250000, checkpoint-every: 250000}}
-  - {id: vanilla_ppo_window_250k, algo: ppo, scenario: scenarios/default.yaml, features: vanilla, steps: 250000,
-     options: {lr-anneal: 250000, checkpoint-every: 250000, encoder: window}}
   # table4's vanilla rows, the same recipe as every AoI-DS row.
   - {id: mappo, algo: mappo, scenario: scenarios/default.yaml, features: vanilla, steps: 3000000,
      options: {lr-anneal: 3000000, checkpoint-every: 1000000}}
@@ -83,5 +79,4 @@ evaluations:
     seed: 10000
     policies: [least-visited, vanilla_mappo_compact_250k, vanilla_mappo_paper_250k,
                vanilla_mappo_compact_500k/250000, vanilla_mappo_window_500k/250000,
-               vanilla_mappo_compact_500k, vanilla_mappo_window_500k,
-               vanilla_ppo_compact_250k, vanilla_ppo_window_250k]
+               vanilla_mappo_compact_500k, vanilla_mappo_window_500k]

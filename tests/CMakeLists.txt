@@ -248,6 +248,16 @@ if(TARGET swarm_learn)
   # saved, nothing orphaned), and the same command resumes it.
   add_test(NAME experiment.interrupt
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/experiment_interrupt_test.sh ${SWARM} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
+  # Every shipped manifest loads: its scenarios, overrides, options and policies
+  # are checked before anything runs, so a broken one fails here, not hours into
+  # a run (a configure-time list: a new manifest needs a cmake rerun).
+  file(GLOB shipped_manifests ${PROJECT_SOURCE_DIR}/experiments/*.yaml)
+  foreach(manifest IN LISTS shipped_manifests)
+    get_filename_component(manifest_name ${manifest} NAME_WE)
+    add_test(NAME experiment.manifest.${manifest_name}
+      COMMAND ${SWARM} experiment plan experiments/${manifest_name}.yaml WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    set_tests_properties(experiment.manifest.${manifest_name} PROPERTIES PASS_REGULAR_EXPRESSION "jobs; every line resumes")
+  endforeach()
   # An agent killed while the run starts is started again; the run completes.
   add_test(NAME dds.agent_killed_starting
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/startup_kill_test.sh ${SWARM} ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 88

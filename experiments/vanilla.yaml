@@ -18,11 +18,12 @@ description: |
     later;
   - **encoder**: the CNN encoders train at 113 (`paper`) to 266 (`window`) env steps/s on
     this VM against ~6,000 for `compact` (BENCHMARKS.md), so 3M steps would take 3.1 and
-    7.4 hours, more than a session; they are screened against `compact` at **equal small
-    budgets** instead, on MAPPO, the fastest learner: `window` and `compact` at 500k (and
-    their 250k checkpoints), `paper` and `compact` at 250k. PPO and QMIX take the screen's
-    answer (the same inputs and encoders; the CNN runs cost 20–50 times compact's time a
-    step, and QMIX's replay of plane observations 180 KB a step).
+    7.4 hours, more than a session; `window` is screened against `compact` at an **equal
+    small budget** instead, on MAPPO, the fastest learner: both at 500k env steps, and their
+    250k checkpoints. PPO and QMIX take the screen's answer (the same inputs and encoders;
+    QMIX's replay of plane observations also costs 180 KB a step). The `paper` encoder (the
+    CNN over the whole map, 2.4 times slower again) is not screened yet: its 250k run did not
+    fit the session beside the others.
 
   Evaluation `chosen` plays each learner's choice on seeds 0..199, with least-visited
   first (every difference paired against it) and `lawnmower` (a memoryless sweep of the
@@ -36,10 +37,6 @@ trainings:
      options: {lr-anneal: 500000, checkpoint-every: 250000}}
   - {id: vanilla_mappo_window_500k, algo: mappo, scenario: scenarios/default.yaml, features: vanilla, steps: 500000,
      options: {lr-anneal: 500000, checkpoint-every: 250000, encoder: window}}
-  - {id: vanilla_mappo_compact_250k, algo: mappo, scenario: scenarios/default.yaml, features: vanilla, steps: 250000,
-     options: {lr-anneal: 250000, checkpoint-every: 250000}}
-  - {id: vanilla_mappo_paper_250k, algo: mappo, scenario: scenarios/default.yaml, features: vanilla, steps: 250000,
-     options: {lr-anneal: 250000, checkpoint-every: 250000, encoder: paper}}
   # table4's vanilla rows, the same recipe as every AoI-DS row.
   - {id: mappo, algo: mappo, scenario: scenarios/default.yaml, features: vanilla, steps: 3000000,
      options: {lr-anneal: 3000000, checkpoint-every: 1000000}}
@@ -77,6 +74,5 @@ evaluations:
     scenario: scenarios/default.yaml
     episodes: 200
     seed: 10000
-    policies: [least-visited, vanilla_mappo_compact_250k, vanilla_mappo_paper_250k,
-               vanilla_mappo_compact_500k/250000, vanilla_mappo_window_500k/250000,
+    policies: [least-visited, vanilla_mappo_compact_500k/250000, vanilla_mappo_window_500k/250000,
                vanilla_mappo_compact_500k, vanilla_mappo_window_500k]

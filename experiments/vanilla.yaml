@@ -27,9 +27,11 @@ description: |
 
   Evaluation `chosen` plays each learner's choice on seeds 0..199, with least-visited
   first (every difference paired against it) and `lawnmower` (a memoryless sweep of the
-  position alone: what the vanilla inputs allow). ~1.8 hours of training jobs (about 55
-  minutes of them the CNN screen), ~1 hour at `--jobs 2`, beside table4's three vanilla
-  trainings if they are not done.
+  position alone: what the vanilla inputs allow). Cost on the 2-core VM: three 3M compact
+  trainings (~10–20 minutes each alone), the `window` run (~40 minutes alone at ~200 env
+  steps/s; 114 minutes on 2026-12-21 beside five other processes), a 500k compact run
+  (~2.5 minutes), and ~20 minutes of evaluations (the CNN policies decide slowly); table4's
+  three vanilla trainings come first if they are not done.
 out: runs/experiments/table4
 trainings:
   # The encoder screen, at equal small budgets (first: the CNN runs are the longest jobs).
@@ -76,3 +78,16 @@ evaluations:
     seed: 10000
     policies: [least-visited, vanilla_mappo_compact_500k/250000, vanilla_mappo_window_500k/250000,
                vanilla_mappo_compact_500k, vanilla_mappo_window_500k]
+  # Chosen on the validation seeds above (success, then task return), played once on 0..199:
+  # MAPPO table4's run at its 1M checkpoint (0.290; window at 500k 0.195, γ 0.99 0.285),
+  # PPO with γ = 0.99 at 3M (0.615; table4's 0.205), QMIX table4's run at 3M (0.095).
+  - id: chosen
+    scenario: scenarios/default.yaml
+    episodes: 200
+    seed: 0
+    policies: [least-visited, lawnmower, mappo/1000000, vanilla_ppo_gamma99, qmix]
+  - id: chosen_urban
+    scenario: scenarios/urban.yaml
+    episodes: 200
+    seed: 0
+    policies: [least-visited, lawnmower, mappo/1000000, vanilla_ppo_gamma99, qmix]

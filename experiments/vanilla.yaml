@@ -29,7 +29,7 @@ description: |
   first (every difference paired against it) and `lawnmower` (a memoryless sweep of the
   position alone: what the vanilla inputs allow). Cost on the 2-core VM: three 3M compact
   trainings (~10–20 minutes each alone), the `window` run (~40 minutes alone at ~200 env
-  steps/s; 114 minutes on 2026-12-21 beside five other processes), a 500k compact run
+  steps/s; 117 minutes on 2026-12-21 beside five other processes), a 500k compact run
   (~2.5 minutes), and ~20 minutes of evaluations (the CNN policies decide slowly); table4's
   three vanilla trainings come first if they are not done.
 out: runs/experiments/table4

@@ -254,8 +254,7 @@ Evaluation read_evaluation(const Manifest& manifest, const YAML::Node& node, std
     s.fail(s.node("per_step"), "'per_step' in " + s.where() + " is '" + per_step + "'; allowed: true or false");
   e.per_step = per_step == "true";
   for (const auto& step : s.list("figure")) {
-    const bool number = !step.empty() && step.size() < 8 && step.find_first_not_of("0123456789") == std::string::npos;
-    if (!number || std::stoi(step) < 1)
+    if (!all_digits(step, 7) || std::stoi(step) < 1)
       s.fail(s.node("figure"), "step '" + step + "' in " + s.where() + ".figure; allowed: steps 1, 2, …");
     e.figure_steps.push_back(std::stoi(step));
   }

@@ -101,13 +101,15 @@ using Table = std::map<std::string, std::map<std::string, std::map<std::string, 
 
 Table read_comparison(const Job& job) {
   Table table;
+  // What swarm compare was given for each policy (a numbered checkpoint's file
+  // is looked up once per job, not once per row).
+  std::map<std::string, std::string> label_of;
+  for (const auto& p : job.policies) label_of[resolved_spec(p)] = p.label;
   const auto rows = read_csv(job.out + ".csv");
   for (const auto& row : rows) {
     const std::string& spec = row.at("policy");
-    std::string label = spec;
-    for (const auto& p : job.policies)
-      if (resolved_spec(p) == spec) label = p.label;
-    table[label][row.at("metric")] = row;
+    const auto found = label_of.find(spec);
+    table[found == label_of.end() ? spec : found->second][row.at("metric")] = row;
   }
   return table;
 }

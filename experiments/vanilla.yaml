@@ -22,8 +22,9 @@ description: |
     small budget** instead, on MAPPO, the fastest learner: both at 500k env steps, and their
     250k checkpoints. PPO and QMIX take the screen's answer (the same inputs and encoders;
     QMIX's replay of plane observations also costs 180 KB a step). The `paper` encoder (the
-    CNN over the whole map, 2.4 times slower again) is not screened yet: its 250k run did not
-    fit the session beside the others.
+    CNN over the whole map, 2.4 times slower again) is screened at 250k only
+    (`vanilla_mappo_paper_250k`, its rate annealed over 500k like the others, so it matches
+    their 250k checkpoints): ~37 minutes alone at 113 env steps/s.
 
   Evaluation `chosen` plays each learner's choice on seeds 0..199, with least-visited
   first (every difference paired against it) and `lawnmower` (a memoryless sweep of the
@@ -39,6 +40,10 @@ trainings:
      options: {lr-anneal: 500000, checkpoint-every: 250000}}
   - {id: vanilla_mappo_window_500k, algo: mappo, scenario: scenarios/default.yaml, features: vanilla, steps: 500000,
      options: {lr-anneal: 500000, checkpoint-every: 250000, encoder: window}}
+  # The paper's encoder at the screen's 250k checkpoint: its rate schedule is the 500k runs'
+  # (annealed over 500k), so its final policy is their 250k checkpoints' equal in budget and rate.
+  - {id: vanilla_mappo_paper_250k, algo: mappo, scenario: scenarios/default.yaml, features: vanilla, steps: 250000,
+     options: {lr-anneal: 500000, checkpoint-every: 250000, encoder: paper}}
   # table4's vanilla rows, the same recipe as every AoI-DS row.
   - {id: mappo, algo: mappo, scenario: scenarios/default.yaml, features: vanilla, steps: 3000000,
      options: {lr-anneal: 3000000, checkpoint-every: 1000000}}
@@ -77,7 +82,7 @@ evaluations:
     episodes: 200
     seed: 10000
     policies: [least-visited, vanilla_mappo_compact_500k/250000, vanilla_mappo_window_500k/250000,
-               vanilla_mappo_compact_500k, vanilla_mappo_window_500k]
+               vanilla_mappo_paper_250k, vanilla_mappo_compact_500k, vanilla_mappo_window_500k]
   # Chosen on the validation seeds above (success, then task return), played once on 0..199:
   # MAPPO table4's run at its 1M checkpoint (0.290; window at 500k 0.195, γ 0.99 0.285),
   # PPO with γ = 0.99 at 3M (0.615; table4's 0.205), QMIX table4's run at 3M (0.095).

@@ -454,12 +454,60 @@ const Job& find_job(const std::vector<Job>& jobs, const std::string& id) {
   throw ManifestError("no job '" + id + "'; the manifest's jobs: " + listed(ids));
 }
 
-JobState state_of(const Job& job) {
-  if (job.kind == Job::Kind::kTrain) {
-    if (file_exists(job.out + kDoneMarker)) return JobState::kDone;
-    return file_exists(job.out + "/checkpoint.pt") ? JobState::kPartial : JobState::kPending;
+namespace {
+
+const char* const kRecipeSuffix = ".recipe.txt";
+
+std::string recipe_file(const Job& job) {
+  return job.kind == Job::Kind::kTrain ? job.out + kDoneMarker : job.out + kRecipeSuffix;
+}
+
+// The first line of the job's record, --threads and its value left out ("" if none).
+std::string recorded_recipe(const Job& job) {
+  std::ifstream in(recipe_file(job));
+  std::string line;
+  std::getline(in, line);
+  std::istringstream words(line);
+  std::string word, recipe;
+  while (words >> word) {
+    if (word == "--threads") {
+      words >> word;
+      continue;
+    }
+    recipe += (recipe.empty() ? "" : " ") + word;
   }
-  return file_exists(job.out + ".csv") ? JobState::kDone : JobState::kPending;
+  return recipe;
+}
+
+}  // namespace
+
+std::string recipe_of(const Job& job) {
+  std::string recipe = "swarm";
+  for (std::size_t i = 0, k = 0; i < job.args.size(); ++i) {
+    if (job.args[i] == "--threads" && i + 1 < job.args.size()) {
+      ++i;
+      continue;
+    }
+    recipe += " " + job.args[i];
+    if (i > 0 && job.args[i - 1] == "--policy" && k < job.policies.size()) {
+      const auto steps = job.policies[k++].at_steps;
+      if (steps > 0) recipe += "/" + std::to_string(steps);
+    }
+  }
+  return recipe;
+}
+
+std::string stale_reason(const Job& job) {
+  const std::string recorded = recorded_recipe(job);
+  return job.id + " was made by another recipe than the manifest's:\n  made by:  " +
+         (recorded.empty() ? "(no record: an older swarm)" : recorded) + "\n  manifest: " + recipe_of(job);
+}
+
+JobState state_of(const Job& job) {
+  const bool made = job.kind == Job::Kind::kTrain ? file_exists(job.out + kDoneMarker) : file_exists(job.out + ".csv");
+  if (made) return recorded_recipe(job) == recipe_of(job) ? JobState::kDone : JobState::kStale;
+  if (job.kind == Job::Kind::kTrain && file_exists(job.out + "/checkpoint.pt")) return JobState::kPartial;
+  return JobState::kPending;
 }
 
 long long steps_done(const Job& job) {
@@ -529,14 +577,15 @@ int run_job(const Manifest& m, const Job& job, const std::string& swarm) {
   }
   const std::string log = log_path(m, job);
   if (job.kind == Job::Kind::kTrain) {
+    if (state == JobState::kStale)
+      throw ManifestError(stale_reason(job) + "\nMove or delete " + job.out +
+                          " to train it again, or restore the manifest's entry.");
     std::vector<std::string> args = job.args;
     if (state == JobState::kPartial) args.push_back("--resume");
     const int rc = run_logged(swarm, args, log);
     if (rc != 0) return rc;
     std::ofstream done(job.out + kDoneMarker);
-    done << "swarm";
-    for (const auto& a : job.args) done << ' ' << a;
-    done << '\n';
+    done << recipe_of(job) << '\n';
     return done ? 0 : 1;
   }
   fs::create_directories(fs::path(job.out).parent_path());
@@ -558,9 +607,10 @@ int run_job(const Manifest& m, const Job& job, const std::string& swarm) {
     fs::remove_all(figures);
     fs::rename(figures + ".partial", figures);
   }
-  // The CSV last: it is what marks the evaluation done.
+  // The recipe, then the CSV last: it is what marks the evaluation done.
   fs::rename(job.out + ".json.partial", job.out + ".json");
   if (job.per_step) fs::rename(job.out + ".steps.csv.partial", job.out + ".steps.csv");
+  std::ofstream(job.out + kRecipeSuffix) << recipe_of(job) << '\n';
   fs::rename(job.out + ".csv.partial", job.out + ".csv");
   return 0;
 }

@@ -97,10 +97,20 @@ struct Job {
 std::vector<Job> jobs_of(const Manifest& manifest, int threads);
 const Job& find_job(const std::vector<Job>& jobs, const std::string& id);
 
-enum class JobState { kDone, kPartial, kPending };
+enum class JobState { kDone, kPartial, kPending, kStale };
 // Done: a training's folder holds its done marker, an evaluation's CSV
-// exists. Partial: a training with a checkpoint but no marker (it resumes).
+// exists, each made by the job's recipe. Partial: a training with a checkpoint
+// but no marker (it resumes). Stale: done, but by another recipe (the manifest
+// was edited since): an evaluation runs again, a training is refused
+// (stale_reason says why) rather than thrown away or silently reused.
 JobState state_of(const Job& job);
+
+// The job's recipe: its command line without --threads (the update workers
+// never change a result), each numbered checkpoint named by its steps. A
+// training's done marker and an evaluation's <out>.recipe.txt record it.
+std::string recipe_of(const Job& job);
+// Why a stale job is stale: the recipe it was made by beside the manifest's.
+std::string stale_reason(const Job& job);
 
 // Runs one job unless it is done: a partial training resumes (--resume), an
 // evaluation writes its files under temporary names and renames them at the

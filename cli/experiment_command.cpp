@@ -83,11 +83,30 @@ pid_t spawn_job(const std::string& swarm, const std::string& manifest, const Job
   return pid;
 }
 
+// A stale training (its folder finished by another recipe) stops the run before
+// anything starts: retraining would throw hours away, reusing it would report a
+// recipe it was not trained by. A stale evaluation is said and run again.
+bool stale_jobs_allowed(const std::vector<Job>& jobs, const std::map<std::string, JobState>& state, bool quiet) {
+  bool allowed = true;
+  for (const auto& job : jobs) {
+    if (state.at(job.id) != JobState::kStale) continue;
+    if (job.kind == Job::Kind::kTrain) {
+      std::fprintf(stderr, "swarm experiment: %s\nMove or delete %s to train it again, or restore the manifest's entry.\n",
+                   experiment::stale_reason(job).c_str(), job.out.c_str());
+      allowed = false;
+    } else if (!quiet) {
+      std::fprintf(stderr, "swarm experiment: %s\nIt runs again.\n", experiment::stale_reason(job).c_str());
+    }
+  }
+  return allowed;
+}
+
 int run_all(const experiment::Manifest& manifest, int parallel, int threads, bool quiet) {
   const std::string swarm = executable_directory() + "/swarm";
   const auto jobs = experiment::jobs_of(manifest, threads);
   std::map<std::string, JobState> state;
   for (const auto& job : jobs) state[job.id] = experiment::state_of(job);
+  if (!stale_jobs_allowed(jobs, state, quiet)) return 1;
   std::map<pid_t, const Job*> running;
   std::vector<std::string> failed;
   Progress progress;

@@ -249,8 +249,11 @@ Convergence convergence(const std::vector<Curve>& curves) {
 int write_report(const Manifest& m, const std::string& dir) {
   const auto jobs = jobs_of(m, 1);
   std::vector<std::string> missing;
-  for (const auto& job : jobs)
-    if (state_of(job) != JobState::kDone) missing.push_back(job.id);
+  for (const auto& job : jobs) {
+    const JobState state = state_of(job);
+    if (state == JobState::kStale) missing.push_back(job.id + " (made by another recipe than the manifest's)");
+    else if (state != JobState::kDone) missing.push_back(job.id);
+  }
   if (!missing.empty()) {
     std::string list;
     for (const auto& id : missing) list += (list.empty() ? "" : ", ") + id;

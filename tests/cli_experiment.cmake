@@ -54,4 +54,26 @@ list(GET table5 1 mappo)
 if(NOT mappo MATCHES "^mappo,mappo,2,8192,[0-9.]+,[0-9.]+$")
   message(FATAL_ERROR "convergence.csv should give mappo's IQR and AUC over 2 seeds: ${mappo}")
 endif()
-message(STATUS "tiny experiment: run, rerun (nothing to do), plan and report\n${readme}")
+# An edited manifest: the evaluation whose recipe changed runs again, alone; a
+# training whose recipe changed stops the run before anything starts.
+file(READ ${manifest} text)
+string(REPLACE "episodes: 20\n    seed: 5000\n    policies: [greedy, random, mappo]"
+               "episodes: 10\n    seed: 5000\n    policies: [greedy, random, mappo]" edited "${text}")
+file(WRITE ${OUT}/edited.yaml "${edited}")
+file(TIMESTAMP ${OUT}/runs/experiments/tiny/eval/radius/1.csv radius_before)
+execute_process(COMMAND ${SWARM} experiment run ${OUT}/edited.yaml --jobs 1 WORKING_DIRECTORY ${OUT}
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 300)
+file(TIMESTAMP ${OUT}/runs/experiments/tiny/eval/radius/1.csv radius_after)
+file(READ ${OUT}/runs/experiments/tiny/eval/main.csv main_csv)
+if(NOT rc EQUAL 0 OR NOT err MATCHES "eval/main was made by another recipe" OR NOT err MATCHES "It runs again"
+   OR NOT radius_before STREQUAL radius_after OR NOT main_csv MATCHES ",success,10,")
+  message(FATAL_ERROR "an edited evaluation should run again, alone, on 10 episodes (${rc}):\n${out}\n${err}")
+endif()
+string(REPLACE "steps: 8192" "steps: 12288" retrained "${text}")
+file(WRITE ${OUT}/retrained.yaml "${retrained}")
+execute_process(COMMAND ${SWARM} experiment run ${OUT}/retrained.yaml WORKING_DIRECTORY ${OUT}
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 60)
+if(rc EQUAL 0 OR NOT err MATCHES "train/mappo/seed0 was made by another recipe" OR NOT err MATCHES "Move or delete")
+  message(FATAL_ERROR "an edited training should stop the run (${rc}):\n${out}\n${err}")
+endif()
+message(STATUS "tiny experiment: run, rerun (nothing to do), plan, report, edits\n${readme}")

@@ -160,18 +160,55 @@ TEST_CASE("What is done is skipped, what was interrupted resumes", "[experiment]
   fs::create_directories(jobs[0].out);
   std::ofstream(jobs[0].out + "/checkpoint.pt") << "x";
   CHECK(ex::state_of(jobs[0]) == ex::JobState::kPartial);  // run_job adds --resume
-  std::ofstream(jobs[0].out + "/done.txt") << "swarm train …";
+  // Done by the manifest's recipe, whatever --threads it ran with.
+  std::ofstream(jobs[0].out + "/done.txt") << "swarm train --algo mappo --scenario " << kScenario
+                                            << " --seed 0 --steps 4096 --out " << jobs[0].out
+                                            << " --threads 7 --quiet --features aoi_ds --lr-anneal 4096"
+                                               " --no-time-left\n";
   CHECK(ex::state_of(jobs[0]) == ex::JobState::kDone);
   // An evaluation is done once its CSV is in place; a .partial one does not count.
   fs::create_directories(fs::path(jobs[2].out).parent_path());
   std::ofstream(jobs[2].out + ".csv.partial") << "label";
   CHECK(ex::state_of(jobs[2]) == ex::JobState::kPending);
   std::ofstream(jobs[2].out + ".csv") << "label";
+  std::ofstream(jobs[2].out + ".recipe.txt") << ex::recipe_of(jobs[2]) << "\n";
   CHECK(ex::state_of(jobs[2]) == ex::JobState::kDone);
   // A done job runs nothing (the executable does not even exist).
   CHECK(ex::run_job(manifest, jobs[0], "/nonexistent/swarm") == 0);
   // One whose trainings are not done refuses to start.
   CHECK_THROWS_WITH(ex::run_job(manifest, jobs[3], "/nonexistent/swarm"), Contains("needs train/mappo/seed3"));
+  fs::remove_all(out);
+}
+
+TEST_CASE("A job made by another recipe is stale: evaluations rerun, trainings are refused", "[experiment]") {
+  const fs::path out = fs::temp_directory_path() / "swarm_experiment_stale";
+  fs::remove_all(out);
+  ScratchManifest m(manifest_text(out.string()), "stale");
+  const auto jobs = ex::jobs_of(ex::load_manifest(m.path), 1);
+  // The recipe leaves out --threads and names a numbered checkpoint by its steps.
+  CHECK(ex::recipe_of(jobs[0]).find("--threads") == std::string::npos);
+  CHECK_THAT(ex::recipe_of(jobs[0]), Contains("--seed 0 --steps 4096 --out " + jobs[0].out + " --quiet"));
+  ScratchManifest edited(manifest_text(out.string()) +
+                             "  - {id: late, scenario: " + kScenario + ", policies: [greedy, mappo/2048]}\n",
+                         "stale_edited");
+  const auto late = ex::find_job(ex::jobs_of(ex::load_manifest(edited.path), 1), "eval/late");
+  CHECK_THAT(ex::recipe_of(late), Contains("--policy torch:" + jobs[0].out + "/2048 --policy torch:" + jobs[1].out + "/2048 --policy-set"));
+  // A training finished by an edited entry (another budget) is stale, and run_job refuses it.
+  fs::create_directories(jobs[0].out);
+  std::ofstream(jobs[0].out + "/done.txt") << "swarm train --algo mappo --steps 8192\n";
+  CHECK(ex::state_of(jobs[0]) == ex::JobState::kStale);
+  CHECK_THAT(ex::stale_reason(jobs[0]), Contains("made by:  swarm train --algo mappo --steps 8192"));
+  CHECK_THROWS_WITH(ex::run_job(ex::load_manifest(m.path), jobs[0], "/nonexistent/swarm"),
+                    Contains("Move or delete " + jobs[0].out));
+  // An evaluation whose CSV has no record, or another one, is stale (and runs again).
+  fs::create_directories(fs::path(jobs[2].out).parent_path());
+  std::ofstream(jobs[2].out + ".csv") << "label";
+  CHECK(ex::state_of(jobs[2]) == ex::JobState::kStale);
+  CHECK_THAT(ex::stale_reason(jobs[2]), Contains("(no record: an older swarm)"));
+  std::ofstream(jobs[2].out + ".recipe.txt") << ex::recipe_of(jobs[3]) << "\n";
+  CHECK(ex::state_of(jobs[2]) == ex::JobState::kStale);
+  std::ofstream(jobs[2].out + ".recipe.txt") << ex::recipe_of(jobs[2]) << "\n";
+  CHECK(ex::state_of(jobs[2]) == ex::JobState::kDone);
   fs::remove_all(out);
 }
 

@@ -20,9 +20,17 @@ bool EpisodeGatherer::add(const swarm_EpisodeReport& r, Clock::time_point now) {
     g.sim = r, g.have_sim = true;
     g.sim.events = nullptr;  // points into the message, which its reader owns
     g.events = r.events ? r.events : "";
+    g.sim.target_starts = {};
+    g.sim.target_moves = {};
+    g.target_starts.assign(r.target_starts._buffer, r.target_starts._buffer + r.target_starts._length);
+    g.target_moves.clear();
+    for (uint32_t i = 0; i + 2 < r.target_moves._length; i += 3)
+      g.target_moves.push_back({r.target_moves._buffer[i], r.target_moves._buffer[i + 1], r.target_moves._buffer[i + 2]});
   } else if (r.role == dds::kGroundStationRole) {
     g.ground = r, g.have_ground = true;
     g.ground.events = nullptr;
+    g.ground.target_starts = {};
+    g.ground.target_moves = {};
     g.ground_at = now;
   } else if (r.role == dds::kAgentRole) {
     ++g.agent_reports;
@@ -79,6 +87,8 @@ policies::EpisodeResult episode_result(const GatheredEpisode& g) {
   core::Digest digest = core::Digest::resume(g.sim.digest);
   digest.add(g.ground.digest);
   r.digest = digest.value();
+  r.target_starts = g.target_starts;
+  r.target_moves = g.target_moves;
   return r;
 }
 

@@ -62,6 +62,27 @@ void clip_to_panel(cairo_t* cr, double x0, double y0) {
   cairo_clip(cr);
 }
 
+// Moving targets' tracks so far (docs/model.md §1): a line through every cell
+// each target has held since reset, under the marks of where they are now.
+void draw_tracks(cairo_t* cr, const sim::Env& env, double x0, double y0, double cell) {
+  const auto& sim = env.simulator();
+  if (sim.target_moves().empty()) return;
+  const auto& grid = env.world().grid;
+  std::vector<core::Cell> at;
+  for (const int start : sim.target_starts()) at.push_back(grid.cell(start));
+  cairo_set_source_rgba(cr, 0.85, 0.1, 0.1, 0.45);
+  cairo_set_line_width(cr, std::max(1.0, cell * 0.18));
+  cairo_set_line_cap(cr, CAIRO_LINE_CAP_ROUND);
+  for (const auto& move : sim.target_moves()) {
+    const auto to = grid.cell(move.cell);
+    auto& from = at[static_cast<std::size_t>(move.target)];
+    cairo_move_to(cr, x0 + (from.x + 0.5) * cell, y0 + (from.y + 0.5) * cell);
+    cairo_line_to(cr, x0 + (to.x + 0.5) * cell, y0 + (to.y + 0.5) * cell);
+    from = to;
+  }
+  cairo_stroke(cr);
+}
+
 // Each UAV as a triangle: blue with a link, orange without; outlined.
 void draw_uavs(cairo_t* cr, const sim::Env& env, double x0, double y0, double mark, Rgb outline, double width) {
   const double cell = kPanel / env.world().grid.size();
@@ -114,6 +135,7 @@ void draw_scene(cairo_t* cr, const sim::Env& env, double x0, double y0) {
     cairo_set_line_width(cr, 1.0);
     cairo_stroke(cr);
   }
+  draw_tracks(cr, env, x0, y0, cell);
   const double mark = std::max(3.0, cell * 0.45);
   for (std::size_t h = 0; h < world.target_cells.size(); ++h) {
     const auto c = world.grid.cell(world.target_cells[h]);
@@ -205,6 +227,7 @@ void legend_item(cairo_t* cr, double x, double y, Rgb colour, const std::string&
   set(cr, colour);
   if (shape == 0) cairo_rectangle(cr, x, y - 10, 14, 14);
   if (shape == 1) cairo_arc(cr, x + 7, y - 3, 6, 0, 2 * M_PI);
+  if (shape == 3) cairo_rectangle(cr, x, y - 5, 14, 3);  // a line: a target's track
   if (shape == 2) {
     cairo_move_to(cr, x + 7, y - 11);
     cairo_line_to(cr, x + 14, y + 3);
@@ -216,7 +239,9 @@ void legend_item(cairo_t* cr, double x, double y, Rgb colour, const std::string&
   text(cr, x + 22, y + 2, label, 13);
 }
 
-void legend(cairo_t* cr, double x, double ly) {
+// `tracks`: the targets move, and the scene draws their tracks.
+void legend(cairo_t* cr, double x, double ly, bool tracks = false) {
+  if (tracks) legend_item(cr, x + 440, ly, {0.92, 0.55, 0.55}, "target track", 3);
   legend_item(cr, x, ly, {0.62, 0.62, 0.66}, "signal-blocked zone", 0);
   legend_item(cr, x, ly + 24, {0.85, 0.1, 0.1}, "active target", 1);
   legend_item(cr, x, ly + 48, {0.1, 0.65, 0.2}, "verified target", 1);
@@ -268,7 +293,7 @@ void render_step(const sim::Env& env, const std::string& path) {
   colour_bar(cr, kMargin + panel_stride + kPanel + 10, y0);
   draw_heatmap(cr, env, kMargin + 2 * panel_stride, y0, false);
   colour_bar(cr, kMargin + 2 * panel_stride + kPanel + 10, y0);
-  legend(cr, kMargin, y0 + kPanel + 30);
+  legend(cr, kMargin, y0 + kPanel + 30, env.scenario().target_motion.moves());
   write_png(surface.get(), path);
 }
 

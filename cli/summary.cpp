@@ -91,6 +91,20 @@ std::string EpisodeSummary::digest_line() const {
          (episodes_ == 1 ? "  (trajectory and final belief map)\n" : "  (of every episode's digest, in seed order)\n");
 }
 
+// Moving targets' tracks: ,"targets":{"starts":[cell…],"moves":[[t,target,cell]…]}; "" for static ones.
+std::string targets_json(const policies::EpisodeResult& r) {
+  if (r.target_starts.empty()) return "";
+  std::string out = ",\"targets\":{\"starts\":[";
+  for (std::size_t h = 0; h < r.target_starts.size(); ++h) out += (h ? "," : "") + std::to_string(r.target_starts[h]);
+  out += "],\"moves\":[";
+  for (std::size_t i = 0; i < r.target_moves.size(); ++i) {
+    const auto& move = r.target_moves[i];
+    out += (i ? ",[" : "[") + std::to_string(move.t) + "," + std::to_string(move.target) + "," +
+           std::to_string(move.cell) + "]";
+  }
+  return out + "]}";
+}
+
 std::string episode_json(const policies::EpisodeResult& r) {
   const auto& m = r.metrics;
   char line[640];
@@ -101,7 +115,7 @@ std::string episode_json(const policies::EpisodeResult& r) {
                 static_cast<unsigned long long>(r.seed), m.episode_return, m.success ? "true" : "false", m.verified,
                 m.length, m.false_claims, m.blocked_steps, m.peak_freshness, m.mean_freshness, m.records_buffered,
                 m.records_synced, m.records_dropped, m.conflicts, core::to_hex(r.digest).c_str());
-  return std::string("{") + line + "}";
+  return std::string("{") + line + targets_json(r) + "}";
 }
 
 std::string csv_field(const std::string& text) {

@@ -21,6 +21,7 @@ enum class Stream : std::uint64_t {
   kWorld = 0x574F524C44ULL,   // zones, targets, starts
   kSensor = 0x53454E53ULL,    // one per UAV
   kPolicy = 0x504F4C4943ULL,  // one per UAV
+  kTargets = 0x54415247ULL,   // target motion, one per episode
 };
 
 constexpr std::uint64_t derive_seed(std::uint64_t seed, Stream family,

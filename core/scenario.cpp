@@ -27,6 +27,16 @@ const char* to_string(Downlink downlink) {
   return downlink == Downlink::kGated ? "gated" : "ideal";
 }
 
+const char* to_string(TargetMotion motion) {
+  switch (motion) {
+    case TargetMotion::kRandomWalk: return "random_walk";
+    case TargetMotion::kDrift: return "drift";
+    case TargetMotion::kEvasive: return "evasive";
+    case TargetMotion::kStatic: break;
+  }
+  return "static";
+}
+
 const char* to_string(BeliefModel model) { return model == BeliefModel::kBayes ? "bayes" : "ds"; }
 
 const char* to_string(ObservedBelief observed) { return observed == ObservedBelief::kBayes ? "bayes" : "ground"; }
@@ -179,6 +189,38 @@ const std::vector<FieldSpec>& schema() {
       integer_field("uavs.count", [](Scenario& s) -> int& { return s.uav_count; }, 1, 4096),
       integer_field("targets.count", [](Scenario& s) -> int& { return s.target_count; }, 1, 1 << 24),
       integer_field("targets.mission", [](Scenario& s) -> int& { return s.mission; }, 1, 1 << 24),
+      {"targets.motion",
+       "static (targets never move: the paper's world), random_walk (a uniform 4-neighbour move with probability "
+       "targets.speed a step), drift (a common current, targets.drift.*, plus that walk) or evasive (a target a "
+       "coverage zone reaches flees the nearest UAV with probability targets.speed, otherwise it walks)",
+       [](Scenario& s, const Leaf& leaf) {
+         const std::string allowed = "static, random_walk, drift or evasive";
+         if (leaf.text == "static") s.target_motion.model = TargetMotion::kStatic;
+         else if (leaf.text == "random_walk") s.target_motion.model = TargetMotion::kRandomWalk;
+         else if (leaf.text == "drift") s.target_motion.model = TargetMotion::kDrift;
+         else if (leaf.text == "evasive") s.target_motion.model = TargetMotion::kEvasive;
+         else fail(leaf, "'" + leaf.text + "' is not a target motion", allowed);
+       },
+       [](const Scenario& s) { return std::string(to_string(s.target_motion.model)); }},
+      real_field("targets.speed", [](Scenario& s) -> double& { return s.target_motion.speed; }, 0, 1),
+      real_field("targets.drift.speed", [](Scenario& s) -> double& { return s.target_motion.drift_speed; }, 0, 1),
+      {"targets.drift.direction",
+       "random (drawn per episode, uniform) or degrees anticlockwise from east (north is 90), a number in [0, 360)",
+       [](Scenario& s, const Leaf& leaf) {
+         const std::string allowed = "random or a number in [0, 360)";
+         if (leaf.text == "random") {
+           s.target_motion.drift_direction = -1.0;
+           return;
+         }
+         double value = 0;
+         if (!parse_real(leaf.text, value)) fail(leaf, "'" + leaf.text + "' is not random or a finite number", allowed);
+         if (value < 0 || value >= 360) fail(leaf, "value " + leaf.text + " is out of range", allowed);
+         s.target_motion.drift_direction = value;
+       },
+       [](const Scenario& s) {
+         return s.target_motion.drift_direction < 0 ? std::string("random")
+                                                    : format_number(s.target_motion.drift_direction);
+       }},
       integer_field("horizon", [](Scenario& s) -> int& { return s.horizon; }, 1, 100000000),
       integer_field("zones.count", [](Scenario& s) -> int& { return s.zone_count; }, 0, 100000),
       integer_field("zones.radius", [](Scenario& s) -> int& { return s.zone_radius; }, 0, 8192),
@@ -505,18 +547,25 @@ Scenario load_scenario_file(const std::string& path, const std::vector<std::stri
 
 std::string to_yaml(const Scenario& scenario) {
   std::string out;
-  std::string section;
+  std::vector<std::string> sections;  // the map the previous key was written in, outermost first
   for (const auto& field : schema()) {
     if (!field.show) continue;
-    const auto dot = field.key.find('.');
-    if (dot == std::string::npos) {
-      section.clear();
-      out += field.key + ": " + field.show(scenario) + "\n";
-      continue;
+    std::vector<std::string> path;
+    for (std::size_t start = 0;;) {
+      const auto dot = field.key.find('.', start);
+      path.push_back(field.key.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
+      if (dot == std::string::npos) break;
+      start = dot + 1;
     }
-    const std::string head = field.key.substr(0, dot);
-    if (head != section) out += head + ":\n", section = head;
-    out += "  " + field.key.substr(dot + 1) + ": " + field.show(scenario) + "\n";
+    // Keep the enclosing maps this key shares with the previous one; open the rest.
+    std::size_t shared = 0;
+    while (shared < sections.size() && shared + 1 < path.size() && sections[shared] == path[shared]) ++shared;
+    sections.resize(shared);
+    for (std::size_t level = shared; level + 1 < path.size(); ++level) {
+      out += std::string(2 * level, ' ') + path[level] + ":\n";
+      sections.push_back(path[level]);
+    }
+    out += std::string(2 * (path.size() - 1), ' ') + path.back() + ": " + field.show(scenario) + "\n";
   }
   return out;
 }

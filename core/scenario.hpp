@@ -24,6 +24,20 @@ const char* to_string(BeliefModel model);  // "ds" or "bayes"
 enum class ObservedBelief { kGround, kBayes };
 const char* to_string(ObservedBelief observed);  // "ground" or "bayes"
 
+// How the active targets move (targets.motion, docs/model.md §1): not at all
+// (the paper's world), a random walk, a common drift plus a walk, or away from
+// a UAV whose coverage zone reaches them.
+enum class TargetMotion { kStatic, kRandomWalk, kDrift, kEvasive };
+const char* to_string(TargetMotion motion);  // "static", "random_walk", "drift" or "evasive"
+
+struct TargetMotionConfig {
+  TargetMotion model = TargetMotion::kStatic;
+  double speed = 0.3;              // P(a 4-neighbour move) a step: the walk, or evasive's flight
+  double drift_speed = 0.1;        // drift: the current's cells a step
+  double drift_direction = -1.0;   // drift: degrees anticlockwise from east (north 90); < 0: drawn per episode
+  bool moves() const { return model != TargetMotion::kStatic; }
+};
+
 // The ablation switches of docs/model.md §7.
 struct Features {
   bool aoi_weighting = true;
@@ -68,6 +82,7 @@ struct Scenario {
   int uav_count = 3;
   int target_count = 15;
   int mission = 12;
+  TargetMotionConfig target_motion;
   int horizon = 300;
   int zone_count = 2;
   int zone_radius = 4;

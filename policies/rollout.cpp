@@ -21,7 +21,12 @@ EpisodeResult run_episode(sim::Env& env, std::vector<std::unique_ptr<Policy>>& t
     env.step(actions);
     if (observer) observer(env);
   }
-  return {seed, env.metrics(), env.digest()};
+  EpisodeResult result{seed, env.metrics(), env.digest(), {}, {}};
+  if (env.scenario().target_motion.moves()) {
+    result.target_starts = env.simulator().target_starts();
+    result.target_moves = env.simulator().target_moves();
+  }
+  return result;
 }
 
 }  // namespace swarm::policies

@@ -14,6 +14,10 @@ struct EpisodeResult {
   std::uint64_t seed = 0;
   sim::EpisodeMetrics metrics;
   std::uint64_t digest = 0;
+  // Moving targets only (targets.motion not static): each target's cell at
+  // reset and every move in order, the episode's ground truth of the tracks.
+  std::vector<int> target_starts;
+  std::vector<sim::TargetMove> target_moves;
 };
 
 // One policy per UAV, built from the same spec.

@@ -6,6 +6,11 @@ uavs:
 targets:
   count: 15
   mission: 12
+  motion: static
+  speed: 0.3
+  drift:
+    speed: 0.1
+    direction: random
 horizon: 300
 zones:
   count: 2

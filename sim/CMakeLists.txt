@@ -4,6 +4,7 @@ add_library(swarm_sim STATIC
   simulator.cpp
   sim_protocol.cpp
   sensor.cpp
+  target_motion.cpp
   view_tracker.cpp
   world.cpp)
 target_include_directories(swarm_sim PUBLIC ${PROJECT_SOURCE_DIR})

@@ -39,6 +39,7 @@ class Env {
 
   const core::Scenario& scenario() const { return scenario_; }
   const World& world() const { return sim_.world(); }
+  const Simulator& simulator() const { return sim_; }
   // The ground station's map, which claims are judged on.
   const gs::BeliefMap& belief() const { return ground_.map(); }
   // The map the UAVs are sent: belief() itself, or MARL-DSC's Bayesian map.

@@ -307,6 +307,11 @@ class SimProcess final : public sim::SimOutbox {
     wakeups_reported_ = wakeups;
     report.late_uplinks = r.late_uplinks;
     report.seconds = stepping_seconds_;
+    std::vector<int32_t> starts(r.target_starts.begin(), r.target_starts.end()), moves;
+    moves.reserve(3 * r.target_moves.size());
+    for (const auto& move : r.target_moves) moves.insert(moves.end(), {move.t, move.target, move.cell});
+    dds::borrow(report.target_starts, starts);
+    dds::borrow(report.target_moves, moves);
     report_writer_.write(report);
   }
 

@@ -58,6 +58,8 @@ struct SimReport {
   long long deadline_misses = 0, late_uplinks = 0;
   long long ignored_actions = 0, ignored_uplinks = 0;  // from processes that do not host their UAV
   int rejoins = 0;  // UAVs rejoined with a new agent, and ground stations started again
+  std::vector<int> target_starts;  // moving targets: their cells at reset, and every move
+  std::vector<TargetMove> target_moves;
 };
 
 class SimProtocol {

@@ -14,7 +14,8 @@ double team_reward(const core::Scenario& scenario, int verified, double evidence
   return reward;
 }
 
-Simulator::Simulator(const core::Scenario& scenario) : scenario_(scenario), sensor_(scenario.sensor) {
+Simulator::Simulator(const core::Scenario& scenario)
+    : scenario_(scenario), sensor_(scenario.sensor), mover_(scenario) {
   core::validate(scenario_);
   const int uavs = scenario_.uav_count;
   positions_.resize(uavs);
@@ -46,6 +47,9 @@ void Simulator::start_episode(std::uint64_t seed) {
   metrics_ = EpisodeMetrics{};
   trajectory_ = core::Digest{};
   trajectory_.add(seed);
+  mover_.reset(seed);
+  target_starts_ = world_.target_cells;
+  target_moves_.clear();
   for (int k = 0; k < uav_count(); ++k) {
     positions_[k] = world_.starts[k];
     linked_[k] = world_.has_link(positions_[k]);
@@ -70,6 +74,7 @@ void Simulator::begin_step(const std::vector<int>& actions) {
   check_actions(actions);
   result_ = StepResult{};
   ++t_;
+  if (scenario_.target_motion.moves()) move_targets();
   linked_positions_.clear();
   for (int k = 0; k < uav_count(); ++k) {
     positions_[k] = world_.grid.moved(positions_[k], actions[k]);
@@ -81,6 +86,16 @@ void Simulator::begin_step(const std::vector<int>& actions) {
     metrics_.blocked_steps += link ? 0 : 1;
     metrics_.peak_freshness = std::max(metrics_.peak_freshness, freshness_[k]);
     freshness_sum_ += freshness_[k];
+  }
+}
+
+// Moving targets only, so that a static world's digests stay as they were.
+void Simulator::move_targets() {
+  const std::size_t before = target_moves_.size();
+  mover_.step(t_, world_, positions_, target_moves_);
+  for (std::size_t i = before; i < target_moves_.size(); ++i) {
+    trajectory_.add(target_moves_[i].target);
+    trajectory_.add(target_moves_[i].cell);
   }
 }
 

@@ -10,6 +10,7 @@
 #include "core/scenario.hpp"
 #include "ground_station/evidence.hpp"
 #include "sim/sensor.hpp"
+#include "sim/target_motion.hpp"
 #include "sim/world.hpp"
 
 namespace swarm::sim {
@@ -61,7 +62,8 @@ class Simulator {
   void reset(std::uint64_t seed);                      // draws the world from the seed
   void reset(std::uint64_t seed, const World& world);  // a given world; the seed seeds the sensors
 
-  // §5.1–2: t ← t + 1, moves, links. Throws std::invalid_argument on a bad
+  // §5.1–2: t ← t + 1, the targets move (reacting to the UAVs' cells at t − 1),
+  // the UAVs move, links. Throws std::invalid_argument on a bad
   // action, std::logic_error when the episode is over.
   void begin_step(const std::vector<int>& actions);
   // §5.3: UAV k's readings of this step, ascending flat index.
@@ -88,10 +90,16 @@ class Simulator {
   // Metrics the simulator knows; buffer and map counters come from elsewhere.
   const EpisodeMetrics& metrics() const { return metrics_; }
   const core::Digest& trajectory() const { return trajectory_; }
+  // Ground truth of the targets' tracks: their cells at reset, then every move
+  // in order (none when targets.motion is static).
+  const std::vector<int>& target_starts() const { return target_starts_; }
+  const std::vector<TargetMove>& target_moves() const { return target_moves_; }
+  const TargetMover& target_mover() const { return mover_; }
 
  private:
   void check_actions(const std::vector<int>& actions) const;
   void start_episode(std::uint64_t seed);
+  void move_targets();
 
   core::Scenario scenario_;
   Sensor sensor_;
@@ -102,6 +110,9 @@ class Simulator {
   std::vector<int> freshness_;  // Δ_k, for the reward and the metrics
   std::vector<core::Rng> sensor_rngs_;
   std::vector<Readings> readings_;
+  TargetMover mover_;
+  std::vector<int> target_starts_;
+  std::vector<TargetMove> target_moves_;
   int t_ = 0;
   bool done_ = true;
   long long freshness_sum_ = 0;

@@ -12,6 +12,7 @@ add_executable(swarm_tests
   test_sensor.cpp
   test_scenario.cpp
   test_world.cpp
+  test_target_motion.cpp
   test_env.cpp
   test_ablation.cpp
   test_allocation.cpp
@@ -112,6 +113,18 @@ foreach(scenario default urban)
   add_test(NAME ${name}
     COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/${scenario}.yaml
             -DPOLICY=least-visited -DSEED=11 -DEPISODES=3 -DDOMAIN=${domain}
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/${name} -P ${CMAKE_CURRENT_SOURCE_DIR}/dds_equivalence.cmake)
+  set_tests_properties(${name} PROPERTIES LABELS "dds;integration")
+endforeach()
+# Moving targets (targets.motion): the simulator process moves them from the
+# same target stream as the in-process environment, one test per model.
+set(domain 109)
+foreach(motion random_walk drift evasive)
+  math(EXPR domain "${domain} + 1")
+  set(name dds.equivalence.motion.${motion})
+  add_test(NAME ${name}
+    COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/urban_moving.yaml
+            -DPOLICY=least-visited -DSEED=3 -DEPISODES=2 -DDOMAIN=${domain} -DSETS=targets.motion=${motion}
             -DOUT=${CMAKE_CURRENT_BINARY_DIR}/${name} -P ${CMAKE_CURRENT_SOURCE_DIR}/dds_equivalence.cmake)
   set_tests_properties(${name} PROPERTIES LABELS "dds;integration")
 endforeach()

@@ -63,8 +63,9 @@ function agentPid(uav) {
 async function main() {
   const { chromium } = require(playwrightDir);
   if (!fs.existsSync(chromiumPath)) fail("no browser at " + chromiumPath + " (scripts/setup.sh installs chromium)");
+  // Moving targets, so that the page draws their tracks too.
   const run = start([ "run", scenario, "--mode", "realtime", "--episodes", "50", "--domain", domain, "--quiet",
-                      "--agent-timeout-ms", "500" ], "swarm run");
+                      "--agent-timeout-ms", "500", "--set", "targets.motion=random_walk" ], "swarm run");
   const viewer = start([ "view", "--port", "0", "--domain", domain ], "swarm view");
   const url = await until("the viewer to print its address", 10, () => {
     const match = viewer.output.match(/http:\/\/127\.0\.0\.1:\d+\//);
@@ -82,6 +83,8 @@ async function main() {
     const drawn = await page.evaluate(() => Number(document.getElementById("scene").dataset.uavsDrawn));
     const rows = await page.locator("#uavs tr.uav").count();
     if (drawn !== 3 || rows !== 3) fail("the scenario has 3 UAVs; the page drew " + drawn + " and listed " + rows);
+    await until("a moving target's track on the scene", 10,
+                () => page.evaluate(() => Number(document.getElementById("scene").dataset.targetsMoved) > 0));
     const pid = await until("the agent of UAV 1", 10, () => agentPid(1));
     process.kill(pid, "SIGKILL");
     await until("'UAV 1 lost' in the page's events", 15,
@@ -90,7 +93,7 @@ async function main() {
                 () => page.evaluate(() => document.querySelector("#uavs tr.uav:nth-child(2) .lost") !== null));
     fs.mkdirSync(out, { recursive: true });
     await page.screenshot({ path: path.join(out, "view.png"), fullPage: true });
-    console.log("page at " + url + ": step " + first + " → " + (await step()) + ", 3 UAVs drawn, UAV 1 lost; " +
+    console.log("page at " + url + ": step " + first + " → " + (await step()) + ", 3 UAVs drawn, target tracks, UAV 1 lost; " +
                 "screenshot " + path.join(out, "view.png"));
   } finally {
     await browser.close();

@@ -13,6 +13,7 @@ add_executable(swarm_tests
   test_scenario.cpp
   test_world.cpp
   test_target_motion.cpp
+  test_ageing.cpp
   test_env.cpp
   test_ablation.cpp
   test_allocation.cpp

@@ -497,10 +497,34 @@ std::string recipe_of(const Job& job) {
   return recipe;
 }
 
+namespace {
+
+std::vector<std::string> words_of(const std::string& line) {
+  std::istringstream in(line);
+  std::vector<std::string> words;
+  for (std::string word; in >> word;) words.push_back(word);
+  return words;
+}
+
+// Words [from, to) of `words`, with "…" where the line goes on either side.
+std::string excerpt(const std::vector<std::string>& words, std::size_t from, std::size_t to) {
+  std::string out = from > 0 ? "…" : "";
+  for (std::size_t i = from; i < std::min(to, words.size()); ++i) out += (out.empty() ? "" : " ") + words[i];
+  return out + (to < words.size() ? " …" : "");
+}
+
+}  // namespace
+
 std::string stale_reason(const Job& job) {
   const std::string recorded = recorded_recipe(job);
-  return job.id + " was made by another recipe than the manifest's:\n  made by:  " +
-         (recorded.empty() ? "(no record: an older swarm)" : recorded) + "\n  manifest: " + recipe_of(job);
+  if (recorded.empty()) return job.id + " has no record of its recipe (an older swarm made it)";
+  // Where the two command lines first part, a few words either side.
+  const auto made = words_of(recorded), wanted = words_of(recipe_of(job));
+  std::size_t first = 0;
+  while (first < made.size() && first < wanted.size() && made[first] == wanted[first]) ++first;
+  const std::size_t from = first > 3 ? first - 3 : 0;
+  return job.id + " was made by another recipe than the manifest's:\n  made by:  " + excerpt(made, from, first + 4) +
+         "\n  manifest: " + excerpt(wanted, from, first + 4);
 }
 
 JobState state_of(const Job& job) {

@@ -197,14 +197,16 @@ TEST_CASE("A job made by another recipe is stale: evaluations rerun, trainings a
   fs::create_directories(jobs[0].out);
   std::ofstream(jobs[0].out + "/done.txt") << "swarm train --algo mappo --steps 8192\n";
   CHECK(ex::state_of(jobs[0]) == ex::JobState::kStale);
-  CHECK_THAT(ex::stale_reason(jobs[0]), Contains("made by:  swarm train --algo mappo --steps 8192"));
+  // Where the recipes part (the fifth word), from three words before to four after.
+  CHECK_THAT(ex::stale_reason(jobs[0]), Contains("made by:  … train --algo mappo --steps 8192\n"));
+  CHECK_THAT(ex::stale_reason(jobs[0]), Contains("manifest: … train --algo mappo --scenario " + kScenario + " --seed 0 …"));
   CHECK_THROWS_WITH(ex::run_job(ex::load_manifest(m.path), jobs[0], "/nonexistent/swarm"),
                     Contains("Move or delete " + jobs[0].out));
   // An evaluation whose CSV has no record, or another one, is stale (and runs again).
   fs::create_directories(fs::path(jobs[2].out).parent_path());
   std::ofstream(jobs[2].out + ".csv") << "label";
   CHECK(ex::state_of(jobs[2]) == ex::JobState::kStale);
-  CHECK_THAT(ex::stale_reason(jobs[2]), Contains("(no record: an older swarm)"));
+  CHECK_THAT(ex::stale_reason(jobs[2]), Contains("eval/main has no record of its recipe (an older swarm made it)"));
   std::ofstream(jobs[2].out + ".recipe.txt") << ex::recipe_of(jobs[3]) << "\n";
   CHECK(ex::state_of(jobs[2]) == ex::JobState::kStale);
   std::ofstream(jobs[2].out + ".recipe.txt") << ex::recipe_of(jobs[2]) << "\n";

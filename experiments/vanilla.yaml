@@ -24,14 +24,16 @@ description: |
     QMIX's replay of plane observations also costs 180 KB a step). The `paper` encoder (the
     CNN over the whole map, 2.4 times slower again) is screened at 250k only
     (`vanilla_mappo_paper_250k`, its rate annealed over 500k like the others, so it matches
-    their 250k checkpoints): ~37 minutes alone at 113 env steps/s.
+    their 250k checkpoints): ~37 minutes alone at 113 env steps/s (77 on 2026-12-21 beside
+    other work). It verified 3.8 targets and no episode on the validation seeds, where
+    `compact` and `window` at 250k reached 0.210 and 0.250: `compact` stays the choice.
 
   Evaluation `chosen` plays each learner's choice on seeds 0..199, with least-visited
   first (every difference paired against it) and `lawnmower` (a memoryless sweep of the
   position alone: what the vanilla inputs allow). Cost on the 2-core VM: three 3M compact
   trainings (~10–20 minutes each alone), the `window` run (~40 minutes alone at ~200 env
-  steps/s; 117 minutes on 2026-12-21 beside five other processes), a 500k compact run
-  (~2.5 minutes), and ~20 minutes of evaluations (the CNN policies decide slowly); table4's
+  steps/s; 117 minutes on 2026-12-21 beside five other processes), the `paper` run (~37
+  minutes alone), a 500k compact run (~2.5 minutes), and ~20 minutes of evaluations (the CNN policies decide slowly); table4's
   three vanilla trainings come first if they are not done.
 out: runs/experiments/table4
 trainings:
@@ -84,7 +86,7 @@ evaluations:
     policies: [least-visited, vanilla_mappo_compact_500k/250000, vanilla_mappo_window_500k/250000,
                vanilla_mappo_paper_250k, vanilla_mappo_compact_500k, vanilla_mappo_window_500k]
   # Chosen on the validation seeds above (success, then task return), played once on 0..199:
-  # MAPPO table4's run at its 1M checkpoint (0.290; window at 500k 0.195, γ 0.99 0.285),
+  # MAPPO table4's run at its 1M checkpoint (0.290; window at 500k 0.195, paper at 250k 0.000, γ 0.99 0.285),
   # PPO with γ = 0.99 at 3M (0.615; table4's 0.205), QMIX table4's run at 3M (0.095).
   - id: chosen
     scenario: scenarios/default.yaml

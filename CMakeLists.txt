@@ -49,6 +49,8 @@ target_compile_options(swarm_warnings INTERFACE
   $<$<AND:$<COMPILE_LANGUAGE:CXX>,$<BOOL:${SWARM_WERROR}>>:-Werror>)
 
 add_subdirectory(core)
+add_subdirectory(evidence)
+add_subdirectory(protocol)
 add_subdirectory(view)
 add_subdirectory(idl)
 add_subdirectory(ground_station)

@@ -17,7 +17,7 @@ Agent::Agent(const core::Scenario& scenario, bool with_observation)
   const std::size_t coverage = core::manhattan_ball(scenario.sensor.radius).size();
   const std::size_t peak = std::min<std::size_t>(coverage * scenario.horizon, std::size_t{1} << 20);
   state_.buffer.configure(static_cast<std::size_t>(scenario.buffer_limit), peak);
-  if (gated_) state_.local = gs::BeliefMap(cells, gs::observed_model(scenario));
+  if (gated_) state_.local = evidence::BeliefMap(cells, gs::observed_model(scenario));
   if (with_observation) observation_.configure(ObservationLayout::make(scenario));
 }
 
@@ -30,7 +30,7 @@ void Agent::reset(int start_cell, const std::vector<std::uint8_t>& blocked) {
   if (!observation_.data().empty()) observation_.set_blockage(blocked);
 }
 
-void Agent::update_link(bool linked, const gs::BeliefMap& last_received) {
+void Agent::update_link(bool linked, const evidence::BeliefMap& last_received) {
   linked_ = linked;
   state_.update_link(linked);
   if (gated_ && !linked && state_.belief_is_global) {
@@ -39,13 +39,13 @@ void Agent::update_link(bool linked, const gs::BeliefMap& last_received) {
   }
 }
 
-void Agent::keep(const gs::EvidenceRecord* readings, std::size_t count) {
+void Agent::keep(const evidence::EvidenceRecord* readings, std::size_t count) {
   hold(readings, count);
   if (gated_)
     for (std::size_t i = 0; i < count; ++i) state_.local.fuse(readings[i].cell, readings[i].evidence);
 }
 
-void Agent::hold(const gs::EvidenceRecord* readings, std::size_t count) {
+void Agent::hold(const evidence::EvidenceRecord* readings, std::size_t count) {
   for (std::size_t i = 0; i < count; ++i) dropped_ += state_.buffer.push(readings[i]) ? 1 : 0;
   buffered_ += static_cast<long long>(count);
 }

@@ -21,15 +21,15 @@ class Agent {
 
   // §5.2 on board. `last_received` is the global map as the UAV last received
   // it: on entering a blocked zone (gated downlink) the UAV keeps a copy.
-  void update_link(bool linked, const gs::BeliefMap& last_received);
+  void update_link(bool linked, const evidence::BeliefMap& last_received);
 
   // §5.4 without a link: keep this step's readings in the buffer and, with a
   // gated downlink, fuse them into the own copy.
-  void keep(const gs::EvidenceRecord* readings, std::size_t count);
+  void keep(const evidence::EvidenceRecord* readings, std::size_t count);
   // Readings already sent but not acknowledged in their step (a late uplink):
   // kept in the buffer for the next uplink and counted as buffered, without
   // fusing them into the own copy (they were sent with a link).
-  void hold(const gs::EvidenceRecord* readings, std::size_t count);
+  void hold(const evidence::EvidenceRecord* readings, std::size_t count);
 
   // The records waiting for the uplink, oldest first; cleared once delivered.
   const EvidenceBuffer& pending() const { return state_.buffer; }
@@ -56,7 +56,7 @@ class Agent {
 
   const OnboardState& state() const { return state_; }
   bool linked() const { return linked_; }
-  const gs::BeliefMap& held(const gs::BeliefMap& global) const {
+  const evidence::BeliefMap& held(const evidence::BeliefMap& global) const {
     return state_.belief_is_global ? global : state_.local;
   }
   const Observation& observation() const { return observation_; }

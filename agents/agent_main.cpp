@@ -181,7 +181,7 @@ class AgentProcess final : public agents::AgentOutbox {
     report_writer_.write(report);
   }
 
-  void replica_updated(int episode, int t, int uav, const gs::BeliefMap& replica) override {
+  void replica_updated(int episode, int t, int uav, const evidence::BeliefMap& replica) override {
     trace_.write(episode, t, uav, replica.digest());
   }
 

@@ -12,7 +12,7 @@ namespace swarm::agents {
 struct AgentProtocol::Hosted {
   int id;
   Agent agent;
-  gs::BeliefMap replica;
+  evidence::BeliefMap replica;
   std::vector<float> planes;
   int cell = 0;
   int waiting_for = 0;  // the step whose downlink is awaited, 0 when acting
@@ -24,7 +24,7 @@ struct AgentProtocol::Hosted {
   // This step's readings, sent while linked and not yet acknowledged. In real
   // time an uplink can come late: then they are kept on board (and counted as
   // buffered) until an acknowledgement covers them.
-  std::vector<gs::EvidenceRecord> in_flight{};
+  std::vector<evidence::EvidenceRecord> in_flight{};
   std::map<int, msg::Downlink> downs{};  // by step: a downlink may overtake its step's frame
   std::map<int, msg::Snapshot> snaps{};  // by step, until its downlink is applied
   std::vector<msg::SensorFrame> held{};  // frames taken, in order, not yet acted on
@@ -51,13 +51,13 @@ AgentProtocol::AgentProtocol(const core::Scenario& scenario, int episodes, int f
   const int cells = scenario_.grid_size * scenario_.grid_size;
   for (int k = first; k < first + count; ++k)
     uavs_.push_back(std::unique_ptr<Hosted>(new Hosted{k, Agent(scenario_, true),
-                                                       gs::BeliefMap(cells, gs::observed_model(scenario_)),
+                                                       evidence::BeliefMap(cells, gs::observed_model(scenario_)),
                                                        std::vector<float>(3 * static_cast<std::size_t>(cells))}));
 }
 
 AgentProtocol::~AgentProtocol() = default;
 
-const gs::BeliefMap& AgentProtocol::replica(int index) const { return uavs_.at(static_cast<std::size_t>(index))->replica; }
+const evidence::BeliefMap& AgentProtocol::replica(int index) const { return uavs_.at(static_cast<std::size_t>(index))->replica; }
 const Agent& AgentProtocol::agent(int index) const { return uavs_.at(static_cast<std::size_t>(index))->agent; }
 
 void AgentProtocol::on_start(const msg::EpisodeStart& s) {
@@ -207,7 +207,7 @@ bool AgentProtocol::valid_frame(const msg::SensorFrame& f) const {
   // A step past the horizon would make the replica's catch-up walk billions of steps.
   if (f.cell < 0 || f.cell >= cells || f.t < 1 || f.t > scenario_.horizon) return false;
   for (const auto& r : f.readings)
-    if (r.cell < 0 || r.cell >= cells || !gs::is_valid_mass(r.evidence)) return false;
+    if (r.cell < 0 || r.cell >= cells || !evidence::is_valid_mass(r.evidence)) return false;
   return true;
 }
 
@@ -256,7 +256,7 @@ void AgentProtocol::hold_unacknowledged(Hosted& u) {
 void AgentProtocol::send_uplink(Hosted& u, int t) {
   msg::Uplink uplink{u.id, t, {}, episode_};
   uplink.records.reserve(u.agent.pending().size() + fresh_.size());
-  u.agent.pending().for_each([&](const gs::EvidenceRecord& r) { uplink.records.push_back(r); });
+  u.agent.pending().for_each([&](const evidence::EvidenceRecord& r) { uplink.records.push_back(r); });
   uplink.records.insert(uplink.records.end(), fresh_.begin(), fresh_.end());
   out_.uplink(uplink);
 }

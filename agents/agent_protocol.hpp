@@ -18,8 +18,8 @@
 
 #include "agents/agent.hpp"
 #include "core/scenario.hpp"
-#include "ground_station/belief_map.hpp"
-#include "ground_station/messages.hpp"
+#include "evidence/belief_map.hpp"
+#include "protocol/messages.hpp"
 
 namespace swarm::agents {
 
@@ -41,7 +41,7 @@ class AgentOutbox {
   virtual void act(int uav, int t, const ObservationView& observation) = 0;
   virtual void report(const AgentReport& report) = 0;
   // A replica brought up to date with step t: for SWARM_TRACE_MAPS.
-  virtual void replica_updated(int /*episode*/, int /*t*/, int /*uav*/, const gs::BeliefMap& /*replica*/) {}
+  virtual void replica_updated(int /*episode*/, int /*t*/, int /*uav*/, const evidence::BeliefMap& /*replica*/) {}
   // A message refused: a cell outside the grid, a bad mass or a bad length.
   virtual void refused(const char* /*what*/, int /*t*/) {}
 };
@@ -74,7 +74,7 @@ class AgentProtocol {
   bool run_over() const { return reported_ && episode_ == episodes_ - 1; }
   int count() const { return count_; }
   int first() const { return first_; }
-  const gs::BeliefMap& replica(int index) const;
+  const evidence::BeliefMap& replica(int index) const;
   const Agent& agent(int index) const;
   std::uint64_t episode_seed() const { return episode_seed_; }
   long long rejected() const { return rejected_; }
@@ -100,7 +100,7 @@ class AgentProtocol {
   AgentOutbox& out_;
   std::vector<std::unique_ptr<Hosted>> uavs_;
   std::vector<msg::EpisodeStart> starts_;  // kept until the episode before each is finished
-  std::vector<gs::EvidenceRecord> fresh_;
+  std::vector<evidence::EvidenceRecord> fresh_;
   int episode_ = -1;
   std::uint64_t episode_seed_ = 0;
   bool reported_ = false;

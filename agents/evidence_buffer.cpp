@@ -7,11 +7,11 @@ namespace swarm::agents {
 void EvidenceBuffer::configure(std::size_t limit, std::size_t expected_peak) {
   limit_ = limit;
   const std::size_t capacity = limit == 0 ? expected_peak : std::min(limit, expected_peak);
-  ring_.assign(std::max<std::size_t>(capacity, 1), gs::EvidenceRecord{});
+  ring_.assign(std::max<std::size_t>(capacity, 1), evidence::EvidenceRecord{});
   clear();
 }
 
-bool EvidenceBuffer::push(const gs::EvidenceRecord& record) {
+bool EvidenceBuffer::push(const evidence::EvidenceRecord& record) {
   bool dropped = false;
   if (limit_ != 0 && count_ == limit_) {
     head_ = (head_ + 1) % ring_.size();
@@ -26,11 +26,11 @@ bool EvidenceBuffer::push(const gs::EvidenceRecord& record) {
 }
 
 void EvidenceBuffer::grow() {
-  std::vector<gs::EvidenceRecord> larger;
+  std::vector<evidence::EvidenceRecord> larger;
   std::size_t capacity = ring_.size() * 2;
   if (limit_ != 0) capacity = std::min(capacity, limit_);
   larger.reserve(capacity);
-  for_each([&](const gs::EvidenceRecord& r) { larger.push_back(r); });
+  for_each([&](const evidence::EvidenceRecord& r) { larger.push_back(r); });
   larger.resize(capacity);
   ring_.swap(larger);
   head_ = 0;

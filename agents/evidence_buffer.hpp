@@ -5,7 +5,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "ground_station/evidence.hpp"
+#include "evidence/evidence.hpp"
 
 namespace swarm::agents {
 
@@ -16,13 +16,13 @@ class EvidenceBuffer {
   void configure(std::size_t limit, std::size_t expected_peak);
 
   // Returns true when the oldest record was dropped to make room.
-  bool push(const gs::EvidenceRecord& record);
+  bool push(const evidence::EvidenceRecord& record);
 
   template <class Visit>
   void for_each(Visit&& visit) const {
     for (std::size_t i = 0; i < count_; ++i) visit(ring_[(head_ + i) % ring_.size()]);
   }
-  const gs::EvidenceRecord& operator[](std::size_t i) const { return ring_[(head_ + i) % ring_.size()]; }
+  const evidence::EvidenceRecord& operator[](std::size_t i) const { return ring_[(head_ + i) % ring_.size()]; }
 
   void clear() noexcept { head_ = count_ = 0; }
   // Forgets the `n` oldest records (those acknowledged), at most all of them.
@@ -38,7 +38,7 @@ class EvidenceBuffer {
  private:
   void grow();
 
-  std::vector<gs::EvidenceRecord> ring_;
+  std::vector<evidence::EvidenceRecord> ring_;
   std::size_t head_ = 0;
   std::size_t count_ = 0;
   std::size_t limit_ = 0;

@@ -5,14 +5,14 @@
 #include <algorithm>
 
 #include "agents/evidence_buffer.hpp"
-#include "ground_station/belief_map.hpp"
+#include "evidence/belief_map.hpp"
 
 namespace swarm::agents {
 
 struct OnboardState {
   int freshness = 0;  // Δ_k: steps spent without a link so far
   EvidenceBuffer buffer;
-  gs::BeliefMap local;
+  evidence::BeliefMap local;
   // While true the UAV's belief is the ground station's map itself (it has a
   // link, or the downlink is ideal); `local` is stale and unused.
   bool belief_is_global = true;

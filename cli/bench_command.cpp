@@ -8,7 +8,7 @@
 #include "cli/launcher.hpp"
 #include "cli/commands.hpp"
 #include "core/rng.hpp"
-#include "ground_station/belief_map.hpp"
+#include "evidence/belief_map.hpp"
 #include "policies/random_policy.hpp"
 #include "policies/rollout.hpp"
 #include "policies/torch_plugin.hpp"
@@ -50,14 +50,14 @@ double env_steps_per_second(const core::Scenario& scenario, bool observations, d
 
 // Dempster fusions per second into a map, with the entropy gain or without.
 double fusions_per_second(int cells, bool with_gain, double budget) {
-  gs::BeliefMap map(cells);
+  evidence::BeliefMap map(cells);
   core::Rng rng(7);
-  std::vector<gs::Mass> evidence(4096);
+  std::vector<evidence::Mass> evidence(4096);
   for (auto& e : evidence) {
     const double t = rng.uniform() * 0.5, n = rng.uniform() * 0.5;
     e = {t, n, 1.0 - t - n};
   }
-  gs::GainLedger ledger;
+  evidence::GainLedger ledger;
   long long fusions = 0;
   double sink = 0;
   const auto start = Clock::now();

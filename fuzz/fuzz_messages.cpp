@@ -61,9 +61,9 @@ std::size_t length(FuzzedDataProvider& in, std::size_t usual) {
   return in.ConsumeBool() ? usual : in.ConsumeIntegralInRange<std::size_t>(0, 2 * usual + 2);
 }
 
-gs::EvidenceRecord record(FuzzedDataProvider& in, int t) {
+evidence::EvidenceRecord record(FuzzedDataProvider& in, int t) {
   t = std::clamp(t, 0, 1000);
-  gs::EvidenceRecord r;
+  evidence::EvidenceRecord r;
   r.cell = field(in, -1, 144);
   r.t_obs = field(in, 0, t + 1);
   const double a = real(in), b = in.ConsumeBool() ? (1.0 - a) * in.ConsumeProbability<double>() : real(in);
@@ -72,8 +72,8 @@ gs::EvidenceRecord record(FuzzedDataProvider& in, int t) {
   return r;
 }
 
-std::vector<gs::EvidenceRecord> records(FuzzedDataProvider& in, int t) {
-  std::vector<gs::EvidenceRecord> out(in.ConsumeIntegralInRange<std::size_t>(0, 12));
+std::vector<evidence::EvidenceRecord> records(FuzzedDataProvider& in, int t) {
+  std::vector<evidence::EvidenceRecord> out(in.ConsumeIntegralInRange<std::size_t>(0, 12));
   for (auto& r : out) r = record(in, t);
   return out;
 }
@@ -103,7 +103,7 @@ msg::Snapshot snapshot(FuzzedDataProvider& in, int t) {
 
 struct NullStation final : gs::StationOutbox {
   void claims(const msg::Claims& c) override { check(c.acks.size() == 2); }
-  void snapshot(int uav, int, const gs::BeliefMap& map) override { check(uav >= 0 && uav < 2 && map.cells() == 144); }
+  void snapshot(int uav, int, const evidence::BeliefMap& map) override { check(uav >= 0 && uav < 2 && map.cells() == 144); }
   void report(const gs::StationReport&) override {}
 };
 
@@ -141,7 +141,7 @@ void fuzz_station(FuzzedDataProvider& in) {
 struct NullAgent final : agents::AgentOutbox {
   void uplink(const msg::Uplink& u) override {
     check(u.uav == 1);
-    for (const auto& r : u.records) check(r.cell >= 0 && r.cell < 144 && gs::is_valid_mass(r.evidence));
+    for (const auto& r : u.records) check(r.cell >= 0 && r.cell < 144 && evidence::is_valid_mass(r.evidence));
   }
   void episode_started(int uav, std::uint64_t) override { check(uav == 1); }
   void act(int uav, int t, const agents::ObservationView&) override { check(uav == 1 && t >= 1); }

@@ -14,29 +14,29 @@
 
 #include "core/grid.hpp"
 #include "core/scenario.hpp"
-#include "ground_station/belief_map.hpp"
-#include "ground_station/entropy.hpp"
-#include "ground_station/evidence.hpp"
+#include "evidence/belief_map.hpp"
+#include "evidence/entropy.hpp"
+#include "evidence/evidence.hpp"
 
 namespace swarm::gs {
 
 // The model of the map claims are judged on (belief.model, and the prior H/L²
 // for bayes).
-inline BeliefModel belief_model(const core::Scenario& scenario) {
+inline evidence::BeliefModel belief_model(const core::Scenario& scenario) {
   const bool bayes = scenario.belief_model == core::BeliefModel::kBayes;
   return {bayes, bayes ? scenario.target_prior() : 0.0};
 }
 
 // The model of the map the UAVs are sent and observe: the ground station's
 // own, or MARL-DSC's Bayesian map (belief.observed bayes).
-inline BeliefModel observed_model(const core::Scenario& scenario) {
+inline evidence::BeliefModel observed_model(const core::Scenario& scenario) {
   const bool bayes = scenario.observes_probability();
   return {bayes, bayes ? scenario.target_prior() : 0.0};
 }
 
 // When the ground station claims a cell: m_T ≥ τ_T and m_U ≤ τ_U; on a
 // Bayesian map p ≥ verify.probability (its m_U is 0).
-inline ClaimRule claim_rule(const core::Scenario& scenario) {
+inline evidence::ClaimRule claim_rule(const core::Scenario& scenario) {
   if (scenario.belief_model == core::BeliefModel::kBayes) return {scenario.verify_probability, 1.0};
   return {scenario.verify_belief, scenario.verify_undetermined};
 }
@@ -51,7 +51,7 @@ class GroundStation {
   void begin_step() noexcept { ledger_.clear(); }
   // Fuses one delivered record at step `now`: a record observed earlier was
   // buffered on board and is discounted by ψ(now − t_obs) first.
-  void deliver(const EvidenceRecord& record, int now) noexcept {
+  void deliver(const evidence::EvidenceRecord& record, int now) noexcept {
     const bool buffered = record.t_obs < now;
     synced_ += buffered ? 1 : 0;
     if (!map_.fuse(record.cell, buffered ? sync_.weighted(record, now) : record.evidence, &ledger_)) ++conflicts_;
@@ -75,8 +75,8 @@ class GroundStation {
         judged_in_[cell] = judging_round_;
         if (!claim_.qualifies(map_.at(cell))) return;
         judge(cell);
-        map_.set(cell, kCleared);
-        if (separate_observed_) observed_.set(cell, kCleared);  // p = 0
+        map_.set(cell, evidence::kCleared);
+        if (separate_observed_) observed_.set(cell, evidence::kCleared);  // p = 0
       });
   }
 
@@ -86,22 +86,22 @@ class GroundStation {
   }
 
   // The map claims are judged on: its digest is the run's.
-  const BeliefMap& map() const { return map_; }
+  const evidence::BeliefMap& map() const { return map_; }
   // The map the UAVs are sent (as deltas and snapshots) and observe.
-  const BeliefMap& observed() const { return separate_observed_ ? observed_ : map_; }
+  const evidence::BeliefMap& observed() const { return separate_observed_ ? observed_ : map_; }
   long long conflicts() const { return conflicts_; }
   long long synced() const { return synced_; }
 
  private:
   core::Grid grid_;
   int radius_;  // of the coverage zone
-  SyncRule sync_;
-  ClaimRule claim_;
+  evidence::SyncRule sync_;
+  evidence::ClaimRule claim_;
   double decay_;
-  BeliefMap map_;
+  evidence::BeliefMap map_;
   bool separate_observed_;
-  BeliefMap observed_;  // empty unless separate_observed_
-  GainLedger ledger_;
+  evidence::BeliefMap observed_;  // empty unless separate_observed_
+  evidence::GainLedger ledger_;
   std::vector<std::uint64_t> judged_in_;  // per cell: the judging round that last saw it
   std::uint64_t judging_round_ = 0;
   long long conflicts_ = 0;

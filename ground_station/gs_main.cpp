@@ -83,7 +83,7 @@ class GroundStationProcess final : public gs::StationOutbox {
 
   void claims(const msg::Claims& claims) override { claims_writer_.write(encoder_.claims(claims)); }
 
-  void snapshot(int uav, int t, const gs::BeliefMap& map) override {
+  void snapshot(int uav, int t, const evidence::BeliefMap& map) override {
     stored_t_.resize(static_cast<std::size_t>(map.cells()));
     stored_n_.resize(static_cast<std::size_t>(map.cells()));
     for (int c = 0; c < map.cells(); ++c) stored_t_[c] = map.stored_t(c), stored_n_[c] = map.stored_n(c);
@@ -112,7 +112,7 @@ class GroundStationProcess final : public gs::StationOutbox {
     report_writer_.write(report);
   }
 
-  void processed(int episode, int t, const gs::BeliefMap& map) override { trace_.write(episode, t, -1, map.digest()); }
+  void processed(int episode, int t, const evidence::BeliefMap& map) override { trace_.write(episode, t, -1, map.digest()); }
 
   void refused(const char* what, int t) override { std::fprintf(stderr, "swarm-gs: rejected %s for step %d\n", what, t); }
 

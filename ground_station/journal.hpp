@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "ground_station/messages.hpp"
+#include "protocol/messages.hpp"
 
 namespace swarm::gs {
 

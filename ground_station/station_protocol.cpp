@@ -92,11 +92,11 @@ bool StationProtocol::valid_close(const msg::TickClose& c) {
 // uplink's own t, which a forger sets too). Its t_obs is at most `t`.
 // A higher one (forged, or a broken agent's) would make every genuine record
 // after it look like a duplicate, and overflow the acknowledged sum.
-bool StationProtocol::valid_record(const EvidenceRecord& r, int t, int step) const {
+bool StationProtocol::valid_record(const evidence::EvidenceRecord& r, int t, int step) const {
   const auto side = static_cast<std::uint64_t>(2 * scenario_.sensor.radius + 1);
   const std::uint64_t most = static_cast<std::uint64_t>(std::max(step, 0)) * side * side;
   return r.cell >= 0 && r.cell < scenario_.grid_size * scenario_.grid_size && r.t_obs >= 1 && r.t_obs <= t &&
-         r.seq >= 1 && r.seq <= most && is_valid_mass(r.evidence);
+         r.seq >= 1 && r.seq <= most && evidence::is_valid_mass(r.evidence);
 }
 
 // Checks every record of an uplink; fuses the new valid ones when `fuse`.

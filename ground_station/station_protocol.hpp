@@ -16,7 +16,7 @@
 #include "core/scenario.hpp"
 #include "ground_station/ground_station.hpp"
 #include "ground_station/journal.hpp"
-#include "ground_station/messages.hpp"
+#include "protocol/messages.hpp"
 
 namespace swarm::gs {
 
@@ -35,10 +35,10 @@ class StationOutbox {
   virtual ~StationOutbox() = default;
   virtual void claims(const msg::Claims& claims) = 0;
   // The whole map for `uav`, back in range at step t.
-  virtual void snapshot(int uav, int t, const BeliefMap& map) = 0;
+  virtual void snapshot(int uav, int t, const evidence::BeliefMap& map) = 0;
   virtual void report(const StationReport& report) = 0;
   // A tick processed (not replayed): for SWARM_TRACE_MAPS.
-  virtual void processed(int /*episode*/, int /*t*/, const BeliefMap& /*map*/) {}
+  virtual void processed(int /*episode*/, int /*t*/, const evidence::BeliefMap& /*map*/) {}
   // A message refused, and why (the process prints it).
   virtual void refused(const char* /*what*/, int /*t*/) {}
 };
@@ -73,7 +73,7 @@ class StationProtocol {
   void reset_episode(int episode);
   void end_episode();
   bool valid_close(const msg::TickClose& c);
-  bool valid_record(const EvidenceRecord& r, int t, int step) const;
+  bool valid_record(const evidence::EvidenceRecord& r, int t, int step) const;
   void screen(const msg::Uplink& u, bool fuse);
   void process_tick(const msg::TickClose& c, bool publish);
   void answer_again();

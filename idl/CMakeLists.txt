@@ -13,4 +13,4 @@ add_library(swarm_idl STATIC
   topics.cpp
   view_msg.cpp)
 target_include_directories(swarm_idl PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(swarm_idl PUBLIC CycloneDDS::ddsc swarm_view swarm_core PRIVATE swarm_idl_types swarm_warnings OpenSSL::Crypto ${CMAKE_DL_LIBS})
+target_link_libraries(swarm_idl PUBLIC CycloneDDS::ddsc swarm_protocol swarm_view swarm_core PRIVATE swarm_idl_types swarm_warnings OpenSSL::Crypto ${CMAKE_DL_LIBS})

@@ -24,7 +24,7 @@ std::vector<T> copy(const Sequence& s) {
 }
 
 template <class Sequence>
-void assign_records(std::vector<gs::EvidenceRecord>& out, const Sequence& s) {
+void assign_records(std::vector<evidence::EvidenceRecord>& out, const Sequence& s) {
   out.resize(s._length);
   for (std::uint32_t i = 0; i < s._length; ++i) out[i] = to_record(s._buffer[i]);
 }
@@ -35,7 +35,7 @@ void assign_cells(std::vector<msg::StoredCell>& out, const Sequence& s) {
   for (std::uint32_t i = 0; i < s._length; ++i) out[i] = {s._buffer[i].cell, s._buffer[i].t, s._buffer[i].n};
 }
 
-void encode_records(const std::vector<gs::EvidenceRecord>& in, std::vector<swarm_EvidenceMsg>& out) {
+void encode_records(const std::vector<evidence::EvidenceRecord>& in, std::vector<swarm_EvidenceMsg>& out) {
   out.clear();
   for (const auto& r : in) out.push_back(to_message(r));
 }

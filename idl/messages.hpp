@@ -1,5 +1,5 @@
 #pragma once
-// The protocol's plain messages (ground_station/messages.hpp) to and from the
+// The protocol's plain messages (protocol/messages.hpp) to and from the
 // topics' types: the one place the process mains translate.
 //
 // from_dds copies a received sample into a plain message (every tick's into
@@ -8,7 +8,7 @@
 // valid until that encoder's next call of the same kind.
 #include <vector>
 
-#include "ground_station/messages.hpp"
+#include "protocol/messages.hpp"
 #include "swarm.h"
 
 namespace swarm::dds {

@@ -82,12 +82,12 @@ build_messages() {
   for src in sim/* agents/* ground_station/* core/* view/*; do
     [ "$src" -nt "$out/fuzz_messages" ] && rm -f "$out/fuzz_messages" && break
   done
-  [ "$out/entropy.o" -nt ground_station/entropy.cpp ] || g++ -std=c++17 -O2 -g -Wno-psabi -I. -I/usr/include/eigen3 \
-    -c ground_station/entropy.cpp -o "$out/entropy.o"
+  [ "$out/entropy.o" -nt evidence/entropy.cpp ] || g++ -std=c++17 -O2 -g -Wno-psabi -I. -I/usr/include/eigen3 \
+    -c evidence/entropy.cpp -o "$out/entropy.o"
   build messages -I/usr/include/eigen3 -DSWARM_SOURCE_DIR="\"$PWD\"" \
     sim/sim_protocol.cpp sim/simulator.cpp sim/sensor.cpp sim/world.cpp sim/view_tracker.cpp \
     agents/agent.cpp agents/agent_protocol.cpp agents/compact_input.cpp agents/evidence_buffer.cpp agents/observation.cpp \
-    ground_station/belief_map.cpp ground_station/ground_station.cpp "$out/entropy.o" ground_station/journal.cpp \
+    evidence/belief_map.cpp ground_station/ground_station.cpp "$out/entropy.o" ground_station/journal.cpp \
     ground_station/station_protocol.cpp core/scenario.cpp core/json.cpp core/digest.cpp core/stats.cpp \
     view/frame.cpp view/feed.cpp -lyaml-cpp
 }

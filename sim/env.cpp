@@ -39,7 +39,7 @@ const StepResult& Env::step(const std::vector<int>& actions) {
     const Readings& readings = sim_.sense(k);  // §5.3
     auto& agent = agents_[k];
     if (sim_.linked(k)) {  // §5.4: buffered records first, then this step's
-      agent.pending().for_each([&](const gs::EvidenceRecord& record) { ground_.deliver(record, t); });
+      agent.pending().for_each([&](const evidence::EvidenceRecord& record) { ground_.deliver(record, t); });
       agent.delivered();
       for (const auto& record : readings) ground_.deliver(record, t);
     } else {
@@ -79,7 +79,7 @@ const EpisodeMetrics& Env::metrics() const {
   return metrics_;
 }
 
-std::uint64_t episode_digest(const core::Digest& trajectory, const gs::BeliefMap& map) {
+std::uint64_t episode_digest(const core::Digest& trajectory, const evidence::BeliefMap& map) {
   core::Digest digest = trajectory;
   digest.add(map.digest());
   return digest.value();

@@ -41,11 +41,11 @@ class Env {
   const World& world() const { return sim_.world(); }
   const Simulator& simulator() const { return sim_; }
   // The ground station's map, which claims are judged on.
-  const gs::BeliefMap& belief() const { return ground_.map(); }
+  const evidence::BeliefMap& belief() const { return ground_.map(); }
   // The map the UAVs are sent: belief() itself, or MARL-DSC's Bayesian map.
-  const gs::BeliefMap& observed_belief() const { return ground_.observed(); }
+  const evidence::BeliefMap& observed_belief() const { return ground_.observed(); }
   // The belief UAV k holds now (docs/model.md §6).
-  const gs::BeliefMap& held_belief(int uav) const { return agents_[uav].held(ground_.observed()); }
+  const evidence::BeliefMap& held_belief(int uav) const { return agents_[uav].held(ground_.observed()); }
   const agents::OnboardState& onboard(int uav) const { return agents_[uav].state(); }
   core::Cell position(int uav) const { return sim_.position(uav); }
   bool linked(int uav) const { return sim_.linked(uav); }
@@ -74,6 +74,6 @@ class Env {
 };
 
 // Trajectory digest ⊕ map digest: what `swarm episode` and `swarm run` print.
-std::uint64_t episode_digest(const core::Digest& trajectory, const gs::BeliefMap& map);
+std::uint64_t episode_digest(const core::Digest& trajectory, const evidence::BeliefMap& map);
 
 }  // namespace swarm::sim

@@ -6,7 +6,7 @@
 #include "core/grid.hpp"
 #include "core/rng.hpp"
 #include "core/scenario.hpp"
-#include "ground_station/mass.hpp"
+#include "evidence/mass.hpp"
 
 namespace swarm::sim {
 
@@ -24,14 +24,14 @@ class Sensor {
   }
 
   // The consonant mass of reading z at `distance`.
-  const gs::Mass& evidence(int distance, bool reading) const {
+  const evidence::Mass& evidence(int distance, bool reading) const {
     return reading ? on_hit_[distance] : on_miss_[distance];
   }
 
  private:
   std::vector<core::BallOffset> coverage_;
   std::vector<std::uint64_t> hit_threshold_, false_threshold_;  // see Rng::bernoulli_threshold
-  std::vector<gs::Mass> on_hit_, on_miss_;
+  std::vector<evidence::Mass> on_hit_, on_miss_;
 };
 
 }  // namespace swarm::sim

@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "core/scenario.hpp"
-#include "ground_station/messages.hpp"
+#include "protocol/messages.hpp"
 #include "sim/simulator.hpp"
 #include "sim/view_tracker.hpp"
 

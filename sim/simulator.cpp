@@ -101,7 +101,7 @@ void Simulator::move_targets() {
 
 const Readings& Simulator::sense(int k) {
   Readings& readings = readings_[k];
-  gs::EvidenceRecord* record = readings.storage.data();
+  evidence::EvidenceRecord* record = readings.storage.data();
   core::Rng& rng = sensor_rngs_[k];
   // Ascending flat index, as docs/model.md §5.3 orders the draws.
   core::for_each_in_ball(world_.grid, positions_[k], scenario_.sensor.radius, [&](int cell, int distance) {

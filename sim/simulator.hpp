@@ -8,7 +8,7 @@
 #include "core/digest.hpp"
 #include "core/rng.hpp"
 #include "core/scenario.hpp"
-#include "ground_station/evidence.hpp"
+#include "evidence/evidence.hpp"
 #include "sim/sensor.hpp"
 #include "sim/target_motion.hpp"
 #include "sim/world.hpp"
@@ -48,10 +48,10 @@ struct EpisodeMetrics {
 // One UAV's readings of a step, in storage sized once for a whole coverage
 // zone so that sensing writes through a plain pointer.
 struct Readings {
-  std::vector<gs::EvidenceRecord> storage;
+  std::vector<evidence::EvidenceRecord> storage;
   std::size_t count = 0;
-  const gs::EvidenceRecord* begin() const { return storage.data(); }
-  const gs::EvidenceRecord* end() const { return storage.data() + count; }
+  const evidence::EvidenceRecord* begin() const { return storage.data(); }
+  const evidence::EvidenceRecord* end() const { return storage.data() + count; }
   std::size_t size() const { return count; }
 };
 

@@ -83,7 +83,7 @@ view::Frame& ViewTracker::frame(const Simulator& sim, const std::vector<std::uin
   f.m_t.resize(cells);
   f.m_u.resize(f.bayes ? 0 : cells);
   for (int c = 0; c < cells; ++c) {
-    const gs::Mass m = map_.at(c);
+    const evidence::Mass m = map_.at(c);
     f.m_t[c] = view::quantise(m.t);
     if (!f.bayes) f.m_u[c] = view::quantise(m.u);
   }

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "core/scenario.hpp"
-#include "ground_station/belief_map.hpp"
+#include "evidence/belief_map.hpp"
 #include "sim/simulator.hpp"
 #include "view/frame.hpp"
 
@@ -46,13 +46,13 @@ class ViewTracker {
   // Drops this step's events; call once per step after the frames are built.
   void end_step() { step_events_.clear(); }
 
-  const gs::BeliefMap& map() const { return map_; }
+  const evidence::BeliefMap& map() const { return map_; }
 
  private:
   std::string where(const Simulator& sim, int cell) const;
 
   core::Scenario scenario_;
-  gs::BeliefMap map_;
+  evidence::BeliefMap map_;
   std::vector<long long> drawn_;
   long long synced_ = 0;
   int episode_ = 0;

@@ -52,6 +52,11 @@ foreach(cmd episode compare bench keys run policy view pki)
   set_tests_properties(cli.${cmd}_help_self_contained PROPERTIES FAIL_REGULAR_EXPRESSION "MODEL\\.md|\\.\\./")
 endforeach()
 set_tests_properties(cli.help PROPERTIES FAIL_REGULAR_EXPRESSION "MODEL\\.md|\\.\\./")
+# The layers below the processes include nothing of a process's folder, so
+# the topic types and the evidence algebra build without any process's code.
+add_test(NAME layering.idl
+  COMMAND sh -c "! grep -rnE '#include \"(ground_station|agents|sim|policies|cli)/' idl evidence protocol core view"
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 add_test(NAME docs.self_contained
   COMMAND sh -c "! grep -rnE '\\.\\./(shared|seed)' README.md BENCHMARKS.md docs scenarios policies/trained/README.md"
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -7,12 +7,12 @@
 #include <cmath>
 
 #include "core/scenario.hpp"
-#include "ground_station/ageing.hpp"
+#include "evidence/ageing.hpp"
 #include "sim/target_motion.hpp"
 
-using swarm::gs::AgeingLaw;
-using swarm::gs::Mass;
-using swarm::gs::Weights;
+using swarm::evidence::AgeingLaw;
+using swarm::evidence::Mass;
+using swarm::evidence::Weights;
 
 namespace {
 
@@ -29,21 +29,21 @@ const Mass kMiss{0, 8.0 / 9, 1.0 / 9};  // a miss at d = 0
 
 TEST_CASE("Weights of evidence: a reading's weight is its log-likelihood ratio, fusion adds them", "[ageing]") {
   const double ln9 = std::log(9.0);
-  CHECK(swarm::gs::weights_of(kHit).t == Approx(ln9));  // ln(p_h / p_f)
-  CHECK(swarm::gs::weights_of(kHit).n == 0.0);
-  CHECK(swarm::gs::weights_of(kMiss).n == Approx(ln9));  // ln((1 − p_f)/(1 − p_h))
-  check_mass(swarm::gs::mass_of({ln9, 0}), 8.0 / 9, 0, 1.0 / 9);
+  CHECK(swarm::evidence::weights_of(kHit).t == Approx(ln9));  // ln(p_h / p_f)
+  CHECK(swarm::evidence::weights_of(kHit).n == 0.0);
+  CHECK(swarm::evidence::weights_of(kMiss).n == Approx(ln9));  // ln((1 − p_f)/(1 − p_h))
+  check_mass(swarm::evidence::mass_of({ln9, 0}), 8.0 / 9, 0, 1.0 / 9);
   // Two hits: (80/81, 0, 1/81) by Dempster's rule, weight 2 ln 9 = ln 81.
-  check_mass(swarm::gs::combine(kHit, kHit).mass, 80.0 / 81, 0, 1.0 / 81);
-  check_mass(swarm::gs::mass_of({2 * ln9, 0}), 80.0 / 81, 0, 1.0 / 81);
+  check_mass(swarm::evidence::combine(kHit, kHit).mass, 80.0 / 81, 0, 1.0 / 81);
+  check_mass(swarm::evidence::mass_of({2 * ln9, 0}), 80.0 / 81, 0, 1.0 / 81);
   // A hit and a miss: conflict k = 64/81, so (8/17, 8/17, 1/17) either way.
-  check_mass(swarm::gs::combine(kHit, kMiss).mass, 8.0 / 17, 8.0 / 17, 1.0 / 17);
-  check_mass(swarm::gs::mass_of(swarm::gs::weights_of(kHit) + swarm::gs::weights_of(kMiss)), 8.0 / 17, 8.0 / 17,
+  check_mass(swarm::evidence::combine(kHit, kMiss).mass, 8.0 / 17, 8.0 / 17, 1.0 / 17);
+  check_mass(swarm::evidence::mass_of(swarm::evidence::weights_of(kHit) + swarm::evidence::weights_of(kMiss)), 8.0 / 17, 8.0 / 17,
              1.0 / 17);
   // Ignorance is no weight; a dogmatic mass an infinite one, and back.
-  CHECK(swarm::gs::weights_of(swarm::gs::kIgnorance).t == 0.0);
-  CHECK(std::isinf(swarm::gs::weights_of(swarm::gs::kCleared).n));
-  check_mass(swarm::gs::mass_of(swarm::gs::weights_of(swarm::gs::kCleared)), 0, 1, 0);
+  CHECK(swarm::evidence::weights_of(swarm::evidence::kIgnorance).t == 0.0);
+  CHECK(std::isinf(swarm::evidence::weights_of(swarm::evidence::kCleared).n));
+  check_mass(swarm::evidence::mass_of(swarm::evidence::weights_of(swarm::evidence::kCleared)), 0, 1, 0);
 }
 
 TEST_CASE("A record fused late, aged by its age, equals the record fused on time and aged since", "[ageing]") {
@@ -51,11 +51,11 @@ TEST_CASE("A record fused late, aged by its age, equals the record fused on time
   swarm::core::Scenario s;
   s.target_motion.model = swarm::core::TargetMotion::kRandomWalk;
   s.target_motion.speed = 0.3;
-  const auto law = AgeingLaw::of(swarm::gs::turnover(s));
+  const auto law = AgeingLaw::of(swarm::evidence::turnover(s));
   CHECK(law.keep_t == Approx(0.7));
   CHECK(law.keep_n == Approx(0.9982));
   // The map holds one miss at τ = 10; a hit of τ = 10 arrives 5 steps late.
-  const Weights map = swarm::gs::weights_of(kMiss), hit = swarm::gs::weights_of(kHit);
+  const Weights map = swarm::evidence::weights_of(kMiss), hit = swarm::evidence::weights_of(kHit);
   const Weights on_time = law.aged(map + hit, 5);
   const Weights late = law.aged(map, 5) + law.aged(hit, 5);
   CHECK(late.t == Approx(on_time.t).epsilon(1e-15));
@@ -64,16 +64,16 @@ TEST_CASE("A record fused late, aged by its age, equals the record fused on time
   // m = (0.048182, 0.843956, 0.107862): the hit has all but gone, the miss stands.
   CHECK(on_time.t == Approx(0.3692875347));
   CHECK(on_time.n == Approx(2.1775206182));
-  check_mass(swarm::gs::mass_of(late), 0.0481823461, 0.8439556295, 0.1078620244, 1e-9);
+  check_mass(swarm::evidence::mass_of(late), 0.0481823461, 0.8439556295, 0.1078620244, 1e-9);
 }
 
 TEST_CASE("The paper's constant decay and η do not commute with fusion", "[ageing]") {
   // The same record: fused on time, then 5 decays of 0.995; or the map decayed 5
   // times and the record discounted by ψ = e^{−0.05·5}. The two maps differ, which
   // is why fusing late cannot equal fusing on time under that rule.
-  const Mass on_time = swarm::gs::discount(swarm::gs::combine(kMiss, kHit).mass, std::pow(0.995, 5));
-  const Mass late = swarm::gs::combine(swarm::gs::discount(kMiss, std::pow(0.995, 5)),
-                                       swarm::gs::discount(kHit, std::exp(-0.25)))
+  const Mass on_time = swarm::evidence::discount(swarm::evidence::combine(kMiss, kHit).mass, std::pow(0.995, 5));
+  const Mass late = swarm::evidence::combine(swarm::evidence::discount(kMiss, std::pow(0.995, 5)),
+                                       swarm::evidence::discount(kHit, std::exp(-0.25)))
                         .mass;
   check_mass(on_time, 0.4589405897, 0.4589405897, 0.0821188206, 1e-9);
   check_mass(late, 0.2304411607, 0.6671211542, 0.1024376851, 1e-9);
@@ -81,20 +81,20 @@ TEST_CASE("The paper's constant decay and η do not commute with fusion", "[agei
 
 TEST_CASE("Each motion model's turnover: how often a target leaves a cell and one enters", "[ageing]") {
   swarm::core::Scenario s;  // 15 targets on 50 × 50: ρ = 0.006
-  CHECK(swarm::gs::turnover(s).leave == 0.0);
-  CHECK(swarm::gs::turnover(s).enter == 0.0);
+  CHECK(swarm::evidence::turnover(s).leave == 0.0);
+  CHECK(swarm::evidence::turnover(s).enter == 0.0);
   s.target_motion.speed = 0.3;
   for (const auto model : {swarm::core::TargetMotion::kRandomWalk, swarm::core::TargetMotion::kEvasive}) {
     s.target_motion.model = model;
-    CHECK(swarm::gs::turnover(s).leave == Approx(0.3));
-    CHECK(swarm::gs::turnover(s).enter == Approx(0.0018));
+    CHECK(swarm::evidence::turnover(s).leave == Approx(0.3));
+    CHECK(swarm::evidence::turnover(s).enter == Approx(0.0018));
   }
   s.target_motion.model = swarm::core::TargetMotion::kDrift;
   s.target_motion.drift_speed = 0.1;
   s.target_motion.drift_direction = 0;  // east: the current moves a target in x only
-  CHECK(swarm::gs::turnover(s).leave == Approx(1 - 0.9 * 0.7));
+  CHECK(swarm::evidence::turnover(s).leave == Approx(1 - 0.9 * 0.7));
   s.target_motion.drift_direction = -1;  // drawn: its mean over the circle
-  CHECK(swarm::gs::turnover(s).leave == Approx(1 - (1 - 0.4 / M_PI + 0.01 / M_PI) * 0.7));
+  CHECK(swarm::evidence::turnover(s).leave == Approx(1 - (1 - 0.4 / M_PI + 0.01 / M_PI) * 0.7));
 }
 
 TEST_CASE("The law's T rate against the walk: exact for one step, a lower bound after (returns)", "[ageing]") {

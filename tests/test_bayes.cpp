@@ -17,8 +17,8 @@
 #include "policies/rollout.hpp"
 #include "sim/env.hpp"
 
-using swarm::gs::BeliefMap;
-using swarm::gs::Mass;
+using swarm::evidence::BeliefMap;
+using swarm::evidence::Mass;
 using Catch::Matchers::Contains;
 using Catch::Matchers::WithinAbs;
 using Catch::Matchers::WithinRel;
@@ -54,19 +54,19 @@ swarm::core::Scenario marl_dsc_scenario() {
 
 TEST_CASE("Bayes' rule: a hit and a miss from the prior, by hand", "[bayes]") {
   double p = kPrior;
-  REQUIRE(swarm::gs::bayes_update(p, kHit));
+  REQUIRE(swarm::evidence::bayes_update(p, kHit));
   // p·p_h / (p·p_h + (1 − p)·p_f) = 0.0054 / (0.0054 + 0.0994)
   CHECK_THAT(p, WithinRel(0.0054 / 0.1048, 1e-12));
   p = kPrior;
-  REQUIRE(swarm::gs::bayes_update(p, kMiss));
+  REQUIRE(swarm::evidence::bayes_update(p, kMiss));
   // p·(1 − p_h) / (p·(1 − p_h) + (1 − p)·(1 − p_f)) = 0.0006 / (0.0006 + 0.8946)
   CHECK_THAT(p, WithinRel(0.0006 / 0.8952, 1e-12));
   // No information leaves p alone; evidence against a certainty is refused.
   p = 0.3;
-  REQUIRE(swarm::gs::bayes_update(p, swarm::gs::kIgnorance));
+  REQUIRE(swarm::evidence::bayes_update(p, swarm::evidence::kIgnorance));
   CHECK(p == 0.3);
   p = 0.0;
-  CHECK_FALSE(swarm::gs::bayes_update(p, {1.0, 0.0, 0.0}));
+  CHECK_FALSE(swarm::evidence::bayes_update(p, {1.0, 0.0, 0.0}));
   CHECK(p == 0.0);
 }
 
@@ -74,8 +74,8 @@ TEST_CASE("Bayes' rule is Dempster's rule on the Bayesian mass (p, 1 - p, 0)", "
   for (const double start : {0.001, kPrior, 0.2, 0.5, 0.93}) {
     for (const Mass& e : {kHit, kMiss, Mass{0.3, 0.0, 0.7}, Mass{0.0, 0.45, 0.55}}) {
       double p = start;
-      REQUIRE(swarm::gs::bayes_update(p, e));
-      const auto ds = swarm::gs::combine({start, 1.0 - start, 0.0}, e);
+      REQUIRE(swarm::evidence::bayes_update(p, e));
+      const auto ds = swarm::evidence::combine({start, 1.0 - start, 0.0}, e);
       CHECK_THAT(p, WithinAbs(ds.mass.t, 1e-15));
       CHECK_THAT(ds.mass.u, WithinAbs(0.0, 1e-15));
     }
@@ -104,7 +104,7 @@ TEST_CASE("A Bayesian map starts at the prior and decays toward it", "[bayes][be
   map.decay(0.5);
   CHECK_THAT(map.at(1).t, WithinRel(kPrior + 0.5 * (after_miss - kPrior), 1e-12));
   // The cleared state (0, 1, 0) is p = 0.
-  map.set(3, swarm::gs::kCleared);
+  map.set(3, swarm::evidence::kCleared);
   CHECK_THAT(map.at(3).t, WithinAbs(0.0, 1e-17));
   // The observation plane is p.
   std::vector<float> plane(4);
@@ -115,7 +115,7 @@ TEST_CASE("A Bayesian map starts at the prior and decays toward it", "[bayes][be
 
 TEST_CASE("The evidence gain on a Bayesian map is the binary Shannon entropy removed", "[bayes][entropy]") {
   BeliefMap map(1, {true, kPrior});
-  swarm::gs::GainLedger ledger;
+  swarm::evidence::GainLedger ledger;
   REQUIRE(map.fuse(0, kHit, &ledger));
   REQUIRE(map.fuse(0, kHit, &ledger));
   const double p = map.at(0).t;
@@ -136,7 +136,7 @@ TEST_CASE("A Bayesian cell is claimed once p reaches verify.probability", "[baye
   for (int hit = 1; hit <= 3; ++hit) {
     ground.begin_step();
     ground.deliver({cell, 0, kHit}, 0);
-    REQUIRE(swarm::gs::bayes_update(expected, kHit));
+    REQUIRE(swarm::evidence::bayes_update(expected, kHit));
     CHECK_THAT(ground.map().at(cell).t, WithinRel(expected, 1e-12));
     ground.claim(&here, 1, [&](int c) {
       CHECK(c == cell);
@@ -203,15 +203,15 @@ TEST_CASE("MARL-DSC's ground station: DS claims, a Bayesian map fed unweighted b
   int claims = 0;
   ground.claim(&here, 1, [&](int) { ++claims; });
   CHECK(claims == 0);
-  CHECK_THAT(ground.evidence_gain(), WithinAbs(std::log(3.0) - swarm::gs::deng_entropy({8.0 / 9.0, 0.0, 1.0 / 9.0}), 1e-12));
+  CHECK_THAT(ground.evidence_gain(), WithinAbs(std::log(3.0) - swarm::evidence::deng_entropy({8.0 / 9.0, 0.0, 1.0 / 9.0}), 1e-12));
   // The same hit, buffered 2 steps: ψ = e^-0.1 discounts it for DS, not for Bayes.
   ground.begin_step();
   ground.deliver({cell, 1, kHit}, 3);
-  const Mass weighted = swarm::gs::discount(kHit, std::exp(-0.05 * 2));
-  const Mass ds = swarm::gs::combine({8.0 / 9.0, 0.0, 1.0 / 9.0}, weighted).mass;
+  const Mass weighted = swarm::evidence::discount(kHit, std::exp(-0.05 * 2));
+  const Mass ds = swarm::evidence::combine({8.0 / 9.0, 0.0, 1.0 / 9.0}, weighted).mass;
   CHECK_THAT(ground.map().at(cell).t, WithinRel(ds.t, 1e-12));
   double p = 3.0 / 11.0;
-  REQUIRE(swarm::gs::bayes_update(p, kHit));  // odds 3/8 · 9 = 27/8: p = 27/35
+  REQUIRE(swarm::evidence::bayes_update(p, kHit));  // odds 3/8 · 9 = 27/8: p = 27/35
   CHECK_THAT(p, WithinRel(27.0 / 35.0, 1e-12));
   CHECK_THAT(ground.observed().at(cell).t, WithinRel(27.0 / 35.0, 1e-12));
   // m_T = 0.9868, m_U = 0.0132: the DS map claims, on whatever p says; both maps are cleared.

@@ -1,10 +1,10 @@
 #include <catch2/catch.hpp>
 
 #include "core/rng.hpp"
-#include "ground_station/belief_map.hpp"
+#include "evidence/belief_map.hpp"
 
-using swarm::gs::BeliefMap;
-using swarm::gs::Mass;
+using swarm::evidence::BeliefMap;
+using swarm::evidence::Mass;
 using Catch::Matchers::WithinAbs;
 
 TEST_CASE("A new map is all ignorance", "[belief_map]") {
@@ -19,7 +19,7 @@ TEST_CASE("A new map is all ignorance", "[belief_map]") {
 
 TEST_CASE("Lazy decay equals discounting every cell every step", "[belief_map][property]") {
   BeliefMap map(50);
-  std::vector<Mass> eager(50, swarm::gs::kIgnorance);
+  std::vector<Mass> eager(50, swarm::evidence::kIgnorance);
   swarm::core::Rng rng(3);
   for (int step = 0; step < 400; ++step) {
     for (int i = 0; i < 10; ++i) {
@@ -27,14 +27,14 @@ TEST_CASE("Lazy decay equals discounting every cell every step", "[belief_map][p
       const double t = rng.uniform() * 0.6, n = rng.uniform() * 0.3;
       const Mass e{t, n, 1 - t - n};
       map.fuse(cell, e);
-      eager[cell] = swarm::gs::combine(eager[cell], e).mass;
+      eager[cell] = swarm::evidence::combine(eager[cell], e).mass;
     }
     if (step % 37 == 0) {
-      map.set(7, swarm::gs::kCleared);
-      eager[7] = swarm::gs::kCleared;
+      map.set(7, swarm::evidence::kCleared);
+      eager[7] = swarm::evidence::kCleared;
     }
     map.decay(0.995);
-    for (auto& m : eager) m = swarm::gs::discount(m, 0.995);
+    for (auto& m : eager) m = swarm::evidence::discount(m, 0.995);
   }
   for (int c = 0; c < 50; ++c) {
     REQUIRE_THAT(map.at(c).t, WithinAbs(eager[c].t, 1e-12));
@@ -75,13 +75,13 @@ TEST_CASE("Planes carry m_T, m_N, m_U as floats", "[belief_map]") {
 
 TEST_CASE("Total conflict in the map leaves the cell and reports it", "[belief_map][fusion]") {
   BeliefMap map(2);
-  swarm::gs::GainLedger ledger;
+  swarm::evidence::GainLedger ledger;
   map.set(0, {1, 0, 0});
   REQUIRE_FALSE(map.fuse(0, {0, 1, 0}, &ledger));
   REQUIRE(map.at(0).t == 1.0);
   REQUIRE(ledger.gain() == 0.0);
   REQUIRE(map.fuse(1, {0, 0.5, 0.5}, &ledger));
-  REQUIRE_THAT(ledger.gain(), WithinAbs(std::log(3.0) - swarm::gs::deng_entropy({0, 0.5, 0.5}), 1e-15));
+  REQUIRE_THAT(ledger.gain(), WithinAbs(std::log(3.0) - swarm::evidence::deng_entropy({0, 0.5, 0.5}), 1e-15));
 }
 
 TEST_CASE("The map digest sees every bit", "[belief_map][determinism]") {

@@ -4,8 +4,8 @@
 #include "env_fixtures.hpp"
 #include "policies/rollout.hpp"
 
-using swarm::gs::deng_entropy;
-using swarm::gs::Mass;
+using swarm::evidence::deng_entropy;
+using swarm::evidence::Mass;
 using Catch::Matchers::WithinAbs;
 namespace test = swarm::test;
 

@@ -23,7 +23,7 @@ using namespace swarm;
 
 core::Scenario tiny() { return core::load_scenario_file(SWARM_SOURCE_DIR "/scenarios/tiny.yaml"); }  // 12×12, 2 UAVs
 
-gs::EvidenceRecord record(int cell, int t_obs, std::uint64_t seq, double t = 0.6, double n = 0.1) {
+evidence::EvidenceRecord record(int cell, int t_obs, std::uint64_t seq, double t = 0.6, double n = 0.1) {
   return {cell, t_obs, {t, n, 1.0 - t - n}, seq};
 }
 
@@ -47,7 +47,7 @@ struct StationLog final : gs::StationOutbox {
   std::vector<gs::StationReport> reports;
   int refusals = 0;
   void claims(const msg::Claims& c) override { claims_sent.push_back(c); }
-  void snapshot(int uav, int t, const gs::BeliefMap&) override { snapshots.push_back({uav, t}); }
+  void snapshot(int uav, int t, const evidence::BeliefMap&) override { snapshots.push_back({uav, t}); }
   void report(const gs::StationReport& r) override { reports.push_back(r); }
   void refused(const char*, int) override { ++refusals; }
 };
@@ -262,7 +262,7 @@ struct AgentLog final : agents::AgentOutbox {
   void episode_started(int, std::uint64_t) override {}
   void act(int uav, int t, const agents::ObservationView&) override { actions.push_back({uav, t}); }
   void report(const agents::AgentReport& r) override { reports.push_back(r); }
-  void replica_updated(int, int t, int, const gs::BeliefMap& replica) override { updates.push_back({t, replica.digest()}); }
+  void replica_updated(int, int t, int, const evidence::BeliefMap& replica) override { updates.push_back({t, replica.digest()}); }
   void refused(const char*, int) override { ++refusals; }
 };
 
@@ -271,7 +271,7 @@ msg::EpisodeStart start(const core::Scenario& s, int episode) {
           std::vector<std::int32_t>(static_cast<std::size_t>(s.uav_count), 0)};
 }
 
-msg::SensorFrame frame(int t, bool linked, std::vector<gs::EvidenceRecord> readings = {}, std::uint64_t acked = 0,
+msg::SensorFrame frame(int t, bool linked, std::vector<evidence::EvidenceRecord> readings = {}, std::uint64_t acked = 0,
                        int episode = 0) {
   return {episode, 0, t, 13, linked, acked, std::move(readings)};
 }
@@ -303,8 +303,8 @@ struct Rig {
     agent.advance(0);
     agent.settle();
   }
-  gs::BeliefMap fresh_map() const {
-    return gs::BeliefMap(scenario.grid_size * scenario.grid_size, gs::observed_model(scenario));
+  evidence::BeliefMap fresh_map() const {
+    return evidence::BeliefMap(scenario.grid_size * scenario.grid_size, gs::observed_model(scenario));
   }
 };
 
@@ -611,7 +611,7 @@ TEST_CASE("the simulator gives an episode's uplink storage back when the next ep
     return static_cast<long long>(m.uordblks + m.hblkhd);
   };
   SimRig rig;
-  msg::Uplink large{0, 1, std::vector<gs::EvidenceRecord>(50000, record(5, 1, 1)), 0};
+  msg::Uplink large{0, 1, std::vector<evidence::EvidenceRecord>(50000, record(5, 1, 1)), 0};
   rig.act_and_relay({large, {1, 1, {}, 0}});
   REQUIRE(rig.log.closes.at(0).uplinks.at(0).records.size() == 50000);
   large = {};
@@ -619,7 +619,7 @@ TEST_CASE("the simulator gives an episode's uplink storage back when the next ep
   const long long before = in_use();
   rig.sim.start_episode(1, 8);
   const long long freed = before - in_use();
-  CHECK(freed >= static_cast<long long>(50000 * sizeof(gs::EvidenceRecord)));
+  CHECK(freed >= static_cast<long long>(50000 * sizeof(evidence::EvidenceRecord)));
 #endif
 }
 

@@ -9,10 +9,10 @@
 #include <algorithm>
 #include <cstdint>
 
-#include "ground_station/entropy.hpp"
-#include "ground_station/mass.hpp"
+#include "evidence/entropy.hpp"
+#include "evidence/mass.hpp"
 
-namespace swarm::gs {
+namespace swarm::evidence {
 
 // What a map holds per cell. Dempster–Shafer masses start at ignorance
 // (0, 0, 1). MARL-DSC's Bayesian map (docs/model.md §8) holds a target
@@ -111,4 +111,4 @@ class BeliefMap {
   double inverse_scale_ = 1.0;
 };
 
-}  // namespace swarm::gs
+}  // namespace swarm::evidence

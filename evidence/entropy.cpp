@@ -1,10 +1,10 @@
-#include "ground_station/entropy.hpp"
+#include "evidence/entropy.hpp"
 
 #include <cfloat>
 #include <cstdint>
 #include <cstring>
 
-namespace swarm::gs {
+namespace swarm::evidence {
 
 namespace {
 
@@ -117,4 +117,4 @@ double GainLedger::gain() noexcept {
   return flushed_;
 }
 
-}  // namespace swarm::gs
+}  // namespace swarm::evidence

@@ -12,9 +12,9 @@
 #include <limits>
 
 #include "core/scenario.hpp"
-#include "ground_station/mass.hpp"
+#include "evidence/mass.hpp"
 
-namespace swarm::gs {
+namespace swarm::evidence {
 
 struct Weights {
   double t = 0.0;  // w_T: evidence for a target, in nats of likelihood ratio
@@ -89,4 +89,4 @@ struct AgeingLaw {
   }
 };
 
-}  // namespace swarm::gs
+}  // namespace swarm::evidence

@@ -6,9 +6,9 @@
 #include <cstddef>
 #include <vector>
 
-#include "ground_station/mass.hpp"
+#include "evidence/mass.hpp"
 
-namespace swarm::gs {
+namespace swarm::evidence {
 
 // Natural logarithm of a positive normal double, within 1 ulp of std::log:
 // fdlibm's argument reduction to [√2/2, √2] and its degree-14 polynomial,
@@ -44,4 +44,4 @@ class GainLedger {
   double flushed_ = 0.0;
 };
 
-}  // namespace swarm::gs
+}  // namespace swarm::evidence

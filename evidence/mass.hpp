@@ -3,7 +3,7 @@
 // A mass function is (m_T, m_N, m_U) with m_U the mass on the whole frame.
 #include <cmath>
 
-namespace swarm::gs {
+namespace swarm::evidence {
 
 struct Mass {
   double t = 0.0;
@@ -73,4 +73,4 @@ inline bool is_valid_mass(const Mass& m, double tolerance = 1e-9) noexcept {
   return std::fabs(m.t + m.n + m.u - 1.0) <= tolerance;
 }
 
-}  // namespace swarm::gs
+}  // namespace swarm::evidence

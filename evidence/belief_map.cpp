@@ -1,8 +1,8 @@
-#include "ground_station/belief_map.hpp"
+#include "evidence/belief_map.hpp"
 
 #include "core/digest.hpp"
 
-namespace swarm::gs {
+namespace swarm::evidence {
 
 namespace {
 // Below this the stored values would grow towards overflow; fold the scale in.
@@ -73,4 +73,4 @@ std::uint64_t BeliefMap::digest() const noexcept {
   return digest.value();
 }
 
-}  // namespace swarm::gs
+}  // namespace swarm::evidence

@@ -6,13 +6,13 @@
 // process mains convert these to and from the topics' types
 // (idl/messages.hpp) and do nothing else of note.
 //
-// They live in the ground station's library because the other two build on
-// it; field for field they are the topics of idl/swarm.idl.
+// They are a folder of their own, on the evidence algebra alone, so that idl/
+// depends on no process; field for field they are the topics of idl/swarm.idl.
 #include <array>
 #include <cstdint>
 #include <vector>
 
-#include "ground_station/evidence.hpp"
+#include "evidence/evidence.hpp"
 
 namespace swarm::msg {
 
@@ -42,7 +42,7 @@ struct SensorFrame {
   std::int32_t cell = 0;  // the UAV's position after its move
   bool linked = false;
   std::uint64_t acked = 0;  // the highest seq of this UAV the ground station has fused
-  std::vector<gs::EvidenceRecord> readings;  // seq 0: the agent numbers them
+  std::vector<evidence::EvidenceRecord> readings;  // seq 0: the agent numbers them
 };
 
 struct Action {
@@ -53,7 +53,7 @@ struct Action {
 // is the tick's. Field order keeps {uav, t, records} aggregates short.
 struct Uplink {
   std::int32_t uav = 0, t = 0;
-  std::vector<gs::EvidenceRecord> records;
+  std::vector<evidence::EvidenceRecord> records;
   std::int32_t episode = 0;
 };
 

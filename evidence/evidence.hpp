@@ -2,9 +2,9 @@
 // Evidence records and the rules the ground station applies to them.
 #include <cstdint>
 
-#include "ground_station/mass.hpp"
+#include "evidence/mass.hpp"
 
-namespace swarm::gs {
+namespace swarm::evidence {
 
 // One local evidence mass for one cell, observed at step t_obs. Over DDS a
 // record also carries its UAV's sequence number, for exactly-once fusion.
@@ -35,4 +35,4 @@ struct ClaimRule {
   bool qualifies(const Mass& m) const noexcept { return m.t >= belief && m.u <= undetermined; }
 };
 
-}  // namespace swarm::gs
+}  // namespace swarm::evidence

@@ -443,6 +443,12 @@ std::vector<Job> jobs_of(const Manifest& m, int threads) {
       jobs.push_back(job);
     }
   }
+  // An evaluation's recipe names the recipes of the trainings it plays, so a
+  // policy trained again by an edited entry makes its evaluations stale.
+  for (auto& job : jobs)
+    for (const auto& need : job.needs)
+      for (const auto& training : jobs)
+        if (training.id == need) job.needed_recipes.push_back(recipe_of(training));
   return jobs;
 }
 
@@ -462,21 +468,46 @@ std::string recipe_file(const Job& job) {
   return job.kind == Job::Kind::kTrain ? job.out + kDoneMarker : job.out + kRecipeSuffix;
 }
 
-// The first line of the job's record, --threads and its value left out ("" if none).
-std::string recorded_recipe(const Job& job) {
-  std::ifstream in(recipe_file(job));
-  std::string line;
-  std::getline(in, line);
-  std::istringstream words(line);
-  std::string word, recipe;
-  while (words >> word) {
-    if (word == "--threads") {
-      words >> word;
+std::vector<std::string> words_of(const std::string& line) {
+  std::istringstream in(line);
+  std::vector<std::string> words;
+  for (std::string word; in >> word;) words.push_back(word);
+  return words;
+}
+
+// The line's words, --threads and its value left out, one space apart: what
+// recipes are compared as (an argument's own spaces never make a job stale).
+std::string normalised(const std::string& line) {
+  const auto words = words_of(line);
+  std::string out;
+  for (std::size_t i = 0; i < words.size(); ++i) {
+    if (words[i] == "--threads" && i + 1 < words.size()) {
+      ++i;
       continue;
     }
-    recipe += (recipe.empty() ? "" : " ") + word;
+    out += (out.empty() ? "" : " ") + words[i];
   }
-  return recipe;
+  return out;
+}
+
+// The first line of the job's record, normalised ("" if none).
+std::string recorded_recipe(const std::string& file) {
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  return normalised(line);
+}
+
+std::string recorded_recipe(const Job& job) { return recorded_recipe(recipe_file(job)); }
+
+// A training records its recipe when it starts, so an interrupted one edited
+// since is stale too, rather than resumed under two recipes.
+std::string started_file(const Job& job) { return job.out + "/recipe.txt"; }
+
+bool write_recipe(const std::string& file, const Job& job) {
+  std::ofstream out(file);
+  out << recipe_of(job) << '\n';
+  return static_cast<bool>(out);
 }
 
 }  // namespace
@@ -494,17 +525,12 @@ std::string recipe_of(const Job& job) {
       if (steps > 0) recipe += "/" + std::to_string(steps);
     }
   }
-  return recipe;
+  if (job.per_step) recipe += " --steps-csv";  // added at run time, so named here
+  for (const auto& training : job.needed_recipes) recipe += " [playing: " + training + "]";
+  return normalised(recipe);
 }
 
 namespace {
-
-std::vector<std::string> words_of(const std::string& line) {
-  std::istringstream in(line);
-  std::vector<std::string> words;
-  for (std::string word; in >> word;) words.push_back(word);
-  return words;
-}
 
 // Words [from, to) of `words`, with "…" where the line goes on either side.
 std::string excerpt(const std::vector<std::string>& words, std::size_t from, std::size_t to) {
@@ -516,7 +542,9 @@ std::string excerpt(const std::vector<std::string>& words, std::size_t from, std
 }  // namespace
 
 std::string stale_reason(const Job& job) {
-  const std::string recorded = recorded_recipe(job);
+  // A training not finished was started by the recipe its start record names.
+  const bool finished = job.kind != Job::Kind::kTrain || file_exists(job.out + kDoneMarker);
+  const std::string recorded = finished ? recorded_recipe(job) : recorded_recipe(started_file(job));
   if (recorded.empty()) return job.id + " has no record of its recipe (an older swarm made it)";
   // Where the two command lines first part, a few words either side.
   const auto made = words_of(recorded), wanted = words_of(recipe_of(job));
@@ -530,7 +558,11 @@ std::string stale_reason(const Job& job) {
 JobState state_of(const Job& job) {
   const bool made = job.kind == Job::Kind::kTrain ? file_exists(job.out + kDoneMarker) : file_exists(job.out + ".csv");
   if (made) return recorded_recipe(job) == recipe_of(job) ? JobState::kDone : JobState::kStale;
-  if (job.kind == Job::Kind::kTrain && file_exists(job.out + "/checkpoint.pt")) return JobState::kPartial;
+  if (job.kind == Job::Kind::kTrain && file_exists(job.out + "/checkpoint.pt")) {
+    // A start record of another recipe: stale. None (an older swarm): it resumes.
+    const std::string started = recorded_recipe(started_file(job));
+    return started.empty() || started == recipe_of(job) ? JobState::kPartial : JobState::kStale;
+  }
   return JobState::kPending;
 }
 
@@ -606,13 +638,17 @@ int run_job(const Manifest& m, const Job& job, const std::string& swarm) {
                           " to train it again, or restore the manifest's entry.");
     std::vector<std::string> args = job.args;
     if (state == JobState::kPartial) args.push_back("--resume");
+    fs::create_directories(job.out);
+    if (!write_recipe(started_file(job), job)) throw ManifestError("cannot write " + started_file(job));
     const int rc = run_logged(swarm, args, log);
     if (rc != 0) return rc;
-    std::ofstream done(job.out + kDoneMarker);
-    done << recipe_of(job) << '\n';
-    return done ? 0 : 1;
+    return write_recipe(job.out + kDoneMarker, job) ? 0 : 1;
   }
   fs::create_directories(fs::path(job.out).parent_path());
+  // A stale evaluation's old results go first, so that a rerun killed midway
+  // never leaves them beside the new recipe.
+  fs::remove(job.out + ".csv");
+  fs::remove(job.out + kRecipeSuffix);
   std::vector<std::string> args = job.args;
   // The k-th --policy is job.policies[k]; a numbered checkpoint is named now
   // that its training is done.
@@ -634,7 +670,7 @@ int run_job(const Manifest& m, const Job& job, const std::string& swarm) {
   // The recipe, then the CSV last: it is what marks the evaluation done.
   fs::rename(job.out + ".json.partial", job.out + ".json");
   if (job.per_step) fs::rename(job.out + ".steps.csv.partial", job.out + ".steps.csv");
-  std::ofstream(job.out + kRecipeSuffix) << recipe_of(job) << '\n';
+  if (!write_recipe(job.out + kRecipeSuffix, job)) throw ManifestError("cannot write " + job.out + kRecipeSuffix);
   fs::rename(job.out + ".csv.partial", job.out + ".csv");
   return 0;
 }

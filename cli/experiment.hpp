@@ -82,6 +82,7 @@ struct Job {
   Kind kind = Kind::kTrain;
   std::string id;                     // train/<id>/seed<k>, eval/<id> or eval/<id>/<value>
   std::vector<std::string> needs;     // ids of the jobs that must be done first
+  std::vector<std::string> needed_recipes;  // eval: the recipes of the trainings it plays, in `needs` order
   std::string out;                    // the run folder (train) or the comparison's file stem (eval)
   std::vector<std::string> args;      // the swarm command line after `swarm`, without --resume
   long long steps = 0;                // train: env steps when done

@@ -84,8 +84,13 @@ struct AgeingLaw {
   double keep_n = 1.0;
   static AgeingLaw of(const Turnover& turnover) noexcept { return {1.0 - turnover.leave, 1.0 - turnover.enter}; }
   // The weights `age` steps later.
-  Weights aged(const Weights& w, int age) const noexcept {
-    return {w.t * std::pow(keep_t, age), w.n * std::pow(keep_n, age)};
+  Weights aged(const Weights& w, int age) const noexcept { return {scaled(w.t, keep_t, age), scaled(w.n, keep_n, age)}; }
+
+ private:
+  // w·keep^age; none is left once the survival is 0, even of an infinite weight.
+  static double scaled(double w, double keep, int age) noexcept {
+    if (age == 0) return w;
+    return keep == 0.0 ? 0.0 : w * std::pow(keep, age);
   }
 };
 

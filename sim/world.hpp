@@ -14,7 +14,7 @@ struct World {
   std::vector<std::uint8_t> blocked;         // B, one per cell
   std::vector<int> target_cells;             // H distinct cells
   std::vector<std::uint8_t> target_active;   // 1 until verified
-  std::vector<int> target_at;                // cell → target index, or −1
+  std::vector<int> target_at;                // cell → the last target on it, or −1 (read through active_target_at)
   std::vector<core::Cell> starts;            // one per UAV, accessible
 
   bool has_link(core::Cell c) const { return !blocked[grid.flat(c)]; }

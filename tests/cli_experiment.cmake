@@ -24,6 +24,11 @@ if(NOT rc EQUAL 0 OR NOT out MATCHES "every job done \\(5\\)" OR NOT err MATCHES
    OR NOT first_done STREQUAL second_done)
   message(FATAL_ERROR "a second run should find every job done and rerun none (${rc}):\n${out}\n${err}")
 endif()
+# The recipes recorded: the per-step evaluation says so, and names the trainings it plays.
+file(READ ${OUT}/runs/experiments/tiny/eval/main.recipe.txt main_recipe)
+if(NOT main_recipe MATCHES " --steps-csv \\[playing: swarm train --algo mappo [^]]*--seed 0 ")
+  message(FATAL_ERROR "eval/main's recipe should name --steps-csv and the trainings it plays:\n${main_recipe}")
+endif()
 execute_process(COMMAND ${SWARM} experiment plan ${manifest} WORKING_DIRECTORY ${OUT}
   RESULT_VARIABLE rc OUTPUT_VARIABLE plan)
 string(REGEX MATCHALL "experiment job [^\n]+" lines "${plan}")

@@ -65,6 +65,10 @@ TEST_CASE("A record fused late, aged by its age, equals the record fused on time
   CHECK(on_time.t == Approx(0.3692875347));
   CHECK(on_time.n == Approx(2.1775206182));
   check_mass(swarm::evidence::mass_of(late), 0.0481823461, 0.8439556295, 0.1078620244, 1e-9);
+  // A survival of 0 leaves nothing, even of a dogmatic cell's infinite weight.
+  const AgeingLaw gone{0.0, 1.0};
+  CHECK(gone.aged(swarm::evidence::weights_of(swarm::evidence::Mass{1, 0, 0}), 1).t == 0.0);
+  CHECK(gone.aged(hit, 0).t == hit.t);
 }
 
 TEST_CASE("The paper's constant decay and η do not commute with fusion", "[ageing]") {

@@ -193,8 +193,18 @@ TEST_CASE("A job made by another recipe is stale: evaluations rerun, trainings a
                          "stale_edited");
   const auto late = ex::find_job(ex::jobs_of(ex::load_manifest(edited.path), 1), "eval/late");
   CHECK_THAT(ex::recipe_of(late), Contains("--policy torch:" + jobs[0].out + "/2048 --policy torch:" + jobs[1].out + "/2048 --policy-set"));
-  // A training finished by an edited entry (another budget) is stale, and run_job refuses it.
+  // An evaluation's recipe names the recipes of the trainings it plays: one
+  // retrained by an edited entry makes it stale.
+  CHECK_THAT(ex::recipe_of(jobs[2]), Contains(" [playing: " + ex::recipe_of(jobs[0]) + "]"));
+  // An interrupted training whose start record is another recipe is stale, not resumed.
   fs::create_directories(jobs[0].out);
+  std::ofstream(jobs[0].out + "/checkpoint.pt") << "x";
+  std::ofstream(jobs[0].out + "/recipe.txt") << ex::recipe_of(jobs[1]) << "\n";
+  CHECK(ex::state_of(jobs[0]) == ex::JobState::kStale);
+  CHECK_THAT(ex::stale_reason(jobs[0]), Contains("--seed 3"));
+  std::ofstream(jobs[0].out + "/recipe.txt") << ex::recipe_of(jobs[0]) << "\n";
+  CHECK(ex::state_of(jobs[0]) == ex::JobState::kPartial);
+  // A training finished by an edited entry (another budget) is stale, and run_job refuses it.
   std::ofstream(jobs[0].out + "/done.txt") << "swarm train --algo mappo --steps 8192\n";
   CHECK(ex::state_of(jobs[0]) == ex::JobState::kStale);
   // Where the recipes part (the fifth word), from three words before to four after.

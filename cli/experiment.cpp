@@ -446,9 +446,7 @@ std::vector<Job> jobs_of(const Manifest& m, int threads) {
   // An evaluation's recipe names the recipes of the trainings it plays, so a
   // policy trained again by an edited entry makes its evaluations stale.
   for (auto& job : jobs)
-    for (const auto& need : job.needs)
-      for (const auto& training : jobs)
-        if (training.id == need) job.needed_recipes.push_back(recipe_of(training));
+    for (const auto& need : job.needs) job.needed_recipes.push_back(recipe_of(find_job(jobs, need)));
   return jobs;
 }
 
@@ -513,12 +511,8 @@ bool write_recipe(const std::string& file, const Job& job) {
 }  // namespace
 
 std::string recipe_of(const Job& job) {
-  std::string recipe = "swarm";
+  std::string recipe = "swarm";  // normalised below, which leaves out --threads
   for (std::size_t i = 0, k = 0; i < job.args.size(); ++i) {
-    if (job.args[i] == "--threads" && i + 1 < job.args.size()) {
-      ++i;
-      continue;
-    }
     recipe += " " + job.args[i];
     if (i > 0 && job.args[i - 1] == "--policy" && k < job.policies.size()) {
       const auto steps = job.policies[k++].at_steps;
@@ -551,8 +545,11 @@ std::string stale_reason(const Job& job) {
   std::size_t first = 0;
   while (first < made.size() && first < wanted.size() && made[first] == wanted[first]) ++first;
   const std::size_t from = first > 3 ? first - 3 : 0;
-  return job.id + " was made by another recipe than the manifest's:\n  made by:  " + excerpt(made, from, first + 4) +
-         "\n  manifest: " + excerpt(wanted, from, first + 4);
+  std::string reason = job.id + " was made by another recipe than the manifest's:\n  made by:  " +
+                       excerpt(made, from, first + 4) + "\n  manifest: " + excerpt(wanted, from, first + 4);
+  if (job.kind == Job::Kind::kTrain)
+    reason += "\nMove or delete " + job.out + " to train it again, or restore the manifest's entry.";
+  return reason;
 }
 
 JobState state_of(const Job& job) {
@@ -633,9 +630,7 @@ int run_job(const Manifest& m, const Job& job, const std::string& swarm) {
   }
   const std::string log = log_path(m, job);
   if (job.kind == Job::Kind::kTrain) {
-    if (state == JobState::kStale)
-      throw ManifestError(stale_reason(job) + "\nMove or delete " + job.out +
-                          " to train it again, or restore the manifest's entry.");
+    if (state == JobState::kStale) throw ManifestError(stale_reason(job));
     std::vector<std::string> args = job.args;
     if (state == JobState::kPartial) args.push_back("--resume");
     fs::create_directories(job.out);

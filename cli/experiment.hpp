@@ -110,7 +110,8 @@ JobState state_of(const Job& job);
 // never change a result), each numbered checkpoint named by its steps. A
 // training's done marker and an evaluation's <out>.recipe.txt record it.
 std::string recipe_of(const Job& job);
-// Why a stale job is stale: the recipe it was made by beside the manifest's.
+// Why a stale job is stale: the recipe it was made by beside the manifest's
+// (and, for a training, what the user can do about it).
 std::string stale_reason(const Job& job);
 
 // Runs one job unless it is done: a partial training resumes (--resume), an

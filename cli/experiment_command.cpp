@@ -91,8 +91,7 @@ bool stale_jobs_allowed(const std::vector<Job>& jobs, const std::map<std::string
   for (const auto& job : jobs) {
     if (state.at(job.id) != JobState::kStale) continue;
     if (job.kind == Job::Kind::kTrain) {
-      std::fprintf(stderr, "swarm experiment: %s\nMove or delete %s to train it again, or restore the manifest's entry.\n",
-                   experiment::stale_reason(job).c_str(), job.out.c_str());
+      std::fprintf(stderr, "swarm experiment: %s\n", experiment::stale_reason(job).c_str());
       allowed = false;
     } else if (!quiet) {
       std::fprintf(stderr, "swarm experiment: %s\nIt runs again.\n", experiment::stale_reason(job).c_str());

@@ -21,12 +21,7 @@ EpisodeResult run_episode(sim::Env& env, std::vector<std::unique_ptr<Policy>>& t
     env.step(actions);
     if (observer) observer(env);
   }
-  EpisodeResult result{seed, env.metrics(), env.digest(), {}, {}};
-  if (env.scenario().target_motion.moves()) {
-    result.target_starts = env.simulator().target_starts();
-    result.target_moves = env.simulator().target_moves();
-  }
-  return result;
+  return {seed, env.metrics(), env.digest(), env.simulator().target_starts(), env.simulator().target_moves()};
 }
 
 }  // namespace swarm::policies

@@ -372,10 +372,8 @@ SimReport SimProtocol::episode_report() {
   report.ignored_actions = std::exchange(ignored_actions_, 0);
   report.ignored_uplinks = std::exchange(ignored_uplinks_, 0);
   report.rejoins = std::exchange(rejoins_, 0);
-  if (sim_.scenario().target_motion.moves()) {
-    report.target_starts = sim_.target_starts();
-    report.target_moves = sim_.target_moves();
-  }
+  report.target_starts = sim_.target_starts();
+  report.target_moves = sim_.target_moves();
   return report;
 }
 

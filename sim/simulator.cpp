@@ -48,8 +48,8 @@ void Simulator::start_episode(std::uint64_t seed) {
   trajectory_ = core::Digest{};
   trajectory_.add(seed);
   mover_.reset(seed);
-  target_starts_ = world_.target_cells;
   target_moves_.clear();
+  if (scenario_.target_motion.moves()) target_starts_ = world_.target_cells;
   for (int k = 0; k < uav_count(); ++k) {
     positions_[k] = world_.starts[k];
     linked_[k] = world_.has_link(positions_[k]);

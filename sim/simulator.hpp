@@ -90,11 +90,10 @@ class Simulator {
   // Metrics the simulator knows; buffer and map counters come from elsewhere.
   const EpisodeMetrics& metrics() const { return metrics_; }
   const core::Digest& trajectory() const { return trajectory_; }
-  // Ground truth of the targets' tracks: their cells at reset, then every move
-  // in order (none when targets.motion is static).
+  // Ground truth of the targets' tracks, moving targets only (both empty when
+  // targets.motion is static): their cells at reset, then every move in order.
   const std::vector<int>& target_starts() const { return target_starts_; }
   const std::vector<TargetMove>& target_moves() const { return target_moves_; }
-  const TargetMover& target_mover() const { return mover_; }
 
  private:
   void check_actions(const std::vector<int>& actions) const;

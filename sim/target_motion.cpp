@@ -35,11 +35,11 @@ void TargetMover::reset(std::uint64_t seed) {
   drift_y_ = -config_.drift_speed * std::sin(radians);  // north is −y
 }
 
-core::Cell TargetMover::walk(core::Cell from) {
+core::Cell TargetMover::walk(const core::Grid& grid, core::Cell from) {
   if (!rng_.bernoulli_below(move_threshold_)) return from;
-  const int action = kWalkActions[rng_.below(4)];
-  // Off the grid: the target stays, so the walk keeps the uniform distribution.
-  return {from.x + core::kActionDx[action], from.y + core::kActionDy[action]};
+  // A draw off the grid leaves the target where it is, as a UAV's move does, so
+  // the walk keeps the uniform distribution.
+  return grid.moved(from, kWalkActions[rng_.below(4)]);
 }
 
 // The current's part of a drift step; a component that would leave the grid is not made,
@@ -65,15 +65,16 @@ core::Cell TargetMover::fled(const World& world, core::Cell from, const std::vec
   core::Cell nearest = uavs.front();
   for (const auto uav : uavs)
     if (core::manhattan(uav, from) < core::manhattan(nearest, from)) nearest = uav;
-  int best = core::manhattan(nearest, from);
+  const int here = core::manhattan(nearest, from);
+  int best = here;
   core::Cell options[4];
   int count = 0;
   for (const int action : kWalkActions) {
-    const core::Cell next{from.x + core::kActionDx[action], from.y + core::kActionDy[action]};
-    if (!world.grid.contains(next) || world.active_target_at(world.grid.flat(next)) >= 0) continue;
+    const core::Cell next = world.grid.moved(from, action);
+    if (next == from || world.active_target_at(world.grid.flat(next)) >= 0) continue;
     const int distance = core::manhattan(nearest, next);
     if (distance > best) best = distance, count = 0;
-    if (distance == best && distance > core::manhattan(nearest, from)) options[count++] = next;
+    if (distance == best && best > here) options[count++] = next;
   }
   return count == 0 ? from : options[count == 1 ? 0 : rng_.below(static_cast<std::uint64_t>(count))];
 }
@@ -85,20 +86,15 @@ void TargetMover::step(int t, World& world, const std::vector<core::Cell>& uavs,
     const core::Cell from = world.grid.cell(world.target_cells[h]);
     core::Cell to = from;
     switch (config_.model) {
-      case core::TargetMotion::kRandomWalk: to = walk(from); break;
-      case core::TargetMotion::kDrift: {
-        const core::Cell carried = drifted(world.grid, from);
-        to = walk(carried);
-        if (!world.grid.contains(to)) to = carried;
-        break;
-      }
+      case core::TargetMotion::kRandomWalk: to = walk(world.grid, from); break;
+      case core::TargetMotion::kDrift: to = walk(world.grid, drifted(world.grid, from)); break;
       case core::TargetMotion::kEvasive:
         to = !uavs.empty() && reached(from, uavs) ? (rng_.bernoulli_below(move_threshold_) ? fled(world, from, uavs) : from)
-                                                  : walk(from);
+                                                  : walk(world.grid, from);
         break;
       case core::TargetMotion::kStatic: break;
     }
-    if (to == from || !world.grid.contains(to)) continue;
+    if (to == from) continue;
     const int cell = world.grid.flat(to);
     if (world.active_target_at(cell) >= 0) continue;  // another target holds it
     if (world.target_at[world.target_cells[h]] == static_cast<int>(h)) world.target_at[world.target_cells[h]] = -1;

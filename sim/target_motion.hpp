@@ -38,7 +38,7 @@ class TargetMover {
   double drift_y() const { return drift_y_; }  // positive: south (y grows southwards)
 
  private:
-  core::Cell walk(core::Cell from);
+  core::Cell walk(const core::Grid& grid, core::Cell from);
   core::Cell drifted(const core::Grid& grid, core::Cell from);
   core::Cell fled(const World& world, core::Cell from, const std::vector<core::Cell>& uavs);
   bool reached(core::Cell target, const std::vector<core::Cell>& uavs) const;

@@ -6,7 +6,7 @@ add_library(swarm_agents STATIC
   evidence_buffer.cpp
   observation.cpp)
 target_include_directories(swarm_agents PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(swarm_agents PUBLIC swarm_ground_station PRIVATE swarm_warnings)
+target_link_libraries(swarm_agents PUBLIC swarm_evidence swarm_protocol swarm_core PRIVATE swarm_warnings)
 
 # The agent process (hosts one UAV or a range of them).
 add_executable(swarm-agent agent_main.cpp)

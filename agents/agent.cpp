@@ -3,7 +3,7 @@
 #include <algorithm>
 
 #include "core/grid.hpp"
-#include "ground_station/ground_station.hpp"
+#include "evidence/ageing.hpp"
 
 namespace swarm::agents {
 
@@ -11,13 +11,14 @@ Agent::Agent(const core::Scenario& scenario, bool with_observation)
     : gated_(scenario.downlink == core::Downlink::kGated),
       aoi_max_(scenario.aoi_max),
       horizon_(scenario.horizon),
-      has_belief_planes_(with_observation && scenario.features.belief_obs) {
+      has_belief_planes_(with_observation && scenario.features.belief_obs),
+      local_ageing_(evidence::map_ageing(scenario, evidence::observed_model(scenario))) {
   const int cells = scenario.grid_size * scenario.grid_size;
   // A UAV can buffer at most one coverage zone per step of the horizon.
   const std::size_t coverage = core::manhattan_ball(scenario.sensor.radius).size();
   const std::size_t peak = std::min<std::size_t>(coverage * scenario.horizon, std::size_t{1} << 20);
   state_.buffer.configure(static_cast<std::size_t>(scenario.buffer_limit), peak);
-  if (gated_) state_.local = evidence::BeliefMap(cells, gs::observed_model(scenario));
+  if (gated_) state_.local = evidence::BeliefMap(cells, evidence::observed_model(scenario));
   if (with_observation) observation_.configure(ObservationLayout::make(scenario));
 }
 
@@ -50,9 +51,9 @@ void Agent::hold(const evidence::EvidenceRecord* readings, std::size_t count) {
   buffered_ += static_cast<long long>(count);
 }
 
-void Agent::end_step(double decay) {
+void Agent::end_step() {
   if (linked_) state_.belief_is_global = true;
-  else if (!state_.belief_is_global) state_.local.decay(decay);
+  else if (!state_.belief_is_global) state_.local.age(local_ageing_);
 }
 
 }  // namespace swarm::agents

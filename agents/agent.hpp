@@ -36,8 +36,8 @@ class Agent {
   void delivered() { state_.buffer.clear(); }
   void delivered(std::size_t oldest) { state_.buffer.drop_oldest(oldest); }
 
-  // §5.6: while blocked the own copy decays like the global map.
-  void end_step(double decay);
+  // §5.6: while blocked the own copy ages like the map it copies.
+  void end_step();
 
   // §5.9 after step `t` (0 at reset). `global_planes()` returns the global map
   // as its belief planes (m_T, m_N, m_U, or p); it is called only when this
@@ -68,6 +68,7 @@ class Agent {
   double aoi_max_;
   int horizon_;
   bool has_belief_planes_;
+  evidence::AgeStep local_ageing_;  // the observed map's (belief.ageing)
   OnboardState state_;
   Observation observation_;
   bool linked_ = true;

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "ground_station/ground_station.hpp"
+#include "evidence/ageing.hpp"
 
 namespace swarm::agents {
 
@@ -51,7 +51,7 @@ AgentProtocol::AgentProtocol(const core::Scenario& scenario, int episodes, int f
   const int cells = scenario_.grid_size * scenario_.grid_size;
   for (int k = first; k < first + count; ++k)
     uavs_.push_back(std::unique_ptr<Hosted>(new Hosted{k, Agent(scenario_, true),
-                                                       evidence::BeliefMap(cells, gs::observed_model(scenario_)),
+                                                       evidence::BeliefMap(cells, evidence::observed_model(scenario_)),
                                                        std::vector<float>(3 * static_cast<std::size_t>(cells))}));
 }
 
@@ -75,6 +75,8 @@ void AgentProtocol::on_downlink(int index, const msg::Downlink& d) {
   auto& u = *uavs_.at(static_cast<std::size_t>(index));
   if (d.episode != episode_ || d.t <= u.applied) return;
   if (d.t > scenario_.horizon) return refuse("a downlink", d.t);
+  const auto factor = [](double f) { return f >= 0.0 && f <= 1.0; };  // false for NaN too
+  if (!factor(d.ageing.t) || !factor(d.ageing.n)) return refuse("a downlink", d.t);
   const int cells = scenario_.grid_size * scenario_.grid_size;
   for (const auto& c : d.changed)
     if (c.cell < 0 || c.cell >= cells) return refuse("a downlink", d.t);
@@ -236,7 +238,7 @@ void AgentProtocol::take_frame(Hosted& u, const msg::SensorFrame& f) {
   } else {
     u.agent.keep(fresh_.data(), fresh_.size());
   }
-  u.agent.end_step(scenario_.belief_decay);
+  u.agent.end_step();
   u.waiting_for = f.t;
   u.last_frame = f.t;
 }
@@ -277,7 +279,7 @@ void AgentProtocol::finish_step(Hosted& u, int t, const msg::Downlink& down, boo
   if (current) hold_unacknowledged(u);
   if (down.has_delta && !snapshot_expected) {
     for (const auto& c : down.changed) u.replica.set_stored(c.cell, c.t, c.n);
-    u.replica.decay(down.decay);
+    u.replica.age(down.ageing);
   }
   if ((down.has_delta && !snapshot_expected) || snapshot_applied) out_.replica_updated(episode_, t, u.id, u.replica);
   if (down.done) u.done = true;

@@ -30,7 +30,7 @@ namespace fs = std::filesystem;
 // manifest's own keys). Their values are checked by swarm train itself.
 const std::set<std::string> kTrainOptions = {
     "envs",  "init",         "encoder", "checkpoint-every", "time-limit", "imitate",       "lr",
-    "lr-anneal", "rollout",  "epochs",  "batch",            "entropy-coef", "gamma",      "gae-lambda",
+    "lr-anneal", "rollout",  "epochs",  "batch",            "entropy-coef", "entropy-anneal", "gamma", "gae-lambda",
     "hidden", "max-grad-norm", "replay", "epsilon-steps",   "target-interval", "n-step"};
 // Flags without a value: given as `name: true`.
 const std::set<std::string> kTrainSwitches = {"no-dueling", "joint-clip", "no-time-left", "replay-by-episode",
@@ -344,10 +344,14 @@ Manifest load_manifest(const std::string& path) {
     throw ManifestError(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
   }
   const Section top(m, root, "the manifest");
-  top.allow({"name", "description", "out", "trainings", "evaluations"});
+  top.allow({"name", "description", "out", "analysis", "trainings", "evaluations"});
   m.name = top.text("name", fs::path(path).stem().string());
   m.description = top.text("description");
   m.out = top.text("out", "runs/experiments/" + m.name);
+  m.analysis = top.text("analysis");
+  if (!m.analysis.empty() && !file_exists(m.analysis))
+    top.fail(top.node("analysis"), "analysis script '" + m.analysis + "' does not exist (paths are taken from where "
+                                   "the command runs)");
   std::set<std::string> ids;
   if (top.has("trainings")) {
     if (!top.node("trainings").IsSequence()) top.fail(top.node("trainings"), "'trainings' must be a list");

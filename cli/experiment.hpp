@@ -53,6 +53,9 @@ struct Manifest {
   std::string name;         // results/<name>, runs/experiments/<name>
   std::string description;  // the opening of the report
   std::string out;          // where the jobs write: runs/experiments/<name> unless given
+  // A script `report` runs last, /usr/bin/python3 SCRIPT RESULTS_DIR OUT: its
+  // standard output (Markdown) closes the README (e.g. scripts/freshness_report.py).
+  std::string analysis;
   std::vector<Training> trainings;
   std::vector<Evaluation> evaluations;
 };

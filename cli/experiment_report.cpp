@@ -183,6 +183,27 @@ void write_step_curves(const Job& job, const std::string& path) {
   }
 }
 
+// The manifest's analysis script, run on the results and the jobs' outputs;
+// what it prints closes the README.
+int run_analysis(const Manifest& m, const std::string& dir, std::ostringstream& readme) {
+  const std::string command = "/usr/bin/python3 '" + m.analysis + "' '" + dir + "' '" + m.out + "'";
+  std::FILE* pipe = ::popen(command.c_str(), "r");
+  if (!pipe) {
+    std::fprintf(stderr, "swarm experiment report: cannot run %s\n", command.c_str());
+    return 1;
+  }
+  std::string text;
+  char buffer[4096];
+  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) text.append(buffer, n);
+  const int status = ::pclose(pipe);
+  if (status != 0) {
+    std::fprintf(stderr, "swarm experiment report: %s failed (status %d)\n", command.c_str(), status);
+    return 1;
+  }
+  readme << text;
+  return 0;
+}
+
 int draw_figures(const std::string& dir) {
   std::string script = std::string(SWARM_SOURCE_DIR) + "/scripts/plot_experiment.py";
   if (!fs::exists(script)) script = "scripts/plot_experiment.py";
@@ -333,14 +354,15 @@ int write_report(const Manifest& m, const std::string& dir) {
       readme << "Against the step budget t (the paper's Figure 3: the return, success rate and targets found an "
                 "episode has reached by step t, 95% bands): ![" << e.id << " per step](" << e.id << "_steps.png)\n\n";
   }
+  const int figures = draw_figures(dir);
+  const int analysed = m.analysis.empty() ? 0 : run_analysis(m, dir, readme);
   {
     std::ofstream out(dir + "/README.md");
     out << readme.str();
   }
-  const int figures = draw_figures(dir);
-  std::printf("%s: report in %s (README.md, CSVs%s)\n", m.name.c_str(), dir.c_str(),
-              figures == 0 ? ", figures" : "; figures NOT drawn");
-  return figures;
+  std::printf("%s: report in %s (README.md, CSVs%s%s)\n", m.name.c_str(), dir.c_str(),
+              figures == 0 ? ", figures" : "; figures NOT drawn", analysed == 0 ? "" : "; analysis FAILED");
+  return figures != 0 ? figures : analysed;
 }
 
 }  // namespace swarm::cli::experiment

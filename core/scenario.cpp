@@ -39,6 +39,10 @@ const char* to_string(TargetMotion motion) {
 
 const char* to_string(BeliefModel model) { return model == BeliefModel::kBayes ? "bayes" : "ds"; }
 
+const char* to_string(BeliefAgeing ageing) { return ageing == BeliefAgeing::kMotion ? "motion" : "decay"; }
+
+const char* to_string(FreshnessRule rule) { return rule == FreshnessRule::kMotion ? "motion" : "exponential"; }
+
 const char* to_string(ObservedBelief observed) { return observed == ObservedBelief::kBayes ? "bayes" : "ground"; }
 
 Features features_preset(const std::string& name) {
@@ -248,11 +252,29 @@ const std::vector<FieldSpec>& schema() {
        },
        [](const Scenario& s) { return std::string(to_string(s.observed_belief)); }},
       real_field("belief.decay", [](Scenario& s) -> double& { return s.belief_decay; }, 0, 1),
+      {"belief.ageing",
+       "decay (the paper's: every mass is discounted by belief.decay a step) or motion (each cell's weights of "
+       "evidence age at the rates the targets' motion implies, docs/model.md §3; static targets: no ageing)",
+       [](Scenario& s, const Leaf& leaf) {
+         if (leaf.text == "decay") s.belief_ageing = BeliefAgeing::kDecay;
+         else if (leaf.text == "motion") s.belief_ageing = BeliefAgeing::kMotion;
+         else fail(leaf, "'" + leaf.text + "' is not a belief ageing", "decay or motion");
+       },
+       [](const Scenario& s) { return std::string(to_string(s.belief_ageing)); }},
       real_field("verify.belief", [](Scenario& s) -> double& { return s.verify_belief; }, 0, 1),
       real_field("verify.undetermined", [](Scenario& s) -> double& { return s.verify_undetermined; }, 0, 1),
       real_field("verify.probability", [](Scenario& s) -> double& { return s.verify_probability; }, 0, 1, true),
       real_field("aoi.rate", [](Scenario& s) -> double& { return s.aoi_rate; }, 0, kInf),
       real_field("aoi.max", [](Scenario& s) -> double& { return s.aoi_max; }, 0, kInf, true),
+      {"aoi.rule",
+       "exponential (the paper's: a buffered record is discounted by exp(-aoi.rate * age)) or motion (it is aged "
+       "by the law of belief.ageing motion at its age, docs/model.md §4)",
+       [](Scenario& s, const Leaf& leaf) {
+         if (leaf.text == "exponential") s.aoi_rule = FreshnessRule::kExponential;
+         else if (leaf.text == "motion") s.aoi_rule = FreshnessRule::kMotion;
+         else fail(leaf, "'" + leaf.text + "' is not a freshness rule", "exponential or motion");
+       },
+       [](const Scenario& s) { return std::string(to_string(s.aoi_rule)); }},
       {"comms.downlink", "gated or ideal",
        [](Scenario& s, const Leaf& leaf) {
          if (leaf.text == "gated") s.downlink = Downlink::kGated;

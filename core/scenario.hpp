@@ -24,6 +24,18 @@ const char* to_string(BeliefModel model);  // "ds" or "bayes"
 enum class ObservedBelief { kGround, kBayes };
 const char* to_string(ObservedBelief observed);  // "ground" or "bayes"
 
+// How fused evidence ages each step (belief.ageing, docs/model.md §3): by the
+// paper's constant decay of every mass, or by the law derived from the
+// targets' motion, on weights of evidence.
+enum class BeliefAgeing { kDecay, kMotion };
+const char* to_string(BeliefAgeing ageing);  // "decay" or "motion"
+
+// How a buffered record is weighted when it is fused late (aoi.rule,
+// docs/model.md §4): the paper's ψ = exp(−η·age), or the law of motion at the
+// record's age, so that it counts as if fused on time and aged since.
+enum class FreshnessRule { kExponential, kMotion };
+const char* to_string(FreshnessRule rule);  // "exponential" or "motion"
+
 // How the active targets move (targets.motion, docs/model.md §1): not at all
 // (the paper's world), a random walk, a common drift plus a walk, or away from
 // a UAV whose coverage zone reaches them.
@@ -91,11 +103,13 @@ struct Scenario {
   BeliefModel belief_model = BeliefModel::kDempsterShafer;
   ObservedBelief observed_belief = ObservedBelief::kGround;
   double belief_decay = 0.995;
+  BeliefAgeing belief_ageing = BeliefAgeing::kDecay;
   double verify_belief = 0.8;
   double verify_undetermined = 0.1;
   double verify_probability = 0.95;  // bayes: a cell is claimed at p >= this
   double aoi_rate = 0.05;
   double aoi_max = 20.0;
+  FreshnessRule aoi_rule = FreshnessRule::kExponential;
   Downlink downlink = Downlink::kGated;
   int buffer_limit = 0;  // 0: unlimited
   RewardConfig reward;

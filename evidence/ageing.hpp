@@ -12,35 +12,10 @@
 #include <limits>
 
 #include "core/scenario.hpp"
+#include "evidence/belief_map.hpp"
 #include "evidence/mass.hpp"
 
 namespace swarm::evidence {
-
-struct Weights {
-  double t = 0.0;  // w_T: evidence for a target, in nats of likelihood ratio
-  double n = 0.0;  // w_N: evidence against
-};
-
-inline Weights operator+(Weights a, Weights b) noexcept { return {a.t + b.t, a.n + b.n}; }
-
-// The weights of a separable mass function: m_T / m_U = e^{w_T} − 1 and
-// m_N / m_U = e^{w_N} − 1. A dogmatic mass (m_U = 0) has an infinite weight.
-inline Weights weights_of(const Mass& m) noexcept {
-  constexpr double kInfinite = std::numeric_limits<double>::infinity();
-  if (m.u <= 0.0) return {m.t > 0.0 ? kInfinite : 0.0, m.n > 0.0 ? kInfinite : 0.0};
-  return {std::log1p(m.t / m.u), std::log1p(m.n / m.u)};
-}
-
-// The mass function of weights: the simple supports s = 1 − e^{−w} on T and on
-// N combined by Dempster's rule, (s_T(1 − s_N), s_N(1 − s_T), (1 − s_T)(1 − s_N))
-// over 1 − s_T·s_N. Both weights infinite is total conflict: ignorance.
-inline Mass mass_of(const Weights& w) noexcept {
-  const double keep_t = std::exp(-w.t), keep_n = std::exp(-w.n);  // 1 − s
-  const double s_t = -std::expm1(-w.t), s_n = -std::expm1(-w.n);
-  const double normaliser = 1.0 - s_t * s_n;
-  if (!(normaliser > 0.0)) return kIgnorance;
-  return {s_t * keep_n / normaliser, s_n * keep_t / normaliser, keep_t * keep_n / normaliser};
-}
 
 // A target's per-step chances under the scenario's motion model: `leave`, that
 // an active target moves off its cell (a); `enter`, that a target moves onto a
@@ -93,5 +68,33 @@ struct AgeingLaw {
     return keep == 0.0 ? 0.0 : w * std::pow(keep, age);
   }
 };
+
+// The map of the ground station's claims under the scenario (belief.model,
+// belief.ageing): Dempster–Shafer masses, weights of evidence under the law
+// of motion, or a Bayesian p with the prior H/L².
+inline BeliefModel claims_model(const core::Scenario& s) noexcept {
+  if (s.belief_model == core::BeliefModel::kBayes) return {true, s.target_prior(), false};
+  return {false, 0.0, s.belief_ageing == core::BeliefAgeing::kMotion};
+}
+
+// The map the UAVs are sent and observe: the ground station's own, or
+// MARL-DSC's Bayesian map (belief.observed bayes).
+inline BeliefModel observed_model(const core::Scenario& s) noexcept {
+  if (s.observed_belief == core::ObservedBelief::kBayes) return {true, s.target_prior(), false};
+  return claims_model(s);
+}
+
+// One step of a map's ageing under the scenario (belief.ageing). The paper's
+// decay scales both masses by belief.decay. The law of motion scales the
+// weights of evidence by (1 − a, 1 − b); on a Bayesian map it moves p toward
+// the prior by 1 − a − b: the Markov prediction p' = p(1 − a) + (1 − p)·b,
+// whose fixed point b/(a + b) = ρ/(1 + ρ) is taken as the prior ρ.
+inline AgeStep map_ageing(const core::Scenario& s, const BeliefModel& model) noexcept {
+  if (s.belief_ageing == core::BeliefAgeing::kDecay) return {s.belief_decay, s.belief_decay};
+  const Turnover chances = turnover(s);
+  if (model.bayes) return {1.0 - chances.leave - chances.enter, 1.0};
+  const AgeingLaw law = AgeingLaw::of(chances);
+  return {law.keep_t, law.keep_n};
+}
 
 }  // namespace swarm::evidence

@@ -7,6 +7,19 @@ namespace swarm::evidence {
 namespace {
 // Below this the stored values would grow towards overflow; fold the scale in.
 constexpr double kSmallestScale = 1e-200;
+
+// Scales one plane by `factor` through its scale; below kSmallestScale the
+// scale is folded into the stored values (which then underflow to 0 rather
+// than the stored values growing towards overflow).
+void age_plane(Eigen::ArrayXd& plane, double& scale, double& inverse_scale, double factor) noexcept {
+  scale *= factor;
+  if (scale < kSmallestScale) {
+    plane *= scale;
+    scale = 1.0;
+  }
+  inverse_scale = 1.0 / scale;
+}
+
 }  // namespace
 
 BeliefMap::BeliefMap(int cells, BeliefModel model)
@@ -15,33 +28,30 @@ BeliefMap::BeliefMap(int cells, BeliefModel model)
 void BeliefMap::reset() {
   t_.setZero();
   n_.setZero();
-  scale_ = inverse_scale_ = 1.0;
+  scale_t_ = inverse_scale_t_ = scale_n_ = inverse_scale_n_ = 1.0;
 }
 
-void BeliefMap::decay(double w) noexcept {
-  scale_ *= w;
-  if (scale_ < kSmallestScale) fold_scale();
-  inverse_scale_ = 1.0 / scale_;
-}
-
-void BeliefMap::fold_scale() noexcept {
-  t_ *= scale_;
-  n_ *= scale_;
-  scale_ = inverse_scale_ = 1.0;
+void BeliefMap::age(AgeStep step) noexcept {
+  age_plane(t_, scale_t_, inverse_scale_t_, step.t);
+  age_plane(n_, scale_n_, inverse_scale_n_, step.n);
 }
 
 void BeliefMap::copy_from(const BeliefMap& other) {
   model_ = other.model_;
   t_ = other.t_;
   n_ = other.n_;
-  scale_ = other.scale_;
-  inverse_scale_ = other.inverse_scale_;
+  scale_t_ = other.scale_t_;
+  inverse_scale_t_ = other.inverse_scale_t_;
+  scale_n_ = other.scale_n_;
+  inverse_scale_n_ = other.inverse_scale_n_;
 }
 
-bool BeliefMap::assign_stored(double scale, double inverse_scale, const double* t, const double* n, int cells) {
+bool BeliefMap::assign_stored(AgeStep scale, AgeStep inverse_scale, const double* t, const double* n, int cells) {
   if (cells != this->cells()) return false;
-  scale_ = scale;
-  inverse_scale_ = inverse_scale;
+  scale_t_ = scale.t;
+  inverse_scale_t_ = inverse_scale.t;
+  scale_n_ = scale.n;
+  inverse_scale_n_ = inverse_scale.n;
   t_ = Eigen::Map<const Eigen::ArrayXd>(t, cells);
   n_ = Eigen::Map<const Eigen::ArrayXd>(n, cells);
   return true;
@@ -50,16 +60,28 @@ bool BeliefMap::assign_stored(double scale, double inverse_scale, const double* 
 void BeliefMap::write_planes(float* planes) const noexcept {
   const Eigen::Index count = t_.size();
   if (model_.bayes) {
-    Eigen::Map<Eigen::ArrayXf>(planes, count) = (model_.prior + t_ * scale_).max(0.0).min(1.0).cast<float>();
+    Eigen::Map<Eigen::ArrayXf>(planes, count) = (model_.prior + t_ * scale_t_).max(0.0).min(1.0).cast<float>();
+    return;
+  }
+  if (model_.weights) {  // mass_of (mass.hpp) on every cell at once, in float as the planes are
+    const Eigen::ArrayXf w_t = (t_ * scale_t_).cast<float>(), w_n = (n_ * scale_n_).cast<float>();
+    const Eigen::ArrayXf x = w_t.min(w_n), y = w_t.max(w_n);
+    const Eigen::ArrayXf ratio = (x - y).exp(), keep_y = (-y).exp();
+    const Eigen::ArrayXf inverse = (1.0f + ratio - keep_y).inverse();
+    const Eigen::ArrayXf smaller = (1.0f - (-x).exp()) * ratio * inverse, larger = (1.0f - keep_y) * inverse;
+    Eigen::Map<Eigen::ArrayXf> t_plane(planes, count), n_plane(planes + count, count), u_plane(planes + 2 * count, count);
+    t_plane = (w_t <= w_n).select(smaller, larger);
+    n_plane = (w_t <= w_n).select(larger, smaller);
+    u_plane = keep_y * inverse;
     return;
   }
   float* t = planes;
   float* n = planes + count;
   float* u = planes + 2 * count;
   Eigen::Map<Eigen::ArrayXf> t_plane(t, count), n_plane(n, count), u_plane(u, count);
-  t_plane = (t_ * scale_).cast<float>();
-  n_plane = (n_ * scale_).cast<float>();
-  u_plane = (1.0 - (t_ * scale_) - (n_ * scale_)).max(0.0).cast<float>();
+  t_plane = (t_ * scale_t_).cast<float>();
+  n_plane = (n_ * scale_n_).cast<float>();
+  u_plane = (1.0 - (t_ * scale_t_) - (n_ * scale_n_)).max(0.0).cast<float>();
 }
 
 std::uint64_t BeliefMap::digest() const noexcept {

@@ -1,9 +1,10 @@
 #pragma once
 // The global belief map of docs/model.md §3: one mass function per cell.
 //
-// Decay discounts every cell every step. Doing that eagerly costs O(L²) per step,
-// so the map stores (m_T, m_N) divided by a common scale and decays by scaling
-// that one number; m_U is always 1 − m_T − m_N. Reads and writes convert, so
+// Ageing scales every cell every step. Doing that eagerly costs O(L²) per step,
+// so the map stores its two planes (m_T and m_N, or the weights of evidence
+// w_T and w_N) each divided by a scale of its own, and ages by scaling those
+// two numbers; m_U is what the planes leave. Reads and writes convert, so
 // callers only ever see true masses.
 #include <Eigen/Core>
 #include <algorithm>
@@ -14,15 +15,28 @@
 
 namespace swarm::evidence {
 
+// One step of ageing: the factors a map's T and N planes are scaled by. The
+// paper's decay w scales both masses, {w, w}; the law of motion scales the
+// weights of evidence, {1 − a, 1 − b} (docs/model.md §3); a Bayesian map's
+// p − prior is scaled by t.
+struct AgeStep {
+  double t = 1.0;
+  double n = 1.0;
+  friend bool operator==(const AgeStep& a, const AgeStep& b) { return a.t == b.t && a.n == b.n; }
+};
+
 // What a map holds per cell. Dempster–Shafer masses start at ignorance
-// (0, 0, 1). MARL-DSC's Bayesian map (docs/model.md §8) holds a target
-// probability p, starting at the prior H/L², seen by every reader as the
-// Bayesian mass (p, 1 − p, 0): its Deng entropy is then p's binary Shannon
-// entropy, so the evidence gain, the claim test on m_T and the cleared
-// state (0, 1, 0) (p = 0) need nothing of their own.
+// (0, 0, 1), stored as masses or, under the law of motion (belief.ageing
+// motion), as weights of evidence, which age linearly and add on fusion.
+// MARL-DSC's Bayesian map (docs/model.md §8) holds a target probability p,
+// starting at the prior H/L², seen by every reader as the Bayesian mass
+// (p, 1 − p, 0): its Deng entropy is then p's binary Shannon entropy, so the
+// evidence gain, the claim test on m_T and the cleared state (0, 1, 0)
+// (p = 0) need nothing of their own.
 struct BeliefModel {
   bool bayes = false;
-  double prior = 0.0;  // bayes: p before any reading
+  double prior = 0.0;    // bayes: p before any reading
+  bool weights = false;  // DS: store weights of evidence rather than masses
 };
 
 class BeliefMap {
@@ -37,26 +51,32 @@ class BeliefMap {
 
   Mass at(int cell) const noexcept {
     if (model_.bayes) {
-      const double p = std::clamp(model_.prior + scale_ * t_[cell], 0.0, 1.0);
+      const double p = std::clamp(model_.prior + scale_t_ * t_[cell], 0.0, 1.0);
       return {p, 1.0 - p, 0.0};
     }
-    const double t = scale_ * t_[cell];
-    const double n = scale_ * n_[cell];
+    if (model_.weights) return mass_of({scale_t_ * t_[cell], scale_n_ * n_[cell]});
+    const double t = scale_t_ * t_[cell];
+    const double n = scale_n_ * n_[cell];
     const double u = 1.0 - t - n;
     return {t, n, u > 0.0 ? u : 0.0};
   }
   void set(int cell, const Mass& m) noexcept {
-    if (model_.bayes) {  // p's distance from the prior is what decays
-      t_[cell] = (m.t - model_.prior) * inverse_scale_;
+    if (model_.bayes) {  // p's distance from the prior is what ages
+      t_[cell] = (m.t - model_.prior) * inverse_scale_t_;
       return;
     }
-    t_[cell] = m.t * inverse_scale_;
-    n_[cell] = m.n * inverse_scale_;
+    if (model_.weights) {
+      set_weights(cell, finite_weights_of(m));
+      return;
+    }
+    t_[cell] = m.t * inverse_scale_t_;
+    n_[cell] = m.n * inverse_scale_n_;
   }
 
   // Dempster-combines evidence into a cell (Bayes' rule on p for a Bayesian
-  // map); returns false on total conflict (the cell is left unchanged). A
-  // ledger, when given, records the change for the entropy gain.
+  // map; adding weights for a map of weights); returns false on total
+  // conflict (the cell is left unchanged). A ledger, when given, records the
+  // change for the entropy gain.
   bool fuse(int cell, const Mass& evidence, GainLedger* ledger = nullptr) noexcept {
     const Mass before = at(cell);
     Mass after;
@@ -64,19 +84,27 @@ class BeliefMap {
       double p = before.t;
       if (!bayes_update(p, evidence)) return false;
       after = {p, 1.0 - p, 0.0};
+      set(cell, after);
+    } else if (model_.weights) {
+      set_weights(cell, weights(cell) + finite_weights_of(evidence));
+      after = at(cell);
     } else {
       const Combination combined = combine(before, evidence);
       if (combined.total_conflict) return false;
       after = combined.mass;
+      set(cell, after);
     }
-    set(cell, after);
     if (ledger) ledger->record(before, after);
     return true;
   }
 
-  // Discounts every cell by w (docs/model.md §3, global decay); a Bayesian
-  // map's p moves toward the prior by the same factor: p ← p0 + w·(p − p0).
-  void decay(double w) noexcept;
+  // Ages every cell by one step: scales the T plane by step.t and the N plane
+  // by step.n (docs/model.md §3).
+  void age(AgeStep step) noexcept;
+  // The paper's decay: discounts every cell by w (docs/model.md §3, global
+  // decay); a Bayesian map's p moves toward the prior by the same factor:
+  // p ← p0 + w·(p − p0).
+  void decay(double w) noexcept { age({w, w}); }
 
   void copy_from(const BeliefMap& other);
 
@@ -85,10 +113,10 @@ class BeliefMap {
   void write_planes(float* planes) const noexcept;
 
   // The stored form, for copying a map bit for bit between processes: each
-  // cell's (m_T, m_N) divided by the common scale; for a Bayesian map
-  // (p − prior) divided by it, and 0.
-  double scale() const noexcept { return scale_; }
-  double inverse_scale() const noexcept { return inverse_scale_; }
+  // cell's two planes (m_T and m_N, or w_T and w_N; for a Bayesian map
+  // p − prior and 0), each divided by its plane's scale.
+  AgeStep scale() const noexcept { return {scale_t_, scale_n_}; }
+  AgeStep inverse_scale() const noexcept { return {inverse_scale_t_, inverse_scale_n_}; }
   double stored_t(int cell) const noexcept { return t_[cell]; }
   double stored_n(int cell) const noexcept { return n_[cell]; }
   void set_stored(int cell, double t, double n) noexcept {
@@ -96,19 +124,23 @@ class BeliefMap {
     n_[cell] = n;
   }
   // Replaces the whole map; false when `cells` does not match.
-  bool assign_stored(double scale, double inverse_scale, const double* t, const double* n, int cells);
+  bool assign_stored(AgeStep scale, AgeStep inverse_scale, const double* t, const double* n, int cells);
 
   double entropy(int cell) const noexcept { return deng_entropy(at(cell)); }
   std::uint64_t digest() const noexcept;  // of the true masses, bit-exact
 
  private:
-  void fold_scale() noexcept;
+  Weights weights(int cell) const noexcept { return {scale_t_ * t_[cell], scale_n_ * n_[cell]}; }
+  void set_weights(int cell, const Weights& w) noexcept {
+    t_[cell] = w.t * inverse_scale_t_;
+    n_[cell] = w.n * inverse_scale_n_;
+  }
 
   BeliefModel model_;
   Eigen::ArrayXd t_;
   Eigen::ArrayXd n_;
-  double scale_ = 1.0;
-  double inverse_scale_ = 1.0;
+  double scale_t_ = 1.0, inverse_scale_t_ = 1.0;
+  double scale_n_ = 1.0, inverse_scale_n_ = 1.0;
 };
 
 }  // namespace swarm::evidence

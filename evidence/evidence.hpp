@@ -2,6 +2,7 @@
 // Evidence records and the rules the ground station applies to them.
 #include <cstdint>
 
+#include "evidence/ageing.hpp"
 #include "evidence/mass.hpp"
 
 namespace swarm::evidence {
@@ -16,15 +17,26 @@ struct EvidenceRecord {
 };
 
 // How a record observed at t_obs is weighted when it reaches the map at step
-// `now` (docs/model.md §4): ψ = exp(−η (now − t_obs)), or 1 without AoI weighting.
+// `now` (docs/model.md §4): discounted by ψ = exp(−η (now − t_obs)) (aoi.rule
+// exponential), or its weights aged by the law of motion at its age (aoi.rule
+// motion), or left whole without AoI weighting.
 struct SyncRule {
   double rate = 0.05;
   bool aoi_weighting = true;
-  double weight(int now, int t_obs) const noexcept {
-    return aoi_weighting ? freshness_weight(rate, now - t_obs) : 1.0;
+  bool motion = false;
+  AgeingLaw law;
+
+  static SyncRule of(const core::Scenario& s) noexcept {
+    return {s.aoi_rate, s.features.aoi_weighting, s.aoi_rule == core::FreshnessRule::kMotion,
+            AgeingLaw::of(turnover(s))};
   }
   Mass weighted(const EvidenceRecord& record, int now) const noexcept {
-    return discount(record.evidence, weight(now, record.t_obs));
+    const int age = now - record.t_obs;
+    // Without weighting the record is discounted by 1, which recomputes its
+    // m_U as 1 − m_T − m_N: kept, so that every digest from before aoi.rule stays.
+    if (!aoi_weighting) return discount(record.evidence, 1.0);
+    if (motion) return mass_of(law.aged(weights_of(record.evidence), age));
+    return discount(record.evidence, freshness_weight(rate, age));
   }
 };
 

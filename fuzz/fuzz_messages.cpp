@@ -183,7 +183,7 @@ void fuzz_agent(FuzzedDataProvider& in) {
         d.acked = in.ConsumeIntegral<std::uint64_t>() % 128;
         d.has_delta = in.ConsumeBool();
         d.snapshot = in.ConsumeIntegralInRange(0, 7) == 0;
-        d.decay = real(in);
+        d.ageing = {real(in), real(in)};
         d.changed = stored_cells(in);
         agent.on_downlink(0, d);
         break;

@@ -5,12 +5,13 @@ namespace swarm::gs {
 GroundStation::GroundStation(const core::Scenario& scenario)
     : grid_(scenario.grid_size),
       radius_(scenario.sensor.radius),
-      sync_{scenario.aoi_rate, scenario.features.aoi_weighting},
+      sync_(evidence::SyncRule::of(scenario)),
       claim_(claim_rule(scenario)),
-      decay_(scenario.belief_decay),
-      map_(grid_.cells(), belief_model(scenario)),
+      map_(grid_.cells(), evidence::claims_model(scenario)),
+      map_ageing_(evidence::map_ageing(scenario, map_.model())),
       separate_observed_(scenario.observed_belief == core::ObservedBelief::kBayes),
-      observed_(separate_observed_ ? grid_.cells() : 0, observed_model(scenario)),
+      observed_(separate_observed_ ? grid_.cells() : 0, evidence::observed_model(scenario)),
+      observed_ageing_(evidence::map_ageing(scenario, observed_.model())),
       judged_in_(grid_.cells(), 0) {}
 
 void GroundStation::reset() {

@@ -1,9 +1,9 @@
 #pragma once
 // The ground station's logic (docs/model.md §3–5): the only global belief map, the
-// fusion of delivered evidence with its freshness weight, claims and decay.
+// fusion of delivered evidence with its freshness weight, claims and ageing.
 // With belief.observed bayes (MARL-DSC, §8) it also keeps the map the UAVs
 // observe: a Bayesian target probability fed the same records unweighted,
-// cleared by the same claims and decayed alike; claims, the evidence gain
+// cleared by the same claims and aged by its own law; claims, the evidence gain
 // and the digest stay on the main map.
 // The in-process Env and the swarm-gs process both drive this class, so the
 // two compute the same map bit for bit.
@@ -14,25 +14,12 @@
 
 #include "core/grid.hpp"
 #include "core/scenario.hpp"
+#include "evidence/ageing.hpp"
 #include "evidence/belief_map.hpp"
 #include "evidence/entropy.hpp"
 #include "evidence/evidence.hpp"
 
 namespace swarm::gs {
-
-// The model of the map claims are judged on (belief.model, and the prior H/L²
-// for bayes).
-inline evidence::BeliefModel belief_model(const core::Scenario& scenario) {
-  const bool bayes = scenario.belief_model == core::BeliefModel::kBayes;
-  return {bayes, bayes ? scenario.target_prior() : 0.0};
-}
-
-// The model of the map the UAVs are sent and observe: the ground station's
-// own, or MARL-DSC's Bayesian map (belief.observed bayes).
-inline evidence::BeliefModel observed_model(const core::Scenario& scenario) {
-  const bool bayes = scenario.observes_probability();
-  return {bayes, bayes ? scenario.target_prior() : 0.0};
-}
 
 // When the ground station claims a cell: m_T ≥ τ_T and m_U ≤ τ_U; on a
 // Bayesian map p ≥ verify.probability (its m_U is 0).
@@ -80,10 +67,12 @@ class GroundStation {
       });
   }
 
-  void decay() noexcept {  // §5.6
-    map_.decay(decay_);
-    if (separate_observed_) observed_.decay(decay_);
+  void age() noexcept {  // §5.6: the paper's decay, or the law of motion (belief.ageing)
+    map_.age(map_ageing_);
+    if (separate_observed_) observed_.age(observed_ageing_);
   }
+  // How the map the UAVs observe ages a step, for their copies of it.
+  evidence::AgeStep observed_ageing() const noexcept { return separate_observed_ ? observed_ageing_ : map_ageing_; }
 
   // The map claims are judged on: its digest is the run's.
   const evidence::BeliefMap& map() const { return map_; }
@@ -97,10 +86,11 @@ class GroundStation {
   int radius_;  // of the coverage zone
   evidence::SyncRule sync_;
   evidence::ClaimRule claim_;
-  double decay_;
   evidence::BeliefMap map_;
+  evidence::AgeStep map_ageing_;
   bool separate_observed_;
   evidence::BeliefMap observed_;  // empty unless separate_observed_
+  evidence::AgeStep observed_ageing_;
   evidence::GainLedger ledger_;
   std::vector<std::uint64_t> judged_in_;  // per cell: the judging round that last saw it
   std::uint64_t judging_round_ = 0;

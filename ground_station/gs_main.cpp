@@ -90,8 +90,10 @@ class GroundStationProcess final : public gs::StationOutbox {
     swarm_BeliefSnapshot snapshot{};
     snapshot.uav = uav;
     snapshot.t = t;
-    snapshot.scale = map.scale();
-    snapshot.inverse_scale = map.inverse_scale();
+    snapshot.scale_t = map.scale().t;
+    snapshot.scale_n = map.scale().n;
+    snapshot.inverse_scale_t = map.inverse_scale().t;
+    snapshot.inverse_scale_n = map.inverse_scale().n;
     dds::borrow(snapshot.stored_t, stored_t_);
     dds::borrow(snapshot.stored_n, stored_n_);
     snapshot_writer_.write(snapshot);

@@ -143,13 +143,13 @@ void StationProtocol::process_tick(const msg::TickClose& c, bool publish) {
   claims_.changed.clear();
   const auto& map = ground_.observed();  // the map the UAVs replicate
   for (int cell : changed_) claims_.changed.push_back({cell, map.stored_t(cell), map.stored_n(cell)});
-  ground_.decay();
+  ground_.age();
   claims_.episode = episode_;
   claims_.t = tick_;
   claims_.evidence_gain = ground_.evidence_gain();
   claims_.conflicts = ground_.conflicts();
   claims_.synced = ground_.synced();
-  claims_.decay = scenario_.belief_decay;
+  claims_.ageing = ground_.observed_ageing();
   // Every UAV's acknowledgement, linked or not: a late uplink fused while its
   // UAV is blocked or lost raises fused_upto_, and the simulator must know it
   // (it tells only linked UAVs, as the channel allows); else an agent

@@ -62,12 +62,13 @@ msg::SensorFrame from_dds(const swarm_SensorFrame& f) {
 msg::Action from_dds(const swarm_Action& a) { return {a.episode, a.uav, a.t, a.move}; }
 
 msg::Snapshot from_dds(const swarm_BeliefSnapshot& s) {
-  return {s.uav, s.t, s.scale, s.inverse_scale, copy<double>(s.stored_t), copy<double>(s.stored_n)};
+  return {s.uav, s.t, {s.scale_t, s.scale_n}, {s.inverse_scale_t, s.inverse_scale_n}, copy<double>(s.stored_t),
+          copy<double>(s.stored_n)};
 }
 
 msg::Downlink from_dds(const swarm_Downlink& d) {
   msg::Downlink out{d.episode, d.t, d.uav, d.reward, d.done, d.success, d.has_ack, d.acked, d.has_delta, d.snapshot,
-                    d.decay, {}};
+                    {d.ageing_t, d.ageing_n}, {}};
   assign_cells(out.changed, d.changed);
   return out;
 }
@@ -95,7 +96,7 @@ void from_dds(const swarm_Claims& c, msg::Claims& out) {
   out.evidence_gain = c.evidence_gain;
   out.conflicts = c.conflicts;
   out.synced = c.synced;
-  out.decay = c.decay;
+  out.ageing = {c.ageing_t, c.ageing_n};
   assign(out.cells, c.cells);
   out.acks.resize(c.acks._length);
   for (std::uint32_t i = 0; i < c.acks._length; ++i) out.acks[i] = {c.acks._buffer[i].uav, c.acks._buffer[i].upto};
@@ -146,7 +147,7 @@ const swarm_Claims& Encoder::claims(const msg::Claims& c) {
   claims_acks_.clear();
   for (const auto& a : c.acks) claims_acks_.push_back({a.uav, a.upto});
   encode_cells(c.changed, claims_changed_);
-  claims_ = {c.episode, c.t, c.evidence_gain, c.conflicts, c.synced, {}, {}, c.decay, {}};
+  claims_ = {c.episode, c.t, c.evidence_gain, c.conflicts, c.synced, {}, {}, c.ageing.t, c.ageing.n, {}};
   borrow(claims_.cells, claims_cells_);
   borrow(claims_.acks, claims_acks_);
   borrow(claims_.changed, claims_changed_);
@@ -166,7 +167,8 @@ const swarm_Downlink& Encoder::downlink(const msg::Downlink& d) {
   downlink_.acked = d.acked;
   downlink_.has_delta = d.has_delta;
   downlink_.snapshot = d.snapshot;
-  downlink_.decay = d.decay;
+  downlink_.ageing_t = d.ageing.t;
+  downlink_.ageing_n = d.ageing.n;
   borrow(downlink_.changed, downlink_changed_);
   return downlink_;
 }

@@ -83,14 +83,14 @@ struct Claims {
   std::int64_t conflicts = 0, synced = 0;
   std::vector<std::int32_t> cells;  // claimed this step
   std::vector<Ack> acks;            // every UAV's
-  double decay = 1.0;
+  evidence::AgeStep ageing;         // of the map the UAVs observe, this step
   std::vector<StoredCell> changed;  // the map's change of the step
 };
 
 // The whole map, for a UAV back in range.
 struct Snapshot {
   std::int32_t uav = 0, t = 0;
-  double scale = 1.0, inverse_scale = 1.0;
+  evidence::AgeStep scale, inverse_scale;  // of the T and N planes
   std::vector<double> stored_t, stored_n;
 };
 
@@ -103,7 +103,7 @@ struct Downlink {
   std::uint64_t acked = 0;
   bool has_delta = false;
   bool snapshot = false;  // the whole map follows on the snapshot topic
-  double decay = 1.0;
+  evidence::AgeStep ageing;
   std::vector<StoredCell> changed;
 };
 

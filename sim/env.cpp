@@ -48,8 +48,8 @@ const StepResult& Env::step(const std::vector<int>& actions) {
   }
   const auto& linked = sim_.linked_positions();  // §5.5
   ground_.claim(linked.data(), linked.size(), [this](int cell) { sim_.judge(cell); });
-  ground_.decay();  // §5.6
-  for (auto& agent : agents_) agent.end_step(scenario_.belief_decay);
+  ground_.age();  // §5.6
+  for (auto& agent : agents_) agent.end_step();
   const StepResult& result = sim_.finish_step(ground_.evidence_gain());  // §5.7–8
   if (options_.build_observations) observe();  // §5.9
   return result;

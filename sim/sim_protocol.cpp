@@ -287,10 +287,10 @@ void SimProtocol::on_claims(const msg::Claims& c) {
   for (const auto& ack : c.acks)
     if (valid_uav(ack.uav)) acked_[ack.uav] = ack.upto;
   delta_cells_ = c.changed;
-  delta_decay_ = c.decay;
+  delta_ageing_ = c.ageing;
   for (const auto& d : delta_cells_)
     if (d.cell >= 0 && d.cell < cells) view_.changed(d.cell, d.t, d.n);
-  view_.decay(c.decay);
+  view_.age(c.ageing);
   view_.synced(c.synced);
   evidence_gain_ = c.evidence_gain;
   have_claims_ = true;
@@ -332,7 +332,7 @@ msg::StepReport SimProtocol::finish_step() {
     d.acked = acked_[k];
     d.has_delta = !gated || linked_now_[k];
     d.snapshot = linked_now_[k] && !linked_before_[k];  // as the ground station decides (expected_snapshots)
-    d.decay = delta_decay_;
+    d.ageing = delta_ageing_;
     if (d.has_delta) d.changed = delta_cells_;
     else d.changed.clear();
     out_.downlink(d);

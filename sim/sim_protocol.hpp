@@ -177,7 +177,7 @@ class SimProtocol {
   int snapshots_seen_ = 0;
   double evidence_gain_ = 0;
   std::vector<msg::StoredCell> delta_cells_;  // the map's change of the step
-  double delta_decay_ = 1.0;
+  evidence::AgeStep delta_ageing_;
   bool ground_reported_ = false;
   std::string events_;
   long long deadline_misses_ = 0, late_uplinks_ = 0;

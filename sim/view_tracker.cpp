@@ -2,13 +2,13 @@
 
 #include <algorithm>
 
-#include "ground_station/ground_station.hpp"
+#include "evidence/ageing.hpp"
 
 namespace swarm::sim {
 
 ViewTracker::ViewTracker(const core::Scenario& scenario)
     : scenario_(scenario),
-      map_(scenario.grid_size * scenario.grid_size, gs::observed_model(scenario)),
+      map_(scenario.grid_size * scenario.grid_size, evidence::observed_model(scenario)),
       drawn_(scenario.uav_count, 0) {}
 
 void ViewTracker::start_episode(int episode, std::uint64_t seed) {

@@ -30,7 +30,7 @@ class ViewTracker {
   void rejoined(int uav, std::uint64_t acked) { drawn_[uav] = static_cast<long long>(acked); }
   // One cell of the claims' delta, in the map's stored form; then the decay.
   void changed(int cell, double stored_t, double stored_n) { map_.set_stored(cell, stored_t, stored_n); }
-  void decay(double w) { map_.decay(w); }
+  void age(evidence::AgeStep step) { map_.age(step); }
   // Judging a claim at `cell`; call before Simulator::judge.
   void claimed(const Simulator& sim, int cell);
   void note(const std::string& event);

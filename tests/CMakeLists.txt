@@ -134,6 +134,23 @@ foreach(motion random_walk drift evasive)
             -DOUT=${CMAKE_CURRENT_BINARY_DIR}/${name} -P ${CMAKE_CURRENT_SOURCE_DIR}/dds_equivalence.cmake)
   set_tests_properties(${name} PROPERTIES LABELS "dds;integration")
 endforeach()
+# The law of motion (belief.ageing and aoi.rule motion, docs/model.md §3): the
+# ground station ages its map's weights, each agent its copies, alike; and
+# MARL-DSC's Bayesian map its p toward the prior.
+set(domain 112)
+foreach(variant "ds|belief.ageing=motion,aoi.rule=motion"
+                "bayes|belief.observed=bayes,belief.ageing=motion,aoi.rule=motion")
+  math(EXPR domain "${domain} + 1")
+  string(REPLACE "|" ";" parts "${variant}")
+  list(GET parts 0 map)
+  list(GET parts 1 sets)
+  set(name dds.equivalence.ageing.${map})
+  add_test(NAME ${name}
+    COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/urban_moving.yaml
+            -DPOLICY=least-visited -DSEED=3 -DEPISODES=2 -DDOMAIN=${domain} -DSETS=${sets}
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/${name} -P ${CMAKE_CURRENT_SOURCE_DIR}/dds_equivalence.cmake)
+  set_tests_properties(${name} PROPERTIES LABELS "dds;integration")
+endforeach()
 add_test(NAME dds.equivalence.urban.limited_buffer
   COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/urban.yaml
           -DPOLICY=random -DSEED=5 -DEPISODES=2 -DDOMAIN=60 -DSETS=comms.buffer_limit=10

@@ -223,7 +223,7 @@ TEST_CASE("MARL-DSC's ground station: DS claims, a Bayesian map fed unweighted b
   CHECK(ground.map().at(cell).n == 1.0);
   CHECK_THAT(ground.observed().at(cell).t, WithinAbs(0.0, 1e-15));
   // Decay: the DS map toward ignorance, p toward the prior.
-  ground.decay();
+  ground.age();
   CHECK_THAT(ground.map().at(cell).n, WithinRel(0.995, 1e-12));
   CHECK_THAT(ground.observed().at(cell).t, WithinRel(0.005 * prior, 1e-9));
   CHECK_THAT(ground.observed().at(0).t, WithinRel(prior, 1e-12));

@@ -97,10 +97,10 @@ TEST_CASE("the ground station fuses a record delivered twice once, and counts th
   reference.begin_step();
   reference.deliver(uplink.records[0], 1);
   reference.deliver(uplink.records[1], 1);
-  reference.decay();
+  reference.age();
   CHECK(reference.map().digest() == digest);
   reference.begin_step();
-  reference.decay();
+  reference.age();
   CHECK(reference.map().digest() == station.ground().map().digest());
 }
 
@@ -284,7 +284,7 @@ msg::Downlink downlink(int t, std::vector<msg::StoredCell> changed, std::uint64_
   d.acked = acked;
   d.has_delta = true;
   d.snapshot = snapshot;
-  d.decay = 0.99;
+  d.ageing = {0.99, 0.99};
   d.changed = std::move(changed);
   d.done = done;
   return d;
@@ -304,7 +304,7 @@ struct Rig {
     agent.settle();
   }
   evidence::BeliefMap fresh_map() const {
-    return evidence::BeliefMap(scenario.grid_size * scenario.grid_size, gs::observed_model(scenario));
+    return evidence::BeliefMap(scenario.grid_size * scenario.grid_size, evidence::observed_model(scenario));
   }
 };
 
@@ -340,7 +340,7 @@ TEST_CASE("an agent keeps a snapshot that comes before its step's frame", "[prot
   rig.agent.on_frame(0, frame(1, false));  // in a blocked zone
   rig.agent.on_downlink(0, downlink(1, {{3, 0.5, 0.25}}));
   rig.pump();
-  msg::Snapshot snapshot{0, 2, 1.0, 1.0, std::vector<double>(144, 0.0), std::vector<double>(144, 0.0)};
+  msg::Snapshot snapshot{0, 2, {1.0, 1.0}, {1.0, 1.0}, std::vector<double>(144, 0.0), std::vector<double>(144, 0.0)};
   snapshot.stored_t[17] = 0.75, snapshot.stored_n[17] = 0.125;
   rig.agent.on_snapshot(0, snapshot);  // back in range: the whole map, before the frame
   rig.pump();
@@ -348,7 +348,7 @@ TEST_CASE("an agent keeps a snapshot that comes before its step's frame", "[prot
   rig.agent.on_downlink(0, downlink(2, {}, 0, true));
   rig.pump();
   auto expected = rig.fresh_map();
-  expected.assign_stored(1.0, 1.0, snapshot.stored_t.data(), snapshot.stored_n.data(), 144);
+  expected.assign_stored({1.0, 1.0}, {1.0, 1.0}, snapshot.stored_t.data(), snapshot.stored_n.data(), 144);
   CHECK(rig.agent.replica(0).digest() == expected.digest());
   // Step 3's delta lands on the snapshot.
   rig.agent.on_frame(0, frame(3, true));
@@ -436,7 +436,7 @@ TEST_CASE("an agent refuses bad frames, downlinks, snapshots and starts, and cou
   rig.agent.on_frame(0, frame(1, true, {record(144, 1, 0)}));          // a reading off the grid
   rig.agent.on_frame(0, frame(1, true, {record(3, 1, 0, 0.9, 0.9)}));  // not a mass
   rig.agent.on_downlink(0, downlink(1, {{-1, 0.5, 0.25}}));
-  rig.agent.on_snapshot(0, {0, 2, 1.0, 1.0, std::vector<double>(3), std::vector<double>(3)});
+  rig.agent.on_snapshot(0, {0, 2, {1.0, 1.0}, {1.0, 1.0}, std::vector<double>(3), std::vector<double>(3)});
   auto bad_start = start(rig.scenario, 1);
   bad_start.start_cells[1] = 1 << 30;
   rig.agent.on_start(bad_start);
@@ -453,7 +453,7 @@ TEST_CASE("an agent refuses a step past the horizon and skips lost downlinks at 
   Rig rig;
   rig.agent.on_frame(0, frame(INT_MAX, true));
   rig.agent.on_downlink(0, downlink(INT_MAX, {}));
-  rig.agent.on_snapshot(0, {0, rig.scenario.horizon + 1, 1.0, 1.0, std::vector<double>(144), std::vector<double>(144)});
+  rig.agent.on_snapshot(0, {0, rig.scenario.horizon + 1, {1.0, 1.0}, {1.0, 1.0}, std::vector<double>(144), std::vector<double>(144)});
   CHECK(rig.agent.rejected() == 3);
   // Steps 1..5 of 6 lost: skipped together, counted one each.
   for (int t = 1; t <= 6; ++t) rig.agent.on_frame(0, frame(t, true));
@@ -541,7 +541,7 @@ struct SimRig {
     sim.end_relay();
     sim.close_tick();
   }
-  msg::Claims claims(std::vector<msg::Ack> acks) const { return {0, sim.step_now(), 0, 0, 0, {}, std::move(acks), 1.0, {}}; }
+  msg::Claims claims(std::vector<msg::Ack> acks) const { return {0, sim.step_now(), 0, 0, 0, {}, std::move(acks), {1.0, 1.0}, {}}; }
 };
 
 }  // namespace
@@ -733,7 +733,7 @@ TEST_CASE("the simulator sends the open tick again to a restarted ground station
   rig.sim.resend_to_new_ground();
   CHECK(rig.log.closes.size() == 2);  // once
   // Claims of another step, or a second answer, change nothing.
-  rig.sim.on_claims({0, 5, 0, 0, 0, {}, {{0, 99}}, 1.0, {}});
+  rig.sim.on_claims({0, 5, 0, 0, 0, {}, {{0, 99}}, {1.0, 1.0}, {}});
   CHECK_FALSE(rig.sim.claims_complete());
   rig.sim.on_claims(rig.claims({{0, 1}, {1, 0}}));
   rig.sim.on_claims(rig.claims({{0, 77}, {1, 0}}));

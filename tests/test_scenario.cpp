@@ -40,6 +40,8 @@ TEST_CASE("Defaults are docs/model.md's", "[scenario]") {
   CHECK(s.sensor.p_false == 0.1);
   CHECK(s.sensor.falloff == 0.5);
   CHECK(s.belief_decay == 0.995);
+  CHECK(s.belief_ageing == swarm::core::BeliefAgeing::kDecay);
+  CHECK(s.aoi_rule == swarm::core::FreshnessRule::kExponential);
   CHECK(s.verify_belief == 0.8);
   CHECK(s.verify_undetermined == 0.1);
   CHECK(s.aoi_rate == 0.05);
@@ -112,6 +114,10 @@ TEST_CASE("Bad input names the file, the key, the value and what is allowed", "[
   CHECK_THAT(error_of("comms: {downlink: satellite}\n"),
              Contains("'satellite' is not a downlink mode; allowed: gated or ideal"));
   CHECK_THAT(error_of("features: {belief_obs: maybe}\n"), Contains("allowed: true or false"));
+  CHECK_THAT(error_of("belief: {ageing: fast}\n"),
+             Contains("key 'belief.ageing': 'fast' is not a belief ageing; allowed: decay or motion"));
+  CHECK_THAT(error_of("aoi: {rule: linear}\n"),
+             Contains("key 'aoi.rule': 'linear' is not a freshness rule; allowed: exponential or motion"));
   CHECK_THAT(error_of("features: full\n"), Contains("allowed: aoi_ds, no_aoi, no_belief, vanilla"));
   CHECK_THAT(error_of("aoi: {max: 0}\n"), Contains("allowed: a number in (0, inf)"));
   CHECK_THAT(error_of("horizon: [1, 2]\n"), Contains("key 'horizon': a list was given"));

@@ -182,7 +182,7 @@ std::string comparison_json(const ComparisonSetting& setting, const std::vector<
     }
     out << ",\"episodes\":[";
     for (std::size_t e = 0; e < policies[p].episodes.size(); ++e)
-      out << (e ? "," : "") << episode_json(policies[p].episodes[e]);
+      out << (e ? "," : "") << episode_json(policies[p].episodes[e], EpisodeJson::kComparison);
     out << "]}";
   }
   out << "]}\n";

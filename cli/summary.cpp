@@ -105,7 +105,13 @@ std::string targets_json(const policies::EpisodeResult& r) {
   return out + "]}";
 }
 
-std::string episode_json(const policies::EpisodeResult& r) {
+std::string verified_at_json(const policies::EpisodeResult& r) {
+  std::string out = ",\"verified_at\":[";
+  for (std::size_t i = 0; i < r.verified_at.size(); ++i) out += (i ? "," : "") + std::to_string(r.verified_at[i]);
+  return out + "]";
+}
+
+std::string episode_json(const policies::EpisodeResult& r, EpisodeJson kind) {
   const auto& m = r.metrics;
   char line[640];
   std::snprintf(line, sizeof line,
@@ -115,7 +121,7 @@ std::string episode_json(const policies::EpisodeResult& r) {
                 static_cast<unsigned long long>(r.seed), m.episode_return, m.success ? "true" : "false", m.verified,
                 m.length, m.false_claims, m.blocked_steps, m.peak_freshness, m.mean_freshness, m.records_buffered,
                 m.records_synced, m.records_dropped, m.conflicts, core::to_hex(r.digest).c_str());
-  return std::string("{") + line + targets_json(r) + "}";
+  return std::string("{") + line + (kind == EpisodeJson::kEpisode ? targets_json(r) : verified_at_json(r)) + "}";
 }
 
 std::string csv_field(const std::string& text) {

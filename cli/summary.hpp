@@ -54,8 +54,13 @@ class EpisodeSummary {
   long long episodes_ = 0;
 };
 
-// One episode's metrics as a JSON object.
-std::string episode_json(const policies::EpisodeResult& result);
+// What an episode's JSON object holds beside its metrics: for swarm episode
+// and swarm run, the target tracks of a moving world (the ground truth, the
+// same over DDS); for swarm compare instead the step of each verification
+// ("verified_at", for targets found by any step t, paired by seed), without
+// the tracks, which would make a comparison's JSON megabytes.
+enum class EpisodeJson { kEpisode, kComparison };
+std::string episode_json(const policies::EpisodeResult& result, EpisodeJson kind = EpisodeJson::kEpisode);
 using core::json_string;  // core/json.hpp
 // A CSV field: `text` as it is, or quoted (with "" for a quote) when it holds
 // a comma, a quote or a newline.

@@ -16,12 +16,15 @@ EpisodeResult run_episode(sim::Env& env, std::vector<std::unique_ptr<Policy>>& t
   for (std::size_t k = 0; k < team.size(); ++k) team[k]->reset(core::derive_seed(seed, core::Stream::kPolicy, k));
   if (observer) observer(env);
   std::vector<int> actions(team.size());
-  while (!env.done()) {
+  std::vector<int> verified_at;
+  for (int t = 1; !env.done(); ++t) {
     for (std::size_t k = 0; k < team.size(); ++k) actions[k] = team[k]->act(env.observation(static_cast<int>(k)));
-    env.step(actions);
+    const int verified = env.step(actions).verified;
+    verified_at.insert(verified_at.end(), static_cast<std::size_t>(verified), t);
     if (observer) observer(env);
   }
-  return {seed, env.metrics(), env.digest(), env.simulator().target_starts(), env.simulator().target_moves()};
+  return {seed, env.metrics(), env.digest(), env.simulator().target_starts(), env.simulator().target_moves(),
+          std::move(verified_at)};
 }
 
 }  // namespace swarm::policies

@@ -18,6 +18,9 @@ struct EpisodeResult {
   // reset and every move in order, the episode's ground truth of the tracks.
   std::vector<int> target_starts;
   std::vector<sim::TargetMove> target_moves;
+  // The step of each verification, in order (a step that verifies two targets
+  // appears twice): targets found by step t is how many are at most t.
+  std::vector<int> verified_at;
 };
 
 // One policy per UAV, built from the same spec.

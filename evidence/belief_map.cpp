@@ -46,7 +46,7 @@ void BeliefMap::copy_from(const BeliefMap& other) {
   inverse_scale_n_ = other.inverse_scale_n_;
 }
 
-bool BeliefMap::assign_stored(AgeStep scale, AgeStep inverse_scale, const double* t, const double* n, int cells) {
+bool BeliefMap::assign_stored(PerPlane scale, PerPlane inverse_scale, const double* t, const double* n, int cells) {
   if (cells != this->cells()) return false;
   scale_t_ = scale.t;
   inverse_scale_t_ = inverse_scale.t;

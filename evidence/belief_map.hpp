@@ -15,15 +15,18 @@
 
 namespace swarm::evidence {
 
+// A number for each of a map's two planes, T's and N's.
+struct PerPlane {
+  double t = 1.0;
+  double n = 1.0;
+  friend bool operator==(const PerPlane& a, const PerPlane& b) { return a.t == b.t && a.n == b.n; }
+};
+
 // One step of ageing: the factors a map's T and N planes are scaled by. The
 // paper's decay w scales both masses, {w, w}; the law of motion scales the
 // weights of evidence, {1 − a, 1 − b} (docs/model.md §3); a Bayesian map's
 // p − prior is scaled by t.
-struct AgeStep {
-  double t = 1.0;
-  double n = 1.0;
-  friend bool operator==(const AgeStep& a, const AgeStep& b) { return a.t == b.t && a.n == b.n; }
-};
+using AgeStep = PerPlane;
 
 // What a map holds per cell. Dempster–Shafer masses start at ignorance
 // (0, 0, 1), stored as masses or, under the law of motion (belief.ageing
@@ -115,8 +118,8 @@ class BeliefMap {
   // The stored form, for copying a map bit for bit between processes: each
   // cell's two planes (m_T and m_N, or w_T and w_N; for a Bayesian map
   // p − prior and 0), each divided by its plane's scale.
-  AgeStep scale() const noexcept { return {scale_t_, scale_n_}; }
-  AgeStep inverse_scale() const noexcept { return {inverse_scale_t_, inverse_scale_n_}; }
+  PerPlane scale() const noexcept { return {scale_t_, scale_n_}; }
+  PerPlane inverse_scale() const noexcept { return {inverse_scale_t_, inverse_scale_n_}; }
   double stored_t(int cell) const noexcept { return t_[cell]; }
   double stored_n(int cell) const noexcept { return n_[cell]; }
   void set_stored(int cell, double t, double n) noexcept {
@@ -124,7 +127,7 @@ class BeliefMap {
     n_[cell] = n;
   }
   // Replaces the whole map; false when `cells` does not match.
-  bool assign_stored(AgeStep scale, AgeStep inverse_scale, const double* t, const double* n, int cells);
+  bool assign_stored(PerPlane scale, PerPlane inverse_scale, const double* t, const double* n, int cells);
 
   double entropy(int cell) const noexcept { return deng_entropy(at(cell)); }
   std::uint64_t digest() const noexcept;  // of the true masses, bit-exact

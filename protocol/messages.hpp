@@ -90,7 +90,7 @@ struct Claims {
 // The whole map, for a UAV back in range.
 struct Snapshot {
   std::int32_t uav = 0, t = 0;
-  evidence::AgeStep scale, inverse_scale;  // of the T and N planes
+  evidence::PerPlane scale, inverse_scale;  // of the T and N planes
   std::vector<double> stored_t, stored_n;
 };
 

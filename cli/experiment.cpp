@@ -344,11 +344,15 @@ Manifest load_manifest(const std::string& path) {
     throw ManifestError(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
   }
   const Section top(m, root, "the manifest");
-  top.allow({"name", "description", "out", "analysis", "trainings", "evaluations"});
+  top.allow({"name", "description", "out", "analysis", "evaluation_figures", "trainings", "evaluations"});
   m.name = top.text("name", fs::path(path).stem().string());
   m.description = top.text("description");
   m.out = top.text("out", "runs/experiments/" + m.name);
   m.analysis = top.text("analysis");
+  const std::string figures = top.text("evaluation_figures", "true");
+  if (figures != "true" && figures != "false")
+    top.fail(top.node("evaluation_figures"), "'evaluation_figures' is '" + figures + "'; allowed: true or false");
+  m.evaluation_figures = figures == "true";
   if (!m.analysis.empty() && !file_exists(m.analysis))
     top.fail(top.node("analysis"), "analysis script '" + m.analysis + "' does not exist (paths are taken from where "
                                    "the command runs)");

@@ -56,6 +56,9 @@ struct Manifest {
   // A script `report` runs last, /usr/bin/python3 SCRIPT RESULTS_DIR OUT: its
   // standard output (Markdown) closes the README (e.g. scripts/freshness_report.py).
   std::string analysis;
+  // Whether the report draws a figure per evaluation (<evaluation>.png); a
+  // manifest of many evaluations whose analysis draws its own says false.
+  bool evaluation_figures = true;
   std::vector<Training> trainings;
   std::vector<Evaluation> evaluations;
 };

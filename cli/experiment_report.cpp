@@ -204,7 +204,7 @@ int run_analysis(const Manifest& m, const std::string& dir, std::ostringstream& 
   return 0;
 }
 
-int draw_figures(const std::string& dir) {
+int draw_figures(const std::string& dir, bool evaluation_figures) {
   std::string script = std::string(SWARM_SOURCE_DIR) + "/scripts/plot_experiment.py";
   if (!fs::exists(script)) script = "scripts/plot_experiment.py";
   if (!fs::exists(script)) {
@@ -212,7 +212,8 @@ int draw_figures(const std::string& dir) {
                  SWARM_SOURCE_DIR);
     return 1;
   }
-  const std::string command = "/usr/bin/python3 '" + script + "' '" + dir + "'";
+  const std::string command =
+      "/usr/bin/python3 '" + script + "' '" + dir + "'" + (evaluation_figures ? "" : " --no-evaluations");
   const int status = std::system(command.c_str());
   if (status != 0) {
     std::fprintf(stderr, "swarm experiment report: %s failed (python3-matplotlib installed?)\n", command.c_str());
@@ -349,12 +350,12 @@ int write_report(const Manifest& m, const std::string& dir) {
       if (job.per_step) write_step_curves(job, dir + "/" + e.id + (job.sweep_value.empty() ? "" : "_" + job.sweep_value) +
                                                     "_steps.csv");
     }
-    readme << "![" << e.id << "](" << e.id << ".png)\n\n";
+    if (m.evaluation_figures) readme << "![" << e.id << "](" << e.id << ".png)\n\n";
     if (e.per_step)
       readme << "Against the step budget t (the paper's Figure 3: the return, success rate and targets found an "
                 "episode has reached by step t, 95% bands): ![" << e.id << " per step](" << e.id << "_steps.png)\n\n";
   }
-  const int figures = draw_figures(dir);
+  const int figures = draw_figures(dir, m.evaluation_figures);
   const int analysed = m.analysis.empty() ? 0 : run_analysis(m, dir, readme);
   {
     std::ofstream out(dir + "/README.md");

@@ -9,6 +9,7 @@ description: |
   records only and on the fused map only; 10 episodes a point on validation seeds 10000..
   and test seeds 0...
 analysis: scripts/freshness_report.py
+evaluation_figures: false  # the analysis draws the study's figures
 evaluations:
   - {id: validation_tiny_none, scenario: scenarios/tiny.yaml, set: [targets.motion=random_walk, aoi.rate=0], episodes: 10, seed: 10000,
      policies: [least-visited, coverage-greedy], sweep: {key: targets.speed, values: [0, 0.3]}}

@@ -301,6 +301,7 @@ def plot_best_eta(path, data, policies, blockages, speeds):
     ax.set_xlabel("target speed (P(move) a step)")
     ax.set_ylabel("best η on the validation seeds")
     ax.set_yscale("symlog", linthresh=0.005)
+    ax.set_ylim(bottom=0)
     ax.set_title("The freshness rate that verifies most, against target speed")
     ax.legend(fontsize=7)
     fig.tight_layout()
@@ -334,6 +335,7 @@ def plot_success_vs_eta(path, data, policies, blockages, rules, speeds):
             if law is not None:
                 ax.axhline(summary(law, "success")[0], color=colour, linestyle="--", linewidth=1)
         ax.set_xscale("symlog", linthresh=0.005)
+        ax.set_xlim(0, 1.1 * max(eta_of(r) for r in etas))
         ax.set_xlabel("η (0: no weighting)")
         ax.set_ylabel("success rate (test seeds)")
         ax.set_title(f"{blockage}, {label}", fontsize=9)

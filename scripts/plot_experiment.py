@@ -92,7 +92,7 @@ def plot_curves(directory):
 
 def plot_evaluation(directory, name):
     rows = read(os.path.join(directory, name + ".csv"))
-    if not rows:
+    if not rows or "sweep_key" not in rows[0]:  # not an evaluation's table (e.g. an analysis's)
         return
     labels = list(dict.fromkeys(r["label"] for r in rows))
     sweep = rows[0]["sweep_key"]
@@ -154,15 +154,17 @@ def plot_steps(directory, name):
 
 
 def main():
-    if len(sys.argv) != 2:
-        sys.exit("usage: plot_experiment.py results/<name>")
-    directory = sys.argv[1]
+    arguments = [a for a in sys.argv[1:] if a != "--no-evaluations"]
+    if len(arguments) != 1:
+        sys.exit("usage: plot_experiment.py results/<name> [--no-evaluations]")
+    directory = arguments[0]
+    evaluations = "--no-evaluations" not in sys.argv  # the manifest's evaluation_figures: false
     if os.path.exists(os.path.join(directory, "curves.csv")):
         plot_curves(directory)
     for file in sorted(os.listdir(directory)):
         if file.endswith("_steps.csv"):
             plot_steps(directory, file[:-4])
-        elif file.endswith(".csv") and file not in ("curves.csv", "convergence.csv"):
+        elif evaluations and file.endswith(".csv") and file not in ("curves.csv", "convergence.csv"):
             plot_evaluation(directory, file[:-4])
 
 

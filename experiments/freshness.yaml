@@ -77,3 +77,57 @@ evaluations:
      policies: [least-visited, coverage-greedy], sweep: {key: targets.speed, values: [0, 0.1, 0.3, 0.6]}}
   - {id: test_urban_law_fused, scenario: scenarios/urban_moving.yaml, set: [belief.ageing=motion, aoi.rate=0], seed: 0,
      policies: [least-visited, coverage-greedy], sweep: {key: targets.speed, values: [0, 0.1, 0.3, 0.6]}}
+  # The moving-world AoI-DS-MAPPO (experiments/moving.yaml, policies/trained/README.md),
+  # trained on urban_moving under the paper's rules and played as trained under every rule.
+  - {id: validation_default_none-mappo, scenario: scenarios/default.yaml, set: [targets.motion=random_walk, aoi.rate=0], seed: 10000,
+     policies: [torch:policies/trained/aoi_ds_mappo_moving.pt], sweep: {key: targets.speed, values: [0, 0.1, 0.3, 0.6]}}
+  - {id: validation_default_eta0.01-mappo, scenario: scenarios/default.yaml, set: [targets.motion=random_walk, aoi.rate=0.01], seed: 10000,
+     policies: [torch:policies/trained/aoi_ds_mappo_moving.pt], sweep: {key: targets.speed, values: [0, 0.1, 0.3, 0.6]}}
+  - {id: validation_default_eta0.05-mappo, scenario: scenarios/default.yaml, set: [targets.motion=random_walk, aoi.rate=0.05], seed: 10000,
+     policies: [torch:policies/trained/aoi_ds_mappo_moving.pt], sweep: {key: targets.speed, values: [0, 0.1, 0.3, 0.6]}}
+  - {id: validation_default_eta0.2-mappo, scenario: scenarios/default.yaml, set: [targets.motion=random_walk, aoi.rate=0.2], seed: 10000,
+     policies: [torch:policies/trained/aoi_ds_mappo_moving.pt], sweep: {key: targets.speed, values: [0, 0.1, 0.3, 0.6]}}
+  - {id: validation_default_eta0.5-mappo, scenario: scenarios/default.yaml, set: [targets.motion=random_walk, aoi.rate=0.5], seed: 10000,
+     policies: [torch:policies/trained/aoi_ds_mappo_moving.pt], sweep: {key: targets.speed, values: [0, 0.1, 0.3, 0.6]}}
+  - {id: validation_urban_none-mappo, scenario: scenarios/urban_moving.yaml, set: [aoi.rate=0], seed: 10000,
+     policies: [torch:policies/trained/aoi_ds_mappo_moving.pt], sweep: {key: targets.speed, values: [0, 0.1, 0.3, 0.6]}}
+  - {id: validation_urban_eta0.01-mappo, scenario: scenarios/urban_moving.yaml, set: [aoi.rate=0.01], seed: 10000,
+     policies: [torch:policies/trained/aoi_ds_mappo_moving.pt], sweep: {key: targets.speed, values: [0, 0.1, 0.3, 0.6]}}
+  - {id: validation_urban_eta0.05-mappo, scenario: scenarios/urban_moving.yaml, set: [aoi.rate=0.05], seed: 10000,
+     policies: [torch:policies/trained/aoi_ds_mappo_moving.pt], sweep: {key: targets.speed, values: [0, 0.1, 0.3, 0.6]}}
+  - {id: validation_urban_eta0.2-mappo, scenario: scenarios/urban_moving.yaml, set: [aoi.rate=0.2], seed: 10000,
+     policies: [torch:policies/trained/aoi_ds_mappo_moving.pt], sweep: {key: targets.speed, values: [0, 0.1, 0.3, 0.6]}}
+  - {id: validation_urban_eta0.5-mappo, scenario: scenarios/urban_moving.yaml, set: [aoi.rate=0.5], seed: 10000,
+     policies: [torch:policies/trained/aoi_ds_mappo_moving.pt], sweep: {key: targets.speed, values: [0, 0.1, 0.3, 0.6]}}
+  - {id: test_default_none-mappo, scenario: scenarios/default.yaml, set: [targets.motion=random_walk, aoi.rate=0], seed: 0,
+     policies: [torch:policies/trained/aoi_ds_mappo_moving.pt], sweep: {key: targets.speed, values: [0, 0.1, 0.3, 0.6]}}
+  - {id: test_default_eta0.01-mappo, scenario: scenarios/default.yaml, set: [targets.motion=random_walk, aoi.rate=0.01], seed: 0,
+     policies: [torch:policies/trained/aoi_ds_mappo_moving.pt], sweep: {key: targets.speed, values: [0, 0.1, 0.3, 0.6]}}
+  - {id: test_default_eta0.05-mappo, scenario: scenarios/default.yaml, set: [targets.motion=random_walk, aoi.rate=0.05], seed: 0,
+     policies: [torch:policies/trained/aoi_ds_mappo_moving.pt], sweep: {key: targets.speed, values: [0, 0.1, 0.3, 0.6]}}
+  - {id: test_default_eta0.2-mappo, scenario: scenarios/default.yaml, set: [targets.motion=random_walk, aoi.rate=0.2], seed: 0,
+     policies: [torch:policies/trained/aoi_ds_mappo_moving.pt], sweep: {key: targets.speed, values: [0, 0.1, 0.3, 0.6]}}
+  - {id: test_default_eta0.5-mappo, scenario: scenarios/default.yaml, set: [targets.motion=random_walk, aoi.rate=0.5], seed: 0,
+     policies: [torch:policies/trained/aoi_ds_mappo_moving.pt], sweep: {key: targets.speed, values: [0, 0.1, 0.3, 0.6]}}
+  - {id: test_default_law-mappo, scenario: scenarios/default.yaml, set: [targets.motion=random_walk, belief.ageing=motion, aoi.rule=motion], seed: 0,
+     policies: [torch:policies/trained/aoi_ds_mappo_moving.pt], sweep: {key: targets.speed, values: [0, 0.1, 0.3, 0.6]}}
+  - {id: test_default_law_buffered-mappo, scenario: scenarios/default.yaml, set: [targets.motion=random_walk, aoi.rule=motion], seed: 0,
+     policies: [torch:policies/trained/aoi_ds_mappo_moving.pt], sweep: {key: targets.speed, values: [0, 0.1, 0.3, 0.6]}}
+  - {id: test_default_law_fused-mappo, scenario: scenarios/default.yaml, set: [targets.motion=random_walk, belief.ageing=motion, aoi.rate=0], seed: 0,
+     policies: [torch:policies/trained/aoi_ds_mappo_moving.pt], sweep: {key: targets.speed, values: [0, 0.1, 0.3, 0.6]}}
+  - {id: test_urban_none-mappo, scenario: scenarios/urban_moving.yaml, set: [aoi.rate=0], seed: 0,
+     policies: [torch:policies/trained/aoi_ds_mappo_moving.pt], sweep: {key: targets.speed, values: [0, 0.1, 0.3, 0.6]}}
+  - {id: test_urban_eta0.01-mappo, scenario: scenarios/urban_moving.yaml, set: [aoi.rate=0.01], seed: 0,
+     policies: [torch:policies/trained/aoi_ds_mappo_moving.pt], sweep: {key: targets.speed, values: [0, 0.1, 0.3, 0.6]}}
+  - {id: test_urban_eta0.05-mappo, scenario: scenarios/urban_moving.yaml, set: [aoi.rate=0.05], seed: 0,
+     policies: [torch:policies/trained/aoi_ds_mappo_moving.pt], sweep: {key: targets.speed, values: [0, 0.1, 0.3, 0.6]}}
+  - {id: test_urban_eta0.2-mappo, scenario: scenarios/urban_moving.yaml, set: [aoi.rate=0.2], seed: 0,
+     policies: [torch:policies/trained/aoi_ds_mappo_moving.pt], sweep: {key: targets.speed, values: [0, 0.1, 0.3, 0.6]}}
+  - {id: test_urban_eta0.5-mappo, scenario: scenarios/urban_moving.yaml, set: [aoi.rate=0.5], seed: 0,
+     policies: [torch:policies/trained/aoi_ds_mappo_moving.pt], sweep: {key: targets.speed, values: [0, 0.1, 0.3, 0.6]}}
+  - {id: test_urban_law-mappo, scenario: scenarios/urban_moving.yaml, set: [belief.ageing=motion, aoi.rule=motion], seed: 0,
+     policies: [torch:policies/trained/aoi_ds_mappo_moving.pt], sweep: {key: targets.speed, values: [0, 0.1, 0.3, 0.6]}}
+  - {id: test_urban_law_buffered-mappo, scenario: scenarios/urban_moving.yaml, set: [aoi.rule=motion], seed: 0,
+     policies: [torch:policies/trained/aoi_ds_mappo_moving.pt], sweep: {key: targets.speed, values: [0, 0.1, 0.3, 0.6]}}
+  - {id: test_urban_law_fused-mappo, scenario: scenarios/urban_moving.yaml, set: [belief.ageing=motion, aoi.rate=0], seed: 0,
+     policies: [torch:policies/trained/aoi_ds_mappo_moving.pt], sweep: {key: targets.speed, values: [0, 0.1, 0.3, 0.6]}}

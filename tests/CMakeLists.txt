@@ -151,6 +151,14 @@ foreach(variant "ds|belief.ageing=motion,aoi.rule=motion"
             -DOUT=${CMAKE_CURRENT_BINARY_DIR}/${name} -P ${CMAKE_CURRENT_SOURCE_DIR}/dds_equivalence.cmake)
   set_tests_properties(${name} PROPERTIES LABELS "dds;integration")
 endforeach()
+# The moving-world policy over DDS under the law: its UAVs observe aged copies
+# of the map and act on them as in process.
+add_test(NAME dds.equivalence.motion.torch
+  COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/urban_moving.yaml
+          -DPOLICY=torch:${PROJECT_SOURCE_DIR}/policies/trained/aoi_ds_mappo_moving.pt -DSEED=3 -DEPISODES=2 -DDOMAIN=115
+          -DSETS=belief.ageing=motion,aoi.rule=motion
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/dds.equivalence.motion.torch -P ${CMAKE_CURRENT_SOURCE_DIR}/dds_equivalence.cmake)
+set_tests_properties(dds.equivalence.motion.torch PROPERTIES LABELS "dds;integration;torch")
 add_test(NAME dds.equivalence.urban.limited_buffer
   COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/urban.yaml
           -DPOLICY=random -DSEED=5 -DEPISODES=2 -DDOMAIN=60 -DSETS=comms.buffer_limit=10

@@ -73,6 +73,14 @@ class Section {
     return value.Scalar();
   }
 
+  // A switch: true or false.
+  bool flag(const std::string& key, bool fallback) const {
+    const std::string given = text(key, fallback ? "true" : "false");
+    if (given != "true" && given != "false")
+      fail(node_[key], "'" + key + "' in " + where_ + " is '" + given + "'; allowed: true or false");
+    return given == "true";
+  }
+
   long long integer(const std::string& key, long long fallback, long long lo, long long hi, bool required = false) const {
     const std::string given = text(key, "", required);
     if (given.empty()) return fallback;
@@ -249,10 +257,7 @@ Evaluation read_evaluation(const Manifest& manifest, const YAML::Node& node, std
   for (const auto& p : e.policies) check_policy(s, manifest, p);
   e.episodes = static_cast<int>(s.integer("episodes", 200, 2, 1000000));
   e.seed = static_cast<std::uint64_t>(s.integer("seed", 0, 0, 1LL << 62));
-  const std::string per_step = s.text("per_step", "false");
-  if (per_step != "true" && per_step != "false")
-    s.fail(s.node("per_step"), "'per_step' in " + s.where() + " is '" + per_step + "'; allowed: true or false");
-  e.per_step = per_step == "true";
+  e.per_step = s.flag("per_step", false);
   for (const auto& step : s.list("figure")) {
     if (!all_digits(step, 7) || std::stoi(step) < 1)
       s.fail(s.node("figure"), "step '" + step + "' in " + s.where() + ".figure; allowed: steps 1, 2, …");
@@ -349,10 +354,7 @@ Manifest load_manifest(const std::string& path) {
   m.description = top.text("description");
   m.out = top.text("out", "runs/experiments/" + m.name);
   m.analysis = top.text("analysis");
-  const std::string figures = top.text("evaluation_figures", "true");
-  if (figures != "true" && figures != "false")
-    top.fail(top.node("evaluation_figures"), "'evaluation_figures' is '" + figures + "'; allowed: true or false");
-  m.evaluation_figures = figures == "true";
+  m.evaluation_figures = top.flag("evaluation_figures", true);
   if (!m.analysis.empty() && !file_exists(m.analysis))
     top.fail(top.node("analysis"), "analysis script '" + m.analysis + "' does not exist (paths are taken from where "
                                    "the command runs)");

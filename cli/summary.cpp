@@ -91,24 +91,22 @@ std::string EpisodeSummary::digest_line() const {
          (episodes_ == 1 ? "  (trajectory and final belief map)\n" : "  (of every episode's digest, in seed order)\n");
 }
 
+// [a,b,…]
+std::string json_integers(const std::vector<int>& values) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < values.size(); ++i) out += (i ? "," : "") + std::to_string(values[i]);
+  return out + "]";
+}
+
 // Moving targets' tracks: ,"targets":{"starts":[cell…],"moves":[[t,target,cell]…]}; "" for static ones.
 std::string targets_json(const policies::EpisodeResult& r) {
   if (r.target_starts.empty()) return "";
-  std::string out = ",\"targets\":{\"starts\":[";
-  for (std::size_t h = 0; h < r.target_starts.size(); ++h) out += (h ? "," : "") + std::to_string(r.target_starts[h]);
-  out += "],\"moves\":[";
+  std::string out = ",\"targets\":{\"starts\":" + json_integers(r.target_starts) + ",\"moves\":[";
   for (std::size_t i = 0; i < r.target_moves.size(); ++i) {
     const auto& move = r.target_moves[i];
-    out += (i ? ",[" : "[") + std::to_string(move.t) + "," + std::to_string(move.target) + "," +
-           std::to_string(move.cell) + "]";
+    out += (i ? "," : "") + json_integers({move.t, move.target, move.cell});
   }
   return out + "]}";
-}
-
-std::string verified_at_json(const policies::EpisodeResult& r) {
-  std::string out = ",\"verified_at\":[";
-  for (std::size_t i = 0; i < r.verified_at.size(); ++i) out += (i ? "," : "") + std::to_string(r.verified_at[i]);
-  return out + "]";
 }
 
 std::string episode_json(const policies::EpisodeResult& r, EpisodeJson kind) {
@@ -121,7 +119,7 @@ std::string episode_json(const policies::EpisodeResult& r, EpisodeJson kind) {
                 static_cast<unsigned long long>(r.seed), m.episode_return, m.success ? "true" : "false", m.verified,
                 m.length, m.false_claims, m.blocked_steps, m.peak_freshness, m.mean_freshness, m.records_buffered,
                 m.records_synced, m.records_dropped, m.conflicts, core::to_hex(r.digest).c_str());
-  return std::string("{") + line + (kind == EpisodeJson::kEpisode ? targets_json(r) : verified_at_json(r)) + "}";
+  return std::string("{") + line + (kind == EpisodeJson::kEpisode ? targets_json(r) : ",\"verified_at\":" + json_integers(r.verified_at)) + "}";
 }
 
 std::string csv_field(const std::string& text) {

@@ -16,6 +16,8 @@
 #include <limits>
 #include <map>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include <unistd.h>
 
@@ -173,6 +175,31 @@ FieldSpec real_field(std::string key, Get get, double lo, double hi, bool lo_ope
           [get](const Scenario& s) { return format_number(get(const_cast<Scenario&>(s))); }};
 }
 
+// One of a few names, each a value of an enum. `what` names the kind, with its
+// article, in an error ("'x' is not <what>"); `meaning` explains the names for --help and
+// the docs (the names themselves when empty).
+template <class Enum, class Get>
+FieldSpec choice_field(std::string key, std::string what, std::vector<std::pair<std::string, Enum>> choices, Get get,
+                       std::string meaning = "") {
+  std::string names;
+  for (std::size_t i = 0; i < choices.size(); ++i)
+    names += (i == 0 ? "" : i + 1 == choices.size() ? " or " : ", ") + choices[i].first;
+  return {key, meaning.empty() ? names : meaning,
+          [get, what, choices, names](Scenario& s, const Leaf& leaf) {
+            for (const auto& [name, value] : choices)
+              if (leaf.text == name) {
+                get(s) = value;
+                return;
+              }
+            fail(leaf, "'" + leaf.text + "' is not " + what, names);
+          },
+          [get, choices](const Scenario& s) {
+            for (const auto& [name, value] : choices)
+              if (get(const_cast<Scenario&>(s)) == value) return name;
+            return std::string();
+          }};
+}
+
 template <class Get>
 FieldSpec bool_field(std::string key, Get get) {
   const std::string allowed = "true or false";
@@ -193,19 +220,14 @@ const std::vector<FieldSpec>& schema() {
       integer_field("uavs.count", [](Scenario& s) -> int& { return s.uav_count; }, 1, 4096),
       integer_field("targets.count", [](Scenario& s) -> int& { return s.target_count; }, 1, 1 << 24),
       integer_field("targets.mission", [](Scenario& s) -> int& { return s.mission; }, 1, 1 << 24),
-      {"targets.motion",
-       "static (targets never move: the paper's world), random_walk (a uniform 4-neighbour move with probability "
-       "targets.speed a step), drift (a common current, targets.drift.*, plus that walk) or evasive (a target a "
-       "coverage zone reaches flees the nearest UAV with probability targets.speed, otherwise it walks)",
-       [](Scenario& s, const Leaf& leaf) {
-         const std::string allowed = "static, random_walk, drift or evasive";
-         if (leaf.text == "static") s.target_motion.model = TargetMotion::kStatic;
-         else if (leaf.text == "random_walk") s.target_motion.model = TargetMotion::kRandomWalk;
-         else if (leaf.text == "drift") s.target_motion.model = TargetMotion::kDrift;
-         else if (leaf.text == "evasive") s.target_motion.model = TargetMotion::kEvasive;
-         else fail(leaf, "'" + leaf.text + "' is not a target motion", allowed);
-       },
-       [](const Scenario& s) { return std::string(to_string(s.target_motion.model)); }},
+      choice_field<TargetMotion>(
+          "targets.motion", "a target motion",
+          {{"static", TargetMotion::kStatic}, {"random_walk", TargetMotion::kRandomWalk},
+           {"drift", TargetMotion::kDrift}, {"evasive", TargetMotion::kEvasive}},
+          [](Scenario& s) -> TargetMotion& { return s.target_motion.model; },
+          "static (targets never move: the paper's world), random_walk (a uniform 4-neighbour move with probability "
+          "targets.speed a step), drift (a common current, targets.drift.*, plus that walk) or evasive (a target a "
+          "coverage zone reaches flees the nearest UAV with probability targets.speed, otherwise it walks)"),
       real_field("targets.speed", [](Scenario& s) -> double& { return s.target_motion.speed; }, 0, 1),
       real_field("targets.drift.speed", [](Scenario& s) -> double& { return s.target_motion.drift_speed; }, 0, 1),
       {"targets.drift.direction",
@@ -233,55 +255,37 @@ const std::vector<FieldSpec>& schema() {
       real_field("sensor.p_hit", [](Scenario& s) -> double& { return s.sensor.p_hit; }, 0, 1),
       real_field("sensor.p_false", [](Scenario& s) -> double& { return s.sensor.p_false; }, 0, 1),
       real_field("sensor.falloff", [](Scenario& s) -> double& { return s.sensor.falloff; }, 0, 1),
-      {"belief.model",
-       "ds (Dempster-Shafer masses, claims at verify.belief and verify.undetermined) or bayes (a target probability "
-       "per cell, claims at verify.probability; not MARL-DSC, see belief.observed)",
-       [](Scenario& s, const Leaf& leaf) {
-         if (leaf.text == "ds") s.belief_model = BeliefModel::kDempsterShafer;
-         else if (leaf.text == "bayes") s.belief_model = BeliefModel::kBayes;
-         else fail(leaf, "'" + leaf.text + "' is not a belief model", "ds or bayes");
-       },
-       [](const Scenario& s) { return std::string(to_string(s.belief_model)); }},
-      {"belief.observed",
-       "ground (the UAVs are sent and observe the ground station's map) or bayes (MARL-DSC: they observe a Bayesian "
-       "target probability per cell, fed the same readings without freshness weighting; claims stay on belief.model)",
-       [](Scenario& s, const Leaf& leaf) {
-         if (leaf.text == "ground") s.observed_belief = ObservedBelief::kGround;
-         else if (leaf.text == "bayes") s.observed_belief = ObservedBelief::kBayes;
-         else fail(leaf, "'" + leaf.text + "' is not an observed belief", "ground or bayes");
-       },
-       [](const Scenario& s) { return std::string(to_string(s.observed_belief)); }},
+      choice_field<BeliefModel>(
+          "belief.model", "a belief model", {{"ds", BeliefModel::kDempsterShafer}, {"bayes", BeliefModel::kBayes}},
+          [](Scenario& s) -> BeliefModel& { return s.belief_model; },
+          "ds (Dempster-Shafer masses, claims at verify.belief and verify.undetermined) or bayes (a target "
+          "probability per cell, claims at verify.probability; not MARL-DSC, see belief.observed)"),
+      choice_field<ObservedBelief>(
+          "belief.observed", "an observed belief", {{"ground", ObservedBelief::kGround}, {"bayes", ObservedBelief::kBayes}},
+          [](Scenario& s) -> ObservedBelief& { return s.observed_belief; },
+          "ground (the UAVs are sent and observe the ground station's map) or bayes (MARL-DSC: they observe a "
+          "Bayesian target probability per cell, fed the same readings without freshness weighting; claims stay on "
+          "belief.model)"),
       real_field("belief.decay", [](Scenario& s) -> double& { return s.belief_decay; }, 0, 1),
-      {"belief.ageing",
-       "decay (the paper's: every mass is discounted by belief.decay a step) or motion (each cell's weights of "
-       "evidence age at the rates the targets' motion implies, docs/model.md §3; static targets: no ageing)",
-       [](Scenario& s, const Leaf& leaf) {
-         if (leaf.text == "decay") s.belief_ageing = BeliefAgeing::kDecay;
-         else if (leaf.text == "motion") s.belief_ageing = BeliefAgeing::kMotion;
-         else fail(leaf, "'" + leaf.text + "' is not a belief ageing", "decay or motion");
-       },
-       [](const Scenario& s) { return std::string(to_string(s.belief_ageing)); }},
+      choice_field<BeliefAgeing>(
+          "belief.ageing", "a belief ageing", {{"decay", BeliefAgeing::kDecay}, {"motion", BeliefAgeing::kMotion}},
+          [](Scenario& s) -> BeliefAgeing& { return s.belief_ageing; },
+          "decay (the paper's: every mass is discounted by belief.decay a step) or motion (each cell's weights of "
+          "evidence age at the rates the targets' motion implies, docs/model.md §3; static targets: no ageing)"),
       real_field("verify.belief", [](Scenario& s) -> double& { return s.verify_belief; }, 0, 1),
       real_field("verify.undetermined", [](Scenario& s) -> double& { return s.verify_undetermined; }, 0, 1),
       real_field("verify.probability", [](Scenario& s) -> double& { return s.verify_probability; }, 0, 1, true),
       real_field("aoi.rate", [](Scenario& s) -> double& { return s.aoi_rate; }, 0, kInf),
       real_field("aoi.max", [](Scenario& s) -> double& { return s.aoi_max; }, 0, kInf, true),
-      {"aoi.rule",
-       "exponential (the paper's: a buffered record is discounted by exp(-aoi.rate * age)) or motion (it is aged "
-       "by the law of belief.ageing motion at its age, docs/model.md §4)",
-       [](Scenario& s, const Leaf& leaf) {
-         if (leaf.text == "exponential") s.aoi_rule = FreshnessRule::kExponential;
-         else if (leaf.text == "motion") s.aoi_rule = FreshnessRule::kMotion;
-         else fail(leaf, "'" + leaf.text + "' is not a freshness rule", "exponential or motion");
-       },
-       [](const Scenario& s) { return std::string(to_string(s.aoi_rule)); }},
-      {"comms.downlink", "gated or ideal",
-       [](Scenario& s, const Leaf& leaf) {
-         if (leaf.text == "gated") s.downlink = Downlink::kGated;
-         else if (leaf.text == "ideal") s.downlink = Downlink::kIdeal;
-         else fail(leaf, "'" + leaf.text + "' is not a downlink mode", "gated or ideal");
-       },
-       [](const Scenario& s) { return std::string(to_string(s.downlink)); }},
+      choice_field<FreshnessRule>(
+          "aoi.rule", "a freshness rule",
+          {{"exponential", FreshnessRule::kExponential}, {"motion", FreshnessRule::kMotion}},
+          [](Scenario& s) -> FreshnessRule& { return s.aoi_rule; },
+          "exponential (the paper's: a buffered record is discounted by exp(-aoi.rate * age)) or motion (it is aged "
+          "by the law of belief.ageing motion at its age, docs/model.md §4)"),
+      choice_field<Downlink>("comms.downlink", "a downlink mode",
+                             {{"gated", Downlink::kGated}, {"ideal", Downlink::kIdeal}},
+                             [](Scenario& s) -> Downlink& { return s.downlink; }),
       integer_field("comms.buffer_limit", [](Scenario& s) -> int& { return s.buffer_limit; }, 0, 1000000000),
       real_field("reward.verify", [](Scenario& s) -> double& { return s.reward.verify; }, 0, kInf),
       real_field("reward.evidence", [](Scenario& s) -> double& { return s.reward.evidence; }, 0, kInf),

@@ -53,13 +53,13 @@ inline Turnover turnover(const core::Scenario& s) noexcept {
   return {leave, density * leave};
 }
 
-// Per-step survival of each weight: T evidence keeps 1 − a, N evidence 1 − b.
+// Per-step survival of each weight, the map's ageing step under the law: T
+// evidence keeps 1 − a, N evidence 1 − b.
 struct AgeingLaw {
-  double keep_t = 1.0;
-  double keep_n = 1.0;
-  static AgeingLaw of(const Turnover& turnover) noexcept { return {1.0 - turnover.leave, 1.0 - turnover.enter}; }
+  AgeStep keep;
+  static AgeingLaw of(const Turnover& turnover) noexcept { return {{1.0 - turnover.leave, 1.0 - turnover.enter}}; }
   // The weights `age` steps later.
-  Weights aged(const Weights& w, int age) const noexcept { return {scaled(w.t, keep_t, age), scaled(w.n, keep_n, age)}; }
+  Weights aged(const Weights& w, int age) const noexcept { return {scaled(w.t, keep.t, age), scaled(w.n, keep.n, age)}; }
 
  private:
   // w·keep^age; none is left once the survival is 0, even of an infinite weight.
@@ -93,8 +93,7 @@ inline AgeStep map_ageing(const core::Scenario& s, const BeliefModel& model) noe
   if (s.belief_ageing == core::BeliefAgeing::kDecay) return {s.belief_decay, s.belief_decay};
   const Turnover chances = turnover(s);
   if (model.bayes) return {1.0 - chances.leave - chances.enter, 1.0};
-  const AgeingLaw law = AgeingLaw::of(chances);
-  return {law.keep_t, law.keep_n};
+  return AgeingLaw::of(chances).keep;
 }
 
 }  // namespace swarm::evidence

@@ -37,7 +37,8 @@ class GroundStation {
   // §5.4. Starts the step's evidence gain.
   void begin_step() noexcept { ledger_.clear(); }
   // Fuses one delivered record at step `now`: a record observed earlier was
-  // buffered on board and is discounted by ψ(now − t_obs) first.
+  // buffered on board and is weighted by its age first (the sync rule: ψ, or
+  // the law of motion under aoi.rule motion).
   void deliver(const evidence::EvidenceRecord& record, int now) noexcept {
     const bool buffered = record.t_obs < now;
     synced_ += buffered ? 1 : 0;

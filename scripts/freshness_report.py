@@ -280,7 +280,7 @@ def answers(data, policies, blockages, rules, speeds):
                 if base is None:
                     continue
                 cells = []
-                for rule in LAW_RULES[1:] + LAW_RULES[:1]:
+                for rule in ("law_buffered", "law_fused", "law"):
                     episodes = data.get(("test", blockage, rule, speed, label))
                     cells.append("—" if episodes is None else interval_text(*paired(episodes, base, "success"),
                                                                             sign=True))

@@ -61,8 +61,8 @@ TEST_CASE("A record fused late, aged by its age, equals the record fused on time
   s.target_motion.model = swarm::core::TargetMotion::kRandomWalk;
   s.target_motion.speed = 0.3;
   const auto law = AgeingLaw::of(swarm::evidence::turnover(s));
-  CHECK(law.keep_t == Approx(0.7));
-  CHECK(law.keep_n == Approx(0.9982));
+  CHECK(law.keep.t == Approx(0.7));
+  CHECK(law.keep.n == Approx(0.9982));
   // The map holds one miss at τ = 10; a hit of τ = 10 arrives 5 steps late.
   const Weights map = swarm::evidence::weights_of(kMiss), hit = swarm::evidence::weights_of(kHit);
   const Weights on_time = law.aged(map + hit, 5);
@@ -75,7 +75,7 @@ TEST_CASE("A record fused late, aged by its age, equals the record fused on time
   CHECK(on_time.n == Approx(2.1775206182));
   check_mass(swarm::evidence::mass_of(late), 0.0481823461, 0.8439556295, 0.1078620244, 1e-9);
   // A survival of 0 leaves nothing, even of a dogmatic cell's infinite weight.
-  const AgeingLaw gone{0.0, 1.0};
+  const AgeingLaw gone{{0.0, 1.0}};
   CHECK(gone.aged(swarm::evidence::weights_of(swarm::evidence::Mass{1, 0, 0}), 1).t == 0.0);
   CHECK(gone.aged(hit, 0).t == hit.t);
 }

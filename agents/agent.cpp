@@ -9,6 +9,7 @@ namespace swarm::agents {
 
 Agent::Agent(const core::Scenario& scenario, bool with_observation)
     : gated_(scenario.downlink == core::Downlink::kGated),
+      budget_(static_cast<std::size_t>(scenario.link.uplink_budget)),
       aoi_max_(scenario.aoi_max),
       horizon_(scenario.horizon),
       has_belief_planes_(with_observation && scenario.features.belief_obs),
@@ -17,7 +18,8 @@ Agent::Agent(const core::Scenario& scenario, bool with_observation)
   // A UAV can buffer at most one coverage zone per step of the horizon.
   const std::size_t coverage = core::manhattan_ball(scenario.sensor.radius).size();
   const std::size_t peak = std::min<std::size_t>(coverage * scenario.horizon, std::size_t{1} << 20);
-  state_.buffer.configure(static_cast<std::size_t>(scenario.buffer_limit), peak);
+  state_.buffer.configure(static_cast<std::size_t>(scenario.buffer_limit), peak,
+                          scenario.buffer_drop == core::BufferDrop::kNewest);
   if (gated_) state_.local = evidence::BeliefMap(cells, evidence::observed_model(scenario));
   if (with_observation) observation_.configure(ObservationLayout::make(scenario));
 }
@@ -27,7 +29,7 @@ void Agent::reset(int start_cell, const std::vector<std::uint8_t>& blocked) {
   state_.buffer.clear();
   state_.belief_is_global = true;
   linked_ = !blocked[start_cell];
-  buffered_ = dropped_ = 0;
+  buffered_ = dropped_ = resent_ = 0;
   if (!observation_.data().empty()) observation_.set_blockage(blocked);
 }
 
@@ -49,6 +51,12 @@ void Agent::keep(const evidence::EvidenceRecord* readings, std::size_t count) {
 void Agent::hold(const evidence::EvidenceRecord* readings, std::size_t count) {
   for (std::size_t i = 0; i < count; ++i) dropped_ += state_.buffer.push(readings[i]) ? 1 : 0;
   buffered_ += static_cast<long long>(count);
+}
+
+void Agent::resend(const evidence::EvidenceRecord* records, std::size_t count) {
+  for (std::size_t i = count; i-- > 0;) dropped_ += state_.buffer.push_front(records[i]) ? 1 : 0;
+  buffered_ += static_cast<long long>(count);
+  resent_ += static_cast<long long>(count);
 }
 
 void Agent::end_step() {

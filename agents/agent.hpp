@@ -3,6 +3,7 @@
 // of evidence recorded without a link, its own belief copy in gated mode, and
 // its observation. The in-process Env and the swarm-agent process both drive
 // this class.
+#include <algorithm>
 #include <cstring>
 #include <vector>
 
@@ -26,14 +27,35 @@ class Agent {
   // §5.4 without a link: keep this step's readings in the buffer and, with a
   // gated downlink, fuse them into the own copy.
   void keep(const evidence::EvidenceRecord* readings, std::size_t count);
-  // Readings already sent but not acknowledged in their step (a late uplink):
-  // kept in the buffer for the next uplink and counted as buffered, without
-  // fusing them into the own copy (they were sent with a link).
+  // Readings kept on board with a link: what the uplink budget left of this
+  // step's. Kept in the buffer for the next uplink and counted as buffered,
+  // without fusing them into the own copy (the UAV holds the global map).
   void hold(const evidence::EvidenceRecord* readings, std::size_t count);
+  // Records sent and not acknowledged in time (a late uplink, in real time),
+  // oldest first, older than every record buffered: back in front of the
+  // buffer to be sent again, counted as buffered.
+  void resend(const evidence::EvidenceRecord* records, std::size_t count);
 
-  // The records waiting for the uplink, oldest first; cleared once delivered.
+  // §5.4 with a link: this step's uplink, each record handed to send(record)
+  // in order: the buffered records oldest first, then this step's readings,
+  // at most link.uplink_budget in all (0: no limit). The sent records leave
+  // the buffer; what the budget leaves of this step's readings is held.
+  // Returns how many were sent.
+  template <class Send>
+  std::size_t uplink(const evidence::EvidenceRecord* readings, std::size_t count, Send&& send) {
+    std::size_t room = budget_ == 0 ? state_.buffer.size() + count : budget_;
+    const std::size_t buffered = std::min(room, state_.buffer.size());
+    for (std::size_t i = 0; i < buffered; ++i) send(state_.buffer[i]);
+    state_.buffer.drop_oldest(buffered);
+    room -= buffered;
+    const std::size_t fresh = std::min(room, count);
+    for (std::size_t i = 0; i < fresh; ++i) send(readings[i]);
+    if (fresh < count) hold(readings + fresh, count - fresh);
+    return buffered + fresh;
+  }
+
+  // The records waiting for the uplink, oldest first.
   const EvidenceBuffer& pending() const { return state_.buffer; }
-  void delivered() { state_.buffer.clear(); }
   void delivered(std::size_t oldest) { state_.buffer.drop_oldest(oldest); }
 
   // §5.6: while blocked the own copy ages like the map it copies.
@@ -62,9 +84,11 @@ class Agent {
   const Observation& observation() const { return observation_; }
   long long records_buffered() const { return buffered_; }
   long long records_dropped() const { return dropped_; }
+  long long records_resent() const { return resent_; }
 
  private:
   bool gated_;
+  std::size_t budget_;  // link.uplink_budget; 0: no limit
   double aoi_max_;
   int horizon_;
   bool has_belief_planes_;
@@ -74,6 +98,7 @@ class Agent {
   bool linked_ = true;
   long long buffered_ = 0;
   long long dropped_ = 0;
+  long long resent_ = 0;
 };
 
 }  // namespace swarm::agents

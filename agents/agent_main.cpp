@@ -177,6 +177,7 @@ class AgentProcess final : public agents::AgentOutbox {
     report.episode = r.episode;
     report.records_buffered = r.buffered;
     report.records_dropped = r.dropped;
+    report.records_resent = r.resent;
     report.verified = r.uavs;  // how many UAVs this report covers
     report_writer_.write(report);
   }

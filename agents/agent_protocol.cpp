@@ -21,10 +21,12 @@ struct AgentProtocol::Hosted {
   bool linked = true;
   std::uint64_t next_seq = 1;  // seq of the next record recorded
   bool done = false;
-  // This step's readings, sent while linked and not yet acknowledged. In real
-  // time an uplink can come late: then they are kept on board (and counted as
-  // buffered) until an acknowledgement covers them.
+  // Records sent and not yet acknowledged, oldest first, each with the step
+  // it was sent at. The channel may take up to link.latency + jitter steps to
+  // deliver them; one an acknowledgement has not covered by then (a late
+  // uplink, in real time) is put back on board to be sent again.
   std::vector<evidence::EvidenceRecord> in_flight{};
+  std::vector<int> sent_at{};
   std::map<int, msg::Downlink> downs{};  // by step: a downlink may overtake its step's frame
   std::map<int, msg::Snapshot> snaps{};  // by step, until its downlink is applied
   std::vector<msg::SensorFrame> held{};  // frames taken, in order, not yet acted on
@@ -157,6 +159,7 @@ void AgentProtocol::start_episode(const msg::EpisodeStart& s) {
     u->downs.clear();
     u->snaps.clear();
     u->in_flight.clear();
+    u->sent_at.clear();
     u->waiting_for = 0;
     u->last_frame = u->applied = 0;
     u->done = false;
@@ -197,7 +200,7 @@ void AgentProtocol::apply_downlinks(Hosted& u) {
                                 s->second.stored_n.data(), static_cast<int>(s->second.stored_t.size()));
       snapshot = s != u.snaps.end();
     }
-    finish_step(u, t, down->second, down->second.snapshot, snapshot, t == u.last_frame);
+    finish_step(u, t, down->second, down->second.snapshot, snapshot);
     u.applied = t;
     u.downs.erase(u.downs.begin(), u.downs.upper_bound(t));
     u.snaps.erase(u.snaps.begin(), u.snaps.upper_bound(t));
@@ -231,10 +234,8 @@ void AgentProtocol::take_frame(Hosted& u, const msg::SensorFrame& f) {
     fresh_.push_back(r);
     fresh_.back().seq = u.next_seq++;
   }
-  hold_unacknowledged(u);  // the previous step's downlink never came
   if (f.linked) {
     send_uplink(u, f.t);
-    u.in_flight = fresh_;
   } else {
     u.agent.keep(fresh_.data(), fresh_.size());
   }
@@ -243,40 +244,49 @@ void AgentProtocol::take_frame(Hosted& u, const msg::SensorFrame& f) {
   u.last_frame = f.t;
 }
 
-// Readings sent in an uplink that no acknowledgement covered by the end of
-// their step (a late uplink, in real time): kept on board with the buffered
-// ones, resent with the next uplink, and counted as buffered, as the ground
+// Records sent by step t − (link.latency + jitter) that the acknowledgement
+// of step t does not cover: the channel has had time to deliver them, so the
+// uplink came late (in real time) or was lost; they go back on board, in
+// front of the buffer, to be sent again, and count as buffered, as the ground
 // station counts them synchronised when it fuses them late. In lockstep every
-// uplink is fused in its step, so nothing is held.
-void AgentProtocol::hold_unacknowledged(Hosted& u) {
-  if (u.in_flight.empty()) return;
-  u.agent.hold(u.in_flight.data(), u.in_flight.size());
-  u.in_flight.clear();
+// uplink is fused by its arrival step, so nothing is sent twice.
+void AgentProtocol::resend_overdue(Hosted& u, int t) {
+  const int due = t - scenario_.link.max_delay();
+  std::size_t overdue = 0;
+  while (overdue < u.sent_at.size() && u.sent_at[overdue] <= due) ++overdue;
+  if (overdue == 0) return;
+  u.agent.resend(u.in_flight.data(), overdue);
+  u.in_flight.erase(u.in_flight.begin(), u.in_flight.begin() + static_cast<std::ptrdiff_t>(overdue));
+  u.sent_at.erase(u.sent_at.begin(), u.sent_at.begin() + static_cast<std::ptrdiff_t>(overdue));
 }
 
-// Buffered records first, then this step's, each with its seq.
+// This step's uplink: buffered records first, then this step's, each with
+// its seq, as many as the uplink budget allows (Agent::uplink); what is sent
+// is in flight until acknowledged.
 void AgentProtocol::send_uplink(Hosted& u, int t) {
   msg::Uplink uplink{u.id, t, {}, episode_};
   uplink.records.reserve(u.agent.pending().size() + fresh_.size());
-  u.agent.pending().for_each([&](const evidence::EvidenceRecord& r) { uplink.records.push_back(r); });
-  uplink.records.insert(uplink.records.end(), fresh_.begin(), fresh_.end());
+  u.agent.uplink(fresh_.data(), fresh_.size(), [&](const evidence::EvidenceRecord& r) {
+    uplink.records.push_back(r);
+    u.in_flight.push_back(r);
+    u.sent_at.push_back(t);
+  });
   out_.uplink(uplink);
 }
 
-// The downlink of step t: drop what the ack covers (a late uplink's records
-// wait for a later ack) and bring the replica up to date (a snapshot, when
-// `snapshot_expected`, replaces it: `snapshot_applied` says whether it came).
-// At the latest frame's step (`current`), this step's readings no ack covered
-// are held on board; a downlink applied late (in real time, after the next
-// frame) finds them held already.
+// The downlink of step t: drop what the ack covers, send again what it
+// should have covered (resend_overdue), and bring the replica up to date (a
+// snapshot, when `snapshot_expected`, replaces it: `snapshot_applied` says
+// whether it came).
 void AgentProtocol::finish_step(Hosted& u, int t, const msg::Downlink& down, bool snapshot_expected,
-                                bool snapshot_applied, bool current) {
+                                bool snapshot_applied) {
   if (down.has_ack) {
     u.agent.delivered(acknowledged(u.agent.pending(), down.acked));
-    u.in_flight.erase(u.in_flight.begin(),
-                      u.in_flight.begin() + static_cast<std::ptrdiff_t>(acknowledged(u.in_flight, down.acked)));
+    const auto covered = static_cast<std::ptrdiff_t>(acknowledged(u.in_flight, down.acked));
+    u.in_flight.erase(u.in_flight.begin(), u.in_flight.begin() + covered);
+    u.sent_at.erase(u.sent_at.begin(), u.sent_at.begin() + covered);
+    resend_overdue(u, t);
   }
-  if (current) hold_unacknowledged(u);
   if (down.has_delta && !snapshot_expected) {
     for (const auto& c : down.changed) u.replica.set_stored(c.cell, c.t, c.n);
     u.replica.age(down.ageing);
@@ -304,6 +314,7 @@ void AgentProtocol::publish_report() {
   for (const auto& u : uavs_) {
     report.buffered += u->agent.records_buffered();
     report.dropped += u->agent.records_dropped();
+    report.resent += u->agent.records_resent();
   }
   report.uavs = count_;
   report.lost_downlinks = lost_downlinks_;

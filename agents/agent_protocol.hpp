@@ -27,6 +27,7 @@ namespace swarm::agents {
 struct AgentReport {
   int episode = 0;
   long long buffered = 0, dropped = 0;  // over the hosted UAVs
+  long long resent = 0;                 // records sent again, unacknowledged in time
   int uavs = 0;                         // how many UAVs it covers
   long long lost_downlinks = 0;         // downlinks or snapshots skipped: a later one came first
 };
@@ -86,10 +87,9 @@ class AgentProtocol {
   bool valid_frame(const msg::SensorFrame& f) const;
   void refuse(const char* what, int t);
   void take_frame(Hosted& u, const msg::SensorFrame& f);
-  void hold_unacknowledged(Hosted& u);
+  void resend_overdue(Hosted& u, int t);
   void send_uplink(Hosted& u, int t);
-  void finish_step(Hosted& u, int t, const msg::Downlink& down, bool snapshot_expected, bool snapshot_applied,
-                   bool current);
+  void finish_step(Hosted& u, int t, const msg::Downlink& down, bool snapshot_expected, bool snapshot_applied);
   void act(Hosted& u, int t);
   bool all_done() const;
   void publish_report();

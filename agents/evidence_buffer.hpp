@@ -1,7 +1,7 @@
 #pragma once
 // The on-board buffer of evidence recorded without a link (docs/model.md §4): a ring
 // that keeps records in the order they were recorded and, when a limit is set
-// and reached, drops the oldest.
+// and reached, drops the oldest (or, by comms.buffer_drop, refuses the newest).
 #include <cstddef>
 #include <vector>
 
@@ -13,10 +13,18 @@ class EvidenceBuffer {
  public:
   // limit 0 means unlimited. expected_peak sizes the storage up front so that a
   // run never allocates; an unlimited buffer still grows past it if it must.
-  void configure(std::size_t limit, std::size_t expected_peak);
+  // With `drop_newest` a full buffer refuses a new record instead of giving
+  // up its oldest.
+  void configure(std::size_t limit, std::size_t expected_peak, bool drop_newest = false);
 
-  // Returns true when the oldest record was dropped to make room.
+  // Appends a record; returns true when a record was dropped for it (the
+  // oldest, or this one when the buffer drops the newest).
   bool push(const evidence::EvidenceRecord& record);
+  // Puts a record older than every one held back in front (one sent and not
+  // acknowledged in time, to be sent again); returns true when a record was
+  // dropped for it (this one, the oldest, or the newest held when the buffer
+  // drops the newest).
+  bool push_front(const evidence::EvidenceRecord& record);
 
   template <class Visit>
   void for_each(Visit&& visit) const {
@@ -42,6 +50,7 @@ class EvidenceBuffer {
   std::size_t head_ = 0;
   std::size_t count_ = 0;
   std::size_t limit_ = 0;
+  bool drop_newest_ = false;
 };
 
 }  // namespace swarm::agents

@@ -36,6 +36,7 @@ bool EpisodeGatherer::add(const swarm_EpisodeReport& r, Clock::time_point now) {
     ++g.agent_reports;
     g.buffered += r.records_buffered;
     g.dropped += r.records_dropped;
+    g.resent += r.records_resent;
   }
   return true;
 }
@@ -78,6 +79,9 @@ policies::EpisodeResult episode_result(const GatheredEpisode& g) {
   m.length = g.sim.length;
   m.false_claims = g.sim.false_claims;
   m.blocked_steps = g.sim.blocked_steps;
+  m.outage_steps = g.sim.outage_steps;
+  m.records_delayed = g.sim.records_delayed;
+  m.delay_steps = g.sim.delay_steps;
   m.peak_freshness = g.sim.peak_freshness;
   m.mean_freshness = g.sim.mean_freshness;
   m.records_synced = g.ground.records_synced;

@@ -25,7 +25,7 @@ struct GatheredEpisode {
   int agent_reports = 0;
   swarm_EpisodeReport sim{}, ground{};  // their `events` pointers are cleared
   std::chrono::steady_clock::time_point ground_at;
-  long long buffered = 0, dropped = 0;
+  long long buffered = 0, dropped = 0, resent = 0;
   std::string events;  // the simulator's: agents lost and rejoined, a line each
   std::vector<int> target_starts;          // the simulator's, moving targets only
   std::vector<sim::TargetMove> target_moves;

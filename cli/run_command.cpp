@@ -42,16 +42,18 @@ struct RunOptions {
 
 // swarm run's own fields of an episode's JSON line: timing and faults.
 std::string run_json(const std::string& mode, const GatheredEpisode& g) {
-  char text[512];
+  char text[768];
   std::snprintf(text, sizeof text,
                 "\"mode\":\"%s\",\"seconds\":%.17g,\"latency_p50_ms\":%.17g,\"latency_p99_ms\":%.17g,"
                 "\"deadline_misses\":%lld,\"late_uplinks\":%lld,\"rejected\":%lld,\"duplicates\":%lld,"
-                "\"fused\":%lld,\"acked\":%lld,\"sim_wakeups\":%lld,\"events\":",
+                "\"fused\":%lld,\"acked\":%lld,\"sim_wakeups\":%lld,\"delayed_uplinks\":%lld,"
+                "\"delay_ms_mean\":%.17g,\"delay_ms_max\":%.17g,\"records_resent\":%lld,\"events\":",
                 mode.c_str(), g.sim.seconds, g.sim.latency_p50_ms, g.sim.latency_p99_ms,
                 static_cast<long long>(g.sim.deadline_misses), static_cast<long long>(g.sim.late_uplinks),
                 static_cast<long long>(g.ground.rejected), static_cast<long long>(g.ground.duplicates),
                 static_cast<long long>(g.ground.fused), static_cast<long long>(g.ground.acked),
-                static_cast<long long>(g.sim.wakeups));
+                static_cast<long long>(g.sim.wakeups), static_cast<long long>(g.sim.delayed_uplinks),
+                g.sim.delay_ms_mean, g.sim.delay_ms_max, g.resent);
   return text + json_string(g.events);
 }
 

@@ -39,6 +39,7 @@ struct MetricRow {
   const char* label;
   double (*metric)(const sim::EpisodeMetrics&);
   int decimals;
+  bool channel = false;  // a figure of link.*: shown only when some episode has it
 };
 
 // The rows of the summary table, in order.
@@ -55,6 +56,11 @@ const MetricRow kMetricRows[] = {
     {"records synchronised", [](const sim::EpisodeMetrics& m) { return double(m.records_synced); }, 1},
     {"records dropped", [](const sim::EpisodeMetrics& m) { return double(m.records_dropped); }, 1},
     {"conflict events", [](const sim::EpisodeMetrics& m) { return double(m.conflicts); }, 2},
+    {"outage UAV-steps", [](const sim::EpisodeMetrics& m) { return double(m.outage_steps); }, 2, true},
+    {"records delayed", [](const sim::EpisodeMetrics& m) { return double(m.records_delayed); }, 1, true},
+    {"delay (steps)",
+     [](const sim::EpisodeMetrics& m) { return m.records_delayed > 0 ? double(m.delay_steps) / double(m.records_delayed) : 0.0; },
+     2, true},
 };
 
 }  // namespace
@@ -74,6 +80,7 @@ std::string EpisodeSummary::table() const {
   std::string out = line;
   for (std::size_t i = 0; i < metrics_.size(); ++i) {
     const Statistic s = metrics_[i].value();
+    if (kMetricRows[i].channel && s.max == 0) continue;
     const int d = kMetricRows[i].decimals;
     std::snprintf(line, sizeof line, "%-22s %12.*f %12.*f %12.*f %12.*f\n", kMetricRows[i].label, d, s.mean, d, s.std,
                   d, s.min, d, s.max);
@@ -111,14 +118,16 @@ std::string targets_json(const policies::EpisodeResult& r) {
 
 std::string episode_json(const policies::EpisodeResult& r, EpisodeJson kind) {
   const auto& m = r.metrics;
-  char line[640];
+  char line[800];
   std::snprintf(line, sizeof line,
                 "\"seed\":%llu,\"return\":%.17g,\"success\":%s,\"verified\":%d,\"length\":%d,\"false_claims\":%d,"
                 "\"blocked_steps\":%lld,\"peak_aoi\":%d,\"mean_aoi\":%.17g,\"records_buffered\":%lld,"
-                "\"records_synced\":%lld,\"records_dropped\":%lld,\"conflicts\":%lld,\"digest\":\"%s\"",
+                "\"records_synced\":%lld,\"records_dropped\":%lld,\"conflicts\":%lld,\"outage_steps\":%lld,"
+                "\"records_delayed\":%lld,\"delay_steps\":%lld,\"digest\":\"%s\"",
                 static_cast<unsigned long long>(r.seed), m.episode_return, m.success ? "true" : "false", m.verified,
                 m.length, m.false_claims, m.blocked_steps, m.peak_freshness, m.mean_freshness, m.records_buffered,
-                m.records_synced, m.records_dropped, m.conflicts, core::to_hex(r.digest).c_str());
+                m.records_synced, m.records_dropped, m.conflicts, m.outage_steps, m.records_delayed, m.delay_steps,
+                core::to_hex(r.digest).c_str());
   return std::string("{") + line + (kind == EpisodeJson::kEpisode ? targets_json(r) : ",\"verified_at\":" + json_integers(r.verified_at)) + "}";
 }
 

@@ -22,6 +22,7 @@ enum class Stream : std::uint64_t {
   kSensor = 0x53454E53ULL,    // one per UAV
   kPolicy = 0x504F4C4943ULL,  // one per UAV
   kTargets = 0x54415247ULL,   // target motion, one per episode
+  kChannel = 0x4C494E4BULL,   // one per UAV's link
 };
 
 constexpr std::uint64_t derive_seed(std::uint64_t seed, Stream family,

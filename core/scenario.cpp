@@ -45,6 +45,17 @@ const char* to_string(BeliefAgeing ageing) { return ageing == BeliefAgeing::kMot
 
 const char* to_string(FreshnessRule rule) { return rule == FreshnessRule::kMotion ? "motion" : "exponential"; }
 
+const char* to_string(RangeModel model) {
+  switch (model) {
+    case RangeModel::kThreshold: return "threshold";
+    case RangeModel::kRayleigh: return "rayleigh";
+    case RangeModel::kNone: break;
+  }
+  return "none";
+}
+
+const char* to_string(BufferDrop drop) { return drop == BufferDrop::kNewest ? "newest" : "oldest"; }
+
 const char* to_string(ObservedBelief observed) { return observed == ObservedBelief::kBayes ? "bayes" : "ground"; }
 
 Features features_preset(const std::string& name) {
@@ -214,6 +225,24 @@ FieldSpec bool_field(std::string key, Get get) {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// The ground station's coordinate on one axis: "centre" (of the grid, the
+// default) or a number of cells, inside the grid or not.
+FieldSpec station_field(std::string key, double LinkConfig::*axis) {
+  const std::string allowed = "centre (of the grid) or a number of cells in [-1000000, 1000000]";
+  return {key, allowed,
+          [axis, allowed](Scenario& s, const Leaf& leaf) {
+            if (leaf.text == "centre") {
+              s.link.*axis = std::numeric_limits<double>::quiet_NaN();
+              return;
+            }
+            double value = 0;
+            if (!parse_real(leaf.text, value)) fail(leaf, "'" + leaf.text + "' is not centre or a finite number", allowed);
+            if (value < -1e6 || value > 1e6) fail(leaf, "value " + leaf.text + " is out of range", allowed);
+            s.link.*axis = value;
+          },
+          [axis](const Scenario& s) { return std::isnan(s.link.*axis) ? std::string("centre") : format_number(s.link.*axis); }};
+}
+
 const std::vector<FieldSpec>& schema() {
   static const std::vector<FieldSpec> fields = {
       integer_field("grid.size", [](Scenario& s) -> int& { return s.grid_size; }, 1, 4096),
@@ -287,6 +316,29 @@ const std::vector<FieldSpec>& schema() {
                              {{"gated", Downlink::kGated}, {"ideal", Downlink::kIdeal}},
                              [](Scenario& s) -> Downlink& { return s.downlink; }),
       integer_field("comms.buffer_limit", [](Scenario& s) -> int& { return s.buffer_limit; }, 0, 1000000000),
+      choice_field<BufferDrop>(
+          "comms.buffer_drop", "a drop policy", {{"oldest", BufferDrop::kOldest}, {"newest", BufferDrop::kNewest}},
+          [](Scenario& s) -> BufferDrop& { return s.buffer_drop; },
+          "oldest (a full buffer gives up its oldest record for the new one) or newest (it refuses the new one); "
+          "either way the record is counted as dropped"),
+      station_field("link.station.x", &LinkConfig::station_x),
+      station_field("link.station.y", &LinkConfig::station_y),
+      choice_field<RangeModel>(
+          "link.range.model", "a range model",
+          {{"none", RangeModel::kNone}, {"threshold", RangeModel::kThreshold}, {"rayleigh", RangeModel::kRayleigh}},
+          [](Scenario& s) -> RangeModel& { return s.link.range; },
+          "none (distance does not matter: the paper's), threshold (log-distance path loss: a link within "
+          "link.range.radius cells of the station) or rayleigh (that path loss under Rayleigh fading: a step's "
+          "exchange gets through with probability exp(-(d/radius)^exponent))"),
+      real_field("link.range.radius", [](Scenario& s) -> double& { return s.link.range_radius; }, 0, 1e6, true),
+      real_field("link.range.exponent", [](Scenario& s) -> double& { return s.link.range_exponent; }, 1, 10),
+      real_field("link.burst.enter", [](Scenario& s) -> double& { return s.link.burst_enter; }, 0, 1),
+      real_field("link.burst.leave", [](Scenario& s) -> double& { return s.link.burst_leave; }, 0, 1, true),
+      real_field("link.burst.loss_good", [](Scenario& s) -> double& { return s.link.loss_good; }, 0, 1),
+      real_field("link.burst.loss_bad", [](Scenario& s) -> double& { return s.link.loss_bad; }, 0, 1),
+      integer_field("link.latency.steps", [](Scenario& s) -> int& { return s.link.latency; }, 0, 10000),
+      integer_field("link.latency.jitter", [](Scenario& s) -> int& { return s.link.jitter; }, 0, 10000),
+      integer_field("link.uplink_budget", [](Scenario& s) -> int& { return s.link.uplink_budget; }, 0, 1000000000),
       real_field("reward.verify", [](Scenario& s) -> double& { return s.reward.verify; }, 0, kInf),
       real_field("reward.evidence", [](Scenario& s) -> double& { return s.reward.evidence; }, 0, kInf),
       real_field("reward.freshness", [](Scenario& s) -> double& { return s.reward.freshness; }, 0, kInf),

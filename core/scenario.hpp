@@ -2,6 +2,7 @@
 // The scenario: every parameter of docs/model.md as a plain struct with docs/model.md's
 // defaults. One loader (scenario.cpp) fills it from YAML and validates it.
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -81,6 +82,44 @@ struct SensorConfig {
   double false_rate(int distance) const { return p_false * range_factor(distance); }
 };
 
+// How a UAV's distance to the ground station bounds its link (link.range.model,
+// docs/model.md §4, "The channel"): not at all (the paper's), a hard range
+// where the log-distance path loss meets the receiver's threshold, or that
+// threshold under Rayleigh fading (a delivery probability exp(-(d/R)^n)).
+enum class RangeModel { kNone, kThreshold, kRayleigh };
+const char* to_string(RangeModel model);  // "none", "threshold" or "rayleigh"
+
+// Which record a full on-board buffer gives up (comms.buffer_drop).
+enum class BufferDrop { kOldest, kNewest };
+const char* to_string(BufferDrop drop);  // "oldest" or "newest"
+
+// The channel of every UAV's link to the ground station (link.*, docs/model.md
+// §4). The defaults are the paper's channel: a link wherever the cell is not
+// blocked, lossless, without delay or a budget.
+struct LinkConfig {
+  // The ground station's position in cell coordinates; NaN: the grid's centre.
+  double station_x = std::numeric_limits<double>::quiet_NaN();
+  double station_y = std::numeric_limits<double>::quiet_NaN();
+  RangeModel range = RangeModel::kNone;
+  double range_radius = 35.0;   // R, cells: where the mean received power meets the threshold
+  double range_exponent = 2.0;  // n, the path-loss exponent
+  // Gilbert–Elliott burst loss: P(good → bad) and P(bad → good) a step, and
+  // the probability that a step's exchange is lost in each state.
+  double burst_enter = 0.0;
+  double burst_leave = 1.0;
+  double loss_good = 0.0;
+  double loss_bad = 1.0;
+  int latency = 0;        // steps an uplink takes to arrive, at least
+  int jitter = 0;         // plus a uniform draw in 0 .. jitter
+  int uplink_budget = 0;  // records an uplink carries at most a step; 0: no limit
+
+  bool bursty() const { return burst_enter > 0.0 || loss_good > 0.0; }
+  bool delays() const { return latency > 0 || jitter > 0; }
+  // Whether anything decides a link beyond the blockage map.
+  bool gates() const { return range != RangeModel::kNone || bursty(); }
+  int max_delay() const { return latency + jitter; }
+};
+
 struct RewardConfig {
   double verify = 200.0;
   double evidence = 0.25;
@@ -112,6 +151,8 @@ struct Scenario {
   FreshnessRule aoi_rule = FreshnessRule::kExponential;
   Downlink downlink = Downlink::kGated;
   int buffer_limit = 0;  // 0: unlimited
+  BufferDrop buffer_drop = BufferDrop::kOldest;
+  LinkConfig link;
   RewardConfig reward;
   Features features;
   int dds_domain = 0;      // DDS domain id of the emulation (swarm run)

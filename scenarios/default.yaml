@@ -34,7 +34,16 @@ aoi:
   max: 20
 comms:
   downlink: gated
-  buffer_limit: 0
+  buffer_limit: 0       # records kept on board; 0: no limit
+  buffer_drop: oldest   # a full buffer gives up its oldest record (newest: refuses the new one)
+# The channel (docs/model.md §4): the paper's, a link wherever the cell is not
+# blocked, lossless, without delay or budget.
+link:
+  station: {x: centre, y: centre}
+  range: {model: none, radius: 35, exponent: 2}
+  burst: {enter: 0, leave: 1, loss_good: 0, loss_bad: 1}
+  latency: {steps: 0, jitter: 0}
+  uplink_budget: 0      # records an uplink carries a step; 0: no limit
 reward:
   verify: 200
   evidence: 0.25

@@ -1,5 +1,6 @@
 # Ground truth, sensing, the link rule and the in-process environment.
 add_library(swarm_sim STATIC
+  channel.cpp
   env.cpp
   simulator.cpp
   sim_protocol.cpp

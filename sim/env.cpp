@@ -1,5 +1,7 @@
 #include "sim/env.hpp"
 
+#include "core/grid.hpp"
+
 namespace swarm::sim {
 
 Env::Env(core::Scenario scenario, EnvOptions options)
@@ -10,6 +12,11 @@ Env::Env(core::Scenario scenario, EnvOptions options)
       ground_(scenario_) {
   agents_.reserve(scenario_.uav_count);
   for (int k = 0; k < scenario_.uav_count; ++k) agents_.emplace_back(scenario_, options_.build_observations);
+  in_flight_.resize(static_cast<std::size_t>(scenario_.uav_count));
+  // A delayed link holds at most its delay's worth of steps, each a coverage zone (a blockage's buffer more).
+  const std::size_t coverage = core::manhattan_ball(scenario_.sensor.radius).size();
+  for (auto& line : in_flight_)
+    line.configure(scenario_.link.delays() ? coverage * static_cast<std::size_t>(scenario_.link.max_delay() + 1) : 1);
   if (options_.build_observations && layout_.belief >= 0) global_planes_.assign(3 * layout_.plane(), 0.0f);
 }
 
@@ -25,6 +32,8 @@ void Env::reset(std::uint64_t seed, const World& world) {
 
 void Env::start_episode() {
   ground_.reset();
+  for (auto& line : in_flight_) line.clear();  // what was in flight went with the episode
+  records_delayed_ = delay_steps_ = 0;
   for (int k = 0; k < uav_count(); ++k)
     agents_[k].reset(world().grid.flat(sim_.position(k)), world().blocked);
   if (options_.build_observations) observe();
@@ -38,10 +47,19 @@ const StepResult& Env::step(const std::vector<int>& actions) {
   for (int k = 0; k < uav_count(); ++k) {
     const Readings& readings = sim_.sense(k);  // §5.3
     auto& agent = agents_[k];
-    if (sim_.linked(k)) {  // §5.4: buffered records first, then this step's
-      agent.pending().for_each([&](const evidence::EvidenceRecord& record) { ground_.deliver(record, t); });
-      agent.delivered();
-      for (const auto& record : readings) ground_.deliver(record, t);
+    const auto deliver = [&](const evidence::EvidenceRecord& record) { ground_.deliver(record, t); };
+    in_flight_[k].deliver_due(t, deliver);  // §5.4: earlier uplinks the channel delayed, as sent
+    if (sim_.linked(k)) {  // then this step's uplink: buffered records first, then this step's
+      const int arrival = sim_.uplink_arrival(k);
+      if (arrival == t) {
+        agent.uplink(readings.begin(), readings.size(), deliver);
+      } else {
+        auto& line = in_flight_[k];
+        const auto sent = static_cast<long long>(agent.uplink(
+            readings.begin(), readings.size(), [&](const evidence::EvidenceRecord& record) { line.push(arrival, record); }));
+        records_delayed_ += sent;
+        delay_steps_ += sent * (arrival - t);
+      }
     } else {
       agent.keep(readings.begin(), readings.size());
     }
@@ -71,6 +89,8 @@ const EpisodeMetrics& Env::metrics() const {
   metrics_ = sim_.metrics();
   metrics_.records_synced = ground_.synced();
   metrics_.conflicts = ground_.conflicts();
+  metrics_.records_delayed = records_delayed_;
+  metrics_.delay_steps = delay_steps_;
   metrics_.records_buffered = metrics_.records_dropped = 0;
   for (const auto& agent : agents_) {
     metrics_.records_buffered += agent.records_buffered();

@@ -9,6 +9,7 @@
 #include "agents/agent.hpp"
 #include "core/scenario.hpp"
 #include "ground_station/ground_station.hpp"
+#include "sim/delay_line.hpp"
 #include "sim/simulator.hpp"
 
 namespace swarm::sim {
@@ -29,6 +30,9 @@ class Env {
   // Advances one step; actions[k] in 0..4 for every UAV k.
   // Throws std::invalid_argument on a bad action, std::logic_error when done.
   const StepResult& step(const std::vector<int>& actions);
+
+  // Records UAV k has sent that the channel has not delivered yet.
+  std::size_t in_flight(int uav) const { return in_flight_[uav].size(); }
 
   // UAV k's observation; its data is null when observations are not built.
   agents::ObservationView observation(int uav) const {
@@ -69,6 +73,8 @@ class Env {
   Simulator sim_;
   gs::GroundStation ground_;
   std::vector<agents::Agent> agents_;
+  std::vector<DelayLine> in_flight_;  // per UAV: uplinks the channel delays
+  long long records_delayed_ = 0, delay_steps_ = 0;
   std::vector<float> global_planes_;  // the global map as observation planes
   mutable EpisodeMetrics metrics_;
 };

@@ -306,6 +306,12 @@ class SimProcess final : public sim::SimOutbox {
     report.wakeups = wakeups - wakeups_reported_;
     wakeups_reported_ = wakeups;
     report.late_uplinks = r.late_uplinks;
+    report.outage_steps = m.outage_steps;
+    report.records_delayed = m.records_delayed;
+    report.delay_steps = m.delay_steps;
+    report.delayed_uplinks = r.delayed_uplinks;
+    report.delay_ms_mean = r.delayed_uplinks > 0 ? r.delay_ms_sum / static_cast<double>(r.delayed_uplinks) : 0.0;
+    report.delay_ms_max = r.delay_ms_max;
     report.seconds = stepping_seconds_;
     std::vector<int32_t> starts(r.target_starts.begin(), r.target_starts.end()), moves;
     moves.reserve(3 * r.target_moves.size());

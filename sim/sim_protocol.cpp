@@ -65,7 +65,12 @@ void SimProtocol::start_episode(int episode, std::uint64_t seed) {
   linked_now_.assign(uavs, 1);  // every UAV starts in range
   acked_.assign(uavs, 0);       // the ground station starts a new count too
   link_history_.assign(uavs, std::vector<std::uint8_t>(static_cast<std::size_t>(scenario_.horizon) + 2, 0));
+  if (scenario_.link.delays())
+    arrival_history_.assign(uavs, std::vector<int>(static_cast<std::size_t>(scenario_.horizon) + 2, 0));
+  held_.assign(uavs, {});  // what was in flight went with the episode
   deadline_misses_ = late_uplinks_ = 0;
+  delayed_uplinks_ = records_delayed_ = delay_steps_ = 0;
+  delay_ms_sum_ = delay_ms_max_ = 0;
   ground_reported_ = false;
   const auto& world = sim_.world();
   msg::EpisodeStart start{episode, seed, world.blocked, {}};
@@ -167,6 +172,7 @@ void SimProtocol::step() {
   for (int k = 0; k < scenario_.uav_count; ++k) {
     linked_now_[k] = sim_.linked(k) && alive_[k];
     link_history_[k][static_cast<std::size_t>(t_)] = linked_now_[k];
+    if (scenario_.link.delays()) arrival_history_[k][static_cast<std::size_t>(t_)] = sim_.uplink_arrival(k);
   }
   for (int k = 0; k < scenario_.uav_count; ++k) {
     const auto& readings = sim_.sense(k);  // drawn for every UAV: the streams stay aligned
@@ -181,17 +187,43 @@ void SimProtocol::step() {
     out_.frame(frame_);
     view_.drew(k, readings.size());
   }
-  // The relay of the step's uplinks begins.
+  // The relay of the step's uplinks begins with those the channel held for it.
   std::fill(have_.begin(), have_.end(), 0);
   relayed_ = 0;
+  relay_due(Clock::now());
 }
 
-void SimProtocol::on_uplink(const msg::Uplink& u, const MaybeSender& sender) {
+void SimProtocol::on_uplink(const msg::Uplink& u, const MaybeSender& sender, Clock::time_point now) {
   // The link that counts is the one the UAV had when it sent (a late uplink
   // may arrive while the UAV is already in a blocked zone).
   if (!valid_uav(u.uav) || u.episode != episode_ || u.t < 1 || u.t > t_ || !link_history_[u.uav][u.t]) return;
   if (!alive_[u.uav]) heard_from_lost(u.uav, sender);  // lost for being late, yet it speaks
   if (!from_host(u.uav, sender, ignored_uplinks_)) return;
+  if (u.t == t_) have_[u.uav] = 1;
+  else ++late_uplinks_;
+  auto& held = held_[static_cast<std::size_t>(u.uav)];
+  const int arrival = scenario_.link.delays() ? arrival_history_[u.uav][static_cast<std::size_t>(u.t)] : u.t;
+  if (arrival <= t_ && held.empty()) return relay(u);
+  // A link delivers in order: behind the uplinks it holds already.
+  held.push_back(Held{held.empty() ? arrival : std::max(arrival, held.back().arrival), now, u});
+  ++delayed_uplinks_;
+  records_delayed_ += static_cast<long long>(u.records.size());
+  delay_steps_ += static_cast<long long>(held.back().arrival - u.t) * static_cast<long long>(u.records.size());
+}
+
+// The uplinks held for this step, UAV by UAV, each link's in the order sent.
+void SimProtocol::relay_due(Clock::time_point now) {
+  for (auto& held : held_)
+    while (!held.empty() && held.front().arrival <= t_) {
+      const double ms = std::chrono::duration<double, std::milli>(now - held.front().received).count();
+      delay_ms_sum_ += ms;
+      delay_ms_max_ = std::max(delay_ms_max_, ms);
+      relay(held.front().uplink);
+      held.pop_front();
+    }
+}
+
+void SimProtocol::relay(const msg::Uplink& u) {
   // Into the close's slots, reused from step to step (see relayed_).
   if (relayed_ == close_.uplinks.size()) {
     if (spare_uplinks_.empty()) {
@@ -206,8 +238,6 @@ void SimProtocol::on_uplink(const msg::Uplink& u, const MaybeSender& sender) {
   slot.t = u.t;
   slot.episode = episode_;
   slot.records.assign(u.records.begin(), u.records.end());
-  if (u.t == t_) have_[u.uav] = 1;
-  else ++late_uplinks_;
 }
 
 bool SimProtocol::uplinks_complete() const {
@@ -369,6 +399,11 @@ SimReport SimProtocol::episode_report() {
   report.events = std::exchange(events_, {});
   report.deadline_misses = deadline_misses_;
   report.late_uplinks = late_uplinks_;
+  report.metrics.records_delayed = records_delayed_;
+  report.metrics.delay_steps = delay_steps_;
+  report.delayed_uplinks = delayed_uplinks_;
+  report.delay_ms_sum = delay_ms_sum_;
+  report.delay_ms_max = delay_ms_max_;
   report.ignored_actions = std::exchange(ignored_actions_, 0);
   report.ignored_uplinks = std::exchange(ignored_uplinks_, 0);
   report.rejoins = std::exchange(rejoins_, 0);

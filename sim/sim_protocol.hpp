@@ -16,6 +16,7 @@
 //   on_claims/on_snapshot … until claims_complete() · finish_step().
 #include <chrono>
 #include <cstdint>
+#include <deque>
 #include <optional>
 #include <set>
 #include <string>
@@ -56,6 +57,10 @@ struct SimReport {
   EpisodeMetrics metrics;
   std::string events;  // one a line
   long long deadline_misses = 0, late_uplinks = 0;
+  // Uplinks the channel held back (link.latency): how many, their records, the
+  // steps they waited in all, and the wall time they waited (ms, sum and most).
+  long long delayed_uplinks = 0;
+  double delay_ms_sum = 0, delay_ms_max = 0;
   long long ignored_actions = 0, ignored_uplinks = 0;  // from processes that do not host their UAV
   int rejoins = 0;  // UAVs rejoined with a new agent, and ground stations started again
   std::vector<int> target_starts;  // moving targets: their cells at reset, and every move
@@ -94,8 +99,10 @@ class SimProtocol {
   void step();
 
   // The gate: an uplink goes on to the ground only from a UAV that had a link
-  // at the step it was sent for.
-  void on_uplink(const msg::Uplink& uplink, const MaybeSender& sender);
+  // at the step it was sent for, and with the close of the step the channel
+  // says it arrives at (link.latency): held until then, behind its link's
+  // earlier uplinks. `now` times what the holding applied.
+  void on_uplink(const msg::Uplink& uplink, const MaybeSender& sender, Clock::time_point now = Clock::now());
   bool uplinks_complete() const;
   // Lockstep: a linked agent that sent no uplink is lost (it may die between
   // its action and its uplink). Real time: a missing uplink is late; it is
@@ -143,6 +150,8 @@ class SimProtocol {
   int expected_snapshots() const;
   void lose(int uav, const std::string& why);
   void shelve_uplinks();
+  void relay(const msg::Uplink& uplink);
+  void relay_due(Clock::time_point now);
   void release_uplink_storage();
   void note(const std::string& event);
 
@@ -167,6 +176,13 @@ class SimProtocol {
   MaybeSender ground_, new_ground_;  // the ground station, and one started again
   std::vector<std::uint8_t> linked_now_, linked_before_;
   std::vector<std::vector<std::uint8_t>> link_history_;  // per UAV and step of the episode: linked?
+  std::vector<std::vector<int>> arrival_history_;        // per UAV and step: when its uplink arrives
+  struct Held {
+    int arrival;
+    Clock::time_point received;
+    msg::Uplink uplink;
+  };
+  std::vector<std::deque<Held>> held_;  // per UAV: uplinks the channel delays, in the order sent
   std::vector<std::uint64_t> acked_;  // per UAV: the highest seq the ground station fused
   msg::TickClose close_;              // the open tick's close, kept to send again
   std::size_t relayed_ = 0;           // its uplinks so far
@@ -181,6 +197,8 @@ class SimProtocol {
   bool ground_reported_ = false;
   std::string events_;
   long long deadline_misses_ = 0, late_uplinks_ = 0;
+  long long delayed_uplinks_ = 0, records_delayed_ = 0, delay_steps_ = 0;
+  double delay_ms_sum_ = 0, delay_ms_max_ = 0;
   long long ignored_actions_ = 0, ignored_uplinks_ = 0;
   int rejoins_ = 0;
 };

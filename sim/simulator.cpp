@@ -15,12 +15,13 @@ double team_reward(const core::Scenario& scenario, int verified, double evidence
 }
 
 Simulator::Simulator(const core::Scenario& scenario)
-    : scenario_(scenario), sensor_(scenario.sensor), mover_(scenario) {
+    : scenario_(scenario), sensor_(scenario.sensor), channel_(scenario), mover_(scenario) {
   core::validate(scenario_);
   const int uavs = scenario_.uav_count;
   positions_.resize(uavs);
   linked_positions_.reserve(uavs);
   linked_.assign(uavs, 1);
+  arrival_.assign(uavs, 0);
   freshness_.assign(uavs, 0);
   sensor_rngs_.resize(uavs);
   readings_.resize(uavs);
@@ -48,6 +49,7 @@ void Simulator::start_episode(std::uint64_t seed) {
   trajectory_ = core::Digest{};
   trajectory_.add(seed);
   mover_.reset(seed);
+  channel_.reset(seed);
   target_moves_.clear();
   if (scenario_.target_motion.moves()) target_starts_ = world_.target_cells;
   for (int k = 0; k < uav_count(); ++k) {
@@ -78,12 +80,15 @@ void Simulator::begin_step(const std::vector<int>& actions) {
   linked_positions_.clear();
   for (int k = 0; k < uav_count(); ++k) {
     positions_[k] = world_.grid.moved(positions_[k], actions[k]);
-    const bool link = world_.has_link(positions_[k]);
+    const bool accessible = world_.has_link(positions_[k]);
+    const bool link = scenario_.link.gates() ? channel_.link(k, positions_[k], accessible) : accessible;
     linked_[k] = link;
+    arrival_[k] = link && scenario_.link.delays() ? channel_.arrival(k, t_) : t_;
     if (link) linked_positions_.push_back(positions_[k]);
     freshness_[k] = link ? 0 : freshness_[k] + 1;
     result_.staleness += std::min(freshness_[k] / scenario_.aoi_max, 1.0);
-    metrics_.blocked_steps += link ? 0 : 1;
+    metrics_.blocked_steps += accessible ? 0 : 1;
+    metrics_.outage_steps += accessible && !link ? 1 : 0;
     metrics_.peak_freshness = std::max(metrics_.peak_freshness, freshness_[k]);
     freshness_sum_ += freshness_[k];
   }

@@ -9,6 +9,7 @@
 #include "core/rng.hpp"
 #include "core/scenario.hpp"
 #include "evidence/evidence.hpp"
+#include "sim/channel.hpp"
 #include "sim/sensor.hpp"
 #include "sim/target_motion.hpp"
 #include "sim/world.hpp"
@@ -37,11 +38,14 @@ struct EpisodeMetrics {
   int length = 0;
   int false_claims = 0;
   long long blocked_steps = 0;  // UAV-steps spent on blocked cells
+  long long outage_steps = 0;   // UAV-steps on accessible cells without a link (range, burst loss)
   int peak_freshness = 0;       // peak Δ over UAVs and steps
   double mean_freshness = 0.0;  // mean Δ over UAVs and steps
   long long records_buffered = 0;
   long long records_synced = 0;
   long long records_dropped = 0;
+  long long records_delayed = 0;  // records that arrived at least a step after their uplink was sent
+  long long delay_steps = 0;      // Σ over those records of the steps they took
   long long conflicts = 0;  // total-conflict events on the global map
 };
 
@@ -83,6 +87,10 @@ class Simulator {
   core::Cell position(int uav) const { return positions_[uav]; }
   const std::vector<core::Cell>& positions() const { return positions_; }
   bool linked(int uav) const { return linked_[uav] != 0; }
+  // The step at which UAV k's uplink of this step arrives (linked UAVs only):
+  // this step itself unless the channel delays it.
+  int uplink_arrival(int uav) const { return arrival_[uav]; }
+  const Channel& channel() const { return channel_; }
   int freshness(int uav) const { return freshness_[uav]; }  // Δ_k after the step
   // Positions of the UAVs with a link this step, in UAV order.
   const std::vector<core::Cell>& linked_positions() const { return linked_positions_; }
@@ -106,6 +114,8 @@ class Simulator {
   std::vector<core::Cell> positions_;
   std::vector<core::Cell> linked_positions_;
   std::vector<std::uint8_t> linked_;
+  std::vector<int> arrival_;  // per UAV: when its uplink of this step arrives
+  Channel channel_;
   std::vector<int> freshness_;  // Δ_k, for the reward and the metrics
   std::vector<core::Rng> sensor_rngs_;
   std::vector<Readings> readings_;

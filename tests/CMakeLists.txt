@@ -14,6 +14,7 @@ add_executable(swarm_tests
   test_world.cpp
   test_target_motion.cpp
   test_ageing.cpp
+  test_channel.cpp
   test_env.cpp
   test_ablation.cpp
   test_allocation.cpp
@@ -159,6 +160,33 @@ add_test(NAME dds.equivalence.motion.torch
           -DSETS=belief.ageing=motion,aoi.rule=motion
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/dds.equivalence.motion.torch -P ${CMAKE_CURRENT_SOURCE_DIR}/dds_equivalence.cmake)
 set_tests_properties(dds.equivalence.motion.torch PROPERTIES LABELS "dds;integration;torch")
+# The channel (link.*, docs/model.md §4): the simulator draws each link's
+# state and each uplink's arrival from the link's own stream, holds delayed
+# uplinks until their step, and the agents send within the uplink budget: one
+# test per feature, and all of them at once under the learned policy.
+set(domain 219)
+foreach(variant "range|link.range.model=threshold,link.range.radius=25,link.station.x=5,link.station.y=5"
+                "rayleigh|link.range.model=rayleigh,link.range.radius=30,link.range.exponent=3"
+                "burst|link.burst.enter=0.05,link.burst.leave=0.25,link.burst.loss_good=0.02,link.burst.loss_bad=0.9"
+                "latency|link.latency.steps=2,link.latency.jitter=4"
+                "budget|link.uplink_budget=25,comms.buffer_limit=400,comms.buffer_drop=newest")
+  math(EXPR domain "${domain} + 1")
+  string(REPLACE "|" ";" parts "${variant}")
+  list(GET parts 0 feature)
+  list(GET parts 1 sets)
+  set(name dds.equivalence.channel.${feature})
+  add_test(NAME ${name}
+    COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/urban.yaml
+            -DPOLICY=least-visited -DSEED=13 -DEPISODES=2 -DDOMAIN=${domain} -DSETS=${sets}
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/${name} -P ${CMAKE_CURRENT_SOURCE_DIR}/dds_equivalence.cmake)
+  set_tests_properties(${name} PROPERTIES LABELS "dds;integration")
+endforeach()
+add_test(NAME dds.equivalence.channel.all.torch
+  COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/urban_moving.yaml
+          -DPOLICY=torch:${PROJECT_SOURCE_DIR}/policies/trained/aoi_ds_mappo.pt -DSEED=7 -DEPISODES=2 -DDOMAIN=225
+          -DSETS=link.range.model=rayleigh,link.range.radius=40,link.burst.enter=0.05,link.burst.leave=0.3,link.latency.steps=1,link.latency.jitter=2,link.uplink_budget=60,comms.buffer_limit=300
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/dds.equivalence.channel.all.torch -P ${CMAKE_CURRENT_SOURCE_DIR}/dds_equivalence.cmake)
+set_tests_properties(dds.equivalence.channel.all.torch PROPERTIES LABELS "dds;integration;torch")
 add_test(NAME dds.equivalence.urban.limited_buffer
   COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/urban.yaml
           -DPOLICY=random -DSEED=5 -DEPISODES=2 -DDOMAIN=60 -DSETS=comms.buffer_limit=10

@@ -1,0 +1,62 @@
+#include "sim/channel.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace swarm::sim {
+
+double delivery_probability(const core::LinkConfig& link, double distance) {
+  switch (link.range) {
+    case core::RangeModel::kThreshold: return distance <= link.range_radius ? 1.0 : 0.0;
+    case core::RangeModel::kRayleigh: return std::exp(-std::pow(distance / link.range_radius, link.range_exponent));
+    case core::RangeModel::kNone: break;
+  }
+  return 1.0;
+}
+
+Channel::Channel(const core::Scenario& scenario)
+    : config_(scenario.link),
+      burst_{scenario.link.burst_enter, scenario.link.burst_leave, scenario.link.loss_good, scenario.link.loss_bad},
+      station_x_(std::isnan(scenario.link.station_x) ? (scenario.grid_size - 1) / 2.0 : scenario.link.station_x),
+      station_y_(std::isnan(scenario.link.station_y) ? (scenario.grid_size - 1) / 2.0 : scenario.link.station_y),
+      links_(static_cast<std::size_t>(scenario.uav_count)) {}
+
+void Channel::reset(std::uint64_t seed) {
+  for (std::size_t k = 0; k < links_.size(); ++k) {
+    Link& link = links_[k];
+    link.rng.reseed(core::derive_seed(seed, core::Stream::kChannel, k));
+    link.bad = config_.bursty() && link.rng.bernoulli(burst_.stationary_bad());
+    link.last_arrival = 0;
+  }
+}
+
+double Channel::distance(core::Cell cell) const { return std::hypot(cell.x - station_x_, cell.y - station_y_); }
+
+// The draws of a step, in this order on the link's stream: the burst state's
+// transition, the loss in the new state, the fading (rayleigh). Each is drawn
+// only when its model is on, whatever the cell, so a link's numbers do not
+// depend on where its UAV flies.
+bool Channel::link(int uav, core::Cell cell, bool accessible) {
+  Link& link = links_[static_cast<std::size_t>(uav)];
+  bool through = accessible;
+  if (config_.bursty()) {
+    link.bad = link.rng.bernoulli(link.bad ? 1.0 - burst_.leave : burst_.enter);
+    through = !link.rng.bernoulli(link.bad ? burst_.loss_bad : burst_.loss_good) && through;
+  }
+  switch (config_.range) {
+    case core::RangeModel::kThreshold: through = through && distance(cell) <= config_.range_radius; break;
+    case core::RangeModel::kRayleigh: through = link.rng.bernoulli(delivery_probability(config_, distance(cell))) && through; break;
+    case core::RangeModel::kNone: break;
+  }
+  return through;
+}
+
+int Channel::arrival(int uav, int t) {
+  Link& link = links_[static_cast<std::size_t>(uav)];
+  int delay = config_.latency;
+  if (config_.jitter > 0) delay += static_cast<int>(link.rng.below(static_cast<std::uint64_t>(config_.jitter) + 1));
+  link.last_arrival = std::max(t + delay, link.last_arrival);
+  return link.last_arrival;
+}
+
+}  // namespace swarm::sim

@@ -271,7 +271,8 @@ int run_command(const std::vector<std::string>& args) {
   EpisodeSummary summary;  // running sums: a run of any length holds a few numbers a metric
   const auto summed = [&] { return static_cast<int>(summary.episodes()); };
   long long ticks = 0, rejected = 0, duplicates = 0, fused = 0, acked = 0, misses = 0, late = 0;
-  double p50_sum = 0, p99_max = 0, seconds = 0;
+  long long held = 0, held_records = 0, held_steps = 0, outages = 0, resent = 0;
+  double p50_sum = 0, p99_max = 0, seconds = 0, held_ms_sum = 0, held_ms_max = 0;
   std::vector<std::string> lost_agents, policy_swaps, restarts;
   Supervisor supervisor;
   const auto take_swaps = [&] {
@@ -292,6 +293,13 @@ int run_command(const std::vector<std::string>& args) {
     duplicates += g.ground.duplicates;
     fused += g.ground.fused;
     acked += g.ground.acked;
+    held += g.sim.delayed_uplinks;
+    held_records += g.sim.records_delayed;
+    held_steps += g.sim.delay_steps;
+    held_ms_sum += g.sim.delay_ms_mean * static_cast<double>(g.sim.delayed_uplinks);
+    held_ms_max = std::max(held_ms_max, g.sim.delay_ms_max);
+    outages += g.sim.outage_steps;
+    resent += g.resent;
   };
   ProgressBar progress("episodes", episodes, !o.quiet);
   while (summed() < episodes) {
@@ -382,7 +390,7 @@ int run_command(const std::vector<std::string>& args) {
     out << "policy swaps (swarm policy):\n";
     for (const auto& line : policy_swaps) out << "  " << line << "\n";
   }
-  char line[256];
+  char line[384];
   if (seconds > 0) {
     std::snprintf(line, sizeof line, "%s: %s in %.3f s of stepping = %.0f ticks/s\n", o.mode.c_str(),
                   counted(ticks, "tick").c_str(), seconds, static_cast<double>(ticks) / seconds);
@@ -392,6 +400,17 @@ int run_command(const std::vector<std::string>& args) {
                 "tick latency (start to step report): p50 %.3f ms (mean over episodes), p99 %.3f ms (worst episode)\n",
                 p50_sum / episodes, p99_max);
   out << line;
+  // What the channel applied (link.*), as the simulator counted it.
+  if (held > 0 || outages > 0 || resent > 0) {
+    std::snprintf(line, sizeof line,
+                  "channel: %s on accessible cells without a link; %s (%s) held back %.2f steps on average, "
+                  "%.1f ms (at most %.1f ms); %s sent again\n",
+                  counted(outages, "UAV-step").c_str(), counted(held, "uplink").c_str(),
+                  counted(held_records, "record").c_str(),
+                  held_records > 0 ? static_cast<double>(held_steps) / static_cast<double>(held_records) : 0.0,
+                  held > 0 ? held_ms_sum / static_cast<double>(held) : 0.0, held_ms_max, counted(resent, "record").c_str());
+    out << line;
+  }
   if (o.mode == "realtime") {
     std::snprintf(line, sizeof line, "real time at %g Hz: %s missed their deadline (UAV stayed), %s a step late\n",
                   scenario.dds_tick_hz, counted(misses, "action").c_str(), counted(late, "uplink came", "uplinks came").c_str());

@@ -1,6 +1,8 @@
 #pragma once
 // Evidence records and the rules the ground station applies to them.
+#include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include "evidence/ageing.hpp"
 #include "evidence/mass.hpp"
@@ -25,10 +27,17 @@ struct SyncRule {
   bool aoi_weighting = true;
   bool motion = false;
   AgeingLaw law;
+  // ψ by age, 0 .. horizon, for aoi.rule exponential: the same exp() as
+  // freshness_weight, taken once. With a delaying channel every record is
+  // fused late, and an exp() each was a third of a step.
+  std::vector<double> by_age;
 
-  static SyncRule of(const core::Scenario& s) noexcept {
-    return {s.aoi_rate, s.features.aoi_weighting, s.aoi_rule == core::FreshnessRule::kMotion,
-            AgeingLaw::of(turnover(s))};
+  static SyncRule of(const core::Scenario& s) {
+    SyncRule rule{s.aoi_rate, s.features.aoi_weighting, s.aoi_rule == core::FreshnessRule::kMotion,
+                  AgeingLaw::of(turnover(s)), {}};
+    if (rule.aoi_weighting && !rule.motion)
+      for (int age = 0; age <= s.horizon; ++age) rule.by_age.push_back(freshness_weight(s.aoi_rate, age));
+    return rule;
   }
   Mass weighted(const EvidenceRecord& record, int now) const noexcept {
     const int age = now - record.t_obs;
@@ -36,7 +45,9 @@ struct SyncRule {
     // m_U as 1 − m_T − m_N: kept, so that every digest from before aoi.rule stays.
     if (!aoi_weighting) return discount(record.evidence, 1.0);
     if (motion) return mass_of(law.aged(weights_of(record.evidence), age));
-    return discount(record.evidence, freshness_weight(rate, age));
+    const double psi = age >= 0 && static_cast<std::size_t>(age) < by_age.size() ? by_age[static_cast<std::size_t>(age)]
+                                                                                : freshness_weight(rate, age);
+    return discount(record.evidence, psi);
   }
 };
 

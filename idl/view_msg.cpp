@@ -53,6 +53,8 @@ void sequences(view::Frame& f, Message& m, Visit visit) {
   visit(f.uav_state, m.uav_state);
   visit(f.freshness, m.freshness);
   visit(f.buffered, m.buffered);
+  visit(f.in_flight, m.in_flight);
+  visit(f.burst_bad, m.burst_bad);
   visit(f.target_cells, m.target_cells);
   visit(f.target_verified, m.target_verified);
   visit(f.m_t, m.m_t);

@@ -13,13 +13,19 @@
 #     tick's messages), so a figure is the median of samples taken every 5 s:
 #     over the process's second minute, against over its last minute. The
 #     processes that lived through a phase get a minute-by-minute series too.
-# Usage: scripts/soak.sh [build-dir] [realtime-seconds] [lockstep-episodes]   (~20 minutes with the defaults)
+# Then a lossy phase (issue 26): the channel on (burst loss, Rayleigh range,
+# latency with jitter, an uplink budget, a bounded buffer that refuses the
+# newest), in lockstep (the digest of `swarm episode`, no resend, no
+# duplicate) and in real time; in every episode every record the ground
+# station acknowledged was fused exactly once or dropped by the full buffer,
+# nothing else: fused <= acknowledged <= fused + dropped.
+# Usage: scripts/soak.sh [build-dir] [realtime-seconds] [lockstep-episodes] [lossy-episodes]   (~25 minutes with the defaults)
 #   lockstep-episodes 0 runs the real-time phase alone; SOAK_DOMAIN picks the
 #   DDS domain (97), so that two soaks can run side by side; SOAK_KEEP=1 keeps
 #   the samples and logs.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-build=${1:-build} seconds=${2:-600} lockstep_episodes=${3:-1000}
+build=${1:-build} seconds=${2:-600} lockstep_episodes=${3:-1000} lossy_episodes=${4:-300}
 swarm=$build/bin/swarm
 scenario=scenarios/default.yaml
 domain=${SOAK_DOMAIN:-97}
@@ -160,4 +166,44 @@ echo "restarts reported: $(grep -c 'restarted (--respawn)' "$out/realtime.txt" |
 echo "$fused records fused = acknowledged; $duplicates deliveries ignored as duplicates (real-time resends of unacknowledged records)"
 grep '^real time' "$out/realtime.txt"
 report_memory "$out/rt_all" || fail "real time: resident memory moved by more than 5%"
+
+# Every episode of a --json file: fused <= acked <= fused + dropped (and, in
+# lockstep, no duplicate and nothing resent).
+exactly_once_or_dropped() {
+  /usr/bin/python3 - "$1" "$2" <<'PY'
+import json, sys
+lines = [json.loads(line) for line in open(sys.argv[1])]
+lockstep = sys.argv[2] == "lockstep"
+for e in lines:
+    fused, acked, dropped = e["fused"], e["acked"], e["records_dropped"]
+    if not fused <= acked <= fused + dropped:
+        sys.exit(f"seed {e['seed']}: fused {fused}, acknowledged {acked}, dropped {dropped}: a record was lost")
+    if lockstep and (e["duplicates"] or e["records_resent"]):
+        sys.exit(f"seed {e['seed']}: lockstep sent {e['records_resent']} records again, {e['duplicates']} duplicates")
+print(f"{len(lines)} episodes: {sum(e['fused'] for e in lines)} records fused, "
+      f"{sum(e['records_dropped'] for e in lines)} dropped by a full buffer, "
+      f"{sum(e['records_delayed'] for e in lines)} delayed, {sum(e['outage_steps'] for e in lines)} outage UAV-steps, "
+      f"{sum(e['records_resent'] for e in lines)} resent; none lost, none fused twice")
+PY
+}
+
+lossy=(--set link.burst.enter=0.05 --set link.burst.leave=0.25 --set link.burst.loss_good=0.02
+       --set link.range.model=rayleigh --set link.range.radius=40 --set link.latency.steps=2
+       --set link.latency.jitter=2 --set link.uplink_budget=30 --set comms.buffer_limit=200
+       --set comms.buffer_drop=newest)
+if [ "$lossy_episodes" != 0 ]; then
+  echo "== lossy channel: $lossy_episodes lockstep episodes on urban, then $((seconds / 5)) s of real time ($(date -u '+%F %H:%M UTC'))"
+  expected=$("$swarm" episode scenarios/urban.yaml --episodes $lossy_episodes "${lossy[@]}" | grep '^digest')
+  "$swarm" run scenarios/urban.yaml --episodes $lossy_episodes --domain $domain --quiet "${lossy[@]}" \
+    --json "$out/lossy.jsonl" >"$out/lossy.txt" 2>"$out/lossy.err" || fail "the lossy run failed: $(cat "$out/lossy.err")"
+  [ "$(grep '^digest' "$out/lossy.txt")" = "$expected" ] || fail "lossy lockstep digest differs from swarm episode's"
+  exactly_once_or_dropped "$out/lossy.jsonl" lockstep || fail "lossy lockstep bookkeeping"
+  grep '^channel' "$out/lossy.txt"
+  echo "$expected (= swarm episode)"
+  "$swarm" run scenarios/urban.yaml --mode realtime --episodes $(( seconds / 5 * 50 / 200 + 1 )) --domain $domain --quiet \
+    "${lossy[@]}" --json "$out/lossy_rt.jsonl" >"$out/lossy_rt.txt" 2>"$out/lossy_rt.err" ||
+    fail "the lossy real-time run failed: $(cat "$out/lossy_rt.err")"
+  exactly_once_or_dropped "$out/lossy_rt.jsonl" realtime || fail "lossy real-time bookkeeping"
+  grep '^channel\|^real time' "$out/lossy_rt.txt"
+fi
 echo "soak passed"

@@ -19,7 +19,15 @@ Channel::Channel(const core::Scenario& scenario)
       burst_{scenario.link.burst_enter, scenario.link.burst_leave, scenario.link.loss_good, scenario.link.loss_bad},
       station_x_(std::isnan(scenario.link.station_x) ? (scenario.grid_size - 1) / 2.0 : scenario.link.station_x),
       station_y_(std::isnan(scenario.link.station_y) ? (scenario.grid_size - 1) / 2.0 : scenario.link.station_y),
-      links_(static_cast<std::size_t>(scenario.uav_count)) {}
+      grid_size_(scenario.grid_size),
+      links_(static_cast<std::size_t>(scenario.uav_count)) {
+  if (config_.range == core::RangeModel::kNone) return;
+  delivery_threshold_.resize(static_cast<std::size_t>(grid_size_) * static_cast<std::size_t>(grid_size_));
+  for (int y = 0; y < grid_size_; ++y)
+    for (int x = 0; x < grid_size_; ++x)
+      delivery_threshold_[static_cast<std::size_t>(y) * grid_size_ + x] =
+          core::Rng::bernoulli_threshold(delivery_probability(config_, distance({x, y})));
+}
 
 void Channel::reset(std::uint64_t seed) {
   for (std::size_t k = 0; k < links_.size(); ++k) {
@@ -43,12 +51,10 @@ bool Channel::link(int uav, core::Cell cell, bool accessible) {
     link.bad = link.rng.bernoulli(link.bad ? 1.0 - burst_.leave : burst_.enter);
     through = !link.rng.bernoulli(link.bad ? burst_.loss_bad : burst_.loss_good) && through;
   }
-  switch (config_.range) {
-    case core::RangeModel::kThreshold: through = through && distance(cell) <= config_.range_radius; break;
-    case core::RangeModel::kRayleigh: through = link.rng.bernoulli(delivery_probability(config_, distance(cell))) && through; break;
-    case core::RangeModel::kNone: break;
-  }
-  return through;
+  if (config_.range == core::RangeModel::kNone) return through;
+  const std::uint64_t threshold = delivery_threshold_[static_cast<std::size_t>(cell.y) * grid_size_ + cell.x];
+  if (config_.range == core::RangeModel::kThreshold) return through && threshold != 0;  // p is 0 or 1: no draw
+  return link.rng.bernoulli_below(threshold) && through;
 }
 
 int Channel::arrival(int uav, int t) {

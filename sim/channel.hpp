@@ -76,6 +76,11 @@ class Channel {
   core::LinkConfig config_;
   BurstProcess burst_;
   double station_x_, station_y_;
+  int grid_size_;
+  // Per cell, for the range models: the Bernoulli threshold of its delivery
+  // probability (Rng::bernoulli_threshold), so that a step draws without pow()
+  // or exp() and exactly as bernoulli(p) would.
+  std::vector<std::uint64_t> delivery_threshold_;
   std::vector<Link> links_;
 };
 

@@ -263,7 +263,8 @@ class SimProcess final : public sim::SimOutbox {
     const bool sample = last || now - last_view_ >= kViewPeriod;
     if (record_.is_open() || sample) {
       view::Frame& frame =
-          view.frame(protocol_.simulator(), protocol_.alive(), protocol_.acked(), realtime_, protocol_.deadline_misses());
+          view.frame(protocol_.simulator(), protocol_.alive(), protocol_.acked(), protocol_.in_flight(), realtime_,
+                     protocol_.deadline_misses());
       frame.events = view.step_events();
       // Flushed a line at a time, so that a run stopped mid-episode leaves
       // whole frames behind.

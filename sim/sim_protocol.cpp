@@ -20,6 +20,7 @@ SimProtocol::SimProtocol(const core::Scenario& scenario, std::chrono::millisecon
   linked_now_.assign(uavs, 1);
   linked_before_.assign(uavs, 1);
   acked_.assign(uavs, 0);
+  held_.resize(uavs);
 }
 
 std::vector<int> SimProtocol::hosted_uavs(const msg::Hello& h) const {
@@ -221,6 +222,13 @@ void SimProtocol::relay_due(Clock::time_point now) {
       relay(held.front().uplink);
       held.pop_front();
     }
+}
+
+const std::vector<int>& SimProtocol::in_flight() {
+  in_flight_.assign(held_.size(), 0);
+  for (std::size_t k = 0; k < held_.size(); ++k)
+    for (const auto& held : held_[k]) in_flight_[k] += static_cast<int>(held.uplink.records.size());
+  return in_flight_;
 }
 
 void SimProtocol::relay(const msg::Uplink& u) {

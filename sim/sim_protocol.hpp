@@ -131,6 +131,8 @@ class SimProtocol {
   ViewTracker& view() { return view_; }
   const std::vector<std::uint8_t>& alive() const { return alive_; }
   const std::vector<std::uint64_t>& acked() const { return acked_; }
+  // Per UAV, the records of its uplinks the channel holds (link.latency).
+  const std::vector<int>& in_flight();
   bool linked_now(int uav) const { return linked_now_[static_cast<std::size_t>(uav)] != 0; }
   long long deadline_misses() const { return deadline_misses_; }
   int time() const { return sim_.time(); }
@@ -183,6 +185,7 @@ class SimProtocol {
     msg::Uplink uplink;
   };
   std::vector<std::deque<Held>> held_;  // per UAV: uplinks the channel delays, in the order sent
+  std::vector<int> in_flight_;          // scratch of in_flight()
   std::vector<std::uint64_t> acked_;  // per UAV: the highest seq the ground station fused
   msg::TickClose close_;              // the open tick's close, kept to send again
   std::size_t relayed_ = 0;           // its uplinks so far

@@ -37,7 +37,8 @@ void ViewTracker::note(const std::string& event) {
 }
 
 view::Frame& ViewTracker::frame(const Simulator& sim, const std::vector<std::uint8_t>& alive,
-                                const std::vector<std::uint64_t>& acked, bool realtime, long long deadline_misses) {
+                                const std::vector<std::uint64_t>& acked, const std::vector<int>& in_flight,
+                                bool realtime, long long deadline_misses) {
   const World& world = sim.world();
   const StepResult& step = sim.last_step();
   const EpisodeMetrics& metrics = sim.metrics();
@@ -66,13 +67,22 @@ view::Frame& ViewTracker::frame(const Simulator& sim, const std::vector<std::uin
   f.uav_state.resize(uavs);
   f.freshness.resize(uavs);
   f.buffered.resize(uavs);
+  f.in_flight.resize(uavs);
+  f.burst_bad.resize(uavs);
   for (int k = 0; k < uavs; ++k) {
-    f.uav_cells[k] = world.grid.flat(sim.position(k));
-    const auto state = !alive[k] ? view::UavState::kLost : sim.linked(k) ? view::UavState::kLinked : view::UavState::kBlocked;
+    const core::Cell cell = sim.position(k);
+    f.uav_cells[k] = world.grid.flat(cell);
+    const auto state = !alive[k]              ? view::UavState::kLost
+                       : sim.linked(k)        ? view::UavState::kLinked
+                       : world.has_link(cell) ? view::UavState::kOutage
+                                              : view::UavState::kBlocked;
     f.uav_state[k] = static_cast<std::uint8_t>(state);
     f.freshness[k] = sim.freshness(k);
-    // A lost UAV's buffer is its agent's, out of reach: shown as none.
-    long long unfused = alive[k] ? std::max(0LL, drawn_[k] - static_cast<long long>(acked[k])) : 0;
+    f.in_flight[k] = in_flight[k];
+    f.burst_bad[k] = scenario_.link.bursty() && sim.channel().in_bad_state(k) ? 1 : 0;
+    // A lost UAV's buffer is its agent's, out of reach: shown as none. What
+    // is not fused is on board or, sent, in the channel.
+    long long unfused = alive[k] ? std::max(0LL, drawn_[k] - static_cast<long long>(acked[k]) - in_flight[k]) : 0;
     if (scenario_.buffer_limit > 0) unfused = std::min<long long>(unfused, scenario_.buffer_limit);
     f.buffered[k] = static_cast<int>(unfused);
   }

@@ -36,9 +36,11 @@ class ViewTracker {
   void note(const std::string& event);
 
   // The frame of the step `sim` just finished, without its events: `acked`
-  // is per UAV the highest sequence number the ground station fused.
+  // is per UAV the highest sequence number the ground station fused,
+  // `in_flight` the records of its uplinks the channel holds.
   view::Frame& frame(const Simulator& sim, const std::vector<std::uint8_t>& alive,
-                     const std::vector<std::uint64_t>& acked, bool realtime, long long deadline_misses);
+                     const std::vector<std::uint64_t>& acked, const std::vector<int>& in_flight, bool realtime,
+                     long long deadline_misses);
   // This step's events (a recording holds every step).
   const std::vector<std::string>& step_events() const { return step_events_; }
   // Every event since the last call (a sampled stream).

@@ -254,7 +254,10 @@ add_test(NAME dds.realtime.on_time
 add_test(NAME dds.realtime.slow_agents
   COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/default.yaml -DDOMAIN=68
           -DDELAY=15 -P ${CMAKE_CURRENT_SOURCE_DIR}/dds_realtime.cmake)
-set_tests_properties(dds.realtime.on_time dds.realtime.slow_agents PROPERTIES LABELS "dds;integration")
+add_test(NAME dds.realtime.channel
+  COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/default.yaml -DDOMAIN=226
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/realtime_channel -P ${CMAKE_CURRENT_SOURCE_DIR}/dds_realtime_channel.cmake)
+set_tests_properties(dds.realtime.on_time dds.realtime.slow_agents dds.realtime.channel PROPERTIES LABELS "dds;integration")
 add_test(NAME dds.ground_station_fault
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gs_fault_test.sh ${SWARM} ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 69
           ${CMAKE_CURRENT_BINARY_DIR})

@@ -47,6 +47,8 @@ Frame two_by_two() {
   f.uav_state = {0, 1};
   f.freshness = {0, 2};
   f.buffered = {0, 5};
+  f.in_flight = {7, 0};
+  f.burst_bad = {0, 1};
   f.target_cells = {1};
   f.target_verified = {1};
   f.m_t = {0, 255, 0, 0};
@@ -61,8 +63,9 @@ TEST_CASE("a frame's JSON holds every field, the maps as base64", "[view]") {
         "{\"episode\":1,\"seed\":\"8\",\"t\":3,\"horizon\":10,\"grid\":2,\"mode\":\"lockstep\",\"belief\":\"ds\","
         "\"reward\":249.5,\"return\":247.25,\"verified\":1,\"mission\":1,\"false_claims\":0,\"done\":true,"
         "\"success\":true,\"synced\":4,\"deadline_misses\":0,\"blocked\":[3],"
-        "\"uavs\":[{\"cell\":0,\"state\":\"linked\",\"freshness\":0,\"buffered\":0},"
-        "{\"cell\":3,\"state\":\"blocked\",\"freshness\":2,\"buffered\":5}],"
+        "\"uavs\":[{\"cell\":0,\"state\":\"linked\",\"freshness\":0,\"buffered\":0,\"in_flight\":7,"
+        "\"channel\":\"good\"},{\"cell\":3,\"state\":\"blocked\",\"freshness\":2,\"buffered\":5,\"in_flight\":0,"
+        "\"channel\":\"bad\"}],"
         "\"targets\":[{\"cell\":1,\"verified\":true}],\"m_t\":\"AP8AAA==\",\"m_u\":\"/wD/gA==\","
         "\"events\":[{\"episode\":1,\"t\":3,\"text\":\"step 3: claim at (1, 0): target \\\"verified\\\"\"}]}");
 }

@@ -50,6 +50,7 @@ const char* state_name(std::uint8_t state) {
     case UavState::kLinked: return "linked";
     case UavState::kBlocked: return "blocked";
     case UavState::kLost: return "lost";
+    case UavState::kOutage: return "outage";
   }
   return "unknown";
 }
@@ -61,7 +62,9 @@ std::string uavs(const Frame& f) {
     out += "{\"cell\":" + std::to_string(f.uav_cells[k]);
     out += ",\"state\":\"" + std::string(k < f.uav_state.size() ? state_name(f.uav_state[k]) : "unknown") + "\"";
     out += ",\"freshness\":" + std::to_string(k < f.freshness.size() ? f.freshness[k] : 0);
-    out += ",\"buffered\":" + std::to_string(k < f.buffered.size() ? f.buffered[k] : 0) + "}";
+    out += ",\"buffered\":" + std::to_string(k < f.buffered.size() ? f.buffered[k] : 0);
+    out += ",\"in_flight\":" + std::to_string(k < f.in_flight.size() ? f.in_flight[k] : 0);
+    out += std::string(",\"channel\":\"") + (k < f.burst_bad.size() && f.burst_bad[k] ? "bad" : "good") + "\"}";
   }
   return out + "]";
 }

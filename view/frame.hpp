@@ -9,7 +9,8 @@
 
 namespace swarm::view {
 
-enum class UavState : std::uint8_t { kLinked = 0, kBlocked = 1, kLost = 2 };
+// kOutage: on an accessible cell, but the channel (link.range, link.burst) gives no link.
+enum class UavState : std::uint8_t { kLinked = 0, kBlocked = 1, kLost = 2, kOutage = 3 };
 
 struct Frame {
   int episode = 0;
@@ -32,7 +33,9 @@ struct Frame {
   std::vector<int> uav_cells;
   std::vector<std::uint8_t> uav_state;  // UavState
   std::vector<int> freshness;           // Δ_k
-  std::vector<int> buffered;            // records drawn and not yet fused
+  std::vector<int> buffered;            // records on board: drawn, not yet sent or fused
+  std::vector<int> in_flight;           // records sent that the channel holds (link.latency)
+  std::vector<std::uint8_t> burst_bad;  // the link's burst process is in its bad state (link.burst)
   std::vector<int> target_cells;
   std::vector<std::uint8_t> target_verified;
   std::vector<std::uint8_t> m_t;  // round(255·m_T), one per cell

@@ -22,6 +22,7 @@ bool EpisodeGatherer::add(const swarm_EpisodeReport& r, Clock::time_point now) {
     g.events = r.events ? r.events : "";
     g.sim.target_starts = {};
     g.sim.target_moves = {};
+    g.sim.reliability = {};
     g.target_starts.assign(r.target_starts._buffer, r.target_starts._buffer + r.target_starts._length);
     g.target_moves.clear();
     for (uint32_t i = 0; i + 2 < r.target_moves._length; i += 3)
@@ -31,6 +32,8 @@ bool EpisodeGatherer::add(const swarm_EpisodeReport& r, Clock::time_point now) {
     g.ground.events = nullptr;
     g.ground.target_starts = {};
     g.ground.target_moves = {};
+    g.ground.reliability = {};
+    g.reliability.assign(r.reliability._buffer, r.reliability._buffer + r.reliability._length);
     g.ground_at = now;
   } else if (r.role == dds::kAgentRole) {
     ++g.agent_reports;
@@ -93,6 +96,7 @@ policies::EpisodeResult episode_result(const GatheredEpisode& g) {
   r.digest = digest.value();
   r.target_starts = g.target_starts;
   r.target_moves = g.target_moves;
+  r.reliability = g.reliability;
   return r;
 }
 

@@ -27,6 +27,7 @@ struct GatheredEpisode {
   std::chrono::steady_clock::time_point ground_at;
   long long buffered = 0, dropped = 0, resent = 0;
   std::string events;  // the simulator's: agents lost and rejoined, a line each
+  std::vector<double> reliability;         // the ground station's (reliability.discount)
   std::vector<int> target_starts;          // the simulator's, moving targets only
   std::vector<sim::TargetMove> target_moves;
 };

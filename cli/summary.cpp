@@ -116,6 +116,18 @@ std::string targets_json(const policies::EpisodeResult& r) {
   return out + "]}";
 }
 
+// ,"reliability":[w…] with reliability.discount; "" without.
+std::string reliability_json(const policies::EpisodeResult& r) {
+  if (r.reliability.empty()) return "";
+  std::string out = ",\"reliability\":[";
+  char number[32];
+  for (std::size_t k = 0; k < r.reliability.size(); ++k) {
+    std::snprintf(number, sizeof number, "%.17g", r.reliability[k]);
+    out += (k ? "," : "") + std::string(number);
+  }
+  return out + "]";
+}
+
 std::string episode_json(const policies::EpisodeResult& r, EpisodeJson kind) {
   const auto& m = r.metrics;
   char line[800];
@@ -128,7 +140,8 @@ std::string episode_json(const policies::EpisodeResult& r, EpisodeJson kind) {
                 m.length, m.false_claims, m.blocked_steps, m.peak_freshness, m.mean_freshness, m.records_buffered,
                 m.records_synced, m.records_dropped, m.conflicts, m.outage_steps, m.records_delayed, m.delay_steps,
                 core::to_hex(r.digest).c_str());
-  return std::string("{") + line + (kind == EpisodeJson::kEpisode ? targets_json(r) : ",\"verified_at\":" + json_integers(r.verified_at)) + "}";
+  return std::string("{") + line + reliability_json(r) +
+         (kind == EpisodeJson::kEpisode ? targets_json(r) : ",\"verified_at\":" + json_integers(r.verified_at)) + "}";
 }
 
 std::string csv_field(const std::string& text) {

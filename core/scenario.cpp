@@ -54,6 +54,15 @@ const char* to_string(RangeModel model) {
   return "none";
 }
 
+const char* to_string(FaultKind kind) {
+  switch (kind) {
+    case FaultKind::kFalseAlarm: return "false_alarm";
+    case FaultKind::kStuck: return "stuck";
+    case FaultKind::kDead: break;
+  }
+  return "dead";
+}
+
 const char* to_string(BufferDrop drop) { return drop == BufferDrop::kNewest ? "newest" : "oldest"; }
 
 const char* to_string(ObservedBelief observed) { return observed == ObservedBelief::kBayes ? "bayes" : "ground"; }
@@ -225,6 +234,85 @@ FieldSpec bool_field(std::string key, Get get) {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// sensor.faults: "none", or items "UAV:KIND[=RATE][@STEP]" separated by commas,
+// e.g. "1:stuck@50, 2:false_alarm=0.4" (docs/model.md §2).
+std::string trimmed(const std::string& text) {
+  const auto b = text.find_first_not_of(" \t");
+  const auto e = text.find_last_not_of(" \t");
+  return b == std::string::npos ? std::string() : text.substr(b, e - b + 1);
+}
+
+SensorFault parse_fault(const Leaf& leaf, const std::string& item, const std::string& allowed) {
+  const auto bad = [&](const std::string& why) { fail(leaf, "fault '" + item + "': " + why, allowed); };
+  const auto colon = item.find(':');
+  if (colon == std::string::npos) bad("expected UAV:KIND");
+  SensorFault fault;
+  long long number = 0;
+  if (!parse_integer(trimmed(item.substr(0, colon)), number) || number < 0 || number > 4095)
+    bad("the UAV is not an integer in [0, 4095]");
+  fault.uav = static_cast<int>(number);
+  std::string rest = item.substr(colon + 1);
+  const auto at = rest.find('@');
+  if (at != std::string::npos) {
+    if (!parse_integer(trimmed(rest.substr(at + 1)), number) || number < 1 || number > 100000000)
+      bad("the step after @ is not an integer in [1, 100000000]");
+    fault.from = static_cast<int>(number);
+    rest = rest.substr(0, at);
+  }
+  const auto eq = rest.find('=');
+  const std::string kind = trimmed(rest.substr(0, eq));
+  if (kind == "false_alarm") fault.kind = FaultKind::kFalseAlarm;
+  else if (kind == "dead") fault.kind = FaultKind::kDead;
+  else if (kind == "stuck") fault.kind = FaultKind::kStuck;
+  else bad("'" + kind + "' is not a fault kind (false_alarm, dead or stuck)");
+  if (fault.kind == FaultKind::kFalseAlarm) {
+    if (eq == std::string::npos) bad("false_alarm needs its rate, e.g. false_alarm=0.4");
+    if (!parse_real(trimmed(rest.substr(eq + 1)), fault.rate) || fault.rate < 0 || fault.rate > 1)
+      bad("the rate after = is not a number in [0, 1]");
+  } else if (eq != std::string::npos) {
+    bad(kind + " takes no rate");
+  }
+  return fault;
+}
+
+std::string fault_text(const SensorFault& fault) {
+  std::string text = std::to_string(fault.uav) + ":" + to_string(fault.kind);
+  if (fault.kind == FaultKind::kFalseAlarm) text += "=" + format_number(fault.rate);
+  if (fault.from != 1) text += "@" + std::to_string(fault.from);
+  return text;
+}
+
+FieldSpec faults_field() {
+  const std::string allowed =
+      "none, or faulty sensors UAV:KIND[=RATE][@STEP] separated by commas, KIND false_alarm=RATE (false alarms at "
+      "RATE*f(d)), dead (only misses) or stuck (only hits), from STEP (1 when left out), one per UAV; e.g. "
+      "\"1:stuck@50, 2:false_alarm=0.4\"";
+  return {"sensor.faults", allowed,
+          [allowed](Scenario& s, const Leaf& leaf) {
+            s.faults.clear();
+            if (trimmed(leaf.text) == "none") return;
+            std::size_t start = 0;
+            while (start <= leaf.text.size()) {
+              const auto comma = leaf.text.find(',', start);
+              const std::string item = trimmed(leaf.text.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+              if (item.empty()) fail(leaf, "an empty fault in '" + leaf.text + "'", allowed);
+              const SensorFault fault = parse_fault(leaf, item, allowed);
+              for (const auto& other : s.faults)
+                if (other.uav == fault.uav) fail(leaf, "UAV " + std::to_string(fault.uav) + " has two faults", allowed);
+              s.faults.push_back(fault);
+              if (comma == std::string::npos) break;
+              start = comma + 1;
+            }
+            std::sort(s.faults.begin(), s.faults.end(), [](const SensorFault& a, const SensorFault& b) { return a.uav < b.uav; });
+          },
+          [](const Scenario& s) {
+            if (s.faults.empty()) return std::string("none");
+            std::string text;
+            for (const auto& fault : s.faults) text += (text.empty() ? "" : ", ") + fault_text(fault);
+            return json_string(text);  // quoted: YAML reads JSON strings
+          }};
+}
+
 // The ground station's coordinate on one axis: "centre" (of the grid, the
 // default) or a number of cells, inside the grid or not.
 FieldSpec station_field(std::string key, double LinkConfig::*axis) {
@@ -284,6 +372,7 @@ const std::vector<FieldSpec>& schema() {
       real_field("sensor.p_hit", [](Scenario& s) -> double& { return s.sensor.p_hit; }, 0, 1),
       real_field("sensor.p_false", [](Scenario& s) -> double& { return s.sensor.p_false; }, 0, 1),
       real_field("sensor.falloff", [](Scenario& s) -> double& { return s.sensor.falloff; }, 0, 1),
+      faults_field(),
       choice_field<BeliefModel>(
           "belief.model", "a belief model", {{"ds", BeliefModel::kDempsterShafer}, {"bayes", BeliefModel::kBayes}},
           [](Scenario& s) -> BeliefModel& { return s.belief_model; },
@@ -301,6 +390,11 @@ const std::vector<FieldSpec>& schema() {
           [](Scenario& s) -> BeliefAgeing& { return s.belief_ageing; },
           "decay (the paper's: every mass is discounted by belief.decay a step) or motion (each cell's weights of "
           "evidence age at the rates the targets' motion implies, docs/model.md §3; static targets: no ageing)"),
+      bool_field("reliability.discount", [](Scenario& s) -> bool& { return s.reliability.discount; }),
+      real_field("reliability.memory", [](Scenario& s) -> double& { return s.reliability.memory; }, 0, 1, true),
+      integer_field("reliability.min_records", [](Scenario& s) -> int& { return s.reliability.min_records; }, 1, 1000000000),
+      real_field("reliability.commitment", [](Scenario& s) -> double& { return s.reliability.commitment; }, 0, 1),
+      real_field("reliability.floor", [](Scenario& s) -> double& { return s.reliability.floor; }, 0, 1, true),
       real_field("verify.belief", [](Scenario& s) -> double& { return s.verify_belief; }, 0, 1),
       real_field("verify.undetermined", [](Scenario& s) -> double& { return s.verify_undetermined; }, 0, 1),
       real_field("verify.probability", [](Scenario& s) -> double& { return s.verify_probability; }, 0, 1, true),
@@ -569,6 +663,13 @@ void validate(const Scenario& s) {
     fail_relation("a Bayesian map (belief.model or belief.observed bayes) needs a target prior below 1, but "
                   "targets.count = grid.size^2 = " + std::to_string(cells) +
                   "; allowed: targets.count < grid.size^2 with bayes");
+  for (const auto& fault : s.faults)
+    if (fault.uav >= s.uav_count)
+      fail_relation("sensor.faults names UAV " + std::to_string(fault.uav) + " but uavs.count = " +
+                    std::to_string(s.uav_count) + "; allowed: UAVs 0 .. uavs.count - 1");
+  if (s.reliability.discount && s.belief_model == BeliefModel::kBayes)
+    fail_relation("reliability.discount discounts Dempster-Shafer evidence, but belief.model is bayes; allowed: "
+                  "reliability.discount: false with bayes, or belief.model: ds");
   for (int d = 0; d <= s.sensor.radius; ++d) {
     const double hit = s.sensor.hit_rate(d), false_alarm = s.sensor.false_rate(d);
     if (!(hit > false_alarm))

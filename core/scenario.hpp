@@ -120,6 +120,34 @@ struct LinkConfig {
   int max_delay() const { return latency + jitter; }
 };
 
+// A faulty sensor (sensor.faults, docs/model.md §2): from step `from` on, UAV
+// `uav`'s sensor raises false alarms at `rate`·f(d) (false_alarm), reports
+// only misses (dead) or only hits (stuck). The UAV does not know: it forms
+// its evidence with the nominal p_h and p_f.
+enum class FaultKind { kFalseAlarm, kDead, kStuck };
+const char* to_string(FaultKind kind);  // "false_alarm", "dead" or "stuck"
+
+struct SensorFault {
+  int uav = 0;
+  FaultKind kind = FaultKind::kDead;
+  double rate = 0.0;  // false_alarm: the raised peak false-alarm rate at d = 0
+  int from = 1;
+  friend bool operator==(const SensorFault& a, const SensorFault& b) {
+    return a.uav == b.uav && a.kind == b.kind && a.rate == b.rate && a.from == b.from;
+  }
+};
+
+// The ground station's answer to faulty sensors (reliability.*, docs/model.md
+// §3): Shafer's discounting of each UAV's records by a reliability estimated
+// online from the conflict between its readings and the map.
+struct ReliabilityConfig {
+  bool discount = false;
+  double memory = 0.99;     // γ: the estimate's sums are multiplied by it every step
+  int min_records = 50;     // a UAV's estimate is used once it rests on this many (forgotten-weighted) records
+  double commitment = 0.5;  // a record counts when its cell's map is at least this committed (m_T + m_N)
+  double floor = 0.01;      // ε in w = (C_ref + ε) / (C_k + ε)
+};
+
 struct RewardConfig {
   double verify = 200.0;
   double evidence = 0.25;
@@ -139,6 +167,8 @@ struct Scenario {
   int zone_radius = 4;
   std::uint64_t seed = 0;
   SensorConfig sensor;
+  std::vector<SensorFault> faults;  // at most one per UAV, in UAV order
+  ReliabilityConfig reliability;
   BeliefModel belief_model = BeliefModel::kDempsterShafer;
   ObservedBelief observed_belief = ObservedBelief::kGround;
   double belief_decay = 0.995;

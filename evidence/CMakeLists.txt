@@ -2,7 +2,8 @@
 # Dempster's rule, discounting and ageing, the belief map, the Deng entropy.
 add_library(swarm_evidence STATIC
   belief_map.cpp
-  entropy.cpp)
+  entropy.cpp
+  reliability.cpp)
 target_include_directories(swarm_evidence PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_evidence PUBLIC swarm_core Eigen3::Eigen PRIVATE swarm_warnings)
 # The 4-lane vector helpers are always inlined, so the ABI note GCC gives for

@@ -12,12 +12,15 @@ GroundStation::GroundStation(const core::Scenario& scenario)
       separate_observed_(scenario.observed_belief == core::ObservedBelief::kBayes),
       observed_(separate_observed_ ? grid_.cells() : 0, evidence::observed_model(scenario)),
       observed_ageing_(evidence::map_ageing(scenario, observed_.model())),
+      discounting_(scenario.reliability.discount),
+      reliability_(scenario.uav_count, scenario.reliability),
       judged_in_(grid_.cells(), 0) {}
 
 void GroundStation::reset() {
   map_.reset();
   observed_.reset();
   ledger_.clear();
+  reliability_.reset();
   conflicts_ = 0;
   synced_ = 0;
 }

@@ -18,6 +18,7 @@
 #include "evidence/belief_map.hpp"
 #include "evidence/entropy.hpp"
 #include "evidence/evidence.hpp"
+#include "evidence/reliability.hpp"
 
 namespace swarm::gs {
 
@@ -34,15 +35,27 @@ class GroundStation {
 
   void reset();  // all-ignorant map, counters to zero
 
-  // §5.4. Starts the step's evidence gain.
-  void begin_step() noexcept { ledger_.clear(); }
-  // Fuses one delivered record at step `now`: a record observed earlier was
-  // buffered on board and is weighted by its age first (the sync rule: ψ, or
-  // the law of motion under aoi.rule motion).
-  void deliver(const evidence::EvidenceRecord& record, int now) noexcept {
+  // §5.4. Starts the step's evidence gain, and fixes the step's reliability
+  // weights (reliability.discount).
+  void begin_step() {
+    ledger_.clear();
+    if (discounting_) reliability_.begin_step();
+  }
+  // Fuses one delivered record of UAV `uav` at step `now`: a record observed
+  // earlier was buffered on board (or delayed) and is weighted by its age
+  // first (the sync rule: ψ, or the law of motion under aoi.rule motion); with
+  // reliability.discount it is discounted by its UAV's reliability too, after
+  // its conflict with the map has been taken into the estimate.
+  void deliver(const evidence::EvidenceRecord& record, int now, int uav = 0) noexcept {
     const bool buffered = record.t_obs < now;
     synced_ += buffered ? 1 : 0;
-    if (!map_.fuse(record.cell, buffered ? sync_.weighted(record, now) : record.evidence, &ledger_)) ++conflicts_;
+    evidence::Mass e = buffered ? sync_.weighted(record, now) : record.evidence;
+    if (discounting_) {
+      reliability_.observe(uav, map_.at(record.cell), record.evidence);
+      const double w = reliability_.weight(uav);
+      if (w < 1.0) e = evidence::discount(e, w);
+    }
+    if (!map_.fuse(record.cell, e, &ledger_)) ++conflicts_;
     // Bayes' rule on p cannot meet a total conflict from a valid reading
     // unless p is exactly 0 or 1, and then it leaves p alone: nothing to count.
     if (separate_observed_) observed_.fuse(record.cell, record.evidence);
@@ -80,6 +93,9 @@ class GroundStation {
   // The map the UAVs are sent (as deltas and snapshots) and observe.
   const evidence::BeliefMap& observed() const { return separate_observed_ ? observed_ : map_; }
   long long conflicts() const { return conflicts_; }
+  // Each UAV's reliability weight of the last step (reliability.discount; all 1 without).
+  const std::vector<double>& reliability() const { return reliability_.weights(); }
+  const evidence::ReliabilityEstimator& reliability_estimator() const { return reliability_; }
   long long synced() const { return synced_; }
 
  private:
@@ -93,6 +109,8 @@ class GroundStation {
   evidence::BeliefMap observed_;  // empty unless separate_observed_
   evidence::AgeStep observed_ageing_;
   evidence::GainLedger ledger_;
+  bool discounting_;
+  evidence::ReliabilityEstimator reliability_;
   std::vector<std::uint64_t> judged_in_;  // per cell: the judging round that last saw it
   std::uint64_t judging_round_ = 0;
   long long conflicts_ = 0;

@@ -110,6 +110,8 @@ class GroundStationProcess final : public gs::StationOutbox {
     report.duplicates = r.duplicates;
     report.fused = r.fused;
     report.acked = r.acked;
+    std::vector<double> reliability = r.reliability;
+    dds::borrow(report.reliability, reliability);
     report.events = const_cast<char*>("");
     report_writer_.write(report);
   }

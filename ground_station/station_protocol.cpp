@@ -112,7 +112,7 @@ void StationProtocol::screen(const msg::Uplink& u, bool fuse) {
     } else if (r.seq <= upto) {
       ++duplicates_;  // the same record delivered twice
     } else if (fuse) {
-      ground_.deliver(r, tick_);
+      ground_.deliver(r, tick_, u.uav);
       upto = r.seq;
       ++fused_;
       mark_changed(r.cell);
@@ -194,6 +194,7 @@ void StationProtocol::publish_report() {
   report.duplicates = duplicates_;
   report.fused = fused_;
   for (const auto upto : fused_upto_) report.acked += static_cast<long long>(upto);  // each ≤ horizon × coverage
+  if (scenario_.reliability.discount) report.reliability = ground_.reliability();
   out_.report(report);
   reported_ = true;
   ++finished_episodes_;

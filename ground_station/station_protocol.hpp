@@ -27,6 +27,7 @@ struct StationReport {
   long long synced = 0, conflicts = 0;
   long long rejected = 0, duplicates = 0, fused = 0;
   long long acked = 0;  // Σ over UAVs of the highest seq fused
+  std::vector<double> reliability;  // reliability.discount: each UAV's weight at the end (else empty)
 };
 
 // Where the protocol's messages go: the process's writers, or a test's log.

@@ -24,7 +24,8 @@ EpisodeResult run_episode(sim::Env& env, std::vector<std::unique_ptr<Policy>>& t
     if (observer) observer(env);
   }
   return {seed, env.metrics(), env.digest(), env.simulator().target_starts(), env.simulator().target_moves(),
-          std::move(verified_at)};
+          std::move(verified_at),
+          env.scenario().reliability.discount ? env.reliability() : std::vector<double>{}};
 }
 
 }  // namespace swarm::policies

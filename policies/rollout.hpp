@@ -21,6 +21,8 @@ struct EpisodeResult {
   // The step of each verification, in order (a step that verifies two targets
   // appears twice): targets found by step t is how many are at most t.
   std::vector<int> verified_at;
+  // reliability.discount: each UAV's reliability weight at the end (else empty).
+  std::vector<double> reliability;
 };
 
 // One policy per UAV, built from the same spec.

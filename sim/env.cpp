@@ -47,7 +47,7 @@ const StepResult& Env::step(const std::vector<int>& actions) {
   for (int k = 0; k < uav_count(); ++k) {
     const Readings& readings = sim_.sense(k);  // §5.3
     auto& agent = agents_[k];
-    const auto deliver = [&](const evidence::EvidenceRecord& record) { ground_.deliver(record, t); };
+    const auto deliver = [&](const evidence::EvidenceRecord& record) { ground_.deliver(record, t, k); };
     in_flight_[k].deliver_due(t, deliver);  // §5.4: earlier uplinks the channel delayed, as sent
     if (sim_.linked(k)) {  // then this step's uplink: buffered records first, then this step's
       const int arrival = sim_.uplink_arrival(k);

@@ -46,6 +46,8 @@ class Env {
   const Simulator& simulator() const { return sim_; }
   // The ground station's map, which claims are judged on.
   const evidence::BeliefMap& belief() const { return ground_.map(); }
+  // Each UAV's reliability weight this step (reliability.discount; all 1 without).
+  const std::vector<double>& reliability() const { return ground_.reliability(); }
   // The map the UAVs are sent: belief() itself, or MARL-DSC's Bayesian map.
   const evidence::BeliefMap& observed_belief() const { return ground_.observed(); }
   // The belief UAV k holds now (docs/model.md §6).

@@ -26,6 +26,12 @@ Simulator::Simulator(const core::Scenario& scenario)
   sensor_rngs_.resize(uavs);
   readings_.resize(uavs);
   for (auto& r : readings_) r.storage.resize(sensor_.coverage().size());
+  fault_from_.assign(uavs, scenario_.horizon + 1);
+  fault_thresholds_.resize(uavs);
+  for (const auto& fault : scenario_.faults) {
+    fault_from_[fault.uav] = fault.from;
+    fault_thresholds_[fault.uav] = sensor_.faulty(fault);
+  }
 }
 
 void Simulator::reset(std::uint64_t seed) {
@@ -108,9 +114,11 @@ const Readings& Simulator::sense(int k) {
   Readings& readings = readings_[k];
   evidence::EvidenceRecord* record = readings.storage.data();
   core::Rng& rng = sensor_rngs_[k];
+  const Sensor::Thresholds* fault = faulty(k) ? &fault_thresholds_[k] : nullptr;
   // Ascending flat index, as docs/model.md §5.3 orders the draws.
   core::for_each_in_ball(world_.grid, positions_[k], scenario_.sensor.radius, [&](int cell, int distance) {
-    const bool reading = sensor_.read(rng, distance, world_.active_target_at(cell) >= 0);
+    const bool target = world_.active_target_at(cell) >= 0;
+    const bool reading = fault ? Sensor::read(rng, distance, target, *fault) : sensor_.read(rng, distance, target);
     // Field by field: building the record whole on the stack and copying
     // it stalls on store forwarding (measured: half the time of sensing).
     record->cell = cell;

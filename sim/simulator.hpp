@@ -72,6 +72,8 @@ class Simulator {
   void begin_step(const std::vector<int>& actions);
   // §5.3: UAV k's readings of this step, ascending flat index.
   const Readings& sense(int uav);
+  // Whether UAV k's sensor is faulty at this step (sensor.faults).
+  bool faulty(int uav) const { return t_ >= fault_from_[uav]; }
   // §5.5: the ground station claimed `cell`: verifies its active target, or
   // counts a false claim.
   void judge(int cell);
@@ -118,6 +120,9 @@ class Simulator {
   Channel channel_;
   std::vector<int> freshness_;  // Δ_k, for the reward and the metrics
   std::vector<core::Rng> sensor_rngs_;
+  // sensor.faults: per UAV, the step its fault starts (none: past the horizon) and its thresholds.
+  std::vector<int> fault_from_;
+  std::vector<Sensor::Thresholds> fault_thresholds_;
   std::vector<Readings> readings_;
   TargetMover mover_;
   std::vector<int> target_starts_;

@@ -16,6 +16,7 @@ add_executable(swarm_tests
   test_ageing.cpp
   test_channel.cpp
   test_env.cpp
+  test_faults.cpp
   test_ablation.cpp
   test_allocation.cpp
   test_policies.cpp
@@ -187,6 +188,20 @@ add_test(NAME dds.equivalence.channel.all.torch
           -DSETS=link.range.model=rayleigh,link.range.radius=40,link.burst.enter=0.05,link.burst.leave=0.3,link.latency.steps=1,link.latency.jitter=2,link.uplink_budget=60,comms.buffer_limit=300
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/dds.equivalence.channel.all.torch -P ${CMAKE_CURRENT_SOURCE_DIR}/dds_equivalence.cmake)
 set_tests_properties(dds.equivalence.channel.all.torch PROPERTIES LABELS "dds;integration;torch")
+# Faulty sensors and reliability discounting: the simulator draws the faulty
+# readings, the ground station estimates and discounts alike over DDS.
+add_test(NAME dds.equivalence.faults.discount
+  COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/default.yaml
+          -DPOLICY=coverage-greedy -DSEED=17 -DEPISODES=2 -DDOMAIN=228
+          "-DSETS=sensor.faults=1:stuck@40|2:false_alarm=0.4,reliability.discount=true"
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/dds.equivalence.faults.discount -P ${CMAKE_CURRENT_SOURCE_DIR}/dds_equivalence.cmake)
+add_test(NAME dds.equivalence.faults.dead.torch
+  COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/urban.yaml
+          -DPOLICY=torch:${PROJECT_SOURCE_DIR}/policies/trained/aoi_ds_mappo.pt -DSEED=19 -DEPISODES=2 -DDOMAIN=229
+          -DSETS=sensor.faults=0:dead@20
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/dds.equivalence.faults.dead.torch -P ${CMAKE_CURRENT_SOURCE_DIR}/dds_equivalence.cmake)
+set_tests_properties(dds.equivalence.faults.discount PROPERTIES LABELS "dds;integration")
+set_tests_properties(dds.equivalence.faults.dead.torch PROPERTIES LABELS "dds;integration;torch")
 add_test(NAME dds.equivalence.urban.limited_buffer
   COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/urban.yaml
           -DPOLICY=random -DSEED=5 -DEPISODES=2 -DDOMAIN=60 -DSETS=comms.buffer_limit=10

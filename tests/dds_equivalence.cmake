@@ -1,10 +1,11 @@
 # Lockstep equivalence: `swarm run` over DDS and `swarm episode` in process must
 # write identical JSON lines (every metric and the digest) for the same
 # scenario, seeds and policy. Arguments: SWARM, SCENARIO, POLICY, SEED,
-# EPISODES, DOMAIN, OUT, and optionally SETS (a ;- or ,-list of key=value) and EXTRA.
+# EPISODES, DOMAIN, OUT, and optionally SETS (a ;- or ,-list of key=value; | for a comma inside a value) and EXTRA.
 set(common ${SCENARIO} --policy ${POLICY} --seed ${SEED} --episodes ${EPISODES} --quiet)
 string(REPLACE "," ";" SETS "${SETS}")  # a ,-list may stand for a ;-list (add_test splits on ;)
 foreach(s IN LISTS SETS)
+  string(REPLACE "|" "," s "${s}")  # a value's own commas (sensor.faults) are written |
   list(APPEND common --set ${s})
 endforeach()
 file(MAKE_DIRECTORY ${OUT})

@@ -339,6 +339,9 @@ if(TARGET swarm_learn)
   add_test(NAME experiment.freshness_tiny
     COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSOURCE=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/freshness_tiny
             -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_freshness.cmake)
+  add_test(NAME experiment.channel_tiny
+    COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSOURCE=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/channel_tiny
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_channel.cmake)
   add_test(NAME analysis.freshness_report COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_freshness_report.py)
   # Stopped by a signal to it alone, a run stops its training too (checkpoint
   # saved, nothing orphaned), and the same command resumes it.

@@ -131,7 +131,7 @@ def channel_tables(data, policies):
         for axis in axes:
             values = sorted({k[3] for k in data if k[0] == world and k[1] == axis})
             lines.append(f"#### {world} targets, {AXIS_TEXT[axis]}\n")
-            lines.append("Success under no weighting, and each η's paired difference from it (seeds 0..199); "
+            lines.append("Success under no weighting, and each η's paired difference from it (the same seeds); "
                          "then the mean length (time to the mission, 300 when it fails) and its difference.\n")
             head = "| value | policy | success (ψ = 1) | " + " | ".join(f"{rule_text(r)} − ψ = 1" for r in rules) + \
                    " | length (ψ = 1) | " + " | ".join(f"length, {rule_text(r)} − ψ = 1" for r in rules) + " |"
@@ -239,6 +239,12 @@ def faults_csv(path, data):
                              [f"{x:.6g}" for x in summary(episodes, metric) + tuple(cost) + tuple(recovered)])
 
 
+def fault_text(kind, count):
+    if kind == "none":
+        return KIND_TEXT["none"]
+    return f"{KIND_TEXT.get(kind, kind)}, {count} UAV" + ("s" if count > 1 else "")
+
+
 def fault_order(data):
     return sorted({(k[0], k[1]) for k in data}, key=lambda f: (f[0] != "none", f[0], f[1]))
 
@@ -256,7 +262,7 @@ def faults_tables(data, policies, metric, title):
         for label in policies:
             if not any((kind, count, f, label) in data for f in fusions):
                 continue
-            cells = [f"{KIND_TEXT.get(kind, kind)}" + ("" if kind == "none" else f" ×{count} UAV"), label]
+            cells = [fault_text(kind, count), label]
             for fusion in fusions:
                 episodes = data.get((kind, count, fusion, label))
                 clean = data.get(("none", 0, fusion, label))
@@ -295,7 +301,7 @@ def faults_answer(data, policies):
                 recovered = (f"; discounting − DS: success {interval_text(*d, sign=True)} ({verdict(d)}), "
                              f"false claims {interval_text(*f, digits=1, sign=True)}")
             if parts:
-                lines.append(f"- {label}, {KIND_TEXT.get(kind, kind)} ×{count}: the fault's cost in success, "
+                lines.append(f"- {label}, {fault_text(kind, count)}: success with the fault − without, "
                              + ", ".join(parts) + recovered + ".")
     lines.append("")
     return lines

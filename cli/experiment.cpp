@@ -563,7 +563,9 @@ std::string stale_reason(const Job& job) {
 }
 
 JobState state_of(const Job& job) {
-  const bool made = job.kind == Job::Kind::kTrain ? file_exists(job.out + kDoneMarker) : file_exists(job.out + ".csv");
+  // An evaluation's JSON is what the analyses read: without it the job is not done.
+  const bool made = job.kind == Job::Kind::kTrain ? file_exists(job.out + kDoneMarker)
+                                                  : file_exists(job.out + ".csv") && file_exists(job.out + ".json");
   if (made) return recorded_recipe(job) == recipe_of(job) ? JobState::kDone : JobState::kStale;
   if (job.kind == Job::Kind::kTrain && file_exists(job.out + "/checkpoint.pt")) {
     // A start record of another recipe: stale. None (an older swarm): it resumes.

@@ -166,12 +166,15 @@ TEST_CASE("What is done is skipped, what was interrupted resumes", "[experiment]
                                             << " --threads 7 --quiet --features aoi_ds --lr-anneal 4096"
                                                " --no-time-left\n";
   CHECK(ex::state_of(jobs[0]) == ex::JobState::kDone);
-  // An evaluation is done once its CSV is in place; a .partial one does not count.
+  // An evaluation is done once its CSV and its episodes' JSON (which the
+  // analyses read) are in place; a .partial one does not count.
   fs::create_directories(fs::path(jobs[2].out).parent_path());
   std::ofstream(jobs[2].out + ".csv.partial") << "label";
   CHECK(ex::state_of(jobs[2]) == ex::JobState::kPending);
   std::ofstream(jobs[2].out + ".csv") << "label";
   std::ofstream(jobs[2].out + ".recipe.txt") << ex::recipe_of(jobs[2]) << "\n";
+  CHECK(ex::state_of(jobs[2]) == ex::JobState::kPending);  // its JSON gone: run again
+  std::ofstream(jobs[2].out + ".json") << "{}";
   CHECK(ex::state_of(jobs[2]) == ex::JobState::kDone);
   // A done job runs nothing (the executable does not even exist).
   CHECK(ex::run_job(manifest, jobs[0], "/nonexistent/swarm") == 0);
@@ -215,6 +218,7 @@ TEST_CASE("A job made by another recipe is stale: evaluations rerun, trainings a
   // An evaluation whose CSV has no record, or another one, is stale (and runs again).
   fs::create_directories(fs::path(jobs[2].out).parent_path());
   std::ofstream(jobs[2].out + ".csv") << "label";
+  std::ofstream(jobs[2].out + ".json") << "{}";
   CHECK(ex::state_of(jobs[2]) == ex::JobState::kStale);
   CHECK_THAT(ex::stale_reason(jobs[2]), Contains("eval/main has no record of its recipe (an older swarm made it)"));
   std::ofstream(jobs[2].out + ".recipe.txt") << ex::recipe_of(jobs[3]) << "\n";

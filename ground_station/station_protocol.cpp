@@ -22,7 +22,9 @@ void StationProtocol::recover() {
     if (tick.t != tick_ + 1) break;  // written only in order; anything else is not ours
     process_tick(tick, false);
   }
-  if (r.episode_over) reported_ = true, ++finished_episodes_;
+  // Its report may have died with it: resume() publishes it again, which
+  // counts the episode finished (once: see publish_report).
+  if (r.episode_over) reported_ = true;
 }
 
 void StationProtocol::resume() {
@@ -197,7 +199,12 @@ void StationProtocol::publish_report() {
   if (scenario_.reliability.discount) report.reliability = ground_.reliability();
   out_.report(report);
   reported_ = true;
-  ++finished_episodes_;
+  // Episodes 0 .. episode_ are finished, however often this one is reported: a
+  // ground station rebuilt on a journal that ends an episode reports it again,
+  // and counting that twice made it leave one episode early, the simulator
+  // waiting 30 s for claims that never came (dds.ground_station_restart, when
+  // a kill fell between an episode's end and the next one's first tick).
+  finished_episodes_ = std::max(finished_episodes_, episode_ + 1);
 }
 
 }  // namespace swarm::gs

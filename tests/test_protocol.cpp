@@ -249,6 +249,37 @@ TEST_CASE("a ground station rebuilt on the journal of a dead one goes on as if i
   std::filesystem::remove(path);
 }
 
+TEST_CASE("a ground station rebuilt on the journal of an episode's end reports it again and stays for the rest",
+          "[protocol][station][journal]") {
+  const auto scenario = tiny();
+  const auto path = std::filesystem::temp_directory_path() / "swarm_protocol_journal_end.bin";
+  std::filesystem::remove(path);
+  StationLog first_life, second_life;
+  {
+    gs::Journal journal(path.string());
+    gs::StationProtocol dies(scenario, 2, &journal, first_life);
+    dies.on_tick_close(close(0, 1, {0}, {5}, {{0, 1, {record(5, 1, 1)}}}));
+    dies.on_tick_close(episode_over(0, 2));
+    REQUIRE(first_life.reports.size() == 1);
+  }  // killed between episode 0's end and episode 1's first tick
+  gs::Journal journal(path.string());
+  gs::StationProtocol restarted(scenario, 2, &journal, second_life);
+  restarted.resume();  // its report may have died with it: sent again
+  REQUIRE(second_life.reports.size() == 1);
+  CHECK(second_life.reports[0].episode == 0);
+  CHECK_FALSE(restarted.finished());  // episode 1 is still to come
+  restarted.resume();                 // and again: still one episode finished
+  CHECK_FALSE(restarted.finished());
+  restarted.on_tick_close(close(1, 1, {0}, {5}));
+  REQUIRE(second_life.claims_sent.size() == 3);  // episode 0's last tick answered again twice, then this one
+  CHECK(second_life.claims_sent.back().episode == 1);
+  CHECK(second_life.claims_sent.back().t == 1);
+  CHECK_FALSE(restarted.finished());
+  restarted.on_tick_close(episode_over(1, 2));
+  CHECK(restarted.finished());
+  std::filesystem::remove(path);
+}
+
 namespace {
 
 // What the agent sent, in order.

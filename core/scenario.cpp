@@ -234,14 +234,15 @@ FieldSpec bool_field(std::string key, Get get) {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// sensor.faults: "none", or items "UAV:KIND[=RATE][@STEP]" separated by commas,
-// e.g. "1:stuck@50, 2:false_alarm=0.4" (docs/model.md §2).
+// `text` without its leading and trailing blanks.
 std::string trimmed(const std::string& text) {
   const auto b = text.find_first_not_of(" \t");
   const auto e = text.find_last_not_of(" \t");
   return b == std::string::npos ? std::string() : text.substr(b, e - b + 1);
 }
 
+// sensor.faults: "none", or items "UAV:KIND[=RATE][@STEP]" separated by commas,
+// e.g. "1:stuck@50, 2:false_alarm=0.4" (docs/model.md §2).
 SensorFault parse_fault(const Leaf& leaf, const std::string& item, const std::string& allowed) {
   const auto bad = [&](const std::string& why) { fail(leaf, "fault '" + item + "': " + why, allowed); };
   const auto colon = item.find(':');
@@ -574,13 +575,8 @@ void apply_override(const std::string& text, LeafMap& leaves) {
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0)
     throw ScenarioError("--set '" + text + "': expected key=value, for example sensor.p_hit=0.8");
-  auto trim = [](std::string s) {
-    const auto b = s.find_first_not_of(" \t");
-    const auto e = s.find_last_not_of(" \t");
-    return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
-  };
-  const std::string key = trim(text.substr(0, eq));
-  const std::string value = trim(text.substr(eq + 1));
+  const std::string key = trimmed(text.substr(0, eq));
+  const std::string value = trimmed(text.substr(eq + 1));
   const FieldSpec* field = find_field(key);
   if (!field) {
     if (!keys_under(key).empty())

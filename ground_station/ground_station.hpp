@@ -95,7 +95,6 @@ class GroundStation {
   long long conflicts() const { return conflicts_; }
   // Each UAV's reliability weight of the last step (reliability.discount; all 1 without).
   const std::vector<double>& reliability() const { return reliability_.weights(); }
-  const evidence::ReliabilityEstimator& reliability_estimator() const { return reliability_; }
   long long synced() const { return synced_; }
 
  private:

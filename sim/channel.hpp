@@ -64,7 +64,6 @@ class Channel {
   double station_y() const { return station_y_; }
   double distance(core::Cell cell) const;
   bool in_bad_state(int uav) const { return links_[static_cast<std::size_t>(uav)].bad; }
-  const BurstProcess& burst() const { return burst_; }
 
  private:
   struct Link {

@@ -2,22 +2,8 @@
 # (scripts/channel_report.py) that closes the README: its two CSVs have a row
 # per point, policy and metric, both figures are drawn, and the answers are
 # written. Arguments: SWARM, SOURCE, OUT.
-file(REMOVE_RECURSE ${OUT})
-file(MAKE_DIRECTORY ${OUT})
-file(CREATE_LINK ${SOURCE}/scenarios ${OUT}/scenarios SYMBOLIC)
-file(CREATE_LINK ${SOURCE}/scripts ${OUT}/scripts SYMBOLIC)
-set(manifest ${SOURCE}/experiments/channel_tiny.yaml)
-execute_process(COMMAND ${SWARM} experiment run ${manifest} --jobs 2 --quiet WORKING_DIRECTORY ${OUT}
-  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 300)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "swarm experiment run failed (${rc}): ${out}${err}")
-endif()
-execute_process(COMMAND ${SWARM} experiment report ${manifest} WORKING_DIRECTORY ${OUT}
-  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 120)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "swarm experiment report failed (${rc}): ${out}${err}")
-endif()
-set(results ${OUT}/results/channel_tiny)
+include(${CMAKE_CURRENT_LIST_DIR}/run_tiny_study.cmake)
+run_tiny_study(channel_tiny)
 foreach(file README.md channel.csv channel.png faults.csv faults.png)
   if(NOT EXISTS ${results}/${file})
     message(FATAL_ERROR "the report lacks ${file}")

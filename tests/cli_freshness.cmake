@@ -3,22 +3,8 @@
 # split, rule, speed, policy and metric, and both figures are drawn. The
 # statistics themselves are tests/test_freshness_report.py's. Arguments:
 # SWARM, SOURCE, OUT.
-file(REMOVE_RECURSE ${OUT})
-file(MAKE_DIRECTORY ${OUT})
-file(CREATE_LINK ${SOURCE}/scenarios ${OUT}/scenarios SYMBOLIC)
-file(CREATE_LINK ${SOURCE}/scripts ${OUT}/scripts SYMBOLIC)
-set(manifest ${SOURCE}/experiments/freshness_tiny.yaml)
-execute_process(COMMAND ${SWARM} experiment run ${manifest} --jobs 2 --quiet WORKING_DIRECTORY ${OUT}
-  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 300)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "swarm experiment run failed (${rc}): ${out}${err}")
-endif()
-execute_process(COMMAND ${SWARM} experiment report ${manifest} WORKING_DIRECTORY ${OUT}
-  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 120)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "swarm experiment report failed (${rc}): ${out}${err}")
-endif()
-set(results ${OUT}/results/freshness_tiny)
+include(${CMAKE_CURRENT_LIST_DIR}/run_tiny_study.cmake)
+run_tiny_study(freshness_tiny)
 foreach(file README.md freshness.csv best_eta.png success_vs_eta.png)
   if(NOT EXISTS ${results}/${file})
     message(FATAL_ERROR "the report lacks ${file}")

@@ -321,12 +321,13 @@ msg::Downlink downlink(int t, std::vector<msg::StoredCell> changed, std::uint64_
   return d;
 }
 
-// An agent hosting UAV 0 of the tiny scenario, in episode 0, having acted in step 1.
+// An agent hosting UAV 0 of the tiny scenario (or another), in episode 0, having acted in step 1.
 struct Rig {
-  core::Scenario scenario = tiny();
+  core::Scenario scenario;
   AgentLog log;
   agents::AgentProtocol agent{scenario, 2, 0, 1, log};
-  Rig() {
+  Rig() : Rig(tiny()) {}
+  explicit Rig(core::Scenario s) : scenario(std::move(s)) {
     agent.on_start(start(scenario, 0));
     agent.settle();
   }
@@ -455,68 +456,56 @@ TEST_CASE("an agent holds an uplink no acknowledgement covered and resends it", 
 }
 
 TEST_CASE("with latency an agent keeps sent records in flight and resends only the overdue", "[protocol][agent][channel]") {
-  Rig rig;
-  rig.scenario.link.latency = 2;
-  agents::AgentProtocol agent{rig.scenario, 2, 0, 1, rig.log};
-  agent.on_start(start(rig.scenario, 0));
-  agent.settle();
-  const auto pump = [&] {
-    agent.advance(0);
-    agent.settle();
-  };
-  agent.on_frame(0, frame(1, true, {record(3, 1, 0)}));
-  agent.on_downlink(0, downlink(1, {}, 0));  // on its way: arrives at step 3
-  pump();
-  agent.on_frame(0, frame(2, true, {record(4, 2, 0)}));
-  agent.on_downlink(0, downlink(2, {}, 0));
-  pump();
-  agent.on_frame(0, frame(3, true, {record(5, 3, 0)}));
-  pump();
+  core::Scenario scenario = tiny();
+  scenario.link.latency = 2;
+  Rig rig(scenario);
+  rig.agent.on_frame(0, frame(1, true, {record(3, 1, 0)}));
+  rig.agent.on_downlink(0, downlink(1, {}, 0));  // on its way: arrives at step 3
+  rig.pump();
+  rig.agent.on_frame(0, frame(2, true, {record(4, 2, 0)}));
+  rig.agent.on_downlink(0, downlink(2, {}, 0));
+  rig.pump();
+  rig.agent.on_frame(0, frame(3, true, {record(5, 3, 0)}));
+  rig.pump();
   REQUIRE(rig.log.uplinks.size() == 3);
   CHECK(rig.log.uplinks[1].records.size() == 1);  // step 1's record is not sent again while in flight
   CHECK(rig.log.uplinks[1].records[0].seq == 2);
   CHECK(rig.log.uplinks[2].records[0].seq == 3);
-  CHECK(agent.agent(0).records_resent() == 0);
+  CHECK(rig.agent.agent(0).records_resent() == 0);
   // Step 3's acknowledgement should cover step 1's record (sent 2 steps before) and does not:
   // it is overdue, goes back on board in front, and is sent first at step 4.
-  agent.on_downlink(0, downlink(3, {}, 0));
-  pump();
-  agent.on_frame(0, frame(4, true, {record(6, 4, 0)}));
-  pump();
+  rig.agent.on_downlink(0, downlink(3, {}, 0));
+  rig.pump();
+  rig.agent.on_frame(0, frame(4, true, {record(6, 4, 0)}));
+  rig.pump();
   REQUIRE(rig.log.uplinks.size() == 4);
   REQUIRE(rig.log.uplinks[3].records.size() == 2);
   CHECK(rig.log.uplinks[3].records[0].seq == 1);
   CHECK(rig.log.uplinks[3].records[1].seq == 4);
-  CHECK(agent.agent(0).records_resent() == 1);
-  CHECK(agent.agent(0).records_buffered() == 1);
+  CHECK(rig.agent.agent(0).records_resent() == 1);
+  CHECK(rig.agent.agent(0).records_buffered() == 1);
 }
 
 TEST_CASE("an agent sends at most the uplink budget, oldest first, and keeps the rest on board", "[protocol][agent][channel]") {
-  Rig rig;
-  rig.scenario.link.uplink_budget = 2;
-  agents::AgentProtocol agent{rig.scenario, 2, 0, 1, rig.log};
-  agent.on_start(start(rig.scenario, 0));
-  agent.settle();
-  const auto pump = [&] {
-    agent.advance(0);
-    agent.settle();
-  };
-  agent.on_frame(0, frame(1, true, {record(3, 1, 0), record(4, 1, 0), record(5, 1, 0)}));
-  pump();
+  core::Scenario scenario = tiny();
+  scenario.link.uplink_budget = 2;
+  Rig rig(scenario);
+  rig.agent.on_frame(0, frame(1, true, {record(3, 1, 0), record(4, 1, 0), record(5, 1, 0)}));
+  rig.pump();
   REQUIRE(rig.log.uplinks.size() == 1);
   REQUIRE(rig.log.uplinks[0].records.size() == 2);
   CHECK(rig.log.uplinks[0].records[1].seq == 2);
-  CHECK(agent.agent(0).pending().size() == 1);  // seq 3, kept on board
-  agent.on_downlink(0, downlink(1, {}, 2));
-  pump();
-  agent.on_frame(0, frame(2, true, {record(6, 2, 0), record(7, 2, 0)}));
-  pump();
+  CHECK(rig.agent.agent(0).pending().size() == 1);  // seq 3, kept on board
+  rig.agent.on_downlink(0, downlink(1, {}, 2));
+  rig.pump();
+  rig.agent.on_frame(0, frame(2, true, {record(6, 2, 0), record(7, 2, 0)}));
+  rig.pump();
   REQUIRE(rig.log.uplinks.size() == 2);
   REQUIRE(rig.log.uplinks[1].records.size() == 2);
   CHECK(rig.log.uplinks[1].records[0].seq == 3);  // the one kept, then this step's first
   CHECK(rig.log.uplinks[1].records[1].seq == 4);
-  CHECK(agent.agent(0).pending().size() == 1);
-  CHECK(agent.agent(0).records_buffered() == 2);
+  CHECK(rig.agent.agent(0).pending().size() == 1);
+  CHECK(rig.agent.agent(0).records_buffered() == 2);
 }
 
 TEST_CASE("a restarted agent numbers its records after what the ground station has fused", "[protocol][agent]") {

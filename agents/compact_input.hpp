@@ -16,6 +16,7 @@
 // the prior p0 (1 where no reading has lowered it): the search signal m_U
 // gives a Dempster–Shafer learner, from the one plane p.
 #include <cstddef>
+#include <cstdint>
 
 #include "agents/observation.hpp"
 
@@ -48,5 +49,15 @@ struct CompactLayout {
 // Writes layout.floats() values to `out`. The view's planes must be those of
 // an ObservationLayout of the same L and features.
 void write_compact_input(const ObservationView& view, const CompactLayout& layout, float* out);
+
+// The compact inputs of the `count` UAVs of one environment, [count,
+// layout.floats()]: bit for bit what write_compact_input writes for each, with
+// what they share pooled once: the blockage (the world's, every UAV's), and
+// the belief of the UAVs with shares_belief[k] set, whose belief planes are
+// the same planes (the global map they all hold). shares_belief may be null.
+// `pooled_blockage`, when given, is the blockage's P × P block means already
+// pooled (the blockage is fixed for an episode), copied instead of pooled.
+void write_compact_inputs(const ObservationView* views, const std::uint8_t* shares_belief, std::size_t count,
+                          const CompactLayout& layout, float* out, const float* pooled_blockage = nullptr);
 
 }  // namespace swarm::agents

@@ -25,6 +25,7 @@ ObservationLayout ObservationLayout::make(int size, const core::Features& featur
 }
 
 int ObservationView::own_cell() const {
+  if (cell >= 0) return cell;
   const float* plane = channel(layout->position);
   const auto count = static_cast<std::ptrdiff_t>(layout->plane());
   return static_cast<int>(std::find(plane, plane + count, 1.0f) - plane);

@@ -37,8 +37,10 @@ struct ObservationView {
   // (T_max − t) / T_max: what is left of the episode. Not one of docs/model.md
   // §6's planes; the compact network input carries it (docs/learning.md).
   float time_left = 1.0f;
+  // The UAV's own cell when the view's maker knows it (an Observation does), else −1.
+  int cell = -1;
   const float* channel(int c) const { return data + layout->plane() * c; }
-  // The UAV's own cell, read off the one-hot plane.
+  // The UAV's own cell: `cell`, or read off the one-hot plane.
   int own_cell() const;
 };
 
@@ -52,7 +54,7 @@ class Observation {
   void set_freshness(float value);
   void set_time_left(float value) { time_left_ = value; }
   float* belief_planes() { return data_.data() + layout_.plane() * layout_.belief; }
-  ObservationView view() const { return {data_.data(), &layout_, time_left_}; }
+  ObservationView view() const { return {data_.data(), &layout_, time_left_, position_}; }
   const std::vector<float>& data() const { return data_; }
 
  private:

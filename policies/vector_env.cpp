@@ -28,6 +28,10 @@ void VectorEnv::begin(int e) {
 
 float* write_uav_inputs(const sim::Env& env, const InputSpec& spec, float* out) {
   const std::size_t floats = spec.floats();
+  if (spec.is_compact()) {  // the UAVs' shared pooled maps computed once
+    sim::write_compact_inputs(env, spec.compact, out);
+    return out + floats * static_cast<std::size_t>(env.uav_count());
+  }
   for (int k = 0; k < env.uav_count(); ++k, out += floats) spec.write(env.observation(k), out);
   return out;
 }

@@ -31,6 +31,7 @@ void Env::reset(std::uint64_t seed, const World& world) {
 }
 
 void Env::start_episode() {
+  ++episodes_begun_;
   ground_.reset();
   for (auto& line : in_flight_) line.clear();  // what was in flight went with the episode
   records_delayed_ = delay_steps_ = 0;
@@ -97,6 +98,32 @@ const EpisodeMetrics& Env::metrics() const {
     metrics_.records_dropped += agent.records_dropped();
   }
   return metrics_;
+}
+
+void write_compact_inputs(const Env& env, const agents::CompactLayout& layout, float* out,
+                          const float* pooled_blockage) {
+  thread_local std::vector<agents::ObservationView> views;
+  thread_local std::vector<std::uint8_t> shares_belief;
+  views.clear();
+  shares_belief.clear();
+  for (int k = 0; k < env.uav_count(); ++k) {
+    views.push_back(env.observation(k));
+    shares_belief.push_back(env.onboard(k).belief_is_global ? 1 : 0);
+  }
+  agents::write_compact_inputs(views.data(), shares_belief.data(), views.size(), layout, out, pooled_blockage);
+}
+
+void CompactInputs::write(const Env& env, float* out) {
+  if (&env != env_ || env.episodes_begun() != episode_) {
+    write_compact_inputs(env, layout_, out);
+    const std::size_t blocks = static_cast<std::size_t>(layout_.pooled) * layout_.pooled;
+    const float* pooled = out + layout_.pooled_offset() + (layout_.belief ? 2 * blocks : 0);
+    pooled_blockage_.assign(pooled, pooled + blocks);
+    env_ = &env;
+    episode_ = env.episodes_begun();
+    return;
+  }
+  write_compact_inputs(env, layout_, out, pooled_blockage_.data());
 }
 
 std::uint64_t episode_digest(const core::Digest& trajectory, const evidence::BeliefMap& map) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "agents/agent.hpp"
+#include "agents/compact_input.hpp"
 #include "core/scenario.hpp"
 #include "ground_station/ground_station.hpp"
 #include "sim/delay_line.hpp"
@@ -57,6 +58,8 @@ class Env {
   bool linked(int uav) const { return sim_.linked(uav); }
   int uav_count() const { return scenario_.uav_count; }
   int time() const { return sim_.time(); }
+  // How many episodes have begun (resets so far): what caches of an episode key on.
+  long long episodes_begun() const { return episodes_begun_; }
   bool done() const { return sim_.done(); }
   const StepResult& last_step() const { return sim_.last_step(); }
   const EpisodeMetrics& metrics() const;
@@ -77,8 +80,30 @@ class Env {
   std::vector<agents::Agent> agents_;
   std::vector<DelayLine> in_flight_;  // per UAV: uplinks the channel delays
   long long records_delayed_ = 0, delay_steps_ = 0;
+  long long episodes_begun_ = 0;
   std::vector<float> global_planes_;  // the global map as observation planes
   mutable EpisodeMetrics metrics_;
+};
+
+// Every UAV's compact network input, [K, layout.floats()] (agents/compact_input.hpp):
+// the pooled maps the UAVs share (the blockage; the global belief, for those
+// holding it) computed once. Throws std::invalid_argument without observations.
+void write_compact_inputs(const Env& env, const agents::CompactLayout& layout, float* out,
+                          const float* pooled_blockage = nullptr);
+
+// The same for one environment step after step, the pooled blockage (fixed
+// for an episode) computed once an episode.
+class CompactInputs {
+ public:
+  explicit CompactInputs(const agents::CompactLayout& layout) : layout_(layout) {}
+  void write(const Env& env, float* out);
+  const agents::CompactLayout& layout() const { return layout_; }
+
+ private:
+  agents::CompactLayout layout_;
+  std::vector<float> pooled_blockage_;
+  const Env* env_ = nullptr;
+  long long episode_ = -1;  // of env_, whose blockage pooled_blockage_ holds
 };
 
 // Trajectory digest ⊕ map digest: what `swarm episode` and `swarm run` print.

@@ -3,9 +3,13 @@
 #include "agents/compact_input.hpp"
 
 #include <catch2/catch.hpp>
+#include <cmath>
+#include <cstring>
 #include <vector>
 
+#include "core/rng.hpp"
 #include "core/scenario.hpp"
+#include "sim/env.hpp"
 
 namespace agents = swarm::agents;
 
@@ -107,4 +111,82 @@ TEST_CASE("The compact input drops what the features turn off and refuses anothe
   CHECK_THROWS_WITH(agents::write_compact_input({bigger.data(), &other, 1.0f}, layout, out.data()),
                     Catch::Contains("does not match"));
   CHECK_THROWS_WITH(agents::CompactLayout::make(planes, -1, 4), Catch::Contains("radius"));
+}
+
+namespace {
+
+// The pooled map as first written: every cell added to its block's double sum
+// in row-major order, one cell at a time. write_pooled's faster loops must
+// give these bits exactly.
+std::vector<float> reference_pooled(const std::vector<float>& plane, int side, int p) {
+  std::vector<double> sums(static_cast<std::size_t>(p) * p, 0.0);
+  for (int y = 0; y < side; ++y)
+    for (int x = 0; x < side; ++x) {
+      int i = 0, j = 0;
+      while ((i + 1) * side / p <= y) ++i;
+      while ((j + 1) * side / p <= x) ++j;
+      sums[static_cast<std::size_t>(i) * p + j] += plane[static_cast<std::size_t>(y) * side + x];
+    }
+  std::vector<float> out;
+  for (int i = 0; i < p; ++i)
+    for (int j = 0; j < p; ++j) {
+      const int cells = ((i + 1) * side / p - i * side / p) * ((j + 1) * side / p - j * side / p);
+      out.push_back(static_cast<float>(sums[static_cast<std::size_t>(i) * p + j] / cells));
+    }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("The pooled map is bit for bit the plain row-major sum, for even, odd and extreme block counts",
+          "[compact]") {
+  swarm::core::Rng rng(99);
+  for (const int side : {6, 12, 37, 50}) {
+    for (const int p : {1, 2, 3, 5, 8, side}) {
+      if (p > side) continue;
+      const auto planes = agents::ObservationLayout::make(side, swarm::core::Features{});
+      std::vector<float> data(planes.floats(), 0.0f);
+      // Values of very different magnitudes, so that any change in the order of additions shows.
+      for (auto& v : data) v = static_cast<float>(rng.uniform() * std::pow(10.0, -6.0 * rng.uniform()));
+      for (std::size_t c = 0; c < planes.plane(); ++c) data[planes.plane() * planes.position + c] = c == 3 ? 1.0f : 0.0f;
+      const auto layout = agents::CompactLayout::make(planes, 1, p);
+      std::vector<float> out(layout.floats());
+      agents::write_compact_input({data.data(), &planes, 1.0f}, layout, out.data());
+      const std::size_t blocks = static_cast<std::size_t>(p) * p;
+      for (int channel : {planes.belief, planes.belief + 2, planes.blockage}) {
+        const std::vector<float> plane(data.begin() + static_cast<std::ptrdiff_t>(planes.plane() * channel),
+                                       data.begin() + static_cast<std::ptrdiff_t>(planes.plane() * (channel + 1)));
+        const std::size_t block_index = channel == planes.belief ? 0 : channel == planes.blockage ? 2 : 1;
+        const float* got = out.data() + layout.pooled_offset() + block_index * blocks;
+        const std::vector<float> expected = reference_pooled(plane, side, p);
+        INFO("L = " << side << ", P = " << p << ", channel " << channel);
+        CHECK(std::memcmp(got, expected.data(), blocks * sizeof(float)) == 0);
+      }
+    }
+  }
+}
+
+TEST_CASE("An environment's compact inputs written together are each UAV's own, bit for bit, across episodes",
+          "[compact]") {
+  // Gated downlink with burst loss: some steps have UAVs on their own copies, others share the global map.
+  swarm::sim::Env env(swarm::core::load_scenario_file(SWARM_SOURCE_DIR "/scenarios/default.yaml",
+                                                      {"link.burst.enter=0.1", "link.burst.leave=0.3"}));
+  const auto layout = agents::CompactLayout::make(env.observation_layout(), 5, 8);
+  swarm::sim::CompactInputs cached(layout);
+  std::vector<float> together(layout.floats() * 3), cache_out(together.size()), alone(together.size());
+  swarm::core::Rng rng(5);
+  int own_copy_steps = 0;
+  for (std::uint64_t seed : {1u, 2u}) {
+    env.reset(seed);
+    for (int t = 0; t < 120; ++t) {
+      swarm::sim::write_compact_inputs(env, layout, together.data());
+      cached.write(env, cache_out.data());
+      for (int k = 0; k < 3; ++k) agents::write_compact_input(env.observation(k), layout, alone.data() + k * layout.floats());
+      REQUIRE(std::memcmp(together.data(), alone.data(), together.size() * sizeof(float)) == 0);
+      REQUIRE(std::memcmp(cache_out.data(), alone.data(), together.size() * sizeof(float)) == 0);
+      for (int k = 0; k < 3; ++k) own_copy_steps += env.onboard(k).belief_is_global ? 0 : 1;
+      env.step({static_cast<int>(rng.below(5)), static_cast<int>(rng.below(5)), static_cast<int>(rng.below(5))});
+    }
+  }
+  CHECK(own_copy_steps > 0);  // the test saw UAVs holding their own copies
 }

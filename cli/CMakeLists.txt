@@ -1,3 +1,8 @@
+# Pictures of a step (cairo), for swarm episode --render and the Python module's render().
+add_library(swarm_render STATIC render.cpp)
+target_include_directories(swarm_render PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(swarm_render PUBLIC swarm_sim PRIVATE swarm_warnings PkgConfig::CAIRO)
+
 # The `swarm` command-line tool.
 add_library(swarm_cli STATIC
   args.cpp
@@ -13,7 +18,6 @@ add_library(swarm_cli STATIC
   policy_command.cpp
   launcher.cpp
   progress.cpp
-  render.cpp
   run_command.cpp
   startup_bench.cpp
   summary.cpp
@@ -21,7 +25,7 @@ add_library(swarm_cli STATIC
 target_include_directories(swarm_cli PUBLIC ${PROJECT_SOURCE_DIR})
 # Where `swarm bench` finds scenarios/default.yaml when called from elsewhere.
 set_source_files_properties(launcher.cpp PROPERTIES COMPILE_DEFINITIONS SWARM_SOURCE_SCENARIOS="${PROJECT_SOURCE_DIR}/scenarios")
-target_link_libraries(swarm_cli PUBLIC swarm_policies swarm_idl swarm_view_server PRIVATE swarm_warnings PkgConfig::CAIRO yaml-cpp)
+target_link_libraries(swarm_cli PUBLIC swarm_policies swarm_render swarm_idl swarm_view_server PRIVATE swarm_warnings yaml-cpp)
 # Where `swarm experiment report` finds scripts/plot_experiment.py from any directory.
 set_source_files_properties(experiment_report.cpp PROPERTIES COMPILE_DEFINITIONS SWARM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

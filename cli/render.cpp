@@ -3,6 +3,7 @@
 #include <cairo.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -265,7 +266,10 @@ void make_directory(const std::string& dir) {
   if (error) throw std::runtime_error("cannot create directory '" + dir + "': " + error.message());
 }
 
-void render_step(const sim::Env& env, const std::string& path) {
+namespace {
+
+// Draws one step's picture (render_step's) onto a new image surface.
+Surface draw_step(const sim::Env& env) {
   const double panel_stride = kPanel + kMargin + kBar + 40;
   const int width = static_cast<int>(kMargin + 3 * panel_stride);
   const int height = static_cast<int>(kTitle + kPanel + kLegend);
@@ -294,7 +298,34 @@ void render_step(const sim::Env& env, const std::string& path) {
   draw_heatmap(cr, env, kMargin + 2 * panel_stride, y0, false);
   colour_bar(cr, kMargin + 2 * panel_stride + kPanel + 10, y0);
   legend(cr, kMargin, y0 + kPanel + 30, env.scenario().target_motion.moves());
-  write_png(surface.get(), path);
+  cairo_surface_flush(surface.get());
+  return surface;
+}
+
+}  // namespace
+
+void render_step(const sim::Env& env, const std::string& path) { write_png(draw_step(env).get(), path); }
+
+RgbImage render_step_rgb(const sim::Env& env) {
+  const Surface surface = draw_step(env);
+  RgbImage image;
+  image.width = cairo_image_surface_get_width(surface.get());
+  image.height = cairo_image_surface_get_height(surface.get());
+  const int stride = cairo_image_surface_get_stride(surface.get());
+  const unsigned char* data = cairo_image_surface_get_data(surface.get());
+  image.rgb.resize(static_cast<std::size_t>(image.width) * image.height * 3);
+  std::uint8_t* out = image.rgb.data();
+  // CAIRO_FORMAT_RGB24: one native-endian 32-bit word a pixel, its top byte unused.
+  for (int y = 0; y < image.height; ++y) {
+    const auto* row = reinterpret_cast<const std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
+    for (int x = 0; x < image.width; ++x) {
+      const std::uint32_t pixel = row[x];
+      *out++ = static_cast<std::uint8_t>(pixel >> 16);
+      *out++ = static_cast<std::uint8_t>(pixel >> 8);
+      *out++ = static_cast<std::uint8_t>(pixel);
+    }
+  }
+  return image;
 }
 
 namespace {

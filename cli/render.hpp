@@ -2,6 +2,7 @@
 // Pictures of one step, after the paper's Figure 2: the scene (blocked zones,
 // active and verified targets, UAVs with their coverage), the target mass m_T
 // and the undetermined mass m_U of the ground station's map.
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -16,6 +17,14 @@ void make_directory(const std::string& dir);
 
 // Writes a PNG; throws std::runtime_error when it cannot be written.
 void render_step(const sim::Env& env, const std::string& path);
+
+// The same picture in memory: rows top to bottom, three bytes (R, G, B) a pixel.
+struct RgbImage {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> rgb;
+};
+RgbImage render_step_rgb(const sim::Env& env);
 
 // The paper's Figure 2 composed: rows scene / m_T / m_U, a column per chosen
 // step, the zones, UAVs and targets marked on the belief rows too. Columns

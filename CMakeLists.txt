@@ -58,6 +58,7 @@ add_subdirectory(agents)
 add_subdirectory(sim)
 add_subdirectory(policies)
 add_subdirectory(cli)
+add_subdirectory(python)
 
 if(SWARM_BUILD_TESTS)
   enable_testing()

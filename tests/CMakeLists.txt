@@ -428,3 +428,28 @@ add_test(NAME dds.realtime.replicas.marl_dsc
           ${CMAKE_CURRENT_BINARY_DIR}/replicas_marl_dsc 53 --set belief.observed=bayes --set features=no_aoi
           --policy least-visited)
 set_tests_properties(dds.realtime.replicas.marl_dsc PROPERTIES LABELS "dds;integration" RESOURCE_LOCK cpu_timing)
+
+# The Python module (python/, docs/python.md): ctest -L python. Debian's
+# pytest, numpy and torch are /usr/bin/python3's. No bytecode or pytest cache
+# is written into the source tree.
+if(TARGET swarm_python_core)
+  set(PYTHON_TEST_ENV PYTHONPATH=${PROJECT_BINARY_DIR}/python SWARM_BIN=${PROJECT_BINARY_DIR}/bin/swarm
+      PYTHONDONTWRITEBYTECODE=1)
+  foreach(suite parallel_api digest bad_input)
+    add_test(NAME python.${suite}
+      COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/python/tests/test_${suite}.py)
+    set_tests_properties(python.${suite} PROPERTIES LABELS "python" ENVIRONMENT "${PYTHON_TEST_ENV}")
+  endforeach()
+  # The installable form: pip installs the built tree into a fresh venv, offline.
+  add_test(NAME python.install
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/../python/tests/install_test.sh ${PROJECT_BINARY_DIR}/python
+            ${CMAKE_CURRENT_BINARY_DIR}/python_install ${PROJECT_SOURCE_DIR}/scenarios/tiny.yaml)
+  set_tests_properties(python.install PROPERTIES LABELS "python" ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+  if(TARGET swarm_learn)
+    add_test(NAME python.train_export_fly
+      COMMAND ${PROJECT_SOURCE_DIR}/python/tests/train_export_fly.sh ${SWARM} ${PROJECT_SOURCE_DIR} 191
+              ${CMAKE_CURRENT_BINARY_DIR}/python_policy)
+    set_tests_properties(python.train_export_fly PROPERTIES LABELS "python;torch;dds;integration"
+                         ENVIRONMENT "${PYTHON_TEST_ENV}" RESOURCE_LOCK cpu_timing)
+  endif()
+endif()

@@ -9,8 +9,9 @@ TorchScript, and fly it in the DDS swarm (docs/python.md, "Training in Python").
 The learner is PPO with one network shared by every UAV (each UAV an
 independent learner on the team reward), over the observation planes the
 TorchScript contract reads ([B, C, L, L] -> [B, 5] logits, docs/policies.md).
-The network pools its input to a fixed size, so a policy trained on one grid
-size runs on any other. Uses Debian's python3-torch; nothing else.
+The networks cut what they read from the planes themselves (a window around
+the UAV and a coarse pooled map, like the compact input of `swarm train`), so
+a policy trained on one grid size runs on any other. Uses Debian's python3-torch; nothing else.
 """
 import argparse
 import pathlib
@@ -20,38 +21,67 @@ import time
 import numpy as np
 import torch
 import torch.nn as nn
+import torch.nn.functional as F
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[2] / "build" / "python"))
 import swarm_dds  # noqa: E402
 
 
+class Features(nn.Module):
+    """What the networks read, cut from the planes inside the module (so the exported
+    file needs nothing but the planes): an egocentric window of every plane around
+    the UAV's own cell (zero beyond the grid) and the planes pooled to a coarse map,
+    the two parts of the compact input `swarm train` builds in C++ (docs/learning.md)."""
+
+    def __init__(self, position_channel: int, radius: int = 5, pooled: int = 8):
+        super().__init__()
+        self.position_channel = position_channel
+        self.radius = radius
+        self.pooled = pooled
+
+    def forward(self, planes: torch.Tensor) -> torch.Tensor:
+        batch, channels, side = planes.shape[0], planes.shape[1], planes.shape[2]
+        r = self.radius
+        cell = planes[:, self.position_channel].reshape(batch, -1).argmax(1)
+        rows = (cell // side).unsqueeze(1) + torch.arange(2 * r + 1)  # in the padded planes' coordinates
+        cols = (cell % side).unsqueeze(1) + torch.arange(2 * r + 1)
+        padded = F.pad(planes, [r, r, r, r])
+        window = padded[torch.arange(batch).reshape(batch, 1, 1, 1), torch.arange(channels).reshape(1, channels, 1, 1),
+                        rows.reshape(batch, 1, 2 * r + 1, 1), cols.reshape(batch, 1, 1, 2 * r + 1)]
+        coarse = F.adaptive_avg_pool2d(planes, self.pooled)
+        return torch.cat([window.flatten(1), coarse.flatten(1)], 1)
+
+    def size(self, channels: int) -> int:
+        return channels * ((2 * self.radius + 1) ** 2 + self.pooled ** 2)
+
+
+def mlp(inputs: int, width: int, outputs: int) -> nn.Sequential:
+    return nn.Sequential(nn.Linear(inputs, width), nn.Tanh(), nn.Linear(width, width), nn.Tanh(),
+                         nn.Linear(width, outputs))
+
+
 class Actor(nn.Module):
     """Planes [B, C, L, L] -> logits [B, 5]: what `swarm run --policy torch:` runs."""
 
-    def __init__(self, channels: int, width: int = 32):
+    def __init__(self, channels: int, position_channel: int, width: int = 128):
         super().__init__()
-        self.features = nn.Sequential(
-            nn.Conv2d(channels, 16, 3, padding=1), nn.ReLU(),
-            nn.AdaptiveAvgPool2d(8),
-            nn.Conv2d(16, 16, 3, padding=1), nn.ReLU(),
-            nn.Flatten(), nn.Linear(16 * 8 * 8, width), nn.ReLU())
-        self.logits = nn.Linear(width, 5)
-        nn.init.orthogonal_(self.logits.weight, 0.01)
-        nn.init.zeros_(self.logits.bias)
+        self.features = Features(position_channel)
+        self.net = mlp(self.features.size(channels), width, 5)
+        nn.init.orthogonal_(self.net[-1].weight, 0.01)
+        nn.init.zeros_(self.net[-1].bias)
 
     def forward(self, planes: torch.Tensor) -> torch.Tensor:
-        return self.logits(self.features(planes))
+        return self.net(self.features(planes))
 
 
 class Critic(nn.Module):
-    def __init__(self, channels: int, width: int = 32):
+    def __init__(self, channels: int, position_channel: int, width: int = 128):
         super().__init__()
-        self.net = nn.Sequential(
-            nn.Conv2d(channels, 8, 3, padding=1), nn.ReLU(), nn.AdaptiveAvgPool2d(8),
-            nn.Flatten(), nn.Linear(8 * 8 * 8, width), nn.ReLU(), nn.Linear(width, 1))
+        self.features = Features(position_channel)
+        self.net = mlp(self.features.size(channels), width, 1)
 
     def forward(self, planes: torch.Tensor) -> torch.Tensor:
-        return self.net(planes).squeeze(-1)
+        return self.net(self.features(planes)).squeeze(-1)
 
 
 def evaluate(actor, scenario, seeds, policy_name):
@@ -85,7 +115,7 @@ def main():
     parser.add_argument("--minutes", type=float, default=5.0, help="training time (default 5)")
     parser.add_argument("--steps", type=int, default=0, help="stop after this many env steps instead")
     parser.add_argument("--envs", type=int, default=16)
-    parser.add_argument("--rollout", type=int, default=32, help="steps per environment per update")
+    parser.add_argument("--rollout", type=int, default=64, help="steps per environment per update")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--threads", type=int, default=2, help="torch's threads (and the batch's)")
     parser.add_argument("--eval-episodes", type=int, default=10)
@@ -96,7 +126,8 @@ def main():
     batch = swarm_dds.VectorEnv(args.scenario, num_envs=args.envs, seed=args.seed, observation="planes",
                                 threads=args.threads, copy=True)
     channels = batch.single_observation_space.shape[0]
-    actor, critic = Actor(channels), Critic(channels)
+    position = swarm_dds.parallel_env(args.scenario).channel_names.index("position")
+    actor, critic = Actor(channels, position), Critic(channels, position)
     optimiser = torch.optim.Adam(list(actor.parameters()) + list(critic.parameters()), lr=3e-4)
     gamma, lam, clip = 0.99, 0.95, 0.2
     n, k = batch.num_envs, batch.uav_count
@@ -139,7 +170,7 @@ def main():
         data = torch.cat(obs_buf), torch.cat(act_buf), torch.cat(logp_buf), advantages, returns
         for _ in range(4):  # epochs
             order = torch.randperm(len(data[0]))
-            for chunk in order.split(512):
+            for chunk in order.split(1024):
                 obs, act, old_logp, adv, ret = (d[chunk] for d in data)
                 dist = torch.distributions.Categorical(logits=actor(obs))
                 ratio = torch.exp(dist.log_prob(act) - old_logp)

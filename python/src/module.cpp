@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -283,8 +284,13 @@ class BatchEnv {
     results_.resize(envs_.size());
   }
 
-  // Starts every environment's next episode (episodes 0..N−1 on the first call).
-  void reset() {
+  // Starts every environment's next episode (episodes 0..N−1 on the first
+  // call). A seed starts the count again from episode 0 of that seed.
+  void reset(std::optional<std::uint64_t> seed) {
+    if (seed) {
+      seed_ = *seed;
+      episodes_begun_ = 0;
+    }
     for (std::size_t e = 0; e < envs_.size(); ++e) begin(e);
     std::fill(rewards_.begin(), rewards_.end(), 0.0);
     std::fill(terminated_.begin(), terminated_.end(), 0);
@@ -472,7 +478,7 @@ PYBIND11_MODULE(_core, m) {
                     const std::string&, int, int, int>(),
            py::arg("scenario"), py::arg("overrides"), py::arg("features"), py::arg("num_envs"), py::arg("seed"),
            py::arg("observation"), py::arg("window_radius"), py::arg("pooled"), py::arg("threads"))
-      .def("reset", &BatchEnv::reset)
+      .def("reset", &BatchEnv::reset, py::arg("seed") = py::none())
       .def("step", &BatchEnv::step, py::arg("actions"))
       .def("observations", [](py::object self) { return self.cast<BatchEnv&>().observations(self); })
       .def("final_observations", [](py::object self) { return self.cast<BatchEnv&>().final_observations(self); })

@@ -53,10 +53,11 @@ class VectorEnv:
         self._started = False
 
     def reset(self, seed=None, options=None):
-        """Begins the next episode in every environment; returns (observations, infos)."""
-        if seed is not None:
-            raise ValueError("a VectorEnv's seed is given when it is made (VectorEnv(..., seed=S)); reset() takes none")
-        self._core.reset()
+        """Begins the next episode in every environment; returns (observations, infos).
+
+        With a seed the batch starts again as if made with it: reset(seed=S) gives the
+        episodes VectorEnv(..., seed=S).reset() gives."""
+        self._core.reset(check_seed(seed))
         self._started = True
         return self._out(self._core.observations()), {"seeds": self.seeds()}
 

@@ -92,3 +92,14 @@ def test_batched_episodes_are_the_single_env_s(scenarios, observation):
     assert len(ended) == 3
     # Each environment began its next episode on a new seed.
     assert all(s not in seeds for s in batch.seeds())
+
+
+def test_a_batch_reset_with_a_seed_starts_again(scenarios):
+    made = swarm_dds.VectorEnv(scenarios / "tiny.yaml", num_envs=2, seed=8)
+    first, infos = made.reset()
+    other = swarm_dds.VectorEnv(scenarios / "tiny.yaml", num_envs=2, seed=1)
+    other.reset()
+    other.step(np.zeros((2, 2), np.int64))
+    again, again_infos = other.reset(seed=8)
+    assert again_infos["seeds"] == infos["seeds"] and np.array_equal(first, again)
+    assert made.reset()[1]["seeds"] != infos["seeds"]  # without a seed: the next episodes

@@ -1,5 +1,9 @@
 #include "evidence/belief_map.hpp"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "core/digest.hpp"
 
 namespace swarm::evidence {
@@ -78,10 +82,31 @@ void BeliefMap::write_planes(float* planes) const noexcept {
   float* t = planes;
   float* n = planes + count;
   float* u = planes + 2 * count;
-  Eigen::Map<Eigen::ArrayXf> t_plane(t, count), n_plane(n, count), u_plane(u, count);
+  Eigen::Map<Eigen::ArrayXf> t_plane(t, count), n_plane(n, count);
   t_plane = (t_ * scale_t_).cast<float>();
   n_plane = (n_ * scale_n_).cast<float>();
-  u_plane = (1.0 - (t_ * scale_t_) - (n_ * scale_n_)).max(0.0).cast<float>();
+  // m_U = max(1 − m_T − m_N, 0): on each cell the operations of Eigen's
+  // (1.0 − t·s_T − n·s_N).max(0.0), which Eigen left scalar (three quarters of
+  // the planes' time) and the compiler will not vectorise either (a branch it
+  // may not remove under IEEE exceptions); SSE2's maxpd gives the same bits,
+  // since 1 − a − b is never −0 or NaN here.
+  const double* t_raw = t_.data();
+  const double* n_raw = n_.data();
+  const double scale_t = scale_t_, scale_n = scale_n_;
+  Eigen::Index cell = 0;
+#if defined(__SSE2__)
+  const __m128d one = _mm_set1_pd(1.0), zero = _mm_setzero_pd();
+  const __m128d by_t = _mm_set1_pd(scale_t), by_n = _mm_set1_pd(scale_n);
+  for (; cell + 2 <= count; cell += 2) {
+    const __m128d left = _mm_sub_pd(_mm_sub_pd(one, _mm_mul_pd(_mm_loadu_pd(t_raw + cell), by_t)),
+                                    _mm_mul_pd(_mm_loadu_pd(n_raw + cell), by_n));
+    _mm_storel_pi(reinterpret_cast<__m64*>(u + cell), _mm_cvtpd_ps(_mm_max_pd(left, zero)));
+  }
+#endif
+  for (; cell < count; ++cell) {
+    const double left = 1.0 - t_raw[cell] * scale_t - n_raw[cell] * scale_n;
+    u[cell] = static_cast<float>(left > 0.0 ? left : 0.0);
+  }
 }
 
 std::uint64_t BeliefMap::digest() const noexcept {

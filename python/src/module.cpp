@@ -286,7 +286,8 @@ class BatchEnv {
 
   // Starts every environment's next episode (episodes 0..N−1 on the first
   // call). A seed starts the count again from episode 0 of that seed.
-  void reset(std::optional<std::uint64_t> seed) {
+  void reset(std::optional<std::uint64_t> seed, const py::object& out) {
+    target_ = target(out);
     if (seed) {
       seed_ = *seed;
       episodes_begun_ = 0;
@@ -300,8 +301,11 @@ class BatchEnv {
 
   // Steps every environment once; those whose episode ends are reset at once
   // (their final observation kept). Returns the episodes that ended, as dicts.
-  py::list step(const py::handle& given) {
+  // `out`, when given, is a new [N, K, ...] float32 array the observations are
+  // written into instead of the batch's own buffer (a copy saved).
+  py::list step(const py::handle& given, const py::object& out) {
     if (!started_) throw py::value_error("step() before reset(): reset the environments first");
+    target_ = target(out);
     const IntArray actions = action_array(given, {static_cast<py::ssize_t>(envs_.size()), uavs_});
     check_actions(actions.data(), envs_.size() * static_cast<std::size_t>(uavs_), uavs_);
     {
@@ -314,7 +318,7 @@ class BatchEnv {
     for (std::size_t e = 0; e < envs_.size(); ++e) {
       if (!results_[e].done) continue;
       ended.append(finished(e));
-      std::copy_n(slot(observations_, e), per_env(), slot(final_observations_, e));
+      std::copy_n(target_ + e * per_env(), per_env(), slot(final_observations_, e));
       begin(e);
     }
     return ended;
@@ -352,6 +356,19 @@ class BatchEnv {
   std::size_t per_env() const { return per_uav_ * static_cast<std::size_t>(uavs_); }
   float* slot(std::vector<float>& buffer, std::size_t e) { return buffer.data() + e * per_env(); }
 
+  // Where this call's observations go: `out` (checked) or the batch's own buffer.
+  float* target(const py::object& out) {
+    if (out.is_none() || kind_ == ObservationKind::kNone) return observations_.data();
+    auto array = py::array_t<float, py::array::c_style>::ensure(out);
+    std::vector<py::ssize_t> shape{static_cast<py::ssize_t>(envs_.size()), uavs_};
+    for (auto dim : observation_shape()) shape.push_back(dim);
+    if (!array || !py::isinstance<py::array_t<float>>(out) ||
+        std::vector<py::ssize_t>(array.shape(), array.shape() + array.ndim()) != shape ||
+        !(array.flags() & py::array::c_style) || !array.writeable())
+      throw py::value_error("out must be a writeable C-contiguous float32 array of the observations' shape");
+    return array.mutable_data();
+  }
+
   void begin(std::size_t e) {
     seeds_[e] = core::derive_seed(seed_, core::Stream::kWorld, static_cast<std::uint64_t>(episodes_begun_++));
     envs_[e].reset(seeds_[e]);
@@ -376,9 +393,10 @@ class BatchEnv {
 
   void write_observations(std::size_t e) {
     if (kind_ == ObservationKind::kNone) return;
-    if (kind_ == ObservationKind::kCompact) return compact_inputs_[e].write(envs_[e], slot(observations_, e));
+    float* mine = target_ + e * per_env();
+    if (kind_ == ObservationKind::kCompact) return compact_inputs_[e].write(envs_[e], mine);
     for (int k = 0; k < uavs_; ++k)
-      write_observation(envs_[e], kind_, compact_, k, slot(observations_, e) + per_uav_ * static_cast<std::size_t>(k));
+      write_observation(envs_[e], kind_, compact_, k, mine + per_uav_ * static_cast<std::size_t>(k));
   }
 
   py::dict finished(std::size_t e) {
@@ -406,6 +424,7 @@ class BatchEnv {
   std::vector<sim::CompactInputs> compact_inputs_;  // per environment
   std::size_t per_uav_ = 0;
   std::vector<float> observations_, final_observations_;
+  float* target_ = nullptr;  // this call's observations: observations_ or the caller's array
   std::vector<double> rewards_;
   std::vector<std::uint8_t> terminated_, truncated_;  // numpy bool, a byte each
   std::vector<std::uint64_t> seeds_;
@@ -478,8 +497,8 @@ PYBIND11_MODULE(_core, m) {
                     const std::string&, int, int, int>(),
            py::arg("scenario"), py::arg("overrides"), py::arg("features"), py::arg("num_envs"), py::arg("seed"),
            py::arg("observation"), py::arg("window_radius"), py::arg("pooled"), py::arg("threads"))
-      .def("reset", &BatchEnv::reset, py::arg("seed") = py::none())
-      .def("step", &BatchEnv::step, py::arg("actions"))
+      .def("reset", &BatchEnv::reset, py::arg("seed") = py::none(), py::arg("out") = py::none())
+      .def("step", &BatchEnv::step, py::arg("actions"), py::arg("out") = py::none())
       .def("observations", [](py::object self) { return self.cast<BatchEnv&>().observations(self); })
       .def("final_observations", [](py::object self) { return self.cast<BatchEnv&>().final_observations(self); })
       .def("rewards", [](py::object self) { return self.cast<BatchEnv&>().rewards(self); })

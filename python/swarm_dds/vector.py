@@ -57,19 +57,21 @@ class VectorEnv:
 
         With a seed the batch starts again as if made with it: reset(seed=S) gives the
         episodes VectorEnv(..., seed=S).reset() gives."""
-        self._core.reset(check_seed(seed))
+        fresh = self._fresh()
+        self._core.reset(check_seed(seed), fresh)
         self._started = True
-        return self._out(self._core.observations()), {"seeds": self.seeds()}
+        return self._observations(fresh), {"seeds": self.seeds()}
 
     def step(self, actions):
         actions = np.asarray(actions)
-        episodes = self._core.step(actions)
+        fresh = self._fresh()
+        episodes = self._core.step(actions, fresh)
         infos = {}
         if episodes:
             infos["episodes"] = episodes
             if self.observation_kind != "none":
                 infos["final_observations"] = self._out(self._core.final_observations())
-        return (self._out(self._core.observations()), self._out(self._core.rewards()),
+        return (self._observations(fresh), self._out(self._core.rewards()),
                 self._out(self._core.terminated()), self._out(self._core.truncated()), infos)
 
     def seeds(self) -> list:
@@ -82,6 +84,15 @@ class VectorEnv:
 
     def close(self):
         pass
+
+    def _fresh(self):
+        """With copy=True, the new array this call's observations are written into."""
+        if not self.copy or self.observation_kind == "none":
+            return None
+        return np.empty((self.num_envs, self.uav_count) + tuple(self._core.observation_shape), np.float32)
+
+    def _observations(self, fresh):
+        return fresh if fresh is not None else self._out(self._core.observations())
 
     def _out(self, array):
         if array is None:

@@ -103,3 +103,25 @@ def test_a_batch_reset_with_a_seed_starts_again(scenarios):
     again, again_infos = other.reset(seed=8)
     assert again_infos["seeds"] == infos["seeds"] and np.array_equal(first, again)
     assert made.reset()[1]["seeds"] != infos["seeds"]  # without a seed: the next episodes
+
+
+def test_views_and_copies_give_the_same_batch(scenarios):
+    copying = swarm_dds.VectorEnv(scenarios / "tiny.yaml", num_envs=3, seed=2, copy=True)
+    viewing = swarm_dds.VectorEnv(scenarios / "tiny.yaml", num_envs=3, seed=2, copy=False, threads=2)
+    a, _ = copying.reset()
+    b, _ = viewing.reset()
+    assert np.array_equal(a, b)
+    rng = np.random.default_rng(3)
+    kept = []
+    for _ in range(100):
+        actions = rng.integers(0, 5, (3, 2))
+        a, ra, ta, tra, ia = copying.step(actions)
+        b, rb, tb, trb, ib = viewing.step(actions)
+        kept.append(a)
+        assert np.array_equal(a, b) and np.array_equal(ra, rb) and np.array_equal(ta, tb)
+        if "episodes" in ia:
+            assert [e["digest"] for e in ia["episodes"]] == [e["digest"] for e in ib["episodes"]]
+            assert np.array_equal(ia["final_observations"], ib["final_observations"])
+    # Copies are the caller's: later steps leave them alone.
+    assert not all(np.array_equal(kept[0], k) for k in kept[1:])
+    assert kept[0] is not kept[1] and not np.shares_memory(kept[0], kept[1])

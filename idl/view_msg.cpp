@@ -57,8 +57,8 @@ void sequences(view::Frame& f, Message& m, Visit visit) {
   visit(f.burst_bad, m.burst_bad);
   visit(f.target_cells, m.target_cells);
   visit(f.target_verified, m.target_verified);
-  visit(f.m_t, m.m_t);
-  visit(f.m_u, m.m_u);
+  visit(f.m_t, m.mass_t);
+  visit(f.m_u, m.mass_u);
 }
 
 }  // namespace

@@ -13,6 +13,7 @@ PACKAGES=(
   cyclonedds-dev cyclonedds-tools iproute2 libssl-dev openssl
   libtorch-dev libopenblas0-pthread python3-torch
   python3-matplotlib python3-scipy
+  fastddsgen libfastrtps-dev
   pybind11-dev python3-dev python3-numpy python3-pytest python3-venv python3-pip python3-setuptools python3-wheel
   libcpp-httplib-dev chromium
 )

@@ -453,3 +453,28 @@ if(TARGET swarm_python_core)
                          ENVIRONMENT "${PYTHON_TEST_ENV}" RESOURCE_LOCK cpu_timing)
   endif()
 endif()
+
+# Another DDS stack reads the swarm (issue 28, item 5): Debian's fastddsgen
+# generates Fast DDS 2.9 types from idl/swarm.idl, and a reader built from
+# them takes the running swarm's view frames. Its generated code is not ours:
+# no project warnings on it.
+find_program(FASTDDSGEN fastddsgen)
+find_package(fastrtps QUIET)
+find_package(fastcdr QUIET)
+if(FASTDDSGEN AND fastrtps_FOUND AND fastcdr_FOUND)
+  set(FASTDDS_GEN ${CMAKE_CURRENT_BINARY_DIR}/fastdds_gen)
+  set(FASTDDS_SOURCES ${FASTDDS_GEN}/swarm.cxx ${FASTDDS_GEN}/swarmPubSubTypes.cxx)
+  add_custom_command(OUTPUT ${FASTDDS_SOURCES} ${FASTDDS_GEN}/swarm.h ${FASTDDS_GEN}/swarmPubSubTypes.h
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${FASTDDS_GEN}
+    COMMAND ${FASTDDSGEN} -d ${FASTDDS_GEN} -replace ${PROJECT_SOURCE_DIR}/idl/swarm.idl
+    DEPENDS ${PROJECT_SOURCE_DIR}/idl/swarm.idl COMMENT "fastddsgen idl/swarm.idl")
+  add_executable(swarm_fastdds_view_reader fastdds/view_reader.cpp ${FASTDDS_SOURCES})
+  target_include_directories(swarm_fastdds_view_reader PRIVATE ${FASTDDS_GEN})
+  target_link_libraries(swarm_fastdds_view_reader PRIVATE fastrtps fastcdr)
+  add_test(NAME dds.fastdds_reader
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fastdds_reader_test.sh ${SWARM} $<TARGET_FILE:swarm_fastdds_view_reader>
+            ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 193 ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(dds.fastdds_reader PROPERTIES LABELS "dds;integration")
+else()
+  message(STATUS "Fast DDS reader test: off (needs fastddsgen and libfastrtps-dev; scripts/setup.sh installs them)")
+endif()

@@ -118,12 +118,15 @@ IntArray action_array(const py::handle& given, const std::vector<py::ssize_t>& s
   return actions;
 }
 
-// Writes UAV k's observation of `env` as `kind` to out.
-void write_observation(const sim::Env& env, ObservationKind kind, const agents::CompactLayout& compact, int uav,
-                       float* out) {
-  const agents::ObservationView view = env.observation(uav);
-  if (kind == ObservationKind::kPlanes) std::memcpy(out, view.data, view.layout->floats() * sizeof(float));
-  else if (kind == ObservationKind::kCompact) agents::write_compact_input(view, compact, out);
+// Writes every UAV's observation of `env` as `kind` to out, [K, ...]: the
+// planes as they are, or the compact inputs (through `compact`, which pools
+// what the UAVs share once).
+void write_observations(const sim::Env& env, ObservationKind kind, sim::CompactInputs& compact, float* out) {
+  if (kind == ObservationKind::kCompact) return compact.write(env, out);
+  if (kind != ObservationKind::kPlanes) return;
+  const std::size_t floats = env.observation_layout().floats();
+  for (int k = 0; k < env.uav_count(); ++k)
+    std::memcpy(out + floats * static_cast<std::size_t>(k), env.observation(k).data, floats * sizeof(float));
 }
 
 // One environment, stepped by the ParallelEnv of swarm_dds/parallel.py.
@@ -132,7 +135,8 @@ class Env {
   Env(const std::string& scenario, const std::vector<std::string>& overrides, const std::string& features,
       int window_radius, int pooled)
       : env_(load(scenario, overrides, features)),
-        compact_(compact_layout(env_.observation_layout(), window_radius, pooled)) {}
+        compact_(compact_layout(env_.observation_layout(), window_radius, pooled)),
+        compact_inputs_(compact_) {}
 
   void reset(std::uint64_t seed) {
     env_.reset(seed);
@@ -157,13 +161,7 @@ class Env {
     const ObservationKind kind = parse_observation(kind_name);
     if (kind == ObservationKind::kNone) throw py::value_error("observations('none') has nothing to return");
     py::array_t<float> out(observation_shape(kind, true));
-    if (kind == ObservationKind::kCompact) {
-      sim::write_compact_inputs(env_, compact_, out.mutable_data());
-      return out;
-    }
-    const std::size_t per_uav = floats(kind);
-    for (int k = 0; k < env_.uav_count(); ++k)
-      write_observation(env_, kind, compact_, k, out.mutable_data() + per_uav * static_cast<std::size_t>(k));
+    write_observations(env_, kind, compact_inputs_, out.mutable_data());
     return out;
   }
 
@@ -185,9 +183,6 @@ class Env {
     else shape.push_back(static_cast<py::ssize_t>(compact_.floats()));
     return shape;
   }
-  std::size_t floats(ObservationKind kind) const {
-    return kind == ObservationKind::kPlanes ? env_.observation_layout().floats() : compact_.floats();
-  }
 
   py::dict metrics() const { return metrics_dict(env_.metrics(), seed_, env_.digest()); }
 
@@ -205,7 +200,6 @@ class Env {
   }
 
   const sim::Env& env() const { return env_; }
-  const agents::CompactLayout& compact() const { return compact_; }
   std::uint64_t seed() const { return seed_; }
   long long episode() const { return episode_; }
   bool started() const { return started_; }
@@ -213,6 +207,7 @@ class Env {
  private:
   sim::Env env_;
   agents::CompactLayout compact_;
+  mutable sim::CompactInputs compact_inputs_;  // a cache (the episode's pooled blockage), not state
   std::vector<int> actions_;
   std::uint64_t seed_ = 0;
   long long episode_ = 0;  // episodes begun
@@ -224,7 +219,7 @@ class Env {
 // env has begun a new episode.
 class Team {
  public:
-  Team(const std::string& spec, const Env& env) : env_(env), spec_(spec) {
+  Team(const std::string& spec, const Env& env) : env_(env) {
     try {
       team_ = policies::make_team(spec, env.env().scenario());
     } catch (const std::exception& error) {
@@ -233,8 +228,6 @@ class Team {
   }
   IntArray actions() {
     if (!env_.started()) throw py::value_error("Team.actions() before the environment's reset()");
-    if (env_.env().observation(0).data == nullptr)
-      throw py::value_error("policy '" + spec_ + "' needs observations; this environment builds none");
     if (episode_ != env_.episode()) {
       for (std::size_t k = 0; k < team_.size(); ++k)
         team_[k]->reset(core::derive_seed(env_.seed(), core::Stream::kPolicy, k));
@@ -248,7 +241,6 @@ class Team {
 
  private:
   const Env& env_;
-  std::string spec_;
   std::vector<std::unique_ptr<policies::Policy>> team_;
   long long episode_ = -1;
 };
@@ -372,7 +364,7 @@ class BatchEnv {
   void begin(std::size_t e) {
     seeds_[e] = core::derive_seed(seed_, core::Stream::kWorld, static_cast<std::uint64_t>(episodes_begun_++));
     envs_[e].reset(seeds_[e]);
-    write_observations(e);
+    observe(e);
   }
 
   void step_one(std::size_t e, const std::int64_t* all_actions) {
@@ -385,18 +377,15 @@ class BatchEnv {
     for (int k = 0; k < uavs_; ++k) {
       const std::size_t i = e * static_cast<std::size_t>(uavs_) + static_cast<std::size_t>(k);
       rewards_[i] = r.reward;
-      terminated_[i] = r.done && !truncation ? 1 : 0;
+      terminated_[i] = r.done && r.success ? 1 : 0;
       truncated_[i] = truncation ? 1 : 0;
     }
-    write_observations(e);
+    observe(e);
   }
 
-  void write_observations(std::size_t e) {
+  void observe(std::size_t e) {  // environment e's observations, into this call's target
     if (kind_ == ObservationKind::kNone) return;
-    float* mine = target_ + e * per_env();
-    if (kind_ == ObservationKind::kCompact) return compact_inputs_[e].write(envs_[e], mine);
-    for (int k = 0; k < uavs_; ++k)
-      write_observation(envs_[e], kind_, compact_, k, mine + per_uav_ * static_cast<std::size_t>(k));
+    write_observations(envs_[e], kind_, compact_inputs_[e], target_ + e * per_env());
   }
 
   py::dict finished(std::size_t e) {

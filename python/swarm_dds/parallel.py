@@ -215,10 +215,7 @@ class ParallelEnv:
         return int(action)
 
     def _observations(self):
-        if self.copy:
-            stacked = self._core.observations(self.observation_kind)
-            return {a: stacked[self._index[a]] for a in self.possible_agents}
-        if self.observation_kind == "planes":
+        if not self.copy and self.observation_kind == "planes":  # the compact input has no buffer to view
             return {a: self._core.planes_view(self._index[a]) for a in self.possible_agents}
         stacked = self._core.observations(self.observation_kind)
         return {a: stacked[self._index[a]] for a in self.possible_agents}

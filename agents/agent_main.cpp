@@ -26,14 +26,14 @@ namespace {
 using namespace swarm;
 using std::chrono::milliseconds;
 
-// One hosted UAV's policy and its ends of the partitioned topics.
+// One hosted UAV's policy and its partition's readers: the simulator sends
+// the bundles of this process on its first UAV's partition, and on another's
+// when that UAV has a host of its own (a process started for it alone).
 struct UavEnds {
   int id;
   std::unique_ptr<policies::Policy> policy;
-  dds::Writer<swarm_Uplink> uplink;
-  dds::Reader<swarm_SensorFrame> frames;
-  dds::Reader<swarm_Downlink> downlinks;
-  dds::Reader<swarm_BeliefSnapshot> snapshots;
+  dds::Reader<swarm_SensorBundle> frames;
+  dds::Reader<swarm_DownlinkBundle> downlinks;
   std::vector<std::pair<int, std::string>> commands{};  // policy commands waiting for a tick
 };
 
@@ -53,19 +53,21 @@ class AgentProcess final : public agents::AgentOutbox {
     start_reader_ = node.reader(t.episode_start, "", dds::durable_qos());
     command_reader_ = node.reader(t.policy_command, "", dds::durable_qos());
     policy_ack_writer_ = node.writer(t.policy_ack, "", dds::durable_qos());
+    uplink_writer_ = node.writer(t.uplink, dds::kAirPartition, dds::step_qos());
+    delta_reader_ = node.reader(t.map_delta, dds::kMapPartition, dds::step_qos());
+    snapshot_reader_ = node.reader(t.snapshot, dds::kMapPartition, dds::step_qos());
     waitset_.attach(command_reader_);
     waitset_.attach(start_reader_);
+    waitset_.attach(delta_reader_);
+    waitset_.attach(snapshot_reader_);
     for (int k = first; k < first + count; ++k) {
       const std::string partition = dds::uav_partition(k);
       uavs_.push_back(UavEnds{k, policies::make_policy(policy, scenario_, k),
-                              node.writer(t.uplink, dds::kAirPartition, dds::step_qos()),
                               node.reader(t.sensor, partition, dds::step_qos()),
-                              node.reader(t.downlink, partition, dds::step_qos()),
-                              node.reader(t.snapshot, partition, dds::step_qos())});
+                              node.reader(t.downlink, partition, dds::step_qos())});
       auto& u = uavs_.back();
       waitset_.attach(u.frames);
       waitset_.attach(u.downlinks);
-      waitset_.attach(u.snapshots);
     }
   }
 
@@ -75,8 +77,9 @@ class AgentProcess final : public agents::AgentOutbox {
         [&] {
           // Our readers too: a frame written before they match would be lost.
           for (const auto& u : uavs_)
-            if (u.uplink.matched() < 1 || u.frames.matched() < 1 || u.downlinks.matched() < 1) return false;
-          return action_writer_.matched() >= 1;
+            if (u.frames.matched() < 1 || u.downlinks.matched() < 1) return false;
+          return uplink_writer_.matched() >= 1 && delta_reader_.matched() >= 1 && snapshot_reader_.matched() >= 1 &&
+                 action_writer_.matched() >= 1;
         },
         milliseconds(30000), "swarm-sim to subscribe");
     hello_writer_.write(swarm_Hello{dds::kAgentRole, first_, count_, static_cast<std::int32_t>(getpid())});
@@ -106,20 +109,44 @@ class AgentProcess final : public agents::AgentOutbox {
       for (auto& u : uavs_)
         if (u.id == c.uav) u.commands.push_back({c.id, c.policy});
     });
-    if (protocol_.in_episode())
-      for (int i = 0; i < count_; ++i) {
-        auto& u = uavs_[static_cast<std::size_t>(i)];
-        u.downlinks.take_each([&](const swarm_Downlink& d) { protocol_.on_downlink(i, dds::from_dds(d)); });
-        u.snapshots.take_each([&](const swarm_BeliefSnapshot& s) { protocol_.on_snapshot(i, dds::from_dds(s)); });
-        u.frames.take_each([&](const swarm_SensorFrame& f) { protocol_.on_frame(i, dds::from_dds(f)); });
-        protocol_.advance(i);
+    if (protocol_.in_episode()) {
+      delta_reader_.take_each([&](const swarm_MapDelta& d) {
+        dds::from_dds(d, delta_);
+        protocol_.on_map_delta(delta_);
+      });
+      snapshot_reader_.take_each([&](const swarm_BeliefSnapshot& s) { protocol_.on_snapshot(dds::from_dds(s)); });
+      for (auto& u : uavs_) {
+        u.downlinks.take_each([&](const swarm_DownlinkBundle& b) {
+          for (std::uint32_t j = 0; j < b.downlinks._length; ++j) {
+            const int i = protocol_.index_of(b.downlinks._buffer[j].uav, "a downlink for a UAV it does not host", b.t);
+            if (i >= 0) protocol_.on_downlink(i, dds::from_dds(b.downlinks._buffer[j], b.episode, b.t));
+          }
+        });
+        u.frames.take_each([&](const swarm_SensorBundle& b) {
+          for (std::uint32_t j = 0; j < b.frames._length; ++j) {
+            const int i = protocol_.index_of(b.frames._buffer[j].uav, "a sensor frame for a UAV it does not host", b.t);
+            if (i >= 0) protocol_.on_frame(i, dds::from_dds(b.frames._buffer[j]));
+          }
+        });
       }
-    protocol_.settle();
+      for (int i = 0; i < count_; ++i) protocol_.advance(i);
+    }
+    protocol_.settle();  // a new episode's first actions are decided here
+    send_bundles();
+  }
+
+  // What the UAVs sent in this pass, one message each way: the uplinks first
+  // (the simulator relays them in this step), then the actions of the next.
+  void send_bundles() {
+    if (!uplinks_.empty()) uplink_writer_.write(uplinks_.sample());
+    uplinks_.clear();
+    if (!actions_.empty()) action_writer_.write(actions_.sample());
+    actions_.clear();
   }
 
   UavEnds& ends(int uav) { return uavs_[static_cast<std::size_t>(uav - first_)]; }
 
-  void uplink(const msg::Uplink& uplink) override { ends(uplink.uav).uplink.write(encoder_.uplink(uplink)); }
+  void uplink(const msg::Uplink& uplink) override { uplinks_.add(uplink); }
 
   void episode_started(int uav, std::uint64_t seed) override {
     ends(uav).policy->reset(core::derive_seed(seed, core::Stream::kPolicy, static_cast<std::uint64_t>(uav)));
@@ -135,7 +162,7 @@ class AgentProcess final : public agents::AgentOutbox {
     milliseconds delay = decision_delay_;
     if (decision_jitter_.count() > 0) delay += milliseconds(jitter_rng_() % (decision_jitter_.count() + 1));
     if (delay.count() > 0) std::this_thread::sleep_for(delay);
-    action_writer_.write(dds::to_dds(msg::Action{protocol_.episode(), uav, t, move}));
+    actions_.add(msg::Action{protocol_.episode(), uav, t, move});
   }
 
   // A policy command takes effect at a tick boundary, just before a decision.
@@ -179,15 +206,18 @@ class AgentProcess final : public agents::AgentOutbox {
     report.records_dropped = r.dropped;
     report.records_resent = r.resent;
     report.verified = r.uavs;  // how many UAVs this report covers
+    report.samples_written = dds::samples_written() - samples_reported_;
+    samples_reported_ += report.samples_written;
     report_writer_.write(report);
+    dds::release_free_heap();
   }
 
   void replica_updated(int episode, int t, int uav, const evidence::BeliefMap& replica) override {
-    trace_.write(episode, t, uav, replica.digest());
+    if (trace_.enabled()) trace_.write(episode, t, uav, replica.digest());
   }
 
   void refused(const char* what, int t) override {
-    std::fprintf(stderr, "swarm-agent: rejected %s for step %d: a cell outside the grid, a bad mass or a bad length\n",
+    std::fprintf(stderr, "swarm-agent: rejected %s for step %d (a cell outside the grid, a bad mass or length, or a UAV not hosted here)\n",
                  what, t);
   }
 
@@ -197,9 +227,15 @@ class AgentProcess final : public agents::AgentOutbox {
   std::minstd_rand jitter_rng_;
   dds::WaitSet waitset_;
   dds::MapTrace trace_;  // SWARM_TRACE_MAPS: each replica's digest a step, for tests
-  dds::Encoder encoder_;
+  dds::UplinkBundler uplinks_;
+  dds::ActionBundler actions_;
+  msg::MapDelta delta_;  // the last taken, its storage reused
+  long long samples_reported_ = 0;
   std::vector<UavEnds> uavs_;
-  dds::Writer<swarm_Action> action_writer_;
+  dds::Writer<swarm_UplinkBundle> uplink_writer_;
+  dds::Reader<swarm_MapDelta> delta_reader_;
+  dds::Reader<swarm_BeliefSnapshot> snapshot_reader_;
+  dds::Writer<swarm_ActionBundle> action_writer_;
   dds::Writer<swarm_Hello> hello_writer_;
   dds::Writer<swarm_EpisodeReport> report_writer_;
   dds::Reader<swarm_EpisodeStart> start_reader_;
@@ -239,6 +275,7 @@ int main(int argc, char** argv) {
     // The identity of the process whose first UAV is K (parse_range checks the rest).
     swarm::dds::secure_if_asked(args, swarm::dds::agent_identity(std::atoi(uav.c_str())));
     swarm::dds::Node node(static_cast<int>(swarm::dds::integer_option(args, "--domain", 0, 0, 232)));
+    swarm::dds::reuse_heap_for_large_samples();
     const auto published = swarm::dds::await_scenario(node, std::chrono::milliseconds(30000));
     const auto [first, count] = parse_range(uav, published.scenario.uav_count);
     return AgentProcess(node, published, first, count, policy, delay, jitter).run();

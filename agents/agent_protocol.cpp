@@ -28,7 +28,6 @@ struct AgentProtocol::Hosted {
   std::vector<evidence::EvidenceRecord> in_flight{};
   std::vector<int> sent_at{};
   std::map<int, msg::Downlink> downs{};  // by step: a downlink may overtake its step's frame
-  std::map<int, msg::Snapshot> snaps{};  // by step, until its downlink is applied
   std::vector<msg::SensorFrame> held{};  // frames taken, in order, not yet acted on
 };
 
@@ -77,21 +76,45 @@ void AgentProtocol::on_downlink(int index, const msg::Downlink& d) {
   auto& u = *uavs_.at(static_cast<std::size_t>(index));
   if (d.episode != episode_ || d.t <= u.applied) return;
   if (d.t > scenario_.horizon) return refuse("a downlink", d.t);
-  const auto factor = [](double f) { return f >= 0.0 && f <= 1.0; };  // false for NaN too
-  if (!factor(d.ageing.t) || !factor(d.ageing.n)) return refuse("a downlink", d.t);
-  const int cells = scenario_.grid_size * scenario_.grid_size;
-  for (const auto& c : d.changed)
-    if (c.cell < 0 || c.cell >= cells) return refuse("a downlink", d.t);
   u.downs[d.t] = d;
 }
 
-void AgentProtocol::on_snapshot(int index, const msg::Snapshot& s) {
-  auto& u = *uavs_.at(static_cast<std::size_t>(index));
-  if (s.t <= u.applied) return;
+void AgentProtocol::on_map_delta(const msg::MapDelta& d) {
+  if (d.episode != episode_ || d.t <= oldest_applied()) return;
+  if (d.t > scenario_.horizon) return refuse("a map delta", d.t);
+  const auto factor = [](double f) { return f >= 0.0 && f <= 1.0; };  // false for NaN too
+  if (!factor(d.ageing.t) || !factor(d.ageing.n)) return refuse("a map delta", d.t);
+  const int cells = scenario_.grid_size * scenario_.grid_size;
+  for (const auto& c : d.changed)
+    if (c.cell < 0 || c.cell >= cells) return refuse("a map delta", d.t);
+  deltas_[d.t] = d;
+}
+
+void AgentProtocol::on_snapshot(const msg::Snapshot& s) {
+  if (s.episode != episode_ || s.t <= oldest_applied()) return;
   if (s.t > scenario_.horizon) return refuse("a snapshot", s.t);
   const auto cells = static_cast<std::size_t>(scenario_.grid_size) * scenario_.grid_size;
   if (s.stored_t.size() != cells || s.stored_n.size() != cells) return refuse("a snapshot", s.t);
-  u.snaps[s.t] = s;
+  snapshots_[s.t] = s;
+}
+
+int AgentProtocol::index_of(int uav, const char* what, int t) {
+  if (uav >= first_ && uav < first_ + count_) return uav - first_;
+  refuse(what, t);
+  return -1;
+}
+
+// The step every hosted UAV's replica has reached: what is older is needed by none.
+int AgentProtocol::oldest_applied() const {
+  int oldest = scenario_.horizon;
+  for (const auto& u : uavs_) oldest = std::min(oldest, u->applied);
+  return oldest;
+}
+
+void AgentProtocol::forget_applied() {
+  const int oldest = oldest_applied();
+  deltas_.erase(deltas_.begin(), deltas_.upper_bound(oldest));
+  snapshots_.erase(snapshots_.begin(), snapshots_.upper_bound(oldest));
 }
 
 void AgentProtocol::on_frame(int index, const msg::SensorFrame& f) {
@@ -120,6 +143,7 @@ void AgentProtocol::advance(int index) {
 }
 
 void AgentProtocol::settle() {
+  forget_applied();
   if (episode_ >= 0 && !reported_ && all_done()) publish_report();
   // A frame of a later episode whose start is known means the simulator has
   // moved on: this episode is over on board too (a late joiner may have
@@ -149,6 +173,8 @@ void AgentProtocol::start_episode(const msg::EpisodeStart& s) {
   episode_ = s.episode;
   episode_seed_ = s.seed;
   reported_ = false;
+  deltas_.clear();
+  snapshots_.clear();
   for (auto& u : uavs_) {
     u->cell = s.start_cells.at(static_cast<std::size_t>(u->id));
     u->agent.reset(u->cell, s.blocked);
@@ -157,7 +183,6 @@ void AgentProtocol::start_episode(const msg::EpisodeStart& s) {
     u->next_seq = 1;
     u->linked = true;
     u->downs.clear();
-    u->snaps.clear();
     u->in_flight.clear();
     u->sent_at.clear();
     u->waiting_for = 0;
@@ -167,15 +192,18 @@ void AgentProtocol::start_episode(const msg::EpisodeStart& s) {
   }
 }
 
-// Brings the replica up to date with the downlinks (and snapshots) that have
-// come, strictly in step order and each only after its step's frame: a delta
-// applied out of order, or onto a replica that was to be replaced by a
-// snapshot, would leave it wrong until the UAV next re-entered coverage. One
-// writer sends a UAV's downlinks and one its snapshots, each in order, so a
-// later one come while an earlier is missing means the earlier was lost (a
-// reader slower than the writer's history): it is skipped rather than waited
-// for, and counted.
+// Brings the replica up to date with the downlinks (and the map's changes
+// and snapshots they call for) that have come, strictly in step order and
+// each only after its step's frame: a delta applied out of order, or onto a
+// replica that was to be replaced by a snapshot, would leave it wrong until
+// the UAV next re-entered coverage. One writer sends each of a UAV's
+// downlinks, the map's changes and the snapshots, each in order, so a later
+// one come while an earlier is missing means the earlier was lost (a reader
+// slower than the writer's history): it is skipped rather than waited for,
+// and counted.
 void AgentProtocol::apply_downlinks(Hosted& u) {
+  // Whether step t's entry of `store` is lost (a later one came), or not come yet.
+  const auto lost = [](const auto& store, int t) { return store.upper_bound(t) != store.end(); };
   while (u.applied < u.last_frame) {
     const int t = u.applied + 1;
     const auto down = u.downs.find(t);
@@ -188,22 +216,28 @@ void AgentProtocol::apply_downlinks(Hosted& u) {
       u.applied = next - 1;
       continue;
     }
-    // The simulator says whether a snapshot follows, so agent, simulator and
-    // ground station cannot disagree about it.
-    bool snapshot = down->second.snapshot;
-    if (snapshot) {
-      const auto s = u.snaps.find(t);
-      if (s == u.snaps.end() && u.snaps.upper_bound(t) == u.snaps.end()) return;  // not come yet
-      if (s == u.snaps.end()) ++lost_downlinks_;  // lost: the replica waits for the next snapshot
+    // The simulator says whether a snapshot or the delta is for this UAV, so
+    // agent, simulator and ground station cannot disagree about it.
+    const msg::Downlink& d = down->second;
+    bool snapshot_applied = false;
+    const msg::MapDelta* delta = nullptr;
+    if (d.snapshot) {
+      const auto s = snapshots_.find(t);
+      if (s == snapshots_.end() && !lost(snapshots_, t)) return;  // not come yet
+      if (s == snapshots_.end()) ++lost_downlinks_;  // lost: the replica waits for the next snapshot
       else
         u.replica.assign_stored(s->second.scale, s->second.inverse_scale, s->second.stored_t.data(),
                                 s->second.stored_n.data(), static_cast<int>(s->second.stored_t.size()));
-      snapshot = s != u.snaps.end();
+      snapshot_applied = s != snapshots_.end();
+    } else if (d.has_delta) {
+      const auto found = deltas_.find(t);
+      if (found == deltas_.end() && !lost(deltas_, t)) return;  // not come yet
+      if (found == deltas_.end()) ++lost_downlinks_;  // lost: the replica stays behind until a snapshot
+      else delta = &found->second;
     }
-    finish_step(u, t, down->second, down->second.snapshot, snapshot);
+    finish_step(u, t, d, delta, snapshot_applied);
     u.applied = t;
     u.downs.erase(u.downs.begin(), u.downs.upper_bound(t));
-    u.snaps.erase(u.snaps.begin(), u.snaps.upper_bound(t));
   }
 }
 
@@ -275,10 +309,10 @@ void AgentProtocol::send_uplink(Hosted& u, int t) {
 }
 
 // The downlink of step t: drop what the ack covers, send again what it
-// should have covered (resend_overdue), and bring the replica up to date (a
-// snapshot, when `snapshot_expected`, replaces it: `snapshot_applied` says
-// whether it came).
-void AgentProtocol::finish_step(Hosted& u, int t, const msg::Downlink& down, bool snapshot_expected,
+// should have covered (resend_overdue), and bring the replica up to date
+// with the step's `delta` (when it is for this UAV and came) or its snapshot
+// (`snapshot_applied`).
+void AgentProtocol::finish_step(Hosted& u, int t, const msg::Downlink& down, const msg::MapDelta* delta,
                                 bool snapshot_applied) {
   if (down.has_ack) {
     u.agent.delivered(acknowledged(u.agent.pending(), down.acked));
@@ -287,11 +321,11 @@ void AgentProtocol::finish_step(Hosted& u, int t, const msg::Downlink& down, boo
     u.sent_at.erase(u.sent_at.begin(), u.sent_at.begin() + covered);
     resend_overdue(u, t);
   }
-  if (down.has_delta && !snapshot_expected) {
-    for (const auto& c : down.changed) u.replica.set_stored(c.cell, c.t, c.n);
-    u.replica.age(down.ageing);
+  if (delta) {
+    for (const auto& c : delta->changed) u.replica.set_stored(c.cell, c.t, c.n);
+    u.replica.age(delta->ageing);
   }
-  if ((down.has_delta && !snapshot_expected) || snapshot_applied) out_.replica_updated(episode_, t, u.id, u.replica);
+  if (delta || snapshot_applied) out_.replica_updated(episode_, t, u.id, u.replica);
   if (down.done) u.done = true;
 }
 

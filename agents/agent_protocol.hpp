@@ -56,11 +56,17 @@ class AgentProtocol {
   AgentProtocol& operator=(const AgentProtocol&) = delete;
 
   void on_start(const msg::EpisodeStart& start);
-  // `index` is the hosted UAV's index (0 .. count − 1): messages are routed
-  // by the partition they came on, not by what they say.
+  // `index` is the hosted UAV's index (0 .. count − 1); the adapter routes a
+  // bundle's entries by the UAV they name, refusing any it does not host.
   void on_downlink(int index, const msg::Downlink& downlink);
-  void on_snapshot(int index, const msg::Snapshot& snapshot);
   void on_frame(int index, const msg::SensorFrame& frame);
+  // The step's map change and snapshot come once for every hosted UAV; each
+  // UAV's downlink says whether it takes them (the simulator is the channel).
+  void on_map_delta(const msg::MapDelta& delta);
+  void on_snapshot(const msg::Snapshot& snapshot);
+  // The index of hosted UAV `uav`, or −1 (then the entry naming it is
+  // refused and counted: a bundle on our partition about a UAV we do not host).
+  int index_of(int uav, const char* what, int t);
   // Acts on what has come for UAV `index`: its frames in step order, its
   // downlinks and snapshots once their step's frame is in, its next action.
   void advance(int index);
@@ -89,7 +95,9 @@ class AgentProtocol {
   void take_frame(Hosted& u, const msg::SensorFrame& f);
   void resend_overdue(Hosted& u, int t);
   void send_uplink(Hosted& u, int t);
-  void finish_step(Hosted& u, int t, const msg::Downlink& down, bool snapshot_expected, bool snapshot_applied);
+  void finish_step(Hosted& u, int t, const msg::Downlink& down, const msg::MapDelta* delta, bool snapshot_applied);
+  int oldest_applied() const;
+  void forget_applied();
   void act(Hosted& u, int t);
   bool all_done() const;
   void publish_report();
@@ -101,6 +109,10 @@ class AgentProtocol {
   std::vector<std::unique_ptr<Hosted>> uavs_;
   std::vector<msg::EpisodeStart> starts_;  // kept until the episode before each is finished
   std::vector<evidence::EvidenceRecord> fresh_;
+  // By step, until every hosted UAV is past it: the map's changes and
+  // snapshots, each received once for all the UAVs hosted here.
+  std::map<int, msg::MapDelta> deltas_;
+  std::map<int, msg::Snapshot> snapshots_;
   int episode_ = -1;
   std::uint64_t episode_seed_ = 0;
   bool reported_ = false;

@@ -16,6 +16,7 @@ bool EpisodeGatherer::add(const swarm_EpisodeReport& r, Clock::time_point now) {
   }
   GatheredEpisode& g = pending_[r.episode];
   g.episode = r.episode;
+  g.samples += r.samples_written;
   if (r.role == dds::kSimulatorRole) {
     g.sim = r, g.have_sim = true;
     g.sim.events = nullptr;  // points into the message, which its reader owns

@@ -26,6 +26,7 @@ struct GatheredEpisode {
   swarm_EpisodeReport sim{}, ground{};  // their `events` pointers are cleared
   std::chrono::steady_clock::time_point ground_at;
   long long buffered = 0, dropped = 0, resent = 0;
+  long long samples = 0;  // written by every process that reported: the run's traffic
   std::string events;  // the simulator's: agents lost and rejoined, a line each
   std::vector<double> reliability;         // the ground station's (reliability.discount)
   std::vector<int> target_starts;          // the simulator's, moving targets only

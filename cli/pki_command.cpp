@@ -39,14 +39,17 @@ std::vector<std::string> uav_partitions(int first, int last) {
 }
 
 // Least privilege, as each process uses the topics (docs/dds.md's topic
-// table): only the simulator writes a UAV's partition or the tick close, only
-// the ground station writes claims, an agent reads only its UAVs' partitions.
+// table): only the simulator writes a UAV's partition, the map partition or
+// the tick close, only the ground station writes claims, an agent reads only
+// its UAVs' partitions and the map partition (the map's change and snapshots,
+// the same for every UAV the channel reaches: sent once, not once a UAV).
 std::vector<Role> roles(int uav_count, int per_agent) {
   std::vector<Role> out;
   out.push_back({"simulator",
                  {{{"scenario", "episode_start", "episode_report", "step_report", "view"}, {""}},
                   {{"tick_close"}, {"ground"}},
-                  {{"sensor", "downlink", "belief_snapshot"}, uav_partitions(0, uav_count - 1)}},
+                  {{"sensor", "downlink"}, uav_partitions(0, uav_count - 1)},
+                  {{"map_delta", "belief_snapshot"}, {"map"}}},
                  {{{"policy_ack", "action", "hello", "episode_report"}, {""}},
                   {{"uplink"}, {"air"}},
                   {{"claims", "belief_snapshot"}, {"ground"}}}});
@@ -58,7 +61,8 @@ std::vector<Role> roles(int uav_count, int per_agent) {
     out.push_back({dds::agent_identity(first),
                    {{{"action", "hello", "episode_report", "policy_ack"}, {""}}, {{"uplink"}, {"air"}}},
                    {{{"episode_start", "policy_command", "scenario"}, {""}},
-                    {{"sensor", "downlink", "belief_snapshot"}, uav_partitions(first, last)}}});
+                    {{"sensor", "downlink"}, uav_partitions(first, last)},
+                    {{"map_delta", "belief_snapshot"}, {"map"}}}});
   }
   out.push_back({"viewer", {}, {{{"view"}, {""}}}});
   // swarm run itself, swarm policy and other tools that watch the run.

@@ -47,13 +47,13 @@ std::string run_json(const std::string& mode, const GatheredEpisode& g) {
                 "\"mode\":\"%s\",\"seconds\":%.17g,\"latency_p50_ms\":%.17g,\"latency_p99_ms\":%.17g,"
                 "\"deadline_misses\":%lld,\"late_uplinks\":%lld,\"rejected\":%lld,\"duplicates\":%lld,"
                 "\"fused\":%lld,\"acked\":%lld,\"sim_wakeups\":%lld,\"delayed_uplinks\":%lld,"
-                "\"delay_ms_mean\":%.17g,\"delay_ms_max\":%.17g,\"records_resent\":%lld,\"events\":",
+                "\"delay_ms_mean\":%.17g,\"delay_ms_max\":%.17g,\"records_resent\":%lld,\"samples_written\":%lld,\"events\":",
                 mode.c_str(), g.sim.seconds, g.sim.latency_p50_ms, g.sim.latency_p99_ms,
                 static_cast<long long>(g.sim.deadline_misses), static_cast<long long>(g.sim.late_uplinks),
                 static_cast<long long>(g.ground.rejected), static_cast<long long>(g.ground.duplicates),
                 static_cast<long long>(g.ground.fused), static_cast<long long>(g.ground.acked),
                 static_cast<long long>(g.sim.wakeups), static_cast<long long>(g.sim.delayed_uplinks),
-                g.sim.delay_ms_mean, g.sim.delay_ms_max, g.resent);
+                g.sim.delay_ms_mean, g.sim.delay_ms_max, g.resent, g.samples);
   return text + json_string(g.events);
 }
 
@@ -271,7 +271,7 @@ int run_command(const std::vector<std::string>& args) {
   EpisodeSummary summary;  // running sums: a run of any length holds a few numbers a metric
   const auto summed = [&] { return static_cast<int>(summary.episodes()); };
   long long ticks = 0, rejected = 0, duplicates = 0, fused = 0, acked = 0, misses = 0, late = 0;
-  long long held = 0, held_records = 0, held_steps = 0, outages = 0, resent = 0;
+  long long held = 0, held_records = 0, held_steps = 0, outages = 0, resent = 0, samples = 0;
   double p50_sum = 0, p99_max = 0, seconds = 0, held_ms_sum = 0, held_ms_max = 0;
   std::vector<std::string> lost_agents, policy_swaps, restarts;
   Supervisor supervisor;
@@ -300,6 +300,7 @@ int run_command(const std::vector<std::string>& args) {
     held_ms_max = std::max(held_ms_max, g.sim.delay_ms_max);
     outages += g.sim.outage_steps;
     resent += g.resent;
+    samples += g.samples;
   };
   ProgressBar progress("episodes", episodes, !o.quiet);
   while (summed() < episodes) {
@@ -394,6 +395,11 @@ int run_command(const std::vector<std::string>& args) {
   if (seconds > 0) {
     std::snprintf(line, sizeof line, "%s: %s in %.3f s of stepping = %.0f ticks/s\n", o.mode.c_str(),
                   counted(ticks, "tick").c_str(), seconds, static_cast<double>(ticks) / seconds);
+    out << line;
+  }
+  if (ticks > 0) {
+    std::snprintf(line, sizeof line, "traffic: %.1f samples written a tick, by all processes together\n",
+                  static_cast<double>(samples) / static_cast<double>(ticks));
     out << line;
   }
   std::snprintf(line, sizeof line,

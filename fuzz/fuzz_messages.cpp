@@ -89,9 +89,11 @@ std::vector<msg::StoredCell> stored_cells(FuzzedDataProvider& in) {
   return out;
 }
 
-msg::Snapshot snapshot(FuzzedDataProvider& in, int t) {
+msg::Snapshot snapshot(FuzzedDataProvider& in, int episode, int t) {
   t = std::clamp(t, 0, 1000);
-  msg::Snapshot s{field(in, -1, 2), field(in, t - 1, t + 1), real(in), real(in), {}, {}};
+  msg::Snapshot s{in.ConsumeBool() ? episode : field(in, -1, 3), field(in, t - 1, t + 1), {}, real(in), real(in), {}, {}};
+  s.recipients.resize(in.ConsumeIntegralInRange<std::size_t>(0, 3));
+  for (auto& k : s.recipients) k = field(in, -1, 2);
   s.stored_t.resize(length(in, 144));
   s.stored_n.resize(in.ConsumeBool() ? s.stored_t.size() : length(in, 144));
   for (auto& v : s.stored_t) v = real(in);
@@ -103,7 +105,10 @@ msg::Snapshot snapshot(FuzzedDataProvider& in, int t) {
 
 struct NullStation final : gs::StationOutbox {
   void claims(const msg::Claims& c) override { check(c.acks.size() == 2); }
-  void snapshot(int uav, int, const evidence::BeliefMap& map) override { check(uav >= 0 && uav < 2 && map.cells() == 144); }
+  void snapshot(int, int, const std::vector<int>& recipients, const evidence::BeliefMap& map) override {
+    check(!recipients.empty() && map.cells() == 144);
+    for (const int k : recipients) check(k >= 0 && k < 2);
+  }
   void report(const gs::StationReport&) override {}
 };
 
@@ -154,7 +159,7 @@ void fuzz_agent(FuzzedDataProvider& in) {
   int t = 1;
   while (in.remaining_bytes() > 0) {
     const int episode = std::max(0, agent.episode()) + (in.ConsumeIntegralInRange(0, 15) == 0 ? 1 : 0);
-    switch (in.ConsumeIntegralInRange(0, 4)) {
+    switch (in.ConsumeIntegralInRange(0, 5)) {
       case 0: {
         msg::EpisodeStart s{in.ConsumeBool() ? episode : field(in, -1, 3), in.ConsumeIntegral<std::uint64_t>(), {}, {}};
         s.blocked.resize(length(in, 144));
@@ -183,12 +188,21 @@ void fuzz_agent(FuzzedDataProvider& in) {
         d.acked = in.ConsumeIntegral<std::uint64_t>() % 128;
         d.has_delta = in.ConsumeBool();
         d.snapshot = in.ConsumeIntegralInRange(0, 7) == 0;
-        d.ageing = {real(in), real(in)};
-        d.changed = stored_cells(in);
         agent.on_downlink(0, d);
         break;
       }
-      case 3: agent.on_snapshot(0, snapshot(in, t)); break;
+      case 3: agent.on_snapshot(snapshot(in, episode, t)); break;
+      case 4: {
+        msg::MapDelta d;
+        d.episode = in.ConsumeBool() ? episode : field(in, -1, 3);
+        d.t = in.ConsumeBool() ? t : field(in, -1, 90);
+        d.ageing = {real(in), real(in)};
+        d.recipients.resize(in.ConsumeIntegralInRange<std::size_t>(0, 3));
+        for (auto& k : d.recipients) k = field(in, -1, 2);
+        d.changed = stored_cells(in);
+        agent.on_map_delta(d);
+        break;
+      }
       default: break;
     }
     agent.advance(0);
@@ -214,6 +228,10 @@ struct NullSim final : sim::SimOutbox {
     for (const auto& u : c.uplinks) check(u.uav >= 0 && u.uav < 2 && u.t >= 1 && u.t <= c.t);
   }
   void downlink(const msg::Downlink& d) override { check(d.uav >= 0 && d.uav < 2); }
+  void map_delta(const msg::MapDelta& d) override {
+    check(!d.recipients.empty());
+    for (const int k : d.recipients) check(k >= 0 && k < 2);
+  }
   bool reaches_agent(int uav, const msg::Sender& p) const override { return uav >= 0 && uav < 2 && (p[0] == 2 || p[0] == 3); }
   bool reaches_ground(const msg::Sender& p) const override { return p[0] == 1; }
 };
@@ -246,7 +264,7 @@ void fuzz_sim(FuzzedDataProvider& in) {
         else sim.on_action({in.ConsumeBool() ? episode : field(in, -1, 3), field(in, -1, 2),
                             in.ConsumeBool() ? t : field(in, -1, 90), field(in, -1, 5)},
                            sender(in), now);
-        if (in.ConsumeBool()) sim.on_snapshot(field(in, -1, 2), field(in, -1, 90));
+        if (in.ConsumeBool()) sim.on_snapshot(field(in, -1, 2), field(in, -1, 90));  // (episode, t)
       }
       now += std::chrono::milliseconds(in.ConsumeIntegralInRange(0, 3000));
       sim.end_actions(now);
@@ -262,14 +280,14 @@ void fuzz_sim(FuzzedDataProvider& in) {
         c.acks.resize(in.ConsumeIntegralInRange<std::size_t>(0, 3));
         for (auto& a : c.acks) a = {field(in, -1, 2), in.ConsumeIntegral<std::uint64_t>()};
         sim.on_claims(c);
-        if (in.ConsumeBool()) sim.on_snapshot(field(in, -1, 2), in.ConsumeBool() ? t : field(in, -1, 90));
+        if (in.ConsumeBool()) sim.on_snapshot(in.ConsumeBool() ? episode : field(in, -1, 3), in.ConsumeBool() ? t : field(in, -1, 90));
         if (in.ConsumeBool()) sim.on_hello(hello(in), sender(in));
         sim.resend_to_new_ground();
       }
       // The adapter would time out without an answer; the ground station's is supplied.
       if (!sim.claims_complete()) {
         sim.on_claims({episode, t, 0, 0, 0, {}, {}, 1.0, {}});
-        for (int k = 0; k < 2; ++k) sim.on_snapshot(k, t);
+        sim.on_snapshot(episode, t);
       }
       check(sim.claims_complete());
       sim.finish_step();

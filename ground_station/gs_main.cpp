@@ -55,9 +55,11 @@ class GroundStationProcess final : public gs::StationOutbox {
         dds::from_dds(c, close_);
         protocol_.on_tick_close(close_);
       });
-      foreign_reader_.take_each([&](const swarm_Uplink& u) {
-        dds::from_dds(u, foreign_);
-        protocol_.on_foreign_uplink(foreign_);
+      foreign_reader_.take_each([&](const swarm_UplinkBundle& b) {
+        for (std::uint32_t i = 0; i < b.uplinks._length; ++i) {
+          dds::from_dds(b.uplinks._buffer[i], foreign_);
+          protocol_.on_foreign_uplink(foreign_);
+        }
       });
       if (claims_writer_.matched() == 0 && !protocol_.finished()) {  // nothing would ever come again
         std::fprintf(stderr, "swarm-gs: the simulator left before the run was over (in episode %d); exiting\n",
@@ -83,13 +85,15 @@ class GroundStationProcess final : public gs::StationOutbox {
 
   void claims(const msg::Claims& claims) override { claims_writer_.write(encoder_.claims(claims)); }
 
-  void snapshot(int uav, int t, const evidence::BeliefMap& map) override {
+  void snapshot(int episode, int t, const std::vector<int>& recipients, const evidence::BeliefMap& map) override {
     stored_t_.resize(static_cast<std::size_t>(map.cells()));
     stored_n_.resize(static_cast<std::size_t>(map.cells()));
     for (int c = 0; c < map.cells(); ++c) stored_t_[c] = map.stored_t(c), stored_n_[c] = map.stored_n(c);
+    recipients_.assign(recipients.begin(), recipients.end());
     swarm_BeliefSnapshot snapshot{};
-    snapshot.uav = uav;
+    snapshot.episode = episode;
     snapshot.t = t;
+    dds::borrow(snapshot.recipients, recipients_);
     snapshot.scale_t = map.scale().t;
     snapshot.scale_n = map.scale().n;
     snapshot.inverse_scale_t = map.inverse_scale().t;
@@ -110,13 +114,18 @@ class GroundStationProcess final : public gs::StationOutbox {
     report.duplicates = r.duplicates;
     report.fused = r.fused;
     report.acked = r.acked;
+    report.samples_written = dds::samples_written() - samples_reported_;
+    samples_reported_ += report.samples_written;
     std::vector<double> reliability = r.reliability;
     dds::borrow(report.reliability, reliability);
     report.events = const_cast<char*>("");
     report_writer_.write(report);
+    dds::release_free_heap();
   }
 
-  void processed(int episode, int t, const evidence::BeliefMap& map) override { trace_.write(episode, t, -1, map.digest()); }
+  void processed(int episode, int t, const evidence::BeliefMap& map) override {
+    if (trace_.enabled()) trace_.write(episode, t, -1, map.digest());
+  }
 
   void refused(const char* what, int t) override { std::fprintf(stderr, "swarm-gs: rejected %s for step %d\n", what, t); }
 
@@ -127,13 +136,15 @@ class GroundStationProcess final : public gs::StationOutbox {
   msg::TickClose close_;  // the last taken, its storage reused
   msg::Uplink foreign_;
   std::vector<double> stored_t_, stored_n_;
+  std::vector<std::int32_t> recipients_;
+  long long samples_reported_ = 0;
   dds::MapTrace trace_{"gs"};
   dds::Writer<swarm_Claims> claims_writer_;
   dds::Writer<swarm_BeliefSnapshot> snapshot_writer_;
   dds::Writer<swarm_EpisodeReport> report_writer_;
   dds::Writer<swarm_Hello> hello_writer_;
   dds::Reader<swarm_TickClose> close_reader_;
-  dds::Reader<swarm_Uplink> foreign_reader_;
+  dds::Reader<swarm_UplinkBundle> foreign_reader_;
   gs::StationProtocol protocol_;  // last: built once the writers it sends on exist
 };
 
@@ -149,6 +160,7 @@ int main(int argc, char** argv) {
     const std::string journal = swarm::dds::option(args, "--journal", "");
     swarm::dds::secure_if_asked(args, "ground-station");
     swarm::dds::Node node(static_cast<int>(swarm::dds::integer_option(args, "--domain", 0, 0, 232)));
+    swarm::dds::reuse_heap_for_large_samples();
     const auto published = swarm::dds::await_scenario(node, std::chrono::milliseconds(30000));
     return GroundStationProcess(node, published, journal).run();
   });

@@ -177,7 +177,7 @@ void StationProtocol::process_tick(const msg::TickClose& c, bool publish) {
 // simulator takes the first for each step and ignores the rest).
 void StationProtocol::answer_again() {
   out_.claims(claims_);
-  for (const int uav : snapshot_uavs_) out_.snapshot(uav, tick_, ground_.observed());
+  if (!snapshot_uavs_.empty()) out_.snapshot(episode_, tick_, snapshot_uavs_, ground_.observed());
 }
 
 void StationProtocol::mark_changed(int cell) {

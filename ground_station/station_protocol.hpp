@@ -35,8 +35,9 @@ class StationOutbox {
  public:
   virtual ~StationOutbox() = default;
   virtual void claims(const msg::Claims& claims) = 0;
-  // The whole map for `uav`, back in range at step t.
-  virtual void snapshot(int uav, int t, const evidence::BeliefMap& map) = 0;
+  // The whole map of step t of `episode`, once for the UAVs back in range
+  // then (`recipients`, ascending).
+  virtual void snapshot(int episode, int t, const std::vector<int>& recipients, const evidence::BeliefMap& map) = 0;
   virtual void report(const StationReport& report) = 0;
   // A tick processed (not replayed): for SWARM_TRACE_MAPS.
   virtual void processed(int /*episode*/, int /*t*/, const evidence::BeliefMap& /*map*/) {}

@@ -1,6 +1,7 @@
 #include "idl/dds.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cstdlib>
 #include <iterator>
 #include <malloc.h>
@@ -50,6 +51,13 @@ ParticipantKey key_of(const dds_guid_t& guid) {
 }
 }  // namespace
 
+namespace {
+std::atomic<long long> written_samples{0};
+}  // namespace
+
+long long samples_written() { return written_samples.load(std::memory_order_relaxed); }
+void count_written() { written_samples.fetch_add(1, std::memory_order_relaxed); }
+
 bool reaches(dds_entity_t writer, const ParticipantKey& participant) {
   const dds_return_t count = check(dds_get_matched_subscriptions(writer, nullptr, 0), "dds_get_matched_subscriptions");
   std::vector<dds_instance_handle_t> readers(static_cast<std::size_t>(count));
@@ -88,6 +96,24 @@ void keep_receive_buffers_mapped() {
   mallopt(M_MMAP_THRESHOLD, 128 << 10);
   mallopt(M_TRIM_THRESHOLD, 128 << 10);
 }
+
+}  // namespace
+
+// A sample over 128 KiB (a snapshot of a 128 × 128 map is 256 KiB; it is
+// assembled from fragments, decoded and copied on every hop) was mapped,
+// faulted in page by page and unmapped each time: on this VM's
+// paravirtualised page faults that made K = 16 on large.yaml run at 200
+// ticks/s instead of ~700 (BENCHMARKS.md, "Traffic"). The step processes keep
+// such blocks in the heap instead, and give the heap's free pages back once
+// an episode (malloc_trim), which bounds what the soak's creep was about.
+void reuse_heap_for_large_samples() {
+  mallopt(M_MMAP_THRESHOLD, 16 << 20);
+  mallopt(M_TRIM_THRESHOLD, 32 << 20);
+}
+
+void release_free_heap() { malloc_trim(0); }
+
+namespace {
 
 dds_entity_t create_participant(dds_domainid_t domain) {
   keep_receive_buffers_mapped();

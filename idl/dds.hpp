@@ -40,6 +40,16 @@ using ParticipantKey = std::array<std::uint8_t, 16>;
 // seen by the writer only once discovery has run that way too, so a reader
 // that matched the writer on its own side may not be reached yet.
 bool reaches(dds_entity_t writer, const ParticipantKey& participant);
+// How many samples this process has written, on every topic: the traffic
+// figures of `swarm run` (samples per step).
+long long samples_written();
+void count_written();
+// The step processes (simulator, ground station, agents) call this after
+// their participant is made: large samples then reuse heap blocks rather than
+// being mapped and faulted in afresh (idl/dds.cpp). They call
+// release_free_heap() at every episode's end.
+void reuse_heap_for_large_samples();
+void release_free_heap();
 // The participant of the matched writer `publication` of `reader`, if known.
 std::optional<ParticipantKey> participant_of(dds_entity_t reader, dds_instance_handle_t publication);
 
@@ -148,7 +158,10 @@ class Writer : public Entity {
   Writer() = default;
   Writer(const Publisher& publisher, const Topic<T>& topic, const Qos& qos)
       : Entity(check(dds_create_writer(publisher.get(), topic.get(), qos.get(), nullptr), "dds_create_writer")) {}
-  void write(const T& sample) const { check(dds_write(get(), &sample), "dds_write"); }
+  void write(const T& sample) const {
+    check(dds_write(get(), &sample), "dds_write");
+    count_written();
+  }
   // How many readers this writer has discovered and matched.
   int matched() const {
     dds_publication_matched_status_t status;

@@ -62,15 +62,17 @@ msg::SensorFrame from_dds(const swarm_SensorFrame& f) {
 msg::Action from_dds(const swarm_Action& a) { return {a.episode, a.uav, a.t, a.move}; }
 
 msg::Snapshot from_dds(const swarm_BeliefSnapshot& s) {
-  return {s.uav, s.t, {s.scale_t, s.scale_n}, {s.inverse_scale_t, s.inverse_scale_n}, copy<double>(s.stored_t),
+  return {s.episode,
+          s.t,
+          copy<std::int32_t>(s.recipients),
+          {s.scale_t, s.scale_n},
+          {s.inverse_scale_t, s.inverse_scale_n},
+          copy<double>(s.stored_t),
           copy<double>(s.stored_n)};
 }
 
-msg::Downlink from_dds(const swarm_Downlink& d) {
-  msg::Downlink out{d.episode, d.t, d.uav, d.reward, d.done, d.success, d.has_ack, d.acked, d.has_delta, d.snapshot,
-                    {d.ageing_t, d.ageing_n}, {}};
-  assign_cells(out.changed, d.changed);
-  return out;
+msg::Downlink from_dds(const swarm_Downlink& d, std::int32_t episode, std::int32_t t) {
+  return {episode, t, d.uav, d.reward, d.done, d.success, d.has_ack, d.acked, d.has_delta, d.snapshot};
 }
 
 void from_dds(const swarm_Uplink& u, msg::Uplink& out) {
@@ -103,26 +105,18 @@ void from_dds(const swarm_Claims& c, msg::Claims& out) {
   assign_cells(out.changed, c.changed);
 }
 
-swarm_Hello to_dds(const msg::Hello& h) { return {h.role, h.uav, h.uav_count, h.pid}; }
+void from_dds(const swarm_MapDelta& d, msg::MapDelta& out) {
+  out.episode = d.episode;
+  out.t = d.t;
+  out.ageing = {d.ageing_t, d.ageing_n};
+  assign(out.recipients, d.recipients);
+  assign_cells(out.changed, d.changed);
+}
 
-swarm_Action to_dds(const msg::Action& a) { return {a.episode, a.uav, a.t, a.move}; }
+swarm_Hello to_dds(const msg::Hello& h) { return {h.role, h.uav, h.uav_count, h.pid}; }
 
 swarm_StepReport to_dds(const msg::StepReport& r) {
   return {r.episode, r.t, r.reward, r.verified, r.false_claims, r.done, r.success};
-}
-
-const swarm_SensorFrame& Encoder::frame(const msg::SensorFrame& f) {
-  encode_records(f.readings, frame_records_);
-  frame_ = {f.episode, f.uav, f.t, f.cell, f.linked, f.acked, {}};
-  borrow(frame_.readings, frame_records_);
-  return frame_;
-}
-
-const swarm_Uplink& Encoder::uplink(const msg::Uplink& u) {
-  encode_records(u.records, uplink_records_);
-  uplink_ = {u.episode, u.uav, u.t, {}};
-  borrow(uplink_.records, uplink_records_);
-  return uplink_;
 }
 
 const swarm_TickClose& Encoder::tick_close(const msg::TickClose& c) {
@@ -154,23 +148,74 @@ const swarm_Claims& Encoder::claims(const msg::Claims& c) {
   return claims_;
 }
 
-const swarm_Downlink& Encoder::downlink(const msg::Downlink& d) {
-  encode_cells(d.changed, downlink_changed_);
-  downlink_ = {};
-  downlink_.episode = d.episode;
-  downlink_.t = d.t;
-  downlink_.uav = d.uav;
-  downlink_.reward = d.reward;
-  downlink_.done = d.done;
-  downlink_.success = d.success;
-  downlink_.has_ack = d.has_ack;
-  downlink_.acked = d.acked;
-  downlink_.has_delta = d.has_delta;
-  downlink_.snapshot = d.snapshot;
-  downlink_.ageing_t = d.ageing.t;
-  downlink_.ageing_n = d.ageing.n;
-  borrow(downlink_.changed, downlink_changed_);
-  return downlink_;
+const swarm_MapDelta& Encoder::map_delta(const msg::MapDelta& d) {
+  delta_recipients_ = d.recipients;
+  encode_cells(d.changed, delta_changed_);
+  delta_ = {d.episode, d.t, d.ageing.t, d.ageing.n, {}, {}};
+  borrow(delta_.recipients, delta_recipients_);
+  borrow(delta_.changed, delta_changed_);
+  return delta_;
+}
+
+void SensorBundler::clear() { size_ = 0; }
+
+void SensorBundler::add(const msg::SensorFrame& f) {
+  if (size_ == frames_.size()) frames_.emplace_back(), records_.emplace_back();
+  encode_records(f.readings, records_[size_]);
+  frames_[size_] = {f.episode, f.uav, f.t, f.cell, f.linked, f.acked, {}};
+  ++size_;
+}
+
+const swarm_SensorBundle& SensorBundler::sample() {
+  for (std::size_t i = 0; i < size_; ++i) borrow(frames_[i].readings, records_[i]);
+  bundle_ = {};
+  if (size_ > 0) bundle_.episode = frames_[0].episode, bundle_.t = frames_[0].t;
+  bundle_.frames._buffer = frames_.data();
+  bundle_.frames._length = bundle_.frames._maximum = static_cast<std::uint32_t>(size_);
+  bundle_.frames._release = false;
+  return bundle_;
+}
+
+void UplinkBundler::clear() { size_ = 0; }
+
+void UplinkBundler::add(const msg::Uplink& u) {
+  if (size_ == uplinks_.size()) uplinks_.emplace_back(), records_.emplace_back();
+  encode_records(u.records, records_[size_]);
+  uplinks_[size_] = {u.episode, u.uav, u.t, {}};
+  ++size_;
+}
+
+const swarm_UplinkBundle& UplinkBundler::sample() {
+  for (std::size_t i = 0; i < size_; ++i) borrow(uplinks_[i].records, records_[i]);
+  bundle_ = {};
+  bundle_.uplinks._buffer = uplinks_.data();
+  bundle_.uplinks._length = bundle_.uplinks._maximum = static_cast<std::uint32_t>(size_);
+  bundle_.uplinks._release = false;
+  return bundle_;
+}
+
+void DownlinkBundler::add(const msg::Downlink& d) {
+  swarm_Downlink out{};
+  out.uav = d.uav;
+  out.reward = d.reward;
+  out.done = d.done;
+  out.success = d.success;
+  out.has_ack = d.has_ack;
+  out.acked = d.acked;
+  out.has_delta = d.has_delta;
+  out.snapshot = d.snapshot;
+  if (downlinks_.empty()) bundle_.episode = d.episode, bundle_.t = d.t;
+  downlinks_.push_back(out);
+}
+
+const swarm_DownlinkBundle& DownlinkBundler::sample() {
+  borrow(bundle_.downlinks, downlinks_);
+  return bundle_;
+}
+
+const swarm_ActionBundle& ActionBundler::sample() {
+  borrow(bundle_.actions, actions_);
+  return bundle_;
 }
 
 }  // namespace swarm::dds

@@ -53,6 +53,10 @@ class MapTrace {
   MapTrace(const MapTrace&) = delete;
   MapTrace& operator=(const MapTrace&) = delete;
   void write(int episode, int t, int uav, std::uint64_t digest);
+  // Whether SWARM_TRACE_MAPS asked for the trace: a map's digest is worth
+  // computing only then (it reads every cell; at K = 16 on large.yaml it was
+  // a fifth of the agents' time).
+  bool enabled() const { return file_ != nullptr; }
 
  private:
   std::FILE* file_ = nullptr;

@@ -7,18 +7,25 @@
 // | EpisodeStart     | (default)               | durable                               |
 // | Hello            | (default)               | durable                               |
 // | EpisodeReport    | (default)               | durable                               |
-// | SensorFrame      | uav/k                   | step: reliable, keep-all              |
-// | Uplink           | air (foreign: ground)   | step                                  |
+// | SensorBundle     | uav/F (a host's first)  | step: reliable, keep-all              |
+// | UplinkBundle     | air (foreign: ground)   | step                                  |
 // | TickClose        | ground (uplinks bundled)| step                                  |
 // | Claims           | ground (acks, delta)    | step                                  |
-// | Downlink         | uav/k                   | step                                  |
-// | BeliefSnapshot   | ground, then uav/k      | step                                  |
+// | DownlinkBundle   | uav/F                   | step                                  |
+// | MapDelta         | map                     | step                                  |
+// | BeliefSnapshot   | ground, then map        | step                                  |
 // | StepReport       | (default)               | step                                  |
-// | Action           | (default)               | step + liveliness lease (dead agents) |
+// | ActionBundle     | (default)               | step + liveliness lease (dead agents) |
 // | PolicyCommand    | (default)               | durable (reaches agents matched late) |
 // | PolicyAck        | (default)               | durable                               |
 // | ViewFrame        | (default)               | view: best effort, keep-last 1        |
 //
+// A tick's messages are bundled per agent process, not per UAV: the frames
+// and downlinks of the UAVs one process hosts travel in one message on the
+// partition of its first UAV, its uplinks and actions in one each, and the
+// map's change (and a snapshot) goes once to the `map` partition for every
+// UAV the channel reaches. So a tick costs a few messages per process, and
+// the bytes grow with K, not K² (docs/dds.md, "Traffic").
 // Step traffic is reliable; readers keep all: in lockstep nothing may be lost
 // or overwritten. Writers keep the last kWriterDepth samples (writer_side), so
 // that no reader can hold a writer back. Durable topics let late joiners (a restarted agent,
@@ -43,6 +50,7 @@ inline Qos action_qos() { return std::move(Qos().reliable().keep_all().livelines
 inline std::string uav_partition(int uav) { return "uav/" + std::to_string(uav); }
 constexpr const char* kAirPartition = "air";
 constexpr const char* kGroundPartition = "ground";
+constexpr const char* kMapPartition = "map";
 
 enum Role : int { kSimulatorRole = 0, kGroundStationRole = 1, kAgentRole = 2 };
 
@@ -52,14 +60,15 @@ struct Topics {
         episode_start(p, swarm_EpisodeStart_desc, "swarm_episode_start", durable_qos()),
         hello(p, swarm_Hello_desc, "swarm_hello", durable_qos()),
         episode_report(p, swarm_EpisodeReport_desc, "swarm_episode_report", durable_qos()),
-        sensor(p, swarm_SensorFrame_desc, "swarm_sensor", step_qos()),
-        uplink(p, swarm_Uplink_desc, "swarm_uplink", step_qos()),
+        sensor(p, swarm_SensorBundle_desc, "swarm_sensor", step_qos()),
+        uplink(p, swarm_UplinkBundle_desc, "swarm_uplink", step_qos()),
         tick_close(p, swarm_TickClose_desc, "swarm_tick_close", step_qos()),
         claims(p, swarm_Claims_desc, "swarm_claims", step_qos()),
-        downlink(p, swarm_Downlink_desc, "swarm_downlink", step_qos()),
+        downlink(p, swarm_DownlinkBundle_desc, "swarm_downlink", step_qos()),
+        map_delta(p, swarm_MapDelta_desc, "swarm_map_delta", step_qos()),
         snapshot(p, swarm_BeliefSnapshot_desc, "swarm_belief_snapshot", step_qos()),
         step_report(p, swarm_StepReport_desc, "swarm_step_report", step_qos()),
-        action(p, swarm_Action_desc, "swarm_action", action_qos()),
+        action(p, swarm_ActionBundle_desc, "swarm_action", action_qos()),
         policy_command(p, swarm_PolicyCommand_desc, "swarm_policy_command", durable_qos()),
         policy_ack(p, swarm_PolicyAck_desc, "swarm_policy_ack", durable_qos()),
         view(p, swarm_ViewFrame_desc, "swarm_view", view_qos()) {}
@@ -68,14 +77,15 @@ struct Topics {
   Topic<swarm_EpisodeStart> episode_start;
   Topic<swarm_Hello> hello;
   Topic<swarm_EpisodeReport> episode_report;
-  Topic<swarm_SensorFrame> sensor;
-  Topic<swarm_Uplink> uplink;
+  Topic<swarm_SensorBundle> sensor;
+  Topic<swarm_UplinkBundle> uplink;
   Topic<swarm_TickClose> tick_close;
   Topic<swarm_Claims> claims;
-  Topic<swarm_Downlink> downlink;
+  Topic<swarm_DownlinkBundle> downlink;
+  Topic<swarm_MapDelta> map_delta;
   Topic<swarm_BeliefSnapshot> snapshot;
   Topic<swarm_StepReport> step_report;
-  Topic<swarm_Action> action;
+  Topic<swarm_ActionBundle> action;
   Topic<swarm_PolicyCommand> policy_command;
   Topic<swarm_PolicyAck> policy_ack;
   Topic<swarm_ViewFrame> view;

@@ -87,14 +87,25 @@ struct Claims {
   std::vector<StoredCell> changed;  // the map's change of the step
 };
 
-// The whole map, for a UAV back in range.
+// The whole map of step t, once for the UAVs back in range at t.
 struct Snapshot {
-  std::int32_t uav = 0, t = 0;
+  std::int32_t episode = 0, t = 0;
+  std::vector<std::int32_t> recipients;  // ascending
   evidence::PerPlane scale, inverse_scale;  // of the T and N planes
   std::vector<double> stored_t, stored_n;
 };
 
-// The simulator's downlink of step t to one UAV.
+// The map's change of step t, once for every UAV the channel reaches.
+struct MapDelta {
+  std::int32_t episode = 0, t = 0;
+  evidence::AgeStep ageing;              // of the map the UAVs observe, this step
+  std::vector<std::int32_t> recipients;  // ascending
+  std::vector<StoredCell> changed;
+};
+
+// The simulator's downlink of step t to one UAV: the step's outcome, the ack
+// where the channel reaches it, and whether the step's MapDelta (or, newly in
+// range, its Snapshot) is for it.
 struct Downlink {
   std::int32_t episode = 0, t = 0, uav = 0;
   double reward = 0;
@@ -102,9 +113,7 @@ struct Downlink {
   bool has_ack = false;
   std::uint64_t acked = 0;
   bool has_delta = false;
-  bool snapshot = false;  // the whole map follows on the snapshot topic
-  evidence::AgeStep ageing;
-  std::vector<StoredCell> changed;
+  bool snapshot = false;  // the whole map of the step replaces the replica
 };
 
 struct StepReport {

@@ -6,7 +6,6 @@
 //
 //   swarm-sim <scenario.yaml> [--set k=v ...] [--seed S] [--episodes N] [--domain D]
 //             [--agent-timeout-ms T] [--mode lockstep|realtime] [--record FILE]
-#include <malloc.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -39,6 +38,7 @@ class SimProcess final : public sim::SimOutbox {
         node_(domain), joining_(node_.participant()), acting_(node_.participant()), relaying_(node_.participant()),
         closing_(node_.participant()), ending_(node_.participant()),
         protocol_(scenario, agent_timeout, realtime, *this) {
+    dds::reuse_heap_for_large_samples();
     if (!record_path.empty()) {
       record_.open(record_path, std::ios::trunc);
       if (!record_) throw std::runtime_error("--record " + record_path + ": cannot open it for writing");
@@ -57,8 +57,12 @@ class SimProcess final : public sim::SimOutbox {
       const std::string partition = dds::uav_partition(k);
       sensor_writers_.push_back(node_.writer(t.sensor, partition, dds::step_qos()));
       downlink_writers_.push_back(node_.writer(t.downlink, partition, dds::step_qos()));
-      snapshot_relays_.push_back(node_.writer(t.snapshot, partition, dds::step_qos()));
     }
+    frame_bundles_.resize(static_cast<std::size_t>(scenario.uav_count));
+    downlink_bundles_.resize(static_cast<std::size_t>(scenario.uav_count));
+    group_of_.resize(static_cast<std::size_t>(scenario.uav_count));
+    delta_writer_ = node_.writer(t.map_delta, dds::kMapPartition, dds::step_qos());
+    snapshot_relay_ = node_.writer(t.snapshot, dds::kMapPartition, dds::step_qos());
     uplink_reader_ = node_.reader(t.uplink, dds::kAirPartition, dds::step_qos());
     claims_reader_ = node_.reader(t.claims, dds::kGroundPartition, dds::step_qos());
     snapshot_reader_ = node_.reader(t.snapshot, dds::kGroundPartition, dds::step_qos());
@@ -117,10 +121,18 @@ class SimProcess final : public sim::SimOutbox {
     while (!protocol_.done()) {
       const int t = protocol_.time() + 1;
       // Lockstep waits for every live agent; real time takes what came by the tick.
-      collect_actions(realtime_ ? tick_start : Clock::now() + agent_timeout_);
+      // Real time starts with the episode's first step: its actions are
+      // waited for as in lockstep (up to the agent timeout), since an agent
+      // process hosting a hundred UAVs needs more than a tick to set up an
+      // episode; the clock then runs from there.
+      const bool clocked = realtime_ && t > 1;
+      collect_actions(clocked ? tick_start : Clock::now() + agent_timeout_, clocked);
+      if (realtime_ && t == 1) tick_start = Clock::now();
       const auto started = realtime_ ? tick_start : Clock::now();
       if (t == 1) first_step = started;
+      group_by_host();
       protocol_.step();
+      send_bundles(frame_bundles_, sensor_writers_);
       relay_uplinks(realtime_ ? started + period_ / 2 : Clock::now() + agent_timeout_);
       protocol_.close_tick();
       dds::wait_for(
@@ -137,6 +149,7 @@ class SimProcess final : public sim::SimOutbox {
           [&] { return protocol_.claims_complete(); }, kStepTimeout,
           "the ground station's claims and downlink of step " + std::to_string(t));
       const msg::StepReport report = protocol_.finish_step();
+      send_bundles(downlink_bundles_, downlink_writers_);
       step_writer_.write(dds::to_dds(report));
       publish_view(report.done);
       latencies_ms_.push_back(std::chrono::duration<double, std::milli>(Clock::now() - started).count());
@@ -172,12 +185,12 @@ class SimProcess final : public sim::SimOutbox {
     uplink_ = msg::Uplink{};
     claims_ = msg::Claims{};
     encoder_ = dds::Encoder{};
-    malloc_trim(0);
+    dds::release_free_heap();
   }
 
-  // Actions for the next step until `deadline` (lockstep: or until every live
-  // agent's has come).
-  void collect_actions(Clock::time_point deadline) {
+  // Actions for the next step until `deadline`; unless `clocked` (real time
+  // after an episode's first step), or until every live agent's has come.
+  void collect_actions(Clock::time_point deadline, bool clocked) {
     take_hellos();
     protocol_.begin_actions(Clock::now());
     dds::pump_until(
@@ -185,11 +198,13 @@ class SimProcess final : public sim::SimOutbox {
         [&] {
           relay_snapshots();
           take_hellos();
-          action_reader_.take_each([&](const swarm_Action& a, const dds_sample_info_t& info) {
-            protocol_.on_action(dds::from_dds(a), action_reader_.sender(info), Clock::now());
+          action_reader_.take_each([&](const swarm_ActionBundle& b, const dds_sample_info_t& info) {
+            const auto sender = action_reader_.sender(info);
+            for (std::uint32_t i = 0; i < b.actions._length; ++i)
+              protocol_.on_action(dds::from_dds(b.actions._buffer[i]), sender, Clock::now());
           });
         },
-        [&] { return !realtime_ && protocol_.actions_complete(); }, deadline);  // real time waits for the tick
+        [&] { return !clocked && protocol_.actions_complete(); }, deadline);  // real time waits for the tick
     protocol_.end_actions(Clock::now());
   }
 
@@ -199,9 +214,12 @@ class SimProcess final : public sim::SimOutbox {
         relaying_,
         [&] {
           relay_snapshots();
-          uplink_reader_.take_each([&](const swarm_Uplink& u, const dds_sample_info_t& info) {
-            dds::from_dds(u, uplink_);
-            protocol_.on_uplink(uplink_, uplink_reader_.sender(info));
+          uplink_reader_.take_each([&](const swarm_UplinkBundle& b, const dds_sample_info_t& info) {
+            const auto sender = uplink_reader_.sender(info);
+            for (std::uint32_t i = 0; i < b.uplinks._length; ++i) {
+              dds::from_dds(b.uplinks._buffer[i], uplink_);
+              protocol_.on_uplink(uplink_, sender);
+            }
           });
         },
         [&] { return protocol_.uplinks_complete(); }, deadline);
@@ -214,11 +232,40 @@ class SimProcess final : public sim::SimOutbox {
     });
   }
 
-  // The ground station's snapshots, relayed as received to the UAVs the channel reaches.
+  // The ground station's snapshot of the step, relayed as received, once, to
+  // the map partition: its recipients (the UAVs newly in range) take it.
   void relay_snapshots() {
     snapshot_reader_.take_each([&](const swarm_BeliefSnapshot& s) {
-      if (protocol_.on_snapshot(s.uav, s.t)) snapshot_relays_[static_cast<std::size_t>(s.uav)].write(s);
+      if (protocol_.on_snapshot(s.episode, s.t)) snapshot_relay_.write(s);
     });
+  }
+
+  // Which UAVs travel together: those one process hosts, in one bundle on the
+  // partition of the first of them (which that process reads, hosting it). A
+  // UAV without a host yet travels alone.
+  void group_by_host() {
+    hosts_.clear();
+    for (int k = 0; k < scenario_.uav_count; ++k) {
+      const auto& host = protocol_.host(k);
+      int group = k;
+      if (host) {
+        const auto known = std::find_if(hosts_.begin(), hosts_.end(), [&](const auto& h) { return h.first == *host; });
+        if (known == hosts_.end()) hosts_.emplace_back(*host, k);
+        else group = known->second;
+      }
+      group_of_[static_cast<std::size_t>(k)] = group;
+    }
+  }
+
+  // Every bundle gathered this phase, one sample a process.
+  template <class Bundler, class Writers>
+  void send_bundles(std::vector<Bundler>& bundles, Writers& writers) {
+    for (int g = 0; g < scenario_.uav_count; ++g) {
+      auto& bundle = bundles[static_cast<std::size_t>(g)];
+      if (bundle.empty()) continue;
+      writers[static_cast<std::size_t>(g)].write(bundle.sample());
+      bundle.clear();
+    }
   }
 
   void episode_start(const msg::EpisodeStart& start) override {
@@ -233,19 +280,21 @@ class SimProcess final : public sim::SimOutbox {
   }
 
   void frame(const msg::SensorFrame& f) override {
-    sensor_writers_[static_cast<std::size_t>(f.uav)].write(encoder_.frame(f));
+    frame_bundles_[static_cast<std::size_t>(group_of_[static_cast<std::size_t>(f.uav)])].add(f);
   }
 
   void tick_close(const msg::TickClose& c) override { close_writer_.write(encoder_.tick_close(c)); }
 
   void downlink(const msg::Downlink& d) override {
-    downlink_writers_[static_cast<std::size_t>(d.uav)].write(encoder_.downlink(d));
+    downlink_bundles_[static_cast<std::size_t>(group_of_[static_cast<std::size_t>(d.uav)])].add(d);
   }
+
+  void map_delta(const msg::MapDelta& d) override { delta_writer_.write(encoder_.map_delta(d)); }
 
   bool reaches_agent(int k, const msg::Sender& process) const override {
     const auto i = static_cast<std::size_t>(k);
     return sensor_writers_[i].reaches(process) && downlink_writers_[i].reaches(process) &&
-           snapshot_relays_[i].reaches(process);
+           delta_writer_.reaches(process) && snapshot_relay_.reaches(process);
   }
 
   bool reaches_ground(const msg::Sender& process) const override { return close_writer_.reaches(process); }
@@ -314,6 +363,8 @@ class SimProcess final : public sim::SimOutbox {
     report.delay_ms_mean = r.delayed_uplinks > 0 ? r.delay_ms_sum / static_cast<double>(r.delayed_uplinks) : 0.0;
     report.delay_ms_max = r.delay_ms_max;
     report.seconds = stepping_seconds_;
+    report.samples_written = dds::samples_written() - samples_reported_;
+    samples_reported_ += report.samples_written;
     std::vector<int32_t> starts(r.target_starts.begin(), r.target_starts.end()), moves;
     moves.reserve(3 * r.target_moves.size());
     for (const auto& move : r.target_moves) moves.insert(moves.end(), {move.t, move.target, move.cell});
@@ -340,10 +391,9 @@ class SimProcess final : public sim::SimOutbox {
     settle(report_writer_.get(), "episode reports");
     settle(close_writer_.get(), "tick closes");
     settle(start_writer_.get(), "episode starts");
-    for (int k = 0; k < scenario_.uav_count; ++k) {
-      settle(downlink_writers_[k].get(), "downlinks of UAV " + std::to_string(k));
-      settle(snapshot_relays_[k].get(), "snapshots of UAV " + std::to_string(k));
-    }
+    for (int k = 0; k < scenario_.uav_count; ++k) settle(downlink_writers_[k].get(), "downlinks of UAV " + std::to_string(k));
+    settle(delta_writer_.get(), "map deltas");
+    settle(snapshot_relay_.get(), "snapshots");
   }
 
   core::Scenario scenario_;
@@ -354,6 +404,7 @@ class SimProcess final : public sim::SimOutbox {
   Clock::duration period_;
   std::vector<double> latencies_ms_;
   long long wakeups_reported_ = 0;  // the waits' returns up to the last episode report
+  long long samples_reported_ = 0;  // the samples written up to the last episode report
   double stepping_seconds_ = 0;
   dds::Node node_;
   std::ofstream record_;
@@ -370,13 +421,20 @@ class SimProcess final : public sim::SimOutbox {
   dds::Writer<swarm_ViewFrame> view_writer_;
   dds::Reader<swarm_PolicyAck> swaps_reader_;
   dds::Writer<swarm_TickClose> close_writer_;
-  std::vector<dds::Writer<swarm_SensorFrame>> sensor_writers_;
-  std::vector<dds::Writer<swarm_Downlink>> downlink_writers_;
-  std::vector<dds::Writer<swarm_BeliefSnapshot>> snapshot_relays_;
-  dds::Reader<swarm_Uplink> uplink_reader_;
+  std::vector<dds::Writer<swarm_SensorBundle>> sensor_writers_;  // per UAV: the partition uav/k
+  std::vector<dds::Writer<swarm_DownlinkBundle>> downlink_writers_;
+  dds::Writer<swarm_MapDelta> delta_writer_;
+  dds::Writer<swarm_BeliefSnapshot> snapshot_relay_;
+  // Per UAV, the first UAV of its process (group_by_host), and per group the
+  // tick's bundles being gathered.
+  std::vector<int> group_of_;
+  std::vector<std::pair<msg::Sender, int>> hosts_;
+  std::vector<dds::SensorBundler> frame_bundles_;
+  std::vector<dds::DownlinkBundler> downlink_bundles_;
+  dds::Reader<swarm_UplinkBundle> uplink_reader_;
   dds::Reader<swarm_Claims> claims_reader_;
   dds::Reader<swarm_BeliefSnapshot> snapshot_reader_;
-  dds::Reader<swarm_Action> action_reader_;
+  dds::Reader<swarm_ActionBundle> action_reader_;
   dds::Reader<swarm_Hello> hello_reader_;
   dds::Reader<swarm_EpisodeReport> ground_reports_;  // every process's; the ground station's end an episode
   sim::SimProtocol protocol_;  // last: it sends on the writers above

@@ -69,6 +69,10 @@ void SimProtocol::start_episode(int episode, std::uint64_t seed) {
   if (scenario_.link.delays())
     arrival_history_.assign(uavs, std::vector<int>(static_cast<std::size_t>(scenario_.horizon) + 2, 0));
   held_.assign(uavs, {});  // what was in flight went with the episode
+  // Every agent has the agent timeout from the start to act: with hundreds of
+  // UAVs, joining takes longer than that, and counting from the simulator's
+  // start lost every UAV at step 1 in real time (K = 256, issue 28).
+  last_heard_.assign(uavs, Clock::now());
   deadline_misses_ = late_uplinks_ = 0;
   delayed_uplinks_ = records_delayed_ = delay_steps_ = 0;
   delay_ms_sum_ = delay_ms_max_ = 0;
@@ -298,20 +302,22 @@ void SimProtocol::close_tick() {
   out_.tick_close(close_);
   closing_ = true;
   have_claims_ = false;
-  snapshots_seen_ = 0;
+  snapshot_seen_ = false;
   evidence_gain_ = 0;
 }
 
-bool SimProtocol::on_snapshot(int uav, int t) {
-  if (closing_ && t == t_) ++snapshots_seen_;
-  return valid_uav(uav) && linked_now_[uav];
+bool SimProtocol::on_snapshot(int episode, int t) {
+  if (!closing_ || episode != episode_ || t != t_ || snapshot_seen_) return false;
+  snapshot_seen_ = true;
+  return true;
 }
 
-// The ground station snapshots its map for each UAV newly in range.
-int SimProtocol::expected_snapshots() const {
-  int expected = 0;
-  for (int k = 0; k < scenario_.uav_count; ++k) expected += linked_now_[k] && !linked_before_[k];
-  return expected;
+// The ground station snapshots its map once in a step in which UAVs come
+// back in range (they missed deltas).
+bool SimProtocol::snapshot_due() const {
+  for (int k = 0; k < scenario_.uav_count; ++k)
+    if (linked_now_[k] && !linked_before_[k]) return true;
+  return false;
 }
 
 void SimProtocol::on_claims(const msg::Claims& c) {
@@ -324,9 +330,9 @@ void SimProtocol::on_claims(const msg::Claims& c) {
     }
   for (const auto& ack : c.acks)
     if (valid_uav(ack.uav)) acked_[ack.uav] = ack.upto;
-  delta_cells_ = c.changed;
-  delta_ageing_ = c.ageing;
-  for (const auto& d : delta_cells_)
+  delta_.changed = c.changed;
+  delta_.ageing = c.ageing;
+  for (const auto& d : delta_.changed)
     if (d.cell >= 0 && d.cell < cells) view_.changed(d.cell, d.t, d.n);
   view_.age(c.ageing);
   view_.synced(c.synced);
@@ -334,7 +340,7 @@ void SimProtocol::on_claims(const msg::Claims& c) {
   have_claims_ = true;
 }
 
-bool SimProtocol::claims_complete() const { return have_claims_ && snapshots_seen_ >= expected_snapshots(); }
+bool SimProtocol::claims_complete() const { return have_claims_ && (snapshot_seen_ || !snapshot_due()); }
 
 // A restarted ground station recovers from its journal the ticks it had
 // processed (ground_station/journal.hpp) and answers the last again; a tick
@@ -350,16 +356,26 @@ void SimProtocol::resend_to_new_ground() {
        "; its tick close was sent again");
 }
 
-// One message per live UAV: the step's outcome, and the ack and the map's
-// change where the channel reaches it (every UAV with an ideal downlink).
+// The map's change goes out once, for every live UAV the channel reaches
+// (every live UAV with an ideal downlink): O(K) bytes a step, where a copy in
+// each UAV's downlink made it O(K²). Then one downlink per live UAV: the
+// step's outcome, the ack where the channel reaches it, and whether the delta
+// (or, newly in range, the snapshot) is for it.
 msg::StepReport SimProtocol::finish_step() {
   closing_ = false;
   const auto& r = sim_.finish_step(evidence_gain_);
   const msg::StepReport report{episode_, t_, r.reward, r.verified, r.false_claims, r.done, r.success};
   const bool gated = scenario_.downlink == core::Downlink::kGated;
+  const auto reached = [&](int k) { return alive_[k] && (!gated || linked_now_[k]); };
+  delta_.episode = episode_;
+  delta_.t = t_;
+  delta_.recipients.clear();
+  for (int k = 0; k < scenario_.uav_count; ++k)
+    if (reached(k)) delta_.recipients.push_back(k);
+  if (!delta_.recipients.empty()) out_.map_delta(delta_);
   for (int k = 0; k < scenario_.uav_count; ++k) {
     if (!alive_[k]) continue;
-    msg::Downlink& d = downlink_;  // reused: its map change keeps its storage
+    msg::Downlink& d = downlink_;
     d.episode = episode_;
     d.t = t_;
     d.uav = k;
@@ -368,11 +384,8 @@ msg::StepReport SimProtocol::finish_step() {
     d.success = report.success;
     d.has_ack = linked_now_[k];
     d.acked = acked_[k];
-    d.has_delta = !gated || linked_now_[k];
-    d.snapshot = linked_now_[k] && !linked_before_[k];  // as the ground station decides (expected_snapshots)
-    d.ageing = delta_ageing_;
-    if (d.has_delta) d.changed = delta_cells_;
-    else d.changed.clear();
+    d.has_delta = reached(k);
+    d.snapshot = linked_now_[k] && !linked_before_[k];  // as the ground station decides (snapshot_due)
     out_.downlink(d);
   }
   return report;

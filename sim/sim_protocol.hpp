@@ -39,6 +39,9 @@ class SimOutbox {
   virtual void frame(const msg::SensorFrame& frame) = 0;
   virtual void tick_close(const msg::TickClose& close) = 0;
   virtual void downlink(const msg::Downlink& downlink) = 0;
+  // The map's change of the step, once for all the UAVs it reaches (before
+  // their downlinks).
+  virtual void map_delta(const msg::MapDelta& delta) = 0;
   // Whether our frame, downlink and snapshot writers for UAV `uav` reach
   // `process`'s readers (all matched): a frame sent before would be lost.
   virtual bool reaches_agent(int uav, const msg::Sender& process) const = 0;
@@ -110,15 +113,17 @@ class SimProtocol {
   void end_relay();
 
   void close_tick();
-  // Whether a snapshot the ground station sent for `uav` is to be relayed to
-  // it (only to a UAV the channel reaches); one for step t is counted.
-  bool on_snapshot(int uav, int t);
+  // Whether a snapshot the ground station sent is to be relayed: the first
+  // for the open step (for the UAVs newly in range) is, and counted; a second
+  // (a restarted ground station answering again) or a stale one is not.
+  bool on_snapshot(int episode, int t);
   void on_claims(const msg::Claims& claims);
   bool claims_complete() const;
   // A ground station started again that can hear us is sent the open tick
   // close again (or the episode's end, after close_episode).
   void resend_to_new_ground();
-  // The step's outcome; each live UAV is sent its downlink.
+  // The step's outcome: the map's change once for the UAVs the channel
+  // reaches, and each live UAV its downlink.
   msg::StepReport finish_step();
 
   // The episode's end for the ground station; its report is waited for.
@@ -130,6 +135,8 @@ class SimProtocol {
   const Simulator& simulator() const { return sim_; }
   ViewTracker& view() { return view_; }
   const std::vector<std::uint8_t>& alive() const { return alive_; }
+  // The process whose messages for UAV `uav` are taken (none before joining).
+  const MaybeSender& host(int uav) const { return host_[static_cast<std::size_t>(uav)]; }
   const std::vector<std::uint64_t>& acked() const { return acked_; }
   // Per UAV, the records of its uplinks the channel holds (link.latency).
   const std::vector<int>& in_flight();
@@ -149,7 +156,7 @@ class SimProtocol {
   bool from_host(int uav, const MaybeSender& sender, long long& ignored) const;
   void heard_from_lost(int uav, const MaybeSender& sender);
   bool reaches_rejoiner(int uav) const;
-  int expected_snapshots() const;
+  bool snapshot_due() const;
   void lose(int uav, const std::string& why);
   void shelve_uplinks();
   void relay(const msg::Uplink& uplink);
@@ -192,11 +199,10 @@ class SimProtocol {
   std::vector<msg::Uplink> spare_uplinks_;  // slots not needed this step, kept with their storage
   msg::SensorFrame frame_;            // scratch, reused: every tick's messages
   msg::Downlink downlink_;            // would otherwise churn the heap
+  msg::MapDelta delta_;               // the map's change of the step, from the claims
   bool have_claims_ = false;
-  int snapshots_seen_ = 0;
+  bool snapshot_seen_ = false;
   double evidence_gain_ = 0;
-  std::vector<msg::StoredCell> delta_cells_;  // the map's change of the step
-  evidence::AgeStep delta_ageing_;
   bool ground_reported_ = false;
   std::string events_;
   long long deadline_misses_ = 0, late_uplinks_ = 0;

@@ -95,11 +95,13 @@ int main(int argc, char** argv) {
     std::vector<swarm_EvidenceMsg> repeated{record(1, 7, 0.9, 0, 0.1), record(2, 8, 0.9, 0, 0.1),
                                             record(3, 9, 0.9, 0, 0.1)};
     auto send = [&](int uav, std::vector<swarm_EvidenceMsg>& records) {
-      swarm_Uplink msg{};
-      msg.episode = 0;
-      msg.uav = uav;
-      msg.t = tick + 1;
-      swarm::dds::borrow(msg.records, records);
+      std::vector<swarm_Uplink> one(1);
+      one[0].episode = 0;
+      one[0].uav = uav;
+      one[0].t = tick + 1;
+      swarm::dds::borrow(one[0].records, records);
+      swarm_UplinkBundle msg{};
+      swarm::dds::borrow(msg.uplinks, one);
       uplink.write(msg);
     };
     int sent = 0, matched = 0;

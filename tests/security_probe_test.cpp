@@ -45,7 +45,11 @@ int main(int argc, char** argv) {
   expect(true, "writes its uplink on air", [&] { node.writer(t.uplink, kAirPartition, step_qos()); });
   expect(false, "reads sensor frames on uav/2", [&] { node.reader(t.sensor, uav_partition(2), step_qos()); });
   expect(false, "reads downlinks on uav/2", [&] { node.reader(t.downlink, uav_partition(2), step_qos()); });
-  expect(false, "reads map snapshots on uav/2", [&] { node.reader(t.snapshot, uav_partition(2), step_qos()); });
+  expect(true, "reads the map's change on map", [&] { node.reader(t.map_delta, kMapPartition, step_qos()); });
+  expect(true, "reads map snapshots on map", [&] { node.reader(t.snapshot, kMapPartition, step_qos()); });
+  expect(false, "reads map snapshots on ground", [&] { node.reader(t.snapshot, kGroundPartition, step_qos()); });
+  expect(false, "writes the map's change on map", [&] { node.writer(t.map_delta, kMapPartition, step_qos()); });
+  expect(false, "writes map snapshots on map", [&] { node.writer(t.snapshot, kMapPartition, step_qos()); });
   expect(false, "writes sensor frames on uav/1", [&] { node.writer(t.sensor, uav_partition(1), step_qos()); });
   expect(false, "writes a tick close", [&] { node.writer(t.tick_close, kGroundPartition, step_qos()); });
   expect(false, "writes claims", [&] { node.writer(t.claims, kGroundPartition, step_qos()); });

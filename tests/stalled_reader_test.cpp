@@ -89,7 +89,7 @@ class Watcher {
     dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_SECS(10));
     dds_qset_history(qos, DDS_HISTORY_KEEP_ALL, 0);
     if (history == "full") dds_qset_resource_limits(qos, 1, 1, 1);
-    for (const std::string partition : {"", "ground", "air", "uav/0", "uav/1", "uav/2"}) {
+    for (const std::string partition : {"", "ground", "air", "map", "uav/0", "uav/1", "uav/2"}) {
       dds_qos_t* sub_qos = dds_create_qos();
       const char* name = partition.c_str();
       dds_qset_partition(sub_qos, 1, &name);
@@ -98,7 +98,7 @@ class Watcher {
       dds_delete_qos(sub_qos);
       for (dds_entity_t topic : {t.scenario.get(), t.episode_start.get(), t.hello.get(), t.episode_report.get(),
                                  t.sensor.get(), t.uplink.get(), t.tick_close.get(), t.claims.get(), t.downlink.get(),
-                                 t.snapshot.get(), t.step_report.get(), t.action.get(), t.policy_command.get(),
+                                 t.map_delta.get(), t.snapshot.get(), t.step_report.get(), t.action.get(), t.policy_command.get(),
                                  t.policy_ack.get(), t.view.get()})
         readers_.push_back(swarm::dds::check(dds_create_reader(subscriber, topic, qos, nullptr), "dds_create_reader"));
     }

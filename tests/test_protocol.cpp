@@ -43,11 +43,13 @@ msg::TickClose episode_over(int episode, int t) {
 // What the ground station sent, in order.
 struct StationLog final : gs::StationOutbox {
   std::vector<msg::Claims> claims_sent;
-  std::vector<std::pair<int, int>> snapshots;  // (uav, t)
+  std::vector<std::pair<std::vector<int>, int>> snapshots;  // (recipients, t)
   std::vector<gs::StationReport> reports;
   int refusals = 0;
   void claims(const msg::Claims& c) override { claims_sent.push_back(c); }
-  void snapshot(int uav, int t, const evidence::BeliefMap&) override { snapshots.push_back({uav, t}); }
+  void snapshot(int, int t, const std::vector<int>& recipients, const evidence::BeliefMap&) override {
+    snapshots.push_back({recipients, t});
+  }
   void report(const gs::StationReport& r) override { reports.push_back(r); }
   void refused(const char*, int) override { ++refusals; }
 };
@@ -307,17 +309,26 @@ msg::SensorFrame frame(int t, bool linked, std::vector<evidence::EvidenceRecord>
   return {episode, 0, t, 13, linked, acked, std::move(readings)};
 }
 
-msg::Downlink downlink(int t, std::vector<msg::StoredCell> changed, std::uint64_t acked = 0, bool snapshot = false,
-                       bool done = false) {
-  msg::Downlink d;
-  d.t = t;
-  d.has_ack = true;
-  d.acked = acked;
-  d.has_delta = true;
-  d.snapshot = snapshot;
-  d.ageing = {0.99, 0.99};
-  d.changed = std::move(changed);
-  d.done = done;
+// A step's downlink to UAV 0 and the map's change that comes with it (on
+// its own topic, once for every UAV it reaches).
+struct Down {
+  msg::Downlink downlink;
+  msg::MapDelta delta;
+};
+
+Down downlink(int t, std::vector<msg::StoredCell> changed, std::uint64_t acked = 0, bool snapshot = false,
+              bool done = false) {
+  Down d;
+  d.downlink.t = t;
+  d.downlink.has_ack = true;
+  d.downlink.acked = acked;
+  d.downlink.has_delta = true;
+  d.downlink.snapshot = snapshot;
+  d.downlink.done = done;
+  d.delta.t = t;
+  d.delta.ageing = {0.99, 0.99};
+  d.delta.recipients = {0};
+  d.delta.changed = std::move(changed);
   return d;
 }
 
@@ -335,6 +346,10 @@ struct Rig {
     agent.advance(0);
     agent.settle();
   }
+  void deliver(const Down& d) {
+    agent.on_map_delta(d.delta);
+    agent.on_downlink(0, d.downlink);
+  }
   evidence::BeliefMap fresh_map() const {
     return evidence::BeliefMap(scenario.grid_size * scenario.grid_size, evidence::observed_model(scenario));
   }
@@ -350,8 +365,8 @@ TEST_CASE("an agent applies a downlink overtaken by the next frame", "[protocol]
   rig.agent.on_frame(0, frame(1, true));
   rig.agent.on_frame(0, frame(2, true));  // a slow agent: step 2's frame before step 1's downlink
   rig.pump();
-  rig.agent.on_downlink(0, downlink(1, {{3, 0.5, 0.25}}));
-  rig.agent.on_downlink(0, downlink(2, {{4, 0.125, 0.5}}));
+  rig.deliver(downlink(1, {{3, 0.5, 0.25}}));
+  rig.deliver(downlink(2, {{4, 0.125, 0.5}}));
   rig.pump();
   auto expected = rig.fresh_map();
   expected.set_stored(3, 0.5, 0.25);
@@ -370,21 +385,21 @@ TEST_CASE("an agent keeps a snapshot that comes before its step's frame", "[prot
   // stale replica, wrong until the UAV next re-entered coverage.
   Rig rig;
   rig.agent.on_frame(0, frame(1, false));  // in a blocked zone
-  rig.agent.on_downlink(0, downlink(1, {{3, 0.5, 0.25}}));
+  rig.deliver(downlink(1, {{3, 0.5, 0.25}}));
   rig.pump();
-  msg::Snapshot snapshot{0, 2, {1.0, 1.0}, {1.0, 1.0}, std::vector<double>(144, 0.0), std::vector<double>(144, 0.0)};
+  msg::Snapshot snapshot{0, 2, {0}, {1.0, 1.0}, {1.0, 1.0}, std::vector<double>(144, 0.0), std::vector<double>(144, 0.0)};
   snapshot.stored_t[17] = 0.75, snapshot.stored_n[17] = 0.125;
-  rig.agent.on_snapshot(0, snapshot);  // back in range: the whole map, before the frame
+  rig.agent.on_snapshot(snapshot);  // back in range: the whole map, before the frame
   rig.pump();
   rig.agent.on_frame(0, frame(2, true));
-  rig.agent.on_downlink(0, downlink(2, {}, 0, true));
+  rig.deliver(downlink(2, {}, 0, true));
   rig.pump();
   auto expected = rig.fresh_map();
   expected.assign_stored({1.0, 1.0}, {1.0, 1.0}, snapshot.stored_t.data(), snapshot.stored_n.data(), 144);
   CHECK(rig.agent.replica(0).digest() == expected.digest());
   // Step 3's delta lands on the snapshot.
   rig.agent.on_frame(0, frame(3, true));
-  rig.agent.on_downlink(0, downlink(3, {{5, 0.25, 0.25}}));
+  rig.deliver(downlink(3, {{5, 0.25, 0.25}}));
   rig.pump();
   expected.set_stored(5, 0.25, 0.25);
   expected.decay(0.99);
@@ -394,10 +409,10 @@ TEST_CASE("an agent keeps a snapshot that comes before its step's frame", "[prot
 TEST_CASE("an agent applies a duplicated downlink once and skips a lost one, counting it", "[protocol][agent]") {
   Rig rig;
   rig.agent.on_frame(0, frame(1, true));
-  rig.agent.on_downlink(0, downlink(1, {{3, 0.5, 0.25}}));
-  rig.agent.on_downlink(0, downlink(1, {{3, 0.5, 0.25}}));
+  rig.deliver(downlink(1, {{3, 0.5, 0.25}}));
+  rig.deliver(downlink(1, {{3, 0.5, 0.25}}));
   rig.pump();
-  rig.agent.on_downlink(0, downlink(1, {{3, 0.5, 0.25}}));  // after it was applied
+  rig.deliver(downlink(1, {{3, 0.5, 0.25}}));  // after it was applied
   rig.pump();
   auto expected = rig.fresh_map();
   expected.set_stored(3, 0.5, 0.25);
@@ -407,7 +422,7 @@ TEST_CASE("an agent applies a duplicated downlink once and skips a lost one, cou
   rig.agent.on_frame(0, frame(2, true));
   rig.pump();
   rig.agent.on_frame(0, frame(3, true));
-  rig.agent.on_downlink(0, downlink(3, {{4, 0.25, 0.5}}, 0, false, true));
+  rig.deliver(downlink(3, {{4, 0.25, 0.5}}, 0, false, true));
   rig.pump();
   expected.set_stored(4, 0.25, 0.5);
   expected.decay(0.99);
@@ -416,11 +431,68 @@ TEST_CASE("an agent applies a duplicated downlink once and skips a lost one, cou
   CHECK(rig.log.reports[0].lost_downlinks == 1);
 }
 
+TEST_CASE("an agent takes a step's map change once for the UAVs it hosts, and only those its downlink says", "[protocol][agent]") {
+  // Issue 28: the delta comes once for every UAV the channel reaches, not in
+  // each UAV's downlink; the simulator still decides who hears it.
+  const auto scenario = tiny();
+  AgentLog log;
+  agents::AgentProtocol agent(scenario, 2, 0, 2, log);
+  agent.on_start(start(scenario, 0));
+  agent.settle();
+  auto linked = frame(1, true), blocked = frame(1, false);
+  blocked.uav = 1;
+  agent.on_frame(0, linked);
+  agent.on_frame(1, blocked);
+  Down d = downlink(1, {{3, 0.5, 0.25}});
+  msg::Downlink for_blocked = d.downlink;
+  for_blocked.uav = 1;
+  for_blocked.has_ack = for_blocked.has_delta = false;
+  agent.on_downlink(0, d.downlink);
+  agent.on_downlink(1, for_blocked);
+  for (int i = 0; i < 2; ++i) agent.advance(i);
+  agent.settle();
+  // UAV 0 waits for the delta its downlink announces; UAV 1 goes on without it.
+  CHECK(log.actions == std::vector<std::pair<int, int>>{{0, 1}, {1, 1}, {1, 2}});
+  agent.on_map_delta(d.delta);
+  for (int i = 0; i < 2; ++i) agent.advance(i);
+  agent.settle();
+  CHECK(log.actions.back() == std::pair<int, int>{0, 2});
+  auto expected = evidence::BeliefMap(scenario.grid_size * scenario.grid_size, evidence::observed_model(scenario));
+  const auto fresh = expected.digest();
+  expected.set_stored(3, 0.5, 0.25);
+  expected.decay(0.99);
+  CHECK(agent.replica(0).digest() == expected.digest());
+  CHECK(agent.replica(1).digest() == fresh);  // blocked: nothing applied
+  REQUIRE(log.updates.size() == 1);
+  CHECK(agent.rejected() == 0);
+  // An entry naming a UAV this process does not host is refused.
+  CHECK(agent.index_of(2, "a downlink", 2) == -1);
+  CHECK(agent.index_of(1, "a downlink", 2) == 1);
+  CHECK(agent.rejected() == 1);
+}
+
+TEST_CASE("an agent counts a lost map change and goes on", "[protocol][agent]") {
+  Rig rig;
+  rig.agent.on_frame(0, frame(1, true));
+  rig.agent.on_downlink(0, downlink(1, {{3, 0.5, 0.25}}).downlink);  // step 1's delta is lost ...
+  rig.pump();
+  CHECK(rig.log.actions.size() == 1);  // ... but not known lost yet: the UAV waits
+  rig.agent.on_frame(0, frame(2, true));
+  rig.deliver(downlink(2, {{4, 0.25, 0.5}}, 0, false, true));  // ... until step 2's comes
+  rig.pump();
+  auto expected = rig.fresh_map();
+  expected.set_stored(4, 0.25, 0.5);
+  expected.decay(0.99);
+  CHECK(rig.agent.replica(0).digest() == expected.digest());
+  REQUIRE(rig.log.reports.size() == 1);
+  CHECK(rig.log.reports[0].lost_downlinks == 1);
+}
+
 TEST_CASE("an agent buffers evidence without a link, sends it with the next uplink and drops what is acknowledged",
           "[protocol][agent]") {
   Rig rig;
   rig.agent.on_frame(0, frame(1, false, {record(3, 1, 0), record(4, 1, 0)}));
-  rig.agent.on_downlink(0, downlink(1, {}));
+  rig.deliver(downlink(1, {}));
   rig.pump();
   CHECK(rig.log.uplinks.empty());
   CHECK(rig.agent.agent(0).pending().size() == 2);
@@ -433,7 +505,7 @@ TEST_CASE("an agent buffers evidence without a link, sends it with the next upli
   CHECK(u.records[1].seq == 2);
   CHECK(u.records[2].seq == 3);
   CHECK(u.records[2].cell == 5);
-  rig.agent.on_downlink(0, downlink(2, {}, 3));
+  rig.deliver(downlink(2, {}, 3));
   rig.pump();
   CHECK(rig.agent.agent(0).pending().size() == 0);
   CHECK(rig.agent.agent(0).records_buffered() == 2);
@@ -442,7 +514,7 @@ TEST_CASE("an agent buffers evidence without a link, sends it with the next upli
 TEST_CASE("an agent holds an uplink no acknowledgement covered and resends it", "[protocol][agent]") {
   Rig rig;
   rig.agent.on_frame(0, frame(1, true, {record(3, 1, 0)}));
-  rig.agent.on_downlink(0, downlink(1, {}, 0));  // real time: the uplink came late, not acknowledged
+  rig.deliver(downlink(1, {}, 0));  // real time: the uplink came late, not acknowledged
   rig.pump();
   rig.agent.on_frame(0, frame(2, true, {record(4, 2, 0)}));
   rig.pump();
@@ -450,7 +522,7 @@ TEST_CASE("an agent holds an uplink no acknowledgement covered and resends it", 
   REQUIRE(rig.log.uplinks[1].records.size() == 2);
   CHECK(rig.log.uplinks[1].records[0].seq == 1);  // step 1's, again
   CHECK(rig.log.uplinks[1].records[1].seq == 2);
-  rig.agent.on_downlink(0, downlink(2, {}, 2));
+  rig.deliver(downlink(2, {}, 2));
   rig.pump();
   CHECK(rig.agent.agent(0).pending().size() == 0);
 }
@@ -460,10 +532,10 @@ TEST_CASE("with latency an agent keeps sent records in flight and resends only t
   scenario.link.latency = 2;
   Rig rig(scenario);
   rig.agent.on_frame(0, frame(1, true, {record(3, 1, 0)}));
-  rig.agent.on_downlink(0, downlink(1, {}, 0));  // on its way: arrives at step 3
+  rig.deliver(downlink(1, {}, 0));  // on its way: arrives at step 3
   rig.pump();
   rig.agent.on_frame(0, frame(2, true, {record(4, 2, 0)}));
-  rig.agent.on_downlink(0, downlink(2, {}, 0));
+  rig.deliver(downlink(2, {}, 0));
   rig.pump();
   rig.agent.on_frame(0, frame(3, true, {record(5, 3, 0)}));
   rig.pump();
@@ -474,7 +546,7 @@ TEST_CASE("with latency an agent keeps sent records in flight and resends only t
   CHECK(rig.agent.agent(0).records_resent() == 0);
   // Step 3's acknowledgement should cover step 1's record (sent 2 steps before) and does not:
   // it is overdue, goes back on board in front, and is sent first at step 4.
-  rig.agent.on_downlink(0, downlink(3, {}, 0));
+  rig.deliver(downlink(3, {}, 0));
   rig.pump();
   rig.agent.on_frame(0, frame(4, true, {record(6, 4, 0)}));
   rig.pump();
@@ -496,7 +568,7 @@ TEST_CASE("an agent sends at most the uplink budget, oldest first, and keeps the
   REQUIRE(rig.log.uplinks[0].records.size() == 2);
   CHECK(rig.log.uplinks[0].records[1].seq == 2);
   CHECK(rig.agent.agent(0).pending().size() == 1);  // seq 3, kept on board
-  rig.agent.on_downlink(0, downlink(1, {}, 2));
+  rig.deliver(downlink(1, {}, 2));
   rig.pump();
   rig.agent.on_frame(0, frame(2, true, {record(6, 2, 0), record(7, 2, 0)}));
   rig.pump();
@@ -520,8 +592,8 @@ TEST_CASE("an agent refuses bad frames, downlinks, snapshots and starts, and cou
   Rig rig;
   rig.agent.on_frame(0, frame(1, true, {record(144, 1, 0)}));          // a reading off the grid
   rig.agent.on_frame(0, frame(1, true, {record(3, 1, 0, 0.9, 0.9)}));  // not a mass
-  rig.agent.on_downlink(0, downlink(1, {{-1, 0.5, 0.25}}));
-  rig.agent.on_snapshot(0, {0, 2, {1.0, 1.0}, {1.0, 1.0}, std::vector<double>(3), std::vector<double>(3)});
+  rig.deliver(downlink(1, {{-1, 0.5, 0.25}}));
+  rig.agent.on_snapshot({0, 2, {0}, {1.0, 1.0}, {1.0, 1.0}, std::vector<double>(3), std::vector<double>(3)});
   auto bad_start = start(rig.scenario, 1);
   bad_start.start_cells[1] = 1 << 30;
   rig.agent.on_start(bad_start);
@@ -537,12 +609,13 @@ TEST_CASE("an agent refuses a step past the horizon and skips lost downlinks at 
   // replica's catch-up skip two billion lost downlinks one at a time.
   Rig rig;
   rig.agent.on_frame(0, frame(INT_MAX, true));
-  rig.agent.on_downlink(0, downlink(INT_MAX, {}));
-  rig.agent.on_snapshot(0, {0, rig.scenario.horizon + 1, {1.0, 1.0}, {1.0, 1.0}, std::vector<double>(144), std::vector<double>(144)});
-  CHECK(rig.agent.rejected() == 3);
+  rig.agent.on_downlink(0, downlink(INT_MAX, {}).downlink);
+  rig.agent.on_map_delta(downlink(INT_MAX, {}).delta);
+  rig.agent.on_snapshot({0, rig.scenario.horizon + 1, {0}, {1.0, 1.0}, {1.0, 1.0}, std::vector<double>(144), std::vector<double>(144)});
+  CHECK(rig.agent.rejected() == 4);
   // Steps 1..5 of 6 lost: skipped together, counted one each.
   for (int t = 1; t <= 6; ++t) rig.agent.on_frame(0, frame(t, true));
-  rig.agent.on_downlink(0, downlink(6, {}, 0, false, true));
+  rig.deliver(downlink(6, {}, 0, false, true));
   rig.pump();
   REQUIRE(rig.log.reports.size() == 1);
   CHECK(rig.log.reports[0].lost_downlinks == 5);
@@ -584,6 +657,7 @@ struct SimLog final : sim::SimOutbox {
   std::vector<msg::SensorFrame> frames;
   std::vector<msg::TickClose> closes;
   std::vector<msg::Downlink> downlinks;
+  std::vector<msg::MapDelta> deltas;
   std::vector<std::string> notes;
   std::set<std::pair<int, msg::Sender>> agents_reached;
   std::set<msg::Sender> grounds_reached;
@@ -591,6 +665,7 @@ struct SimLog final : sim::SimOutbox {
   void frame(const msg::SensorFrame& f) override { frames.push_back(f); }
   void tick_close(const msg::TickClose& c) override { closes.push_back(c); }
   void downlink(const msg::Downlink& d) override { downlinks.push_back(d); }
+  void map_delta(const msg::MapDelta& d) override { deltas.push_back(d); }
   bool reaches_agent(int uav, const msg::Sender& p) const override { return agents_reached.count({uav, p}) > 0; }
   bool reaches_ground(const msg::Sender& p) const override { return grounds_reached.count(p) > 0; }
   void note(const std::string& event) override { notes.push_back(event); }
@@ -719,6 +794,38 @@ TEST_CASE("the simulator forwards every acknowledgement the ground station gives
   rig.act_and_relay();
   CHECK(rig.log.frames.back().acked == 9);  // a restarted agent numbers from here
   CHECK(rig.sim.acked()[0] == 4);
+}
+
+TEST_CASE("the simulator sends the map's change once a step, for the live UAVs the channel reaches", "[protocol][sim]") {
+  SimRig rig;
+  rig.act_and_relay();
+  auto claims = rig.claims({{0, 0}, {1, 0}});
+  claims.changed = {{3, 0.5, 0.25}, {9, 0.125, 0.5}};
+  rig.sim.on_claims(claims);
+  rig.sim.finish_step();
+  REQUIRE(rig.log.deltas.size() == 1);
+  CHECK(rig.log.deltas[0].recipients == std::vector<std::int32_t>{0, 1});
+  CHECK(rig.log.deltas[0].changed.size() == 2);
+  CHECK(rig.log.deltas[0].changed[1].cell == 9);
+  REQUIRE(rig.log.downlinks.size() == 2);
+  CHECK((rig.log.downlinks[0].has_delta && rig.log.downlinks[1].has_delta));
+  // Step 2: UAV 1 sends no action and is lost; the delta is for UAV 0 alone.
+  rig.sim.begin_actions(rig.now);
+  rig.sim.on_action({0, 0, 2, core::kEast}, kAgent, rig.now);
+  rig.sim.end_actions(rig.now);
+  rig.sim.step();
+  rig.sim.on_uplink({0, 2, {}, 0}, kAgent);
+  rig.sim.end_relay();
+  rig.sim.close_tick();
+  CHECK_FALSE(rig.sim.on_snapshot(0, 1));  // a stale snapshot is not relayed
+  CHECK(rig.sim.on_snapshot(0, 2));
+  CHECK_FALSE(rig.sim.on_snapshot(0, 2));  // nor a second one for the step (a ground station answering again)
+  rig.sim.on_claims(rig.claims({{0, 0}, {1, 0}}));
+  rig.sim.finish_step();
+  REQUIRE(rig.log.deltas.size() == 2);
+  CHECK(rig.log.deltas[1].recipients == std::vector<std::int32_t>{0});
+  REQUIRE(rig.log.downlinks.size() == 3);
+  CHECK(rig.log.downlinks[2].uav == 0);
 }
 
 TEST_CASE("the simulator relays a late uplink only if its UAV was linked when it was sent", "[protocol][sim]") {

@@ -18,6 +18,7 @@ struct AgentProtocol::Hosted {
   int waiting_for = 0;  // the step whose downlink is awaited, 0 when acting
   int last_frame = 0;   // the step of the last frame taken
   int applied = 0;      // the last step whose downlink the replica has had
+  int synced = 0;       // the replica holds every change of the map up to this step (told in uplinks)
   bool linked = true;
   std::uint64_t next_seq = 1;  // seq of the next record recorded
   bool done = false;
@@ -93,8 +94,10 @@ void AgentProtocol::on_map_delta(const msg::MapDelta& d) {
 void AgentProtocol::on_snapshot(const msg::Snapshot& s) {
   if (s.episode != episode_ || s.t <= oldest_applied()) return;
   if (s.t > scenario_.horizon) return refuse("a snapshot", s.t);
-  const auto cells = static_cast<std::size_t>(scenario_.grid_size) * scenario_.grid_size;
-  if (s.stored_t.size() != cells || s.stored_n.size() != cells) return refuse("a snapshot", s.t);
+  const int cells = scenario_.grid_size * scenario_.grid_size;
+  if (s.since < 0 || s.since >= s.t || s.cells.size() > static_cast<std::size_t>(cells)) return refuse("a snapshot", s.t);
+  for (const auto& c : s.cells)
+    if (c.cell < 0 || c.cell >= cells) return refuse("a snapshot", s.t);
   snapshots_[s.t] = s;
 }
 
@@ -175,6 +178,7 @@ void AgentProtocol::start_episode(const msg::EpisodeStart& s) {
   reported_ = false;
   deltas_.clear();
   snapshots_.clear();
+  planes_owner_ = nullptr;
   for (auto& u : uavs_) {
     u->cell = s.start_cells.at(static_cast<std::size_t>(u->id));
     u->agent.reset(u->cell, s.blocked);
@@ -186,7 +190,7 @@ void AgentProtocol::start_episode(const msg::EpisodeStart& s) {
     u->in_flight.clear();
     u->sent_at.clear();
     u->waiting_for = 0;
-    u->last_frame = u->applied = 0;
+    u->last_frame = u->applied = u->synced = 0;
     u->done = false;
     act(*u, 1);
   }
@@ -224,11 +228,8 @@ void AgentProtocol::apply_downlinks(Hosted& u) {
     if (d.snapshot) {
       const auto s = snapshots_.find(t);
       if (s == snapshots_.end() && !lost(snapshots_, t)) return;  // not come yet
-      if (s == snapshots_.end()) ++lost_downlinks_;  // lost: the replica waits for the next snapshot
-      else
-        u.replica.assign_stored(s->second.scale, s->second.inverse_scale, s->second.stored_t.data(),
-                                s->second.stored_n.data(), static_cast<int>(s->second.stored_t.size()));
-      snapshot_applied = s != snapshots_.end();
+      snapshot_applied = s != snapshots_.end() && apply_snapshot(u, s->second);
+      if (!snapshot_applied) ++lost_downlinks_;  // lost: the replica waits for the next snapshot
     } else if (d.has_delta) {
       const auto found = deltas_.find(t);
       if (found == deltas_.end() && !lost(deltas_, t)) return;  // not come yet
@@ -239,6 +240,17 @@ void AgentProtocol::apply_downlinks(Hosted& u) {
     u.applied = t;
     u.downs.erase(u.downs.begin(), u.downs.upper_bound(t));
   }
+}
+
+// A snapshot holds the cells changed after step `since`: onto an empty map
+// (since 0), or onto a replica that holds the map up to `since` at least
+// (what its uplink said); one that does not cannot take it.
+bool AgentProtocol::apply_snapshot(Hosted& u, const msg::Snapshot& s) {
+  if (s.since > u.synced) return false;
+  if (s.since == 0) u.replica.reset();
+  for (const auto& c : s.cells) u.replica.set_stored(c.cell, c.t, c.n);
+  u.replica.set_scales(s.scale, s.inverse_scale);
+  return true;
 }
 
 bool AgentProtocol::valid_frame(const msg::SensorFrame& f) const {
@@ -298,7 +310,7 @@ void AgentProtocol::resend_overdue(Hosted& u, int t) {
 // its seq, as many as the uplink budget allows (Agent::uplink); what is sent
 // is in flight until acknowledged.
 void AgentProtocol::send_uplink(Hosted& u, int t) {
-  msg::Uplink uplink{u.id, t, {}, episode_};
+  msg::Uplink uplink{u.id, t, {}, episode_, u.synced};
   uplink.records.reserve(u.agent.pending().size() + fresh_.size());
   u.agent.uplink(fresh_.data(), fresh_.size(), [&](const evidence::EvidenceRecord& r) {
     uplink.records.push_back(r);
@@ -324,18 +336,35 @@ void AgentProtocol::finish_step(Hosted& u, int t, const msg::Downlink& down, con
   if (delta) {
     for (const auto& c : delta->changed) u.replica.set_stored(c.cell, c.t, c.n);
     u.replica.age(delta->ageing);
+    if (u.synced == t - 1) u.synced = t;  // else a change before was missed: still behind
   }
+  if (snapshot_applied) u.synced = t;
   if (delta || snapshot_applied) out_.replica_updated(episode_, t, u.id, u.replica);
   if (down.done) u.done = true;
 }
 
 // §5.9: observe; the process's policy decides and sends the action of step t.
 void AgentProtocol::act(Hosted& u, int t) {
-  u.agent.observe(u.cell, t - 1, [&] {
-    u.replica.write_planes(u.planes.data());
-    return u.planes.data();
-  });
+  u.agent.observe(u.cell, t - 1, [&] { return belief_planes(u); });
   out_.act(u.id, t, u.agent.observation().view());
+}
+
+// The replica's belief planes. A replica that holds every change up to the
+// step it has applied is the ground station's map of that step, bit for bit,
+// so all such replicas of one step are the same: their planes are written
+// once a step for the process, not once a UAV (at K = 64 on large.yaml, 32
+// UAVs a process, writing them was a third of an agent's time).
+const float* AgentProtocol::belief_planes(Hosted& u) {
+  const bool whole = u.synced == u.applied;
+  if (whole && planes_owner_ && planes_owner_ != &u && planes_step_ == u.applied) return planes_owner_->planes.data();
+  u.replica.write_planes(u.planes.data());
+  if (whole) {
+    planes_owner_ = &u;
+    planes_step_ = u.applied;
+  } else if (planes_owner_ == &u) {
+    planes_owner_ = nullptr;  // its planes are no longer those of a whole replica
+  }
+  return u.planes.data();
 }
 
 bool AgentProtocol::all_done() const {

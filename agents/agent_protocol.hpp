@@ -96,9 +96,11 @@ class AgentProtocol {
   void resend_overdue(Hosted& u, int t);
   void send_uplink(Hosted& u, int t);
   void finish_step(Hosted& u, int t, const msg::Downlink& down, const msg::MapDelta* delta, bool snapshot_applied);
+  bool apply_snapshot(Hosted& u, const msg::Snapshot& s);
   int oldest_applied() const;
   void forget_applied();
   void act(Hosted& u, int t);
+  const float* belief_planes(Hosted& u);
   bool all_done() const;
   void publish_report();
 
@@ -113,6 +115,9 @@ class AgentProtocol {
   // snapshots, each received once for all the UAVs hosted here.
   std::map<int, msg::MapDelta> deltas_;
   std::map<int, msg::Snapshot> snapshots_;
+  // Whose planes hold the map of step planes_step_ (belief_planes), if anyone's.
+  const Hosted* planes_owner_ = nullptr;
+  int planes_step_ = 0;
   int episode_ = -1;
   std::uint64_t episode_seed_ = 0;
   bool reported_ = false;

@@ -50,17 +50,6 @@ void BeliefMap::copy_from(const BeliefMap& other) {
   inverse_scale_n_ = other.inverse_scale_n_;
 }
 
-bool BeliefMap::assign_stored(PerPlane scale, PerPlane inverse_scale, const double* t, const double* n, int cells) {
-  if (cells != this->cells()) return false;
-  scale_t_ = scale.t;
-  inverse_scale_t_ = inverse_scale.t;
-  scale_n_ = scale.n;
-  inverse_scale_n_ = inverse_scale.n;
-  t_ = Eigen::Map<const Eigen::ArrayXd>(t, cells);
-  n_ = Eigen::Map<const Eigen::ArrayXd>(n, cells);
-  return true;
-}
-
 void BeliefMap::write_planes(float* planes) const noexcept {
   const Eigen::Index count = t_.size();
   if (model_.bayes) {

@@ -126,8 +126,12 @@ class BeliefMap {
     t_[cell] = t;
     n_[cell] = n;
   }
-  // Replaces the whole map; false when `cells` does not match.
-  bool assign_stored(PerPlane scale, PerPlane inverse_scale, const double* t, const double* n, int cells);
+  // The planes' scales as another map has them: with its changed cells'
+  // stored values (set_stored), a replica becomes that map bit for bit.
+  void set_scales(PerPlane scale, PerPlane inverse_scale) noexcept {
+    scale_t_ = scale.t, inverse_scale_t_ = inverse_scale.t;
+    scale_n_ = scale.n, inverse_scale_n_ = inverse_scale.n;
+  }
 
   double entropy(int cell) const noexcept { return deng_entropy(at(cell)); }
   std::uint64_t digest() const noexcept;  // of the true masses, bit-exact

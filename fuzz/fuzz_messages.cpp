@@ -80,7 +80,8 @@ std::vector<evidence::EvidenceRecord> records(FuzzedDataProvider& in, int t) {
 
 msg::Uplink uplink(FuzzedDataProvider& in, int episode, int t) {
   t = std::clamp(t, 0, 1000);  // the centre of the values drawn; extremes come from field()
-  return {field(in, -1, 2), field(in, t - 2, t + 1), records(in, t), in.ConsumeBool() ? episode : field(in, -1, 3)};
+  return {field(in, -1, 2), field(in, t - 2, t + 1), records(in, t), in.ConsumeBool() ? episode : field(in, -1, 3),
+          field(in, -1, t + 1)};
 }
 
 std::vector<msg::StoredCell> stored_cells(FuzzedDataProvider& in) {
@@ -91,13 +92,10 @@ std::vector<msg::StoredCell> stored_cells(FuzzedDataProvider& in) {
 
 msg::Snapshot snapshot(FuzzedDataProvider& in, int episode, int t) {
   t = std::clamp(t, 0, 1000);
-  msg::Snapshot s{in.ConsumeBool() ? episode : field(in, -1, 3), field(in, t - 1, t + 1), {}, real(in), real(in), {}, {}};
+  msg::Snapshot s{in.ConsumeBool() ? episode : field(in, -1, 3), field(in, t - 1, t + 1), {}, field(in, -1, t + 1),
+                  {real(in), real(in)}, {real(in), real(in)}, stored_cells(in)};
   s.recipients.resize(in.ConsumeIntegralInRange<std::size_t>(0, 3));
   for (auto& k : s.recipients) k = field(in, -1, 2);
-  s.stored_t.resize(length(in, 144));
-  s.stored_n.resize(in.ConsumeBool() ? s.stored_t.size() : length(in, 144));
-  for (auto& v : s.stored_t) v = real(in);
-  for (auto& v : s.stored_n) v = real(in);
   return s;
 }
 
@@ -105,9 +103,10 @@ msg::Snapshot snapshot(FuzzedDataProvider& in, int episode, int t) {
 
 struct NullStation final : gs::StationOutbox {
   void claims(const msg::Claims& c) override { check(c.acks.size() == 2); }
-  void snapshot(int, int, const std::vector<int>& recipients, const evidence::BeliefMap& map) override {
-    check(!recipients.empty() && map.cells() == 144);
-    for (const int k : recipients) check(k >= 0 && k < 2);
+  void snapshot(const msg::Snapshot& s) override {
+    check(!s.recipients.empty() && s.since >= 0 && s.since < s.t && s.cells.size() <= 144);
+    for (const int k : s.recipients) check(k >= 0 && k < 2);
+    for (const auto& c : s.cells) check(c.cell >= 0 && c.cell < 144);
   }
   void report(const gs::StationReport&) override {}
 };
@@ -127,7 +126,7 @@ void fuzz_station(FuzzedDataProvider& in) {
       continue;
     }
     msg::TickClose c{in.ConsumeBool() ? episode : field(in, -1, 3), in.ConsumeBool() ? t : field(in, -1, 90), {}, {}, {},
-                     in.ConsumeIntegralInRange(0, 31) == 0};
+                     in.ConsumeIntegralInRange(0, 31) == 0, field(in, -1, t + 1)};
     const auto linked = in.ConsumeIntegralInRange<std::size_t>(0, 3);
     for (std::size_t i = 0; i < linked; ++i) c.linked_uavs.push_back(field(in, -1, 2));
     c.linked_cells.resize(in.ConsumeBool() ? linked : length(in, linked));
@@ -274,7 +273,7 @@ void fuzz_sim(FuzzedDataProvider& in) {
       sim.close_tick();
       while (in.ConsumeIntegralInRange(0, 3) != 0) {
         msg::Claims c{in.ConsumeBool() ? episode : field(in, -1, 3), in.ConsumeBool() ? t : field(in, -1, 90),
-                      real(in), 0, 0, {}, {}, real(in), stored_cells(in)};
+                      real(in), 0, 0, {}, {}, {real(in), real(in)}, stored_cells(in)};
         c.cells.resize(in.ConsumeIntegralInRange<std::size_t>(0, 6));
         for (auto& cell : c.cells) cell = field(in, -1, 144);
         c.acks.resize(in.ConsumeIntegralInRange<std::size_t>(0, 3));
@@ -286,7 +285,7 @@ void fuzz_sim(FuzzedDataProvider& in) {
       }
       // The adapter would time out without an answer; the ground station's is supplied.
       if (!sim.claims_complete()) {
-        sim.on_claims({episode, t, 0, 0, 0, {}, {}, 1.0, {}});
+        sim.on_claims({episode, t, 0, 0, 0, {}, {}, {1.0, 1.0}, {}});
         sim.on_snapshot(episode, t);
       }
       check(sim.claims_complete());

@@ -85,23 +85,7 @@ class GroundStationProcess final : public gs::StationOutbox {
 
   void claims(const msg::Claims& claims) override { claims_writer_.write(encoder_.claims(claims)); }
 
-  void snapshot(int episode, int t, const std::vector<int>& recipients, const evidence::BeliefMap& map) override {
-    stored_t_.resize(static_cast<std::size_t>(map.cells()));
-    stored_n_.resize(static_cast<std::size_t>(map.cells()));
-    for (int c = 0; c < map.cells(); ++c) stored_t_[c] = map.stored_t(c), stored_n_[c] = map.stored_n(c);
-    recipients_.assign(recipients.begin(), recipients.end());
-    swarm_BeliefSnapshot snapshot{};
-    snapshot.episode = episode;
-    snapshot.t = t;
-    dds::borrow(snapshot.recipients, recipients_);
-    snapshot.scale_t = map.scale().t;
-    snapshot.scale_n = map.scale().n;
-    snapshot.inverse_scale_t = map.inverse_scale().t;
-    snapshot.inverse_scale_n = map.inverse_scale().n;
-    dds::borrow(snapshot.stored_t, stored_t_);
-    dds::borrow(snapshot.stored_n, stored_n_);
-    snapshot_writer_.write(snapshot);
-  }
+  void snapshot(const msg::Snapshot& snapshot) override { snapshot_writer_.write(encoder_.snapshot(snapshot)); }
 
   void report(const gs::StationReport& r) override {
     swarm_EpisodeReport report{};
@@ -135,8 +119,6 @@ class GroundStationProcess final : public gs::StationOutbox {
   dds::Encoder encoder_;
   msg::TickClose close_;  // the last taken, its storage reused
   msg::Uplink foreign_;
-  std::vector<double> stored_t_, stored_n_;
-  std::vector<std::int32_t> recipients_;
   long long samples_reported_ = 0;
   dds::MapTrace trace_{"gs"};
   dds::Writer<swarm_Claims> claims_writer_;
@@ -154,10 +136,11 @@ int main(int argc, char** argv) {
   return swarm::dds::guarded_main("swarm-gs", [&] {
     const std::vector<std::string> args(argv + 1, argv + argc);
     if (!args.empty() && args[0] == "--help") {
-      std::puts("usage: swarm-gs [--domain D] [--journal FILE] [--secure DIR]");
+      std::puts("usage: swarm-gs [--domain D] [--journal FILE] [--secure DIR] [--interface NAME --peers A,B,... [--participants N]]");
       return 0;
     }
     const std::string journal = swarm::dds::option(args, "--journal", "");
+    swarm::dds::network_if_asked(args);
     swarm::dds::secure_if_asked(args, "ground-station");
     swarm::dds::Node node(static_cast<int>(swarm::dds::integer_option(args, "--domain", 0, 0, 232)));
     swarm::dds::reuse_heap_for_large_samples();

@@ -97,6 +97,7 @@ std::string encode(const JournalTick& tick) {
   w.put(tick.t);
   w.put_all(tick.linked_uavs);
   w.put_all(tick.linked_cells);
+  w.put(tick.snapshot_since);
   w.put(static_cast<std::uint32_t>(tick.uplinks.size()));
   for (const auto& u : tick.uplinks) {
     w.put(u.uav);
@@ -119,7 +120,7 @@ bool decode(const std::string& payload, JournalTick& tick) {
   char kind = 0;
   tick.episode_over = false;
   if (!r.get(kind) || kind != kTick || !r.get(tick.episode) || !r.get(tick.t) || !r.get_all(tick.linked_uavs) ||
-      !r.get_all(tick.linked_cells))
+      !r.get_all(tick.linked_cells) || !r.get(tick.snapshot_since))
     return false;
   std::uint32_t uplinks = 0;
   if (!r.get_count(uplinks, 12)) return false;

@@ -7,6 +7,7 @@ namespace swarm::gs {
 StationProtocol::StationProtocol(const core::Scenario& scenario, int episodes, Journal* journal, StationOutbox& out)
     : scenario_(scenario), episodes_(episodes), journal_(journal), out_(out), ground_(scenario_) {
   changed_stamp_.assign(static_cast<std::size_t>(scenario_.grid_size) * scenario_.grid_size, 0);
+  changed_tick_.assign(changed_stamp_.size(), 0);
   fused_upto_.assign(static_cast<std::size_t>(scenario_.uav_count), 0);  // read before the first episode too
   linked_before_.assign(static_cast<std::size_t>(scenario_.uav_count), 1);
   linked_now_.assign(static_cast<std::size_t>(scenario_.uav_count), 0);
@@ -67,6 +68,8 @@ void StationProtocol::reset_episode(int episode) {
   fused_upto_.assign(static_cast<std::size_t>(scenario_.uav_count), 0);
   linked_before_.assign(static_cast<std::size_t>(scenario_.uav_count), 1);  // every UAV starts in range
   snapshot_uavs_.clear();
+  std::fill(changed_tick_.begin(), changed_tick_.end(), 0);
+  folded_tick_ = 0;
   rejected_ = duplicates_ = fused_ = 0;
 }
 
@@ -145,7 +148,11 @@ void StationProtocol::process_tick(const msg::TickClose& c, bool publish) {
   claims_.changed.clear();
   const auto& map = ground_.observed();  // the map the UAVs replicate
   for (int cell : changed_) claims_.changed.push_back({cell, map.stored_t(cell), map.stored_n(cell)});
+  const auto scale = map.scale();
   ground_.age();
+  // A plane's scale folded into its cells (BeliefMap::age) changes every
+  // stored value: a snapshot from before that tick must hold every cell.
+  if (map.scale().t > scale.t || map.scale().n > scale.n) folded_tick_ = tick_;
   claims_.episode = episode_;
   claims_.t = tick_;
   claims_.evidence_gain = ground_.evidence_gain();
@@ -166,6 +173,7 @@ void StationProtocol::process_tick(const msg::TickClose& c, bool publish) {
   for (int uav = 0; uav < scenario_.uav_count; ++uav)
     if (linked_now_[uav] && !linked_before_[uav]) snapshot_uavs_.push_back(uav);  // it missed deltas
   std::swap(linked_before_, linked_now_);
+  if (!snapshot_uavs_.empty()) take_snapshot(c.snapshot_since);
   if (publish) {
     answer_again();
     out_.processed(episode_, tick_, ground_.observed());
@@ -177,12 +185,36 @@ void StationProtocol::process_tick(const msg::TickClose& c, bool publish) {
 // simulator takes the first for each step and ignores the rest).
 void StationProtocol::answer_again() {
   out_.claims(claims_);
-  if (!snapshot_uavs_.empty()) out_.snapshot(episode_, tick_, snapshot_uavs_, ground_.observed());
+  if (!snapshot_uavs_.empty()) out_.snapshot(snapshot_);
+}
+
+// The snapshot for the UAVs back in range: every cell changed after `since`,
+// the step up to which their replicas hold the map (the simulator gives the
+// least their uplinks said), with the scales. Cells unchanged since keep
+// their stored values (ageing only moves the scales), so the replicas become
+// the map bit for bit; since 0, every cell changed this episode onto an empty
+// map. Unless the scale folded after `since`, it is a few steps' changes,
+// not the whole map (256 KiB a snapshot on large.yaml).
+void StationProtocol::take_snapshot(int since) {
+  since = std::clamp(since, 0, tick_ - 1);
+  if (folded_tick_ > since) since = 0;
+  const auto& map = ground_.observed();
+  snapshot_.episode = episode_;
+  snapshot_.t = tick_;
+  snapshot_.recipients = snapshot_uavs_;
+  snapshot_.since = since;
+  snapshot_.scale = map.scale();
+  snapshot_.inverse_scale = map.inverse_scale();
+  snapshot_.cells.clear();
+  for (int cell = 0; cell < map.cells(); ++cell)
+    if (changed_tick_[static_cast<std::size_t>(cell)] > since)
+      snapshot_.cells.push_back({cell, map.stored_t(cell), map.stored_n(cell)});
 }
 
 void StationProtocol::mark_changed(int cell) {
   if (changed_stamp_[static_cast<std::size_t>(cell)] == stamp_) return;
   changed_stamp_[static_cast<std::size_t>(cell)] = stamp_;
+  changed_tick_[static_cast<std::size_t>(cell)] = tick_;
   changed_.push_back(cell);
 }
 

@@ -35,9 +35,9 @@ class StationOutbox {
  public:
   virtual ~StationOutbox() = default;
   virtual void claims(const msg::Claims& claims) = 0;
-  // The whole map of step t of `episode`, once for the UAVs back in range
-  // then (`recipients`, ascending).
-  virtual void snapshot(int episode, int t, const std::vector<int>& recipients, const evidence::BeliefMap& map) = 0;
+  // What brings the UAVs back in range at a step up to the map, once for all
+  // of them (msg::Snapshot: the cells changed since their replicas' step).
+  virtual void snapshot(const msg::Snapshot& snapshot) = 0;
   virtual void report(const StationReport& report) = 0;
   // A tick processed (not replayed): for SWARM_TRACE_MAPS.
   virtual void processed(int /*episode*/, int /*t*/, const evidence::BeliefMap& /*map*/) {}
@@ -80,6 +80,7 @@ class StationProtocol {
   void process_tick(const msg::TickClose& c, bool publish);
   void answer_again();
   void mark_changed(int cell);
+  void take_snapshot(int since);
   void publish_report();
 
   core::Scenario scenario_;
@@ -97,7 +98,10 @@ class StationProtocol {
   std::uint64_t stamp_ = 0;
   std::vector<int> changed_;
   msg::Claims claims_;              // the last tick's answer, kept to answer again
-  std::vector<int> snapshot_uavs_;  // UAVs back in range at the last tick: they get the whole map
+  std::vector<int> snapshot_uavs_;  // UAVs back in range at the last tick: they get a snapshot
+  msg::Snapshot snapshot_;          // theirs, kept to answer again
+  std::vector<int> changed_tick_;   // per cell: the tick of its last change this episode (0: none)
+  int folded_tick_ = 0;             // the last tick the map folded a plane's scale into its cells
   std::vector<core::Cell> positions_;
   long long rejected_ = 0, duplicates_ = 0, fused_ = 0;
 };

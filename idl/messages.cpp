@@ -62,13 +62,10 @@ msg::SensorFrame from_dds(const swarm_SensorFrame& f) {
 msg::Action from_dds(const swarm_Action& a) { return {a.episode, a.uav, a.t, a.move}; }
 
 msg::Snapshot from_dds(const swarm_BeliefSnapshot& s) {
-  return {s.episode,
-          s.t,
-          copy<std::int32_t>(s.recipients),
-          {s.scale_t, s.scale_n},
-          {s.inverse_scale_t, s.inverse_scale_n},
-          copy<double>(s.stored_t),
-          copy<double>(s.stored_n)};
+  msg::Snapshot out{s.episode, s.t, copy<std::int32_t>(s.recipients), s.since, {s.scale_t, s.scale_n},
+                    {s.inverse_scale_t, s.inverse_scale_n}, {}};
+  assign_cells(out.cells, s.cells);
+  return out;
 }
 
 msg::Downlink from_dds(const swarm_Downlink& d, std::int32_t episode, std::int32_t t) {
@@ -79,6 +76,7 @@ void from_dds(const swarm_Uplink& u, msg::Uplink& out) {
   out.uav = u.uav;
   out.t = u.t;
   out.episode = u.episode;
+  out.synced = u.synced;
   assign_records(out.records, u.records);
 }
 
@@ -86,6 +84,7 @@ void from_dds(const swarm_TickClose& c, msg::TickClose& out) {
   out.episode = c.episode;
   out.t = c.t;
   out.episode_over = c.episode_over;
+  out.snapshot_since = c.snapshot_since;
   assign(out.linked_uavs, c.linked_uavs);
   assign(out.linked_cells, c.linked_cells);
   out.uplinks.resize(c.uplinks._length);
@@ -126,10 +125,10 @@ const swarm_TickClose& Encoder::tick_close(const msg::TickClose& c) {
   close_uplinks_.assign(c.uplinks.size(), swarm_Uplink{});
   for (std::size_t i = 0; i < c.uplinks.size(); ++i) {
     encode_records(c.uplinks[i].records, close_records_[i]);
-    close_uplinks_[i] = {c.episode, c.uplinks[i].uav, c.uplinks[i].t, {}};
+    close_uplinks_[i] = {c.episode, c.uplinks[i].uav, c.uplinks[i].t, {}, c.uplinks[i].synced};
     borrow(close_uplinks_[i].records, close_records_[i]);
   }
-  close_ = {c.episode, c.t, {}, {}, {}, c.episode_over};
+  close_ = {c.episode, c.t, {}, {}, {}, c.episode_over, c.snapshot_since};
   borrow(close_.linked_uavs, close_uavs_);
   borrow(close_.linked_cells, close_cells_);
   borrow(close_.uplinks, close_uplinks_);
@@ -157,6 +156,22 @@ const swarm_MapDelta& Encoder::map_delta(const msg::MapDelta& d) {
   return delta_;
 }
 
+const swarm_BeliefSnapshot& Encoder::snapshot(const msg::Snapshot& s) {
+  snapshot_recipients_ = s.recipients;
+  encode_cells(s.cells, snapshot_cells_);
+  snapshot_ = {};
+  snapshot_.episode = s.episode;
+  snapshot_.t = s.t;
+  snapshot_.since = s.since;
+  snapshot_.scale_t = s.scale.t;
+  snapshot_.scale_n = s.scale.n;
+  snapshot_.inverse_scale_t = s.inverse_scale.t;
+  snapshot_.inverse_scale_n = s.inverse_scale.n;
+  borrow(snapshot_.recipients, snapshot_recipients_);
+  borrow(snapshot_.cells, snapshot_cells_);
+  return snapshot_;
+}
+
 void SensorBundler::clear() { size_ = 0; }
 
 void SensorBundler::add(const msg::SensorFrame& f) {
@@ -181,7 +196,7 @@ void UplinkBundler::clear() { size_ = 0; }
 void UplinkBundler::add(const msg::Uplink& u) {
   if (size_ == uplinks_.size()) uplinks_.emplace_back(), records_.emplace_back();
   encode_records(u.records, records_[size_]);
-  uplinks_[size_] = {u.episode, u.uav, u.t, {}};
+  uplinks_[size_] = {u.episode, u.uav, u.t, {}, u.synced};
   ++size_;
 }
 

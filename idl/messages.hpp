@@ -38,6 +38,7 @@ class Encoder {
   const swarm_TickClose& tick_close(const msg::TickClose& c);
   const swarm_Claims& claims(const msg::Claims& c);
   const swarm_MapDelta& map_delta(const msg::MapDelta& d);
+  const swarm_BeliefSnapshot& snapshot(const msg::Snapshot& s);
 
  private:
   swarm_TickClose close_{};
@@ -48,6 +49,9 @@ class Encoder {
   std::vector<std::int32_t> claims_cells_;
   std::vector<swarm_AckEntry> claims_acks_;
   std::vector<swarm_StoredCell> claims_changed_;
+  swarm_BeliefSnapshot snapshot_{};
+  std::vector<std::int32_t> snapshot_recipients_;
+  std::vector<swarm_StoredCell> snapshot_cells_;
   swarm_MapDelta delta_{};
   std::vector<std::int32_t> delta_recipients_;
   std::vector<swarm_StoredCell> delta_changed_;

@@ -55,6 +55,7 @@ struct Uplink {
   std::int32_t uav = 0, t = 0;
   std::vector<evidence::EvidenceRecord> records;
   std::int32_t episode = 0;
+  std::int32_t synced = 0;  // the replica holds every change of the map up to this step
 };
 
 // The simulator's close of step t for the ground station: the linked UAVs,
@@ -64,6 +65,9 @@ struct TickClose {
   std::vector<std::int32_t> linked_uavs, linked_cells;
   std::vector<Uplink> uplinks;
   bool episode_over = false;
+  // The UAVs newly in range hold the map up to this step (their uplinks'
+  // `synced`, the least; 0: an empty map): what their snapshot starts from.
+  std::int32_t snapshot_since = 0;
 };
 
 struct StoredCell {
@@ -87,12 +91,15 @@ struct Claims {
   std::vector<StoredCell> changed;  // the map's change of the step
 };
 
-// The whole map of step t, once for the UAVs back in range at t.
+// What brings the replicas of the UAVs back in range at step t up to the map
+// of step t, once for all of them: the cells changed after step `since` (0:
+// every cell changed this episode, onto an empty map) and the planes' scales.
 struct Snapshot {
   std::int32_t episode = 0, t = 0;
   std::vector<std::int32_t> recipients;  // ascending
+  std::int32_t since = 0;
   evidence::PerPlane scale, inverse_scale;  // of the T and N planes
-  std::vector<double> stored_t, stored_n;
+  std::vector<StoredCell> cells;
 };
 
 // The map's change of step t, once for every UAV the channel reaches.

@@ -79,13 +79,14 @@ build_policy_file() {  # each source into build-fuzz/policy_file/ when stale, th
 # functions with 8-lane vector arguments (an ABI error without AVX-512).
 build_messages() {
   local src  # build() looks only at the harness's own file: any newer project source makes it stale
-  for src in sim/* agents/* ground_station/* core/* view/*; do
+  for src in sim/* agents/* ground_station/* core/* view/* evidence/* protocol/*; do
     [ "$src" -nt "$out/fuzz_messages" ] && rm -f "$out/fuzz_messages" && break
   done
   [ "$out/entropy.o" -nt evidence/entropy.cpp ] || g++ -std=c++17 -O2 -g -Wno-psabi -I. -I/usr/include/eigen3 \
     -c evidence/entropy.cpp -o "$out/entropy.o"
   build messages -I/usr/include/eigen3 -DSWARM_SOURCE_DIR="\"$PWD\"" \
-    sim/sim_protocol.cpp sim/simulator.cpp sim/sensor.cpp sim/world.cpp sim/view_tracker.cpp \
+    sim/sim_protocol.cpp sim/simulator.cpp sim/sensor.cpp sim/world.cpp sim/view_tracker.cpp sim/channel.cpp \
+    sim/target_motion.cpp evidence/reliability.cpp \
     agents/agent.cpp agents/agent_protocol.cpp agents/compact_input.cpp agents/evidence_buffer.cpp agents/observation.cpp \
     evidence/belief_map.cpp ground_station/ground_station.cpp "$out/entropy.o" ground_station/journal.cpp \
     ground_station/station_protocol.cpp core/scenario.cpp core/json.cpp core/digest.cpp core/stats.cpp \

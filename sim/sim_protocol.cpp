@@ -12,6 +12,7 @@ SimProtocol::SimProtocol(const core::Scenario& scenario, std::chrono::millisecon
   const auto uavs = static_cast<std::size_t>(scenario.uav_count);
   actions_.assign(uavs, core::kStay);
   have_.assign(uavs, 0);
+  synced_.assign(uavs, 0);
   alive_.assign(uavs, 1);
   last_heard_.assign(uavs, Clock::now());
   rejoiner_.assign(uavs, std::nullopt);
@@ -194,6 +195,7 @@ void SimProtocol::step() {
   }
   // The relay of the step's uplinks begins with those the channel held for it.
   std::fill(have_.begin(), have_.end(), 0);
+  std::fill(synced_.begin(), synced_.end(), 0);
   relayed_ = 0;
   relay_due(Clock::now());
 }
@@ -204,8 +206,12 @@ void SimProtocol::on_uplink(const msg::Uplink& u, const MaybeSender& sender, Clo
   if (!valid_uav(u.uav) || u.episode != episode_ || u.t < 1 || u.t > t_ || !link_history_[u.uav][u.t]) return;
   if (!alive_[u.uav]) heard_from_lost(u.uav, sender);  // lost for being late, yet it speaks
   if (!from_host(u.uav, sender, ignored_uplinks_)) return;
-  if (u.t == t_) have_[u.uav] = 1;
-  else ++late_uplinks_;
+  if (u.t == t_) {
+    have_[u.uav] = 1;
+    synced_[u.uav] = std::clamp(u.synced, 0, t_ - 1);  // what a snapshot for it may start from
+  } else {
+    ++late_uplinks_;
+  }
   auto& held = held_[static_cast<std::size_t>(u.uav)];
   const int arrival = scenario_.link.delays() ? arrival_history_[u.uav][static_cast<std::size_t>(u.t)] : u.t;
   if (arrival <= t_ && held.empty()) return relay(u);
@@ -294,10 +300,14 @@ void SimProtocol::close_tick() {
   close_.episode_over = false;
   close_.linked_uavs.clear();
   close_.linked_cells.clear();
+  close_.snapshot_since = t_;
   for (int k = 0; k < scenario_.uav_count; ++k)
     if (linked_now_[k]) {
       close_.linked_uavs.push_back(k);
       close_.linked_cells.push_back(sim_.world().grid.flat(sim_.position(k)));
+      // A UAV back in range holds the map up to the step its uplink says (0
+      // without one): the ground station's snapshot starts from the least.
+      if (!linked_before_[k]) close_.snapshot_since = std::min(close_.snapshot_since, synced_[k]);
     }
   out_.tick_close(close_);
   closing_ = true;
@@ -400,6 +410,7 @@ void SimProtocol::close_episode() {
   close_.episode_over = true;
   close_.linked_uavs.clear();
   close_.linked_cells.clear();
+  close_.snapshot_since = 0;
   relayed_ = 0;
   shelve_uplinks();
   ground_reported_ = false;

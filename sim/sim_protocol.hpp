@@ -176,6 +176,7 @@ class SimProtocol {
   bool closing_ = false;  // between close_tick and finish_step: the claims are awaited
   std::vector<int> actions_;
   std::vector<std::uint8_t> have_;  // per UAV: its action (or uplink) of the phase came
+  std::vector<int> synced_;         // per UAV: its replica holds the map up to this step (its uplink says)
   std::vector<std::uint8_t> alive_;
   std::vector<Clock::time_point> last_heard_;
   std::vector<MaybeSender> rejoiner_;  // who spoke for a lost UAV

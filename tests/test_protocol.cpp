@@ -43,13 +43,11 @@ msg::TickClose episode_over(int episode, int t) {
 // What the ground station sent, in order.
 struct StationLog final : gs::StationOutbox {
   std::vector<msg::Claims> claims_sent;
-  std::vector<std::pair<std::vector<int>, int>> snapshots;  // (recipients, t)
+  std::vector<msg::Snapshot> snapshots;
   std::vector<gs::StationReport> reports;
   int refusals = 0;
   void claims(const msg::Claims& c) override { claims_sent.push_back(c); }
-  void snapshot(int, int t, const std::vector<int>& recipients, const evidence::BeliefMap&) override {
-    snapshots.push_back({recipients, t});
-  }
+  void snapshot(const msg::Snapshot& s) override { snapshots.push_back(s); }
   void report(const gs::StationReport& r) override { reports.push_back(r); }
   void refused(const char*, int) override { ++refusals; }
 };
@@ -80,6 +78,53 @@ TEST_CASE("the ground station acknowledges a late uplink of a UAV that is not li
   CHECK(ack_of(claims, 0) == 1);
   CHECK(ack_of(claims, 1) == 3);
   CHECK(station.fused() == 4);
+}
+
+// A replica that held the map of step `since` plus a snapshot is the map.
+std::uint64_t caught_up(const evidence::BeliefMap& at_since, const msg::Snapshot& s) {
+  evidence::BeliefMap replica = at_since;
+  if (s.since == 0) replica.reset();
+  for (const auto& c : s.cells) replica.set_stored(c.cell, c.t, c.n);
+  replica.set_scales(s.scale, s.inverse_scale);
+  return replica.digest();
+}
+
+TEST_CASE("the ground station's snapshot holds the cells changed since the recipients' step, once for all of them",
+          "[protocol][station]") {
+  // Issue 28: a snapshot was the whole map, once per UAV back in range
+  // (256 KiB each on large.yaml); it is now what changed since the step up to
+  // which the recipients' replicas hold the map (their uplinks say).
+  const auto scenario = tiny();
+  StationLog log;
+  gs::StationProtocol station(scenario, 1, nullptr, log);
+  station.on_tick_close(close(0, 1, {0, 1}, {5, 9}, {{0, 1, {record(5, 1, 1)}}, {1, 1, {record(9, 1, 1)}}}));
+  const evidence::BeliefMap at_step_1 = station.ground().observed();
+  // Steps 2 and 3: UAV 1 in a blocked zone; UAV 0's records change cells 20 and 30.
+  station.on_tick_close(close(0, 2, {0}, {5}, {{0, 2, {record(20, 2, 2)}}}));
+  station.on_tick_close(close(0, 3, {0}, {5}, {{0, 3, {record(30, 3, 3)}}}));
+  CHECK(log.snapshots.empty());
+  auto back = close(0, 4, {0, 1}, {5, 9}, {{1, 4, {record(40, 4, 2)}}});
+  back.snapshot_since = 1;  // UAV 1's replica holds the map up to step 1
+  station.on_tick_close(back);
+  REQUIRE(log.snapshots.size() == 1);
+  const auto& s = log.snapshots[0];
+  CHECK(s.t == 4);
+  CHECK(s.recipients == std::vector<std::int32_t>{1});
+  CHECK(s.since == 1);
+  std::vector<int> cells;
+  for (const auto& c : s.cells) cells.push_back(c.cell);
+  CHECK(cells == std::vector<int>{20, 30, 40});  // changed at steps 2, 3, 4; not 5 or 9 (step 1)
+  CHECK(caught_up(at_step_1, s) == station.ground().observed().digest());
+  // A since of 0 (a UAV without an uplink, or an agent started again): every cell changed this episode.
+  auto again = close(0, 5, {0}, {5});
+  station.on_tick_close(again);  // UAV 1 blocked
+  auto fresh = close(0, 6, {0, 1}, {5, 9});
+  station.on_tick_close(fresh);
+  REQUIRE(log.snapshots.size() == 2);
+  CHECK(log.snapshots[1].since == 0);
+  CHECK(log.snapshots[1].cells.size() == 5);
+  const evidence::BeliefMap empty(scenario.grid_size * scenario.grid_size, evidence::observed_model(scenario));
+  CHECK(caught_up(empty, log.snapshots[1]) == station.ground().observed().digest());
 }
 
 TEST_CASE("the ground station fuses a record delivered twice once, and counts the second", "[protocol][station]") {
@@ -387,15 +432,15 @@ TEST_CASE("an agent keeps a snapshot that comes before its step's frame", "[prot
   rig.agent.on_frame(0, frame(1, false));  // in a blocked zone
   rig.deliver(downlink(1, {{3, 0.5, 0.25}}));
   rig.pump();
-  msg::Snapshot snapshot{0, 2, {0}, {1.0, 1.0}, {1.0, 1.0}, std::vector<double>(144, 0.0), std::vector<double>(144, 0.0)};
-  snapshot.stored_t[17] = 0.75, snapshot.stored_n[17] = 0.125;
+  msg::Snapshot snapshot{0, 2, {0}, 0, {0.5, 0.25}, {2.0, 4.0}, {{17, 0.75, 0.125}}};
   rig.agent.on_snapshot(snapshot);  // back in range: the whole map, before the frame
   rig.pump();
   rig.agent.on_frame(0, frame(2, true));
   rig.deliver(downlink(2, {}, 0, true));
   rig.pump();
   auto expected = rig.fresh_map();
-  expected.assign_stored({1.0, 1.0}, {1.0, 1.0}, snapshot.stored_t.data(), snapshot.stored_n.data(), 144);
+  expected.set_stored(17, 0.75, 0.125);
+  expected.set_scales({0.5, 0.25}, {2.0, 4.0});
   CHECK(rig.agent.replica(0).digest() == expected.digest());
   // Step 3's delta lands on the snapshot.
   rig.agent.on_frame(0, frame(3, true));
@@ -469,6 +514,43 @@ TEST_CASE("an agent takes a step's map change once for the UAVs it hosts, and on
   CHECK(agent.index_of(2, "a downlink", 2) == -1);
   CHECK(agent.index_of(1, "a downlink", 2) == 1);
   CHECK(agent.rejected() == 1);
+}
+
+TEST_CASE("an agent's uplink says up to which step its replica holds the map, and a snapshot starts from there",
+          "[protocol][agent]") {
+  Rig rig;
+  rig.agent.on_frame(0, frame(1, true));
+  rig.deliver(downlink(1, {{3, 0.5, 0.25}}));
+  rig.pump();
+  rig.agent.on_frame(0, frame(2, false));  // blocked: step 2's change is not for it
+  Down blocked = downlink(2, {{4, 0.25, 0.25}});
+  blocked.downlink.has_ack = blocked.downlink.has_delta = false;
+  rig.agent.on_downlink(0, blocked.downlink);
+  rig.pump();
+  rig.agent.on_frame(0, frame(3, true));  // back in range
+  rig.pump();
+  REQUIRE(rig.log.uplinks.size() == 2);
+  CHECK(rig.log.uplinks[0].synced == 0);
+  CHECK(rig.log.uplinks[1].synced == 1);  // steps 2's change missed
+  // A snapshot from a later step than the replica holds cannot be taken: counted, not applied.
+  rig.agent.on_snapshot({0, 3, {0}, 2, {0.98, 0.98}, {1 / 0.98, 1 / 0.98}, {{4, 0.25, 0.25}}});
+  rig.agent.on_downlink(0, downlink(3, {}, 0, true).downlink);
+  rig.pump();
+  CHECK(rig.log.updates.size() == 1);  // step 1's delta only
+  // Step 4's snapshot from step 1 is: the replica is then the map.
+  rig.agent.on_frame(0, frame(4, true));
+  rig.agent.on_snapshot({0, 4, {0}, 1, {0.5, 0.5}, {2.0, 2.0}, {{4, 0.25, 0.25}, {6, 0.125, 0.5}}});
+  rig.agent.on_downlink(0, downlink(4, {}, 0, true).downlink);
+  rig.pump();
+  auto expected = rig.fresh_map();
+  expected.set_stored(3, 0.5, 0.25);
+  expected.set_stored(4, 0.25, 0.25);
+  expected.set_stored(6, 0.125, 0.5);
+  expected.set_scales({0.5, 0.5}, {2.0, 2.0});
+  CHECK(rig.agent.replica(0).digest() == expected.digest());
+  rig.agent.on_frame(0, frame(5, true));
+  rig.pump();
+  CHECK(rig.log.uplinks.back().synced == 4);
 }
 
 TEST_CASE("an agent counts a lost map change and goes on", "[protocol][agent]") {
@@ -593,7 +675,7 @@ TEST_CASE("an agent refuses bad frames, downlinks, snapshots and starts, and cou
   rig.agent.on_frame(0, frame(1, true, {record(144, 1, 0)}));          // a reading off the grid
   rig.agent.on_frame(0, frame(1, true, {record(3, 1, 0, 0.9, 0.9)}));  // not a mass
   rig.deliver(downlink(1, {{-1, 0.5, 0.25}}));
-  rig.agent.on_snapshot({0, 2, {0}, {1.0, 1.0}, {1.0, 1.0}, std::vector<double>(3), std::vector<double>(3)});
+  rig.agent.on_snapshot({0, 2, {0}, 0, {1.0, 1.0}, {1.0, 1.0}, {{144, 0.5, 0.25}}});  // a cell off the grid
   auto bad_start = start(rig.scenario, 1);
   bad_start.start_cells[1] = 1 << 30;
   rig.agent.on_start(bad_start);
@@ -611,7 +693,7 @@ TEST_CASE("an agent refuses a step past the horizon and skips lost downlinks at 
   rig.agent.on_frame(0, frame(INT_MAX, true));
   rig.agent.on_downlink(0, downlink(INT_MAX, {}).downlink);
   rig.agent.on_map_delta(downlink(INT_MAX, {}).delta);
-  rig.agent.on_snapshot({0, rig.scenario.horizon + 1, {0}, {1.0, 1.0}, {1.0, 1.0}, std::vector<double>(144), std::vector<double>(144)});
+  rig.agent.on_snapshot({0, rig.scenario.horizon + 1, {0}, 0, {1.0, 1.0}, {1.0, 1.0}, {}});
   CHECK(rig.agent.rejected() == 4);
   // Steps 1..5 of 6 lost: skipped together, counted one each.
   for (int t = 1; t <= 6; ++t) rig.agent.on_frame(0, frame(t, true));

@@ -13,6 +13,7 @@ add_library(swarm_cli STATIC
   episode_command.cpp
   experiment.cpp
   experiment_command.cpp
+  slurm.cpp
   experiment_report.cpp
   pki_command.cpp
   policy_command.cpp

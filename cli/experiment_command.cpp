@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -15,6 +16,7 @@
 #include "cli/experiment.hpp"
 #include "cli/experiment_report.hpp"
 #include "cli/launcher.hpp"
+#include "cli/slurm.hpp"
 #include "cli/summary.hpp"
 
 namespace swarm::cli {
@@ -204,13 +206,19 @@ int run_all(const experiment::Manifest& manifest, int parallel, int threads, boo
 
 }  // namespace
 
-int experiment_command(const std::vector<std::string>& args) {
+int experiment_command(const std::vector<std::string>& all_args) {
+  // Everything after --slurm is sbatch's.
+  const auto slurm_at = std::find(all_args.begin(), all_args.end(), "--slurm");
+  const bool on_slurm = slurm_at != all_args.end();
+  const std::vector<std::string> args(all_args.begin(), slurm_at);
+  const std::vector<std::string> sbatch_options(on_slurm ? slurm_at + 1 : all_args.end(), all_args.end());
   std::string action, manifest_path, job_id, jobs_text = "1", threads_text, results;
   bool quiet = false;
   ArgParser parser("swarm experiment run|plan|report|job <manifest.yaml> [JOB] [options]",
                    "Runs an experiment manifest (experiments/*.yaml, docs/experiments.md): its trainings, one per\n"
                    "seed, then the evaluations that compare their policies on the same seeds.\n"
-                   "  run     every job not done yet, --jobs at a time; an interrupted run resumes where it stopped\n"
+                   "  run     every job not done yet, --jobs at a time; an interrupted run resumes where it stopped;\n"
+                   "          with --slurm [sbatch options] (last): submitted to a Slurm cluster as job arrays instead\n"
                    "  plan    one shell command per job, trainings first (for GNU parallel or a Slurm array)\n"
                    "  report  gathers the outputs into results/<name>/: Markdown, CSV and PNG figures\n"
                    "  job     runs one job by its id (what plan prints)");
@@ -232,6 +240,18 @@ int experiment_command(const std::vector<std::string>& args) {
       threads_text.empty() ? default_threads(parallel) : static_cast<int>(to_unsigned("--threads", threads_text, 1, 64));
   const auto manifest = experiment::load_manifest(manifest_path);
   const std::string swarm = executable_directory() + "/swarm";
+  if (on_slurm && action != "run") throw UsageError("--slurm goes with the run action only");
+  if (action == "run" && on_slurm) {
+    const auto jobs = experiment::jobs_of(manifest, threads);
+    std::map<std::string, JobState> state;
+    std::vector<std::string> done;
+    for (const auto& job : jobs) {
+      state[job.id] = experiment::state_of(job);
+      if (state[job.id] == JobState::kDone) done.push_back(job.id);
+    }
+    if (!stale_jobs_allowed(jobs, state, quiet)) return 1;
+    return submit_to_slurm(manifest, jobs, done, swarm, threads, sbatch_options);
+  }
   if (action == "run") return run_all(manifest, parallel, threads, quiet);
   if (action == "job") {
     if (job_id.empty()) throw UsageError("job needs the job's id (swarm experiment plan lists them)");

@@ -16,6 +16,7 @@ PACKAGES=(
   fastddsgen libfastrtps-dev
   pybind11-dev python3-dev python3-numpy python3-pytest python3-venv python3-pip python3-setuptools python3-wheel
   libcpp-httplib-dev chromium
+  slurm-wlm munge
 )
 
 missing=()

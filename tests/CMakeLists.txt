@@ -347,6 +347,12 @@ if(TARGET swarm_learn)
   # saved, nothing orphaned), and the same command resumes it.
   add_test(NAME experiment.interrupt
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/experiment_interrupt_test.sh ${SWARM} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
+  # The tiny manifest through a single-node Slurm cluster the test starts and
+  # stops (munged, slurmctld, slurmd), and through --jobs 2: the same results
+  # byte for byte. Skipped, saying why, where Slurm cannot start (not root, not installed).
+  add_test(NAME experiment.slurm
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh ${SWARM} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(experiment.slurm PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS "experiment;slurm")
   # Every shipped manifest loads: its scenarios, overrides, options and policies
   # are checked before anything runs, so a broken one fails here, not hours into
   # a run (a configure-time list: a new manifest needs a cmake rerun).

@@ -264,7 +264,8 @@ int main(int argc, char** argv) {
     const std::vector<std::string> args(argv + 1, argv + argc);
     if (!args.empty() && args[0] == "--help") {
       std::puts("usage: swarm-agent --uav K|A-B [--policy least-visited|coverage-greedy|lawnmower|random|torch:PATH|torch-argmax:PATH] [--domain D] "
-                "[--decision-delay-ms T] [--decision-jitter-ms J] [--secure DIR]");
+                "[--decision-delay-ms T] [--decision-jitter-ms J] [--secure DIR] "
+                "[--interface NAME --peers A,B,... [--participants N]]");
       return 0;
     }
     const std::string uav = swarm::dds::option(args, "--uav", "");
@@ -273,6 +274,7 @@ int main(int argc, char** argv) {
     const milliseconds jitter(swarm::dds::integer_option(args, "--decision-jitter-ms", 0, 0, 600000));
     const std::string policy = swarm::dds::option(args, "--policy", "coverage-greedy");
     // The identity of the process whose first UAV is K (parse_range checks the rest).
+    swarm::dds::network_if_asked(args);
     swarm::dds::secure_if_asked(args, swarm::dds::agent_identity(std::atoi(uav.c_str())));
     swarm::dds::Node node(static_cast<int>(swarm::dds::integer_option(args, "--domain", 0, 0, 232)));
     swarm::dds::reuse_heap_for_large_samples();

@@ -35,7 +35,7 @@ extern "C" void on_signal(int signal) { interrupted = signal; }
 struct RunOptions {
   std::string scenario_path, policy = "coverage-greedy", episodes = "1", seed, mode = "lockstep", domain, json,
               per_agent = "1", agent_timeout = "2000", agent_netns, decision_delay = "0", decision_jitter = "0",
-              record, secure;
+              record, secure, interface, peers, agent_hosts, agent_launch;
   std::vector<std::string> overrides;
   bool quiet = false, respawn = false;
 };
@@ -55,6 +55,56 @@ std::string run_json(const std::string& mode, const GatheredEpisode& g) {
                 static_cast<long long>(g.sim.wakeups), static_cast<long long>(g.sim.delayed_uplinks),
                 g.sim.delay_ms_mean, g.sim.delay_ms_max, g.resent, g.samples);
   return text + json_string(g.events);
+}
+
+// Where each agent process starts: through a command prefix (ip netns exec,
+// ssh, srun) on one of the hosts, round robin, or here.
+struct AgentPlacement {
+  std::vector<std::string> hosts;
+  std::vector<std::string> launch;  // the template, split at spaces; {host} replaced
+  std::pair<std::vector<std::string>, std::string> at(int index) const {
+    if (hosts.empty()) return {};
+    const std::string& host = hosts[static_cast<std::size_t>(index) % hosts.size()];
+    std::vector<std::string> prefix;
+    for (std::string word : launch) {
+      for (std::size_t at = word.find("{host}"); at != std::string::npos; at = word.find("{host}", at + host.size()))
+        word.replace(at, 6, host);
+      prefix.push_back(word);
+    }
+    return {prefix, " on " + host};
+  }
+};
+
+std::vector<std::string> split_list(const std::string& text, char separator) {
+  std::vector<std::string> out;
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, separator);)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+AgentPlacement agent_placement(const std::string& hosts_text, const std::string& launch_text,
+                               const std::vector<std::string>& namespaces) {
+  AgentPlacement placement;
+  if (!namespaces.empty()) {
+    if (!hosts_text.empty() || !launch_text.empty())
+      throw UsageError("--agent-netns is --agent-hosts with --agent-launch 'ip netns exec {host}': give one or the other");
+    return {namespaces, {"ip", "netns", "exec", "{host}"}};
+  }
+  if (hosts_text.empty()) {
+    if (!launch_text.empty()) throw UsageError("--agent-launch goes with --agent-hosts H[,H...] (where to start agents)");
+    return placement;
+  }
+  placement.hosts = split_list(hosts_text, ',');
+  for (const auto& host : placement.hosts)
+    if (host.find_first_of(" \t'\"$`;&|<>") != std::string::npos)
+      throw UsageError("--agent-hosts: '" + host + "' is not a host name");
+  placement.launch = split_list(launch_text.empty() ? "ssh {host}" : launch_text, ' ');
+  const bool names_host = std::any_of(placement.launch.begin(), placement.launch.end(),
+                                      [](const std::string& w) { return w.find("{host}") != std::string::npos; });
+  if (placement.launch.empty() || !names_host)
+    throw UsageError("--agent-launch '" + launch_text + "': the template must name {host}, e.g. 'ssh {host}'");
+  return placement;
 }
 
 // The namespaces of --agent-netns, each checked to exist before anything
@@ -168,6 +218,18 @@ int run_command(const std::vector<std::string>& args) {
   parser.option("--agent-netns", "NS[,NS...]",
                 "start the agents in these network namespaces, round robin (ip netns exec; needs root)",
                 &o.agent_netns);
+  parser.option("--interface", "NAME",
+                "over several hosts: every process uses this network interface (with --peers; docs/dds.md,\n"
+                "      \"Several hosts\")",
+                &o.interface);
+  parser.option("--peers", "A,B,...", "the address of every host of the run, for unicast discovery", &o.peers);
+  parser.option("--agent-hosts", "H[,H...]",
+                "start the agents on these hosts, round robin, through --agent-launch (default: ssh {host})",
+                &o.agent_hosts);
+  parser.option("--agent-launch", "TEMPLATE",
+                "the command that starts a program on host {host}, the agent's command line appended to it,\n"
+                "      e.g. 'ssh {host}', 'srun -N1 -n1 -w {host}', 'ip netns exec {host}' (split at spaces)",
+                &o.agent_launch);
   parser.option("--decision-delay-ms", "T", "every agent waits T ms before each action (a slow computer)",
                 &o.decision_delay);
   parser.option("--decision-jitter-ms", "J",
@@ -202,10 +264,19 @@ int run_command(const std::vector<std::string>& args) {
   const auto agent_timeout = to_unsigned("--agent-timeout-ms", o.agent_timeout, 50, 600000);
   const std::string record = o.record.empty() ? "" : recording_path(o.record);
 
-  // Loopback only, unless the caller brought a Cyclone configuration of its own.
-  const std::string config = dds::ensure_local_config(std::max(dds::kLocalParticipants, agent_processes + 8));
+  // Loopback only, unless the caller named a network or brought a Cyclone
+  // configuration of its own.
+  const int participants = std::max(dds::kLocalParticipants, agent_processes + 8);
+  std::vector<std::string> network_args;  // what every process is started with
+  if (!o.interface.empty() || !o.peers.empty()) {
+    if (o.interface.empty()) throw UsageError("--peers goes with --interface NAME (the interface every process uses)");
+    dds::use_network(dds::parse_network(o.interface, o.peers), participants);
+    network_args = {"--interface", o.interface, "--peers", o.peers, "--participants", std::to_string(participants)};
+  }
+  const std::string config = dds::ensure_local_config(participants);
 
   const std::vector<std::string> namespaces = network_namespaces(o.agent_netns);
+  const AgentPlacement placement = agent_placement(o.agent_hosts, o.agent_launch, namespaces);
   const std::string secure = security_directory(o.secure, scenario, o.scenario_path);
   std::vector<std::string> secure_args;  // what every process is started with
   if (!secure.empty()) {
@@ -235,21 +306,15 @@ int run_command(const std::vector<std::string>& args) {
   const std::string d = std::to_string(domain);
   // Supervised, the ground station journals into a folder of this run's own.
   const RunFolder journal_folder(o.respawn);
-  std::vector<std::string> gs_args = concat(secure_args, {"--domain", d});
+  std::vector<std::string> gs_args = concat(concat(secure_args, network_args), {"--domain", d});
   if (o.respawn) gs_args = concat(gs_args, {"--journal", journal_folder.path() + "/ground.journal"});
   launcher.start("swarm-gs", gs_args, "swarm-gs");
   for (int first = 0, index = 0; first < scenario.uav_count; first += per_agent, ++index) {
     const int last = std::min(scenario.uav_count, first + per_agent) - 1;
     const std::string range = first == last ? std::to_string(first) : std::to_string(first) + "-" + std::to_string(last);
-    std::vector<std::string> prefix;
-    std::string where;
-    if (!namespaces.empty()) {
-      const std::string& ns = namespaces[static_cast<std::size_t>(index) % namespaces.size()];
-      prefix = {"ip", "netns", "exec", ns};
-      where = " in netns " + ns;
-    }
+    const auto [prefix, where] = placement.at(index);
     launcher.start("swarm-agent",
-                   concat(secure_args, {"--uav", range, "--policy", o.policy, "--domain", d, "--decision-delay-ms",
+                   concat(concat(secure_args, network_args), {"--uav", range, "--policy", o.policy, "--domain", d, "--decision-delay-ms",
                                       std::to_string(to_unsigned("--decision-delay-ms", o.decision_delay, 0, 60000)),
                                       "--decision-jitter-ms",
                                       std::to_string(to_unsigned("--decision-jitter-ms", o.decision_jitter, 0, 60000))}),
@@ -260,7 +325,7 @@ int run_command(const std::vector<std::string>& args) {
                                     std::to_string(agent_timeout), "--mode", o.mode};
   for (const auto& s : o.overrides) sim_args.insert(sim_args.end(), {"--set", s});
   if (!record.empty()) sim_args.insert(sim_args.end(), {"--record", record});
-  launcher.start("swarm-sim", concat(sim_args, secure_args), "swarm-sim");
+  launcher.start("swarm-sim", concat(concat(sim_args, secure_args), network_args), "swarm-sim");
 
   // A lost agent never reports; its episode waits this long for the others.
   EpisodeGatherer gatherer(agent_processes, std::chrono::seconds(2));

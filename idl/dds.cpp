@@ -6,6 +6,7 @@
 #include <iterator>
 #include <malloc.h>
 #include <memory>
+#include <stdexcept>
 
 #include "idl/security_detail.hpp"
 
@@ -173,13 +174,57 @@ std::string loopback_config(int participants) {
 std::string ensure_local_config(int participants) {
   const char* given = std::getenv("CYCLONEDDS_URI");
   if (given && *given) return given;
-  const std::string config = loopback_config(participants);
+  const char* interface = std::getenv("SWARM_DDS_INTERFACE");
+  const char* peers = std::getenv("SWARM_DDS_PEERS");
+  const std::string config =
+      interface && *interface
+          ? interface_config(interface, parse_network(interface, peers ? peers : "").peers, participants)
+          : loopback_config(participants);
   setenv("CYCLONEDDS_URI", config.c_str(), 1);
   return config;
 }
 
 std::string interface_config(const std::string& interface, const std::vector<std::string>& peers, int participants) {
   return config("<NetworkInterface name=\"" + interface + "\"/>", peers, participants);
+}
+
+namespace {
+// Names that go into the XML configuration as they are.
+bool plain_name(const std::string& text) {
+  return !text.empty() && text.size() <= 253 &&
+         text.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789.-_:[]") == std::string::npos;
+}
+}  // namespace
+
+Network parse_network(const std::string& interface, const std::string& peers) {
+  if (!plain_name(interface))
+    throw std::invalid_argument("--interface '" + interface +
+                                "': expected a network interface's name, e.g. eth0 (letters, digits, . - _ :)");
+  Network network{interface, {}};
+  std::size_t start = 0;
+  while (start <= peers.size()) {
+    const std::size_t end = std::min(peers.find(',', start), peers.size());
+    const std::string peer = peers.substr(start, end - start);
+    if (!peer.empty()) {
+      if (!plain_name(peer))
+        throw std::invalid_argument("--peers: '" + peer + "' is not an address or host name (e.g. 10.0.0.2 or node2)");
+      network.peers.push_back(peer);
+    }
+    start = end + 1;
+  }
+  if (network.peers.empty())
+    throw std::invalid_argument("--interface " + interface +
+                                " needs --peers A,B,...: the address of every host of the run (discovery is unicast: "
+                                "multicast stays off)");
+  return network;
+}
+
+void use_network(const Network& network, int participants) {
+  std::string peers;
+  for (const auto& peer : network.peers) peers += (peers.empty() ? "" : ",") + peer;
+  setenv("SWARM_DDS_INTERFACE", network.interface.c_str(), 1);
+  setenv("SWARM_DDS_PEERS", peers.c_str(), 1);
+  setenv("CYCLONEDDS_URI", interface_config(network.interface, network.peers, participants).c_str(), 1);
 }
 
 }  // namespace swarm::dds

@@ -255,13 +255,30 @@ void borrow(Sequence& sequence, std::vector<Element>& values) {
 // participants on the machine.
 std::string loopback_config(int participants);
 // Every swarm process's configuration unless the caller brought one in
-// CYCLONEDDS_URI: loopback_config(participants), set in the environment (so
-// children inherit it). Because every process derives the same one, an agent
-// or viewer started by hand from any shell meets a `swarm run` on its domain.
-// Returns the configuration in force.
+// CYCLONEDDS_URI: loopback_config(participants), or with SWARM_DDS_INTERFACE
+// and SWARM_DDS_PEERS set (use_network) interface_config on that interface and
+// peers, set in the environment (so children inherit it). Because every
+// process derives the same one, an agent or viewer started by hand from any
+// shell (of any host, given the same two variables) meets a `swarm run` on its
+// domain. Returns the configuration in force.
 constexpr int kLocalParticipants = 64;
 std::string ensure_local_config(int participants = kLocalParticipants);
 // Same, on the named network interface, with the given peers for discovery.
 std::string interface_config(const std::string& interface, const std::vector<std::string>& peers, int participants);
+
+// A run over several hosts (docs/dds.md, "Several hosts"): the interface every
+// process uses and the address of every host, for unicast discovery
+// (multicast stays off).
+struct Network {
+  std::string interface;
+  std::vector<std::string> peers;
+};
+// --interface and --peers (A,B,...), checked: throws std::invalid_argument
+// naming what is wrong and what is allowed.
+Network parse_network(const std::string& interface, const std::string& peers);
+// This process, and the children it starts, use `network`: SWARM_DDS_INTERFACE
+// and SWARM_DDS_PEERS are set and CYCLONEDDS_URI is made for it, for up to
+// `participants` participants on each host.
+void use_network(const Network& network, int participants = kLocalParticipants);
 
 }  // namespace swarm::dds

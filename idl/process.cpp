@@ -80,6 +80,15 @@ long long integer_option(const std::vector<std::string>& args, const std::string
   return value;
 }
 
+void network_if_asked(const std::vector<std::string>& args) {
+  const std::string interface = option(args, "--interface", "");
+  const std::string peers = option(args, "--peers", "");
+  if (interface.empty() && peers.empty()) return;
+  if (interface.empty()) throw std::invalid_argument("--peers goes with --interface NAME (the interface to use)");
+  use_network(parse_network(interface, peers),
+              static_cast<int>(integer_option(args, "--participants", kLocalParticipants, 1, 4096)));
+}
+
 void secure_if_asked(const std::vector<std::string>& args, const std::string& identity) {
   const std::string dir = option(args, "--secure", "");
   if (!dir.empty()) use_identity(dir, identity);

@@ -66,4 +66,9 @@ class MapTrace {
 // (idl/security.hpp); nothing without the option. Before the first Node.
 void secure_if_asked(const std::vector<std::string>& args, const std::string& identity);
 
+// `--interface NAME --peers A,B,... [--participants N]` from argv: this
+// process uses that network (dds::use_network); loopback without them.
+// Before the first Node.
+void network_if_asked(const std::vector<std::string>& args);
+
 }  // namespace swarm::dds

@@ -447,7 +447,8 @@ int main(int argc, char** argv) {
     const std::vector<std::string> args(argv + 1, argv + argc);
     if (args.empty() || args[0] == "--help") {
       std::puts("usage: swarm-sim <scenario.yaml> [--set key=value ...] [--seed S] [--episodes N] [--domain D] "
-                "[--agent-timeout-ms T] [--mode lockstep|realtime] [--record FILE] [--secure DIR]");
+                "[--agent-timeout-ms T] [--mode lockstep|realtime] [--record FILE] [--secure DIR] "
+                "[--interface NAME --peers A,B,... [--participants N]]");
       return args.empty() ? 2 : 0;
     }
     std::vector<std::string> overrides;
@@ -466,6 +467,7 @@ int main(int argc, char** argv) {
     if (mode != "lockstep" && mode != "realtime")
       throw std::invalid_argument("--mode " + mode + ": allowed: lockstep or realtime");
     const std::string record = swarm::dds::option(args, "--record", "");
+    swarm::dds::network_if_asked(args);
     swarm::dds::secure_if_asked(args, "simulator");
     return SimProcess(scenario, seed, episodes, domain, agent_timeout, mode == "realtime", record).run();
   });

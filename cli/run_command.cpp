@@ -37,7 +37,7 @@ struct RunOptions {
               per_agent = "1", agent_timeout = "2000", agent_netns, decision_delay = "0", decision_jitter = "0",
               record, secure, interface, peers, agent_hosts, agent_launch;
   std::vector<std::string> overrides;
-  bool quiet = false, respawn = false;
+  bool quiet = false, respawn = false, ros2_names = false;
 };
 
 // swarm run's own fields of an episode's JSON line: timing and faults.
@@ -230,6 +230,10 @@ int run_command(const std::vector<std::string>& args) {
                 "the command that starts a program on host {host}, the agent's command line appended to it,\n"
                 "      e.g. 'ssh {host}', 'srun -N1 -n1 -w {host}', 'ip netns exec {host}' (split at spaces)",
                 &o.agent_launch);
+  parser.flag("--ros2-names",
+              "name topics and types as ROS 2 does (rt/swarm/..., swarm_msgs::msg::dds_::X_; ros2/swarm_msgs),\n"
+              "      so that ROS 2 tools over rmw_cyclonedds can read the run (docs/dds.md, \"ROS 2 names\")",
+              &o.ros2_names);
   parser.option("--decision-delay-ms", "T", "every agent waits T ms before each action (a slow computer)",
                 &o.decision_delay);
   parser.option("--decision-jitter-ms", "J",
@@ -274,6 +278,10 @@ int run_command(const std::vector<std::string>& args) {
     network_args = {"--interface", o.interface, "--peers", o.peers, "--participants", std::to_string(participants)};
   }
   const std::string config = dds::ensure_local_config(participants);
+  if (o.ros2_names) {
+    setenv("SWARM_DDS_NAMING", "ros2", 1);  // this process, and the children it starts here
+    network_args.push_back("--ros2-names");  // and those started elsewhere (ssh does not pass the environment)
+  }
 
   const std::vector<std::string> namespaces = network_namespaces(o.agent_netns);
   const AgentPlacement placement = agent_placement(o.agent_hosts, o.agent_launch, namespaces);

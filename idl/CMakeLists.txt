@@ -5,6 +5,27 @@ find_package(CycloneDDS REQUIRED)
 find_package(OpenSSL REQUIRED)  # checks a secured identity's files (security.cpp)
 idlc_generate(TARGET swarm_idl_types FILES swarm.idl DEFAULT_EXTENSIBILITY final)
 
+# The same types under ROS 2's names (swarm_msgs::msg::dds_::X_), for runs with
+# SWARM_DDS_NAMING=ros2 (docs/dds.md, "ROS 2 names"): swarm.idl with its module
+# renamed and every struct name given ROS 2's trailing underscore, comments
+# dropped. Field for field the same layout, so the same C samples are written
+# with either descriptor (checked in topics.cpp).
+file(READ swarm.idl swarm_idl)
+string(REGEX REPLACE "//[^\n]*" "" ros2_idl "${swarm_idl}")
+string(REGEX MATCHALL "struct [A-Za-z0-9]+" ros2_structs "${ros2_idl}")
+foreach(declaration IN LISTS ros2_structs)
+  string(REPLACE "struct " "" name "${declaration}")
+  # A whole name only (UplinkBundle is not Uplink), twice for names side by side.
+  foreach(pass 1 2)
+    string(REGEX REPLACE "([^A-Za-z0-9_])${name}([^A-Za-z0-9_])" "\\1${name}_\\2" ros2_idl "${ros2_idl}")
+  endforeach()
+endforeach()
+string(REPLACE "module swarm {" "module swarm_msgs { module msg { module dds_ {" ros2_idl "${ros2_idl}")
+string(REGEX REPLACE "};[ \n]*$" "}; }; };\n" ros2_idl "${ros2_idl}")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/swarm_ros2.idl "${ros2_idl}")
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS swarm.idl)
+idlc_generate(TARGET swarm_idl_ros2_types FILES ${CMAKE_CURRENT_BINARY_DIR}/swarm_ros2.idl DEFAULT_EXTENSIBILITY final)
+
 add_library(swarm_idl STATIC
   dds.cpp
   messages.cpp
@@ -13,4 +34,4 @@ add_library(swarm_idl STATIC
   topics.cpp
   view_msg.cpp)
 target_include_directories(swarm_idl PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(swarm_idl PUBLIC CycloneDDS::ddsc swarm_protocol swarm_view swarm_core PRIVATE swarm_idl_types swarm_warnings OpenSSL::Crypto ${CMAKE_DL_LIBS})
+target_link_libraries(swarm_idl PUBLIC CycloneDDS::ddsc swarm_protocol swarm_view swarm_core PRIVATE swarm_idl_types swarm_idl_ros2_types swarm_warnings OpenSSL::Crypto ${CMAKE_DL_LIBS})

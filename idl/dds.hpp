@@ -123,7 +123,12 @@ template <class T>
 class Topic {
  public:
   Topic(const Participant& participant, const dds_topic_descriptor_t& descriptor, std::string name, Qos qos)
-      : participant_(participant.get()), descriptor_(&descriptor), name_(std::move(name)), qos_(std::move(qos)) {}
+      : Topic(participant.get(), descriptor, std::move(name), std::move(qos)) {}
+  // The same topic under another name and type descriptor of the same layout
+  // (ROS 2's names, topics.hpp).
+  Topic renamed(std::string name, const dds_topic_descriptor_t& descriptor) const {
+    return Topic(participant_, descriptor, std::move(name), qos_.copy());
+  }
   dds_entity_t get() const {
     if (!entity_.get())
       entity_ = Entity(check(dds_create_topic(participant_, descriptor_, name_.c_str(), qos_.get(), nullptr),
@@ -131,8 +136,11 @@ class Topic {
     return entity_.get();
   }
   const std::string& name() const { return name_; }
+  const dds_topic_descriptor_t& descriptor() const { return *descriptor_; }
 
  private:
+  Topic(dds_entity_t participant, const dds_topic_descriptor_t& descriptor, std::string name, Qos qos)
+      : participant_(participant), descriptor_(&descriptor), name_(std::move(name)), qos_(std::move(qos)) {}
   dds_entity_t participant_;
   const dds_topic_descriptor_t* descriptor_;
   std::string name_;

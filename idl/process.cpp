@@ -2,6 +2,7 @@
 
 #include "idl/security.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
@@ -81,6 +82,7 @@ long long integer_option(const std::vector<std::string>& args, const std::string
 }
 
 void network_if_asked(const std::vector<std::string>& args) {
+  if (std::find(args.begin(), args.end(), "--ros2-names") != args.end()) setenv("SWARM_DDS_NAMING", "ros2", 1);
   const std::string interface = option(args, "--interface", "");
   const std::string peers = option(args, "--peers", "");
   if (interface.empty() && peers.empty()) return;

@@ -67,7 +67,8 @@ class MapTrace {
 void secure_if_asked(const std::vector<std::string>& args, const std::string& identity);
 
 // `--interface NAME --peers A,B,... [--participants N]` from argv: this
-// process uses that network (dds::use_network); loopback without them.
+// process uses that network (dds::use_network); loopback without them. And
+// `--ros2-names`: topics and types named as ROS 2 names them (topics.hpp).
 // Before the first Node.
 void network_if_asked(const std::vector<std::string>& args);
 

@@ -15,6 +15,7 @@
 #include <stdexcept>
 
 #include "idl/security_detail.hpp"
+#include "idl/topics.hpp"
 
 namespace swarm::dds {
 
@@ -171,6 +172,10 @@ void check_identity(const std::string& pki_dir, const std::string& name) {
 }
 
 void use_identity(const std::string& pki_dir, const std::string& name) {
+  if (naming() == Naming::kRos2)
+    throw std::invalid_argument("DDS Security and ROS 2 names do not go together here: the permissions swarm pki "
+                                "signs name our topics and partitions (docs/security.md), and ROS 2 names fold the "
+                                "partitions into the topics' names");
   check_identity(pki_dir, name);
   identity() = {name, identity_files(pki_dir, name), security_plugin_directory()};
   quiet_until = std::chrono::steady_clock::now() + kStartupQuiet;

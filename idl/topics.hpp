@@ -33,6 +33,8 @@
 // that a tick costs one message per UAV and hop: every DDS delivery wakes a
 // receive thread and a reader, and those wake-ups bound the tick rate.
 #include <chrono>
+#include <map>
+#include <memory>
 #include <string>
 
 #include "idl/dds.hpp"
@@ -53,6 +55,21 @@ constexpr const char* kGroundPartition = "ground";
 constexpr const char* kMapPartition = "map";
 
 enum Role : int { kSimulatorRole = 0, kGroundStationRole = 1, kAgentRole = 2 };
+
+// How topics and types are named on the wire (docs/dds.md, "ROS 2 names"):
+// ours (swarm_view of swarm::ViewFrame, partitions uav/k, map, air, ground),
+// or ROS 2's, so that ROS 2 tools over rmw_cyclonedds can read a run: topic
+// rt/swarm/[<partition>/]<name> in the default partition (ROS 2 uses none),
+// type swarm_msgs::msg::dds_::<Type>_ (ros2/swarm_msgs/msg/<Type>.msg). Every
+// process of a run must use the same: SWARM_DDS_NAMING, or --ros2-names.
+enum class Naming { kSwarm, kRos2 };
+// SWARM_DDS_NAMING: unset or "swarm", or "ros2"; throws std::invalid_argument
+// naming what is allowed.
+Naming naming();
+// A topic's name on the wire: `name` (swarm_<topic>) as it is, or ROS 2's.
+std::string wire_topic_name(const std::string& name, const std::string& partition, Naming naming);
+// The ROS 2-named descriptor of one of our topics' types.
+const dds_topic_descriptor_t& ros2_descriptor(const dds_topic_descriptor_t& ours);
 
 struct Topics {
   explicit Topics(const Participant& p)
@@ -106,7 +123,7 @@ Qos writer_side(const Qos& topic_qos);
 // partition it uses.
 class Node {
  public:
-  explicit Node(dds_domainid_t domain) : participant_(domain), topics_(participant_) {}
+  explicit Node(dds_domainid_t domain) : participant_(domain), topics_(participant_), naming_(naming()) {}
   const Participant& participant() const { return participant_; }
   const Topics& topics() const { return topics_; }
 
@@ -117,6 +134,7 @@ class Node {
   template <class T>
   Writer<T> writer(const Topic<T>& topic, const std::string& partition, const Qos& qos) {
     try {
+      if (naming_ == Naming::kRos2) return Writer<T>(publisher(""), ros2_topic(topic, partition), writer_side(qos));
       return Writer<T>(publisher(partition), topic, writer_side(qos));
     } catch (const Error& e) {
       throw Error("writing " + topic.name() + " in partition '" + partition + "': dds_create_writer", e.code());
@@ -125,6 +143,7 @@ class Node {
   template <class T>
   Reader<T> reader(const Topic<T>& topic, const std::string& partition, const Qos& qos) {
     try {
+      if (naming_ == Naming::kRos2) return Reader<T>(subscriber(""), ros2_topic(topic, partition), qos);
       return Reader<T>(subscriber(partition), topic, qos);
     } catch (const Error& e) {
       throw Error("reading " + topic.name() + " in partition '" + partition + "': dds_create_reader", e.code());
@@ -134,9 +153,19 @@ class Node {
  private:
   const Publisher& publisher(const std::string& partition);
   const Subscriber& subscriber(const std::string& partition);
+  // ROS 2 names fold the partition into the topic's name: a topic per partition.
+  template <class T>
+  const Topic<T>& ros2_topic(const Topic<T>& topic, const std::string& partition) {
+    const std::string name = wire_topic_name(topic.name(), partition, Naming::kRos2);
+    auto& slot = ros2_topics_[name];
+    if (!slot) slot = std::make_shared<Topic<T>>(topic.renamed(name, ros2_descriptor(topic.descriptor())));
+    return *static_cast<const Topic<T>*>(slot.get());
+  }
 
   Participant participant_;
   Topics topics_;
+  Naming naming_;
+  std::map<std::string, std::shared_ptr<void>> ros2_topics_;
   std::vector<std::pair<std::string, Publisher>> publishers_;
   std::vector<std::pair<std::string, Subscriber>> subscribers_;
 };

@@ -484,3 +484,13 @@ if(FASTDDSGEN AND fastrtps_FOUND AND fastcdr_FOUND)
 else()
   message(STATUS "Fast DDS reader test: off (needs fastddsgen and libfastrtps-dev; scripts/setup.sh installs them)")
 endif()
+# Under ROS 2's names (rt/swarm/..., swarm_msgs::msg::dds_::X_), lockstep is still
+# the in-process run, and the shipped .msg files are still what the IDL gives.
+add_test(NAME dds.equivalence.ros2_names
+  COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/default.yaml
+          -DPOLICY=coverage-greedy -DSEED=23 -DEPISODES=2 -DDOMAIN=194 -DEXTRA=--ros2-names
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/dds.equivalence.ros2_names -P ${CMAKE_CURRENT_SOURCE_DIR}/dds_equivalence.cmake)
+set_tests_properties(dds.equivalence.ros2_names PROPERTIES LABELS "dds;integration")
+if(EXISTS /usr/bin/python3)
+  add_test(NAME ros2.msgs COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/ros2_msgs.py --check)
+endif()

@@ -27,11 +27,15 @@
 namespace fdds = eprosima::fastdds::dds;
 
 int main(int argc, char** argv) {
-  if (argc != 4) {
-    std::fprintf(stderr, "usage: %s DOMAIN FRAMES TIMEOUT_S\n", argv[0]);
+  const bool ros2 = argc == 5 && std::string(argv[4]) == "--ros2";
+  if (argc != 4 && !ros2) {
+    std::fprintf(stderr, "usage: %s DOMAIN FRAMES TIMEOUT_S [--ros2]\n", argv[0]);
     return 2;
   }
   const int domain = std::atoi(argv[1]), wanted = std::atoi(argv[2]), timeout_s = std::atoi(argv[3]);
+  // --ros2: the names a ROS 2 subscriber over rmw_cyclonedds would use for
+  // /swarm/view of swarm_msgs/msg/ViewFrame (a run with SWARM_DDS_NAMING=ros2).
+  const std::string topic_name = ros2 ? "rt/swarm/view" : "swarm_view";
 
   fdds::DomainParticipantQos qos;
   qos.name("fastdds_view_reader");
@@ -49,9 +53,11 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "cannot create a Fast DDS participant on domain %d\n", domain);
     return 1;
   }
-  fdds::TypeSupport type(new swarm::ViewFramePubSubType());
+  auto* view_type = new swarm::ViewFramePubSubType();
+  if (ros2) view_type->setName("swarm_msgs::msg::dds_::ViewFrame_");
+  fdds::TypeSupport type(view_type);
   type.register_type(participant);
-  fdds::Topic* topic = participant->create_topic("swarm_view", type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  fdds::Topic* topic = participant->create_topic(topic_name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
   fdds::Subscriber* subscriber = participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   fdds::DataReaderQos reader_qos = fdds::DATAREADER_QOS_DEFAULT;
   reader_qos.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;  // as the swarm's view writer
@@ -60,7 +66,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "cannot create the topic or reader\n");
     return 1;
   }
-  std::printf("type %s on topic swarm_view, domain %d\n", type.get_type_name().c_str(), domain);
+  std::printf("type %s on topic %s, domain %d\n", type.get_type_name().c_str(), topic_name.c_str(), domain);
 
   int frames = 0;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(timeout_s);

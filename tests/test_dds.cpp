@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "idl/process.hpp"
+#include "idl/topics.hpp"
 
 using namespace swarm::dds;
 
@@ -91,4 +92,38 @@ TEST_CASE("Waiting past a deadline names what was awaited", "[dds]") {
   WaitSet waitset(participant);
   REQUIRE_THROWS_WITH(wait_for(waitset, [] {}, [] { return false; }, std::chrono::milliseconds(50), "Godot"),
                       Catch::Contains("timed out after 50 ms waiting for Godot"));
+}
+
+TEST_CASE("A network of several hosts is checked and named to every process", "[dds][network]") {
+  const auto network = swarm::dds::parse_network("eth0", "10.0.0.1,,node2,10.0.0.3");
+  CHECK(network.interface == "eth0");
+  CHECK(network.peers == std::vector<std::string>{"10.0.0.1", "node2", "10.0.0.3"});
+  CHECK_THROWS_WITH(swarm::dds::parse_network("eth0", ""), Catch::Contains("needs --peers"));
+  CHECK_THROWS_WITH(swarm::dds::parse_network("eth0\"/><x", "10.0.0.1"), Catch::Contains("--interface"));
+  CHECK_THROWS_WITH(swarm::dds::parse_network("eth0", "10.0.0.1,a b"), Catch::Contains("'a b' is not an address"));
+  const std::string config = swarm::dds::interface_config("eth0", network.peers, 12);
+  CHECK(config.find("<NetworkInterface name=\"eth0\"/>") != std::string::npos);
+  CHECK(config.find("<Peer address=\"node2\"/>") != std::string::npos);
+  CHECK(config.find("<MaxAutoParticipantIndex>12<") != std::string::npos);
+}
+
+TEST_CASE("ROS 2 names fold the partition into the topic's name and rename the types", "[dds][ros2]") {
+  using swarm::dds::Naming;
+  using swarm::dds::wire_topic_name;
+  CHECK(wire_topic_name("swarm_view", "", Naming::kSwarm) == "swarm_view");
+  CHECK(wire_topic_name("swarm_sensor", "uav/3", Naming::kSwarm) == "swarm_sensor");
+  CHECK(wire_topic_name("swarm_view", "", Naming::kRos2) == "rt/swarm/view");
+  CHECK(wire_topic_name("swarm_sensor", "uav/3", Naming::kRos2) == "rt/swarm/uav/3/sensor");
+  CHECK(wire_topic_name("swarm_map_delta", "map", Naming::kRos2) == "rt/swarm/map/map_delta");
+  CHECK(std::string(swarm::dds::ros2_descriptor(swarm_ViewFrame_desc).m_typename) ==
+        "swarm_msgs::msg::dds_::ViewFrame_");
+  CHECK(std::string(swarm::dds::ros2_descriptor(swarm_SensorBundle_desc).m_typename) ==
+        "swarm_msgs::msg::dds_::SensorBundle_");
+  CHECK_THROWS(swarm::dds::ros2_descriptor(swarm_MassMsg_desc));  // not a topic's type
+  setenv("SWARM_DDS_NAMING", "ros3", 1);
+  CHECK_THROWS_WITH(swarm::dds::naming(), Catch::Contains("allowed: swarm (the default) or ros2"));
+  setenv("SWARM_DDS_NAMING", "ros2", 1);
+  CHECK(swarm::dds::naming() == Naming::kRos2);
+  unsetenv("SWARM_DDS_NAMING");
+  CHECK(swarm::dds::naming() == Naming::kSwarm);
 }

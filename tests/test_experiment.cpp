@@ -8,6 +8,7 @@
 
 #include "cli/experiment.hpp"
 #include "cli/experiment_report.hpp"
+#include "cli/slurm.hpp"
 #include "core/stats.hpp"
 
 namespace fs = std::filesystem;
@@ -255,4 +256,29 @@ TEST_CASE("Bad manifests are refused before anything runs, saying what is allowe
   CHECK_THAT(error_of("name: x\n"), Contains("has neither trainings nor evaluations"));
   CHECK_THAT(error_of("trainings: [\n"), Contains("not valid YAML"));
   CHECK_THROWS_WITH(ex::load_manifest("/nonexistent/m.yaml"), Contains("no manifest '/nonexistent/m.yaml'"));
+}
+
+TEST_CASE("Slurm gets the jobs not done in waves, each after the one it needs", "[experiment][slurm]") {
+  using swarm::cli::experiment::Job;
+  std::vector<Job> jobs(5);
+  jobs[0].id = "train/a/seed0";
+  jobs[1].id = "train/a/seed1";
+  jobs[2].id = "eval/main";
+  jobs[2].needs = {"train/a/seed0", "train/a/seed1"};
+  jobs[3].id = "eval/baselines";  // needs nothing: the first wave
+  jobs[4].id = "eval/late";
+  jobs[4].needs = {"eval/main"};
+  const auto waves = swarm::cli::slurm_waves(jobs, {"train/a/seed0"});
+  REQUIRE(waves.size() == 3);
+  const auto ids = [](const std::vector<const Job*>& wave) {
+    std::vector<std::string> out;
+    for (const Job* job : wave) out.push_back(job->id);
+    return out;
+  };
+  CHECK(ids(waves[0]) == std::vector<std::string>{"train/a/seed1", "eval/baselines"});
+  CHECK(ids(waves[1]) == std::vector<std::string>{"eval/main"});
+  CHECK(ids(waves[2]) == std::vector<std::string>{"eval/late"});
+  // Everything done: nothing to submit.
+  CHECK(swarm::cli::slurm_waves(jobs, {"train/a/seed0", "train/a/seed1", "eval/main", "eval/baselines", "eval/late"})
+            .empty());
 }

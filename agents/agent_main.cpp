@@ -118,13 +118,13 @@ class AgentProcess final : public agents::AgentOutbox {
       for (auto& u : uavs_) {
         u.downlinks.take_each([&](const swarm_DownlinkBundle& b) {
           for (std::uint32_t j = 0; j < b.downlinks._length; ++j) {
-            const int i = protocol_.index_of(b.downlinks._buffer[j].uav, "a downlink for a UAV it does not host", b.t);
+            const int i = protocol_.index_of(b.downlinks._buffer[j].uav);
             if (i >= 0) protocol_.on_downlink(i, dds::from_dds(b.downlinks._buffer[j], b.episode, b.t));
           }
         });
         u.frames.take_each([&](const swarm_SensorBundle& b) {
           for (std::uint32_t j = 0; j < b.frames._length; ++j) {
-            const int i = protocol_.index_of(b.frames._buffer[j].uav, "a sensor frame for a UAV it does not host", b.t);
+            const int i = protocol_.index_of(b.frames._buffer[j].uav);
             if (i >= 0) protocol_.on_frame(i, dds::from_dds(b.frames._buffer[j]));
           }
         });
@@ -217,7 +217,7 @@ class AgentProcess final : public agents::AgentOutbox {
   }
 
   void refused(const char* what, int t) override {
-    std::fprintf(stderr, "swarm-agent: rejected %s for step %d (a cell outside the grid, a bad mass or length, or a UAV not hosted here)\n",
+    std::fprintf(stderr, "swarm-agent: rejected %s for step %d: a cell outside the grid, a bad mass or a bad length\n",
                  what, t);
   }
 

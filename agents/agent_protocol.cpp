@@ -101,11 +101,7 @@ void AgentProtocol::on_snapshot(const msg::Snapshot& s) {
   snapshots_[s.t] = s;
 }
 
-int AgentProtocol::index_of(int uav, const char* what, int t) {
-  if (uav >= first_ && uav < first_ + count_) return uav - first_;
-  refuse(what, t);
-  return -1;
-}
+int AgentProtocol::index_of(int uav) const { return uav >= first_ && uav < first_ + count_ ? uav - first_ : -1; }
 
 // The step every hosted UAV's replica has reached: what is older is needed by none.
 int AgentProtocol::oldest_applied() const {
@@ -120,9 +116,15 @@ void AgentProtocol::forget_applied() {
   snapshots_.erase(snapshots_.begin(), snapshots_.upper_bound(oldest));
 }
 
+// Kept in step order: in real time a UAV's frames may come on two writers
+// (its host's partition, then another's after it is taken over) and overtake.
 void AgentProtocol::on_frame(int index, const msg::SensorFrame& f) {
   if (!valid_frame(f)) return refuse("a sensor frame", f.t);
-  uavs_.at(static_cast<std::size_t>(index))->held.push_back(f);
+  auto& held = uavs_.at(static_cast<std::size_t>(index))->held;
+  const auto later = std::upper_bound(held.begin(), held.end(), f, [](const msg::SensorFrame& a, const msg::SensorFrame& b) {
+    return a.episode < b.episode || (a.episode == b.episode && a.t < b.t);
+  });
+  held.insert(later, f);
 }
 
 void AgentProtocol::advance(int index) {

@@ -64,9 +64,10 @@ class AgentProtocol {
   // UAV's downlink says whether it takes them (the simulator is the channel).
   void on_map_delta(const msg::MapDelta& delta);
   void on_snapshot(const msg::Snapshot& snapshot);
-  // The index of hosted UAV `uav`, or −1 (then the entry naming it is
-  // refused and counted: a bundle on our partition about a UAV we do not host).
-  int index_of(int uav, const char* what, int t);
+  // The index of hosted UAV `uav`, or −1: a bundle's entry about a UAV this
+  // process does not host is another process's (processes whose ranges
+  // overlap share a partition) and is skipped.
+  int index_of(int uav) const;
   // Acts on what has come for UAV `index`: its frames in step order, its
   // downlinks and snapshots once their step's frame is in, its next action.
   void advance(int index);

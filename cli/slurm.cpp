@@ -1,5 +1,6 @@
 #include "cli/slurm.hpp"
 
+#include <poll.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -27,10 +28,22 @@ struct Captured {
 
 // Runs argv[0] (looked up on PATH) without a shell and gathers what it prints.
 Captured capture(const std::vector<std::string>& argv) {
-  int out_pipe[2], err_pipe[2];
-  if (pipe(out_pipe) != 0 || pipe(err_pipe) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+  int out_pipe[2] = {-1, -1}, err_pipe[2] = {-1, -1};
+  const auto close_all = [&] {
+    for (int fd : {out_pipe[0], out_pipe[1], err_pipe[0], err_pipe[1]})
+      if (fd >= 0) close(fd);
+  };
+  if (pipe(out_pipe) != 0 || pipe(err_pipe) != 0) {
+    const std::string why = std::strerror(errno);
+    close_all();
+    throw std::runtime_error("pipe: " + why);
+  }
   const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+  if (pid < 0) {
+    const std::string why = std::strerror(errno);
+    close_all();
+    throw std::runtime_error("fork: " + why);
+  }
   if (pid == 0) {
     dup2(out_pipe[1], 1);
     dup2(err_pipe[1], 2);
@@ -43,12 +56,30 @@ Captured capture(const std::vector<std::string>& argv) {
   }
   close(out_pipe[1]), close(err_pipe[1]);
   Captured c;
-  // Slurm's commands print little: read stdout, then stderr, without deadlock.
-  for (auto [fd, text] : {std::pair{out_pipe[0], &c.out}, std::pair{err_pipe[0], &c.err}}) {
-    char buffer[4096];
-    for (ssize_t n; (n = read(fd, buffer, sizeof buffer)) > 0;) text->append(buffer, static_cast<std::size_t>(n));
-    close(fd);
+  // Both pipes at once, so that a child filling one while we wait on the
+  // other cannot block.
+  pollfd fds[2] = {{out_pipe[0], POLLIN, 0}, {err_pipe[0], POLLIN, 0}};
+  std::string* texts[2] = {&c.out, &c.err};
+  for (int open = 2; open > 0;) {
+    if (poll(fds, 2, -1) < 0) {
+      if (errno == EINTR) continue;
+      break;
+    }
+    for (int i = 0; i < 2; ++i) {
+      if (fds[i].fd < 0 || !(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+      char buffer[4096];
+      const ssize_t n = read(fds[i].fd, buffer, sizeof buffer);
+      if (n > 0) {
+        texts[i]->append(buffer, static_cast<std::size_t>(n));
+      } else {
+        close(fds[i].fd);
+        fds[i].fd = -1;
+        --open;
+      }
+    }
   }
+  for (const auto& fd : fds)
+    if (fd.fd >= 0) close(fd.fd);
   int status = 0;
   waitpid(pid, &status, 0);
   c.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
@@ -88,9 +119,9 @@ std::vector<std::string> queued(const std::string& comment) {
   return ids;
 }
 
-std::string wave_script(const experiment::Manifest& manifest, const std::string& dir, int wave,
+std::string wave_script(const experiment::Manifest& manifest, const std::string& stem, int wave,
                         const std::string& swarm, int threads) {
-  const std::string jobs_file = dir + "/wave" + std::to_string(wave) + ".jobs";
+  const std::string jobs_file = stem + ".jobs";
   return "#!/bin/sh\n"
          "# swarm experiment " + manifest.name + ", wave " + std::to_string(wave) +
          ": one array task a line of " + jobs_file +
@@ -145,40 +176,59 @@ int submit_to_slurm(const experiment::Manifest& manifest, const std::vector<Job>
   }
   const std::string dir = manifest.out + "/slurm";
   fs::create_directories(dir);
-  std::string previous, summary;
-  std::size_t submitted = 0;
+  // An array holds at most kArrayTasks tasks (Slurm's MaxArraySize is 1001 by
+  // default): a larger wave goes as several arrays, and the next wave waits
+  // for all of them. A wave after a failed one is cancelled, not left
+  // pending for ever (--kill-on-invalid-dep), so submitting again works.
+  constexpr std::size_t kArrayTasks = 1000;
+  std::vector<std::string> previous;  // the arrays of the wave before
+  std::string summary;
+  std::size_t submitted = 0, arrays = 0;
   for (std::size_t w = 0; w < waves.size(); ++w) {
-    const std::string stem = dir + "/wave" + std::to_string(w);
-    std::ofstream list(stem + ".jobs", std::ios::trunc);
-    for (const Job* job : waves[w]) list << job->id << "\n";
-    std::ofstream(stem + ".sh", std::ios::trunc) << wave_script(manifest, dir, static_cast<int>(w), swarm, threads);
-    if (!list) throw std::runtime_error("cannot write " + stem + ".jobs");
-    list.close();
-    std::vector<std::string> argv{"sbatch", "--parsable",
-                                  "--array=0-" + std::to_string(waves[w].size() - 1),
-                                  "--job-name=swarm-" + manifest.name,
-                                  "--comment=" + comment,
-                                  "--chdir=" + fs::current_path().string(),
-                                  "--output=" + fs::absolute(stem).string() + "-%A_%a.out"};
-    if (!previous.empty()) argv.push_back("--dependency=afterok:" + previous);
-    argv.insert(argv.end(), sbatch_options.begin(), sbatch_options.end());
-    argv.push_back(stem + ".sh");
-    const Captured c = slurm(argv);
-    const std::string id = c.out.substr(0, c.out.find_first_not_of("0123456789"));
-    if (c.status != 0 || id.empty()) {
-      std::fprintf(stderr, "swarm experiment: sbatch refused wave %zu of %s (%d): %s%s", w, manifest.name.c_str(),
-                   c.status, c.err.c_str(), submitted ? "the waves before it are queued; scancel them to start over\n" : "");
-      return 1;
+    std::vector<std::string> this_wave;
+    for (std::size_t from = 0; from < waves[w].size(); from += kArrayTasks) {
+      const std::size_t count = std::min(kArrayTasks, waves[w].size() - from);
+      const std::string stem = dir + "/wave" + std::to_string(w) + (from == 0 ? "" : "." + std::to_string(from / kArrayTasks));
+      std::ofstream list(stem + ".jobs", std::ios::trunc);
+      for (std::size_t i = from; i < from + count; ++i) list << waves[w][i]->id << "\n";
+      list.close();
+      std::ofstream script(stem + ".sh", std::ios::trunc);
+      script << wave_script(manifest, stem, static_cast<int>(w), swarm, threads);
+      script.close();
+      if (!list || !script) throw std::runtime_error("cannot write " + stem + ".jobs and .sh");
+      std::vector<std::string> argv{"sbatch", "--parsable",
+                                    "--array=0-" + std::to_string(count - 1),
+                                    "--job-name=swarm-" + manifest.name,
+                                    "--comment=" + comment,
+                                    "--chdir=" + fs::current_path().string(),
+                                    "--output=" + fs::absolute(stem).string() + "-%A_%a.out"};
+      if (!previous.empty()) {
+        std::string after = "--dependency=afterok";
+        for (const auto& id : previous) after += ":" + id;
+        argv.insert(argv.end(), {after, "--kill-on-invalid-dep=yes"});
+      }
+      argv.insert(argv.end(), sbatch_options.begin(), sbatch_options.end());
+      argv.push_back(stem + ".sh");
+      const Captured c = slurm(argv);
+      const std::string id = c.out.substr(0, c.out.find_first_not_of("0123456789"));
+      if (c.status != 0 || id.empty()) {
+        std::fprintf(stderr, "swarm experiment: sbatch refused wave %zu of %s (%d): %s%s", w, manifest.name.c_str(),
+                     c.status, c.err.c_str(),
+                     submitted ? "the arrays before it are queued; scancel them to start over\n" : "");
+        return 1;
+      }
+      summary += (summary.empty() ? "" : ", ") + id + " (" + counted(static_cast<long long>(count), "job") +
+                 (previous.empty() ? "" : ", after " + previous.front() + (previous.size() > 1 ? "…" : "")) + ")";
+      submitted += count;
+      ++arrays;
+      this_wave.push_back(id);
     }
-    summary += (summary.empty() ? "" : ", ") + id + " (" + counted(static_cast<long long>(waves[w].size()), "job") +
-               (previous.empty() ? "" : ", after " + previous) + ")";
-    submitted += waves[w].size();
-    previous = id;
+    previous = this_wave;
   }
   std::printf("%s: %s of %zu submitted to Slurm as %s; follow them with squeue, their output is in %s/, and "
               "`swarm experiment report %s` gathers the results once they are done\n",
               manifest.name.c_str(), counted(static_cast<long long>(submitted), "job").c_str(), jobs.size(),
-              counted(static_cast<long long>(waves.size()), "array").c_str(), dir.c_str(), manifest.path.c_str());
+              counted(static_cast<long long>(arrays), "array").c_str(), dir.c_str(), manifest.path.c_str());
   std::printf("arrays: %s\n", summary.c_str());
   return 0;
 }

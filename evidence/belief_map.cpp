@@ -15,13 +15,16 @@ constexpr double kSmallestScale = 1e-200;
 // Scales one plane by `factor` through its scale; below kSmallestScale the
 // scale is folded into the stored values (which then underflow to 0 rather
 // than the stored values growing towards overflow).
-void age_plane(Eigen::ArrayXd& plane, double& scale, double& inverse_scale, double factor) noexcept {
+// Returns whether it folded.
+bool age_plane(Eigen::ArrayXd& plane, double& scale, double& inverse_scale, double factor) noexcept {
   scale *= factor;
-  if (scale < kSmallestScale) {
+  const bool fold = scale < kSmallestScale;
+  if (fold) {
     plane *= scale;
     scale = 1.0;
   }
   inverse_scale = 1.0 / scale;
+  return fold;
 }
 
 }  // namespace
@@ -36,8 +39,9 @@ void BeliefMap::reset() {
 }
 
 void BeliefMap::age(AgeStep step) noexcept {
-  age_plane(t_, scale_t_, inverse_scale_t_, step.t);
-  age_plane(n_, scale_n_, inverse_scale_n_, step.n);
+  const bool folded_t = age_plane(t_, scale_t_, inverse_scale_t_, step.t);
+  const bool folded_n = age_plane(n_, scale_n_, inverse_scale_n_, step.n);
+  folds_ += (folded_t || folded_n) ? 1 : 0;
 }
 
 void BeliefMap::copy_from(const BeliefMap& other) {

@@ -119,6 +119,9 @@ class BeliefMap {
   // cell's two planes (m_T and m_N, or w_T and w_N; for a Bayesian map
   // p − prior and 0), each divided by its plane's scale.
   PerPlane scale() const noexcept { return {scale_t_, scale_n_}; }
+  // How often ageing has folded a plane's scale into its stored values, which
+  // changes every cell's stored form (a replica must then be sent them all).
+  long long folds() const noexcept { return folds_; }
   PerPlane inverse_scale() const noexcept { return {inverse_scale_t_, inverse_scale_n_}; }
   double stored_t(int cell) const noexcept { return t_[cell]; }
   double stored_n(int cell) const noexcept { return n_[cell]; }
@@ -146,6 +149,7 @@ class BeliefMap {
   BeliefModel model_;
   Eigen::ArrayXd t_;
   Eigen::ArrayXd n_;
+  long long folds_ = 0;  // how often age() folded a plane's scale into its cells
   double scale_t_ = 1.0, inverse_scale_t_ = 1.0;
   double scale_n_ = 1.0, inverse_scale_n_ = 1.0;
 };

@@ -148,11 +148,11 @@ void StationProtocol::process_tick(const msg::TickClose& c, bool publish) {
   claims_.changed.clear();
   const auto& map = ground_.observed();  // the map the UAVs replicate
   for (int cell : changed_) claims_.changed.push_back({cell, map.stored_t(cell), map.stored_n(cell)});
-  const auto scale = map.scale();
+  const auto folds = map.folds();
   ground_.age();
   // A plane's scale folded into its cells (BeliefMap::age) changes every
   // stored value: a snapshot from before that tick must hold every cell.
-  if (map.scale().t > scale.t || map.scale().n > scale.n) folded_tick_ = tick_;
+  if (map.folds() != folds) folded_tick_ = tick_;
   claims_.episode = episode_;
   claims_.t = tick_;
   claims_.evidence_gain = ground_.evidence_gain();

@@ -1,5 +1,6 @@
 #include "idl/topics.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <stdexcept>
 
@@ -27,7 +28,10 @@ std::string wire_topic_name(const std::string& name, const std::string& partitio
   if (naming == Naming::kSwarm) return name;
   const std::string prefix = "swarm_";
   const std::string topic = name.compare(0, prefix.size(), prefix) == 0 ? name.substr(prefix.size()) : name;
-  return "rt/swarm/" + (partition.empty() ? "" : partition + "/") + topic;
+  // A ROS 2 name's tokens may not start with a digit: partition uav/3 is uav_3.
+  std::string part = partition;
+  std::replace(part.begin(), part.end(), '/', '_');
+  return "rt/swarm/" + (part.empty() ? "" : part + "/") + topic;
 }
 
 namespace {

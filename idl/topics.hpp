@@ -59,7 +59,7 @@ enum Role : int { kSimulatorRole = 0, kGroundStationRole = 1, kAgentRole = 2 };
 // How topics and types are named on the wire (docs/dds.md, "ROS 2 names"):
 // ours (swarm_view of swarm::ViewFrame, partitions uav/k, map, air, ground),
 // or ROS 2's, so that ROS 2 tools over rmw_cyclonedds can read a run: topic
-// rt/swarm/[<partition>/]<name> in the default partition (ROS 2 uses none),
+// rt/swarm/[<partition, / as _>/]<name> in the default partition (ROS 2 uses none),
 // type swarm_msgs::msg::dds_::<Type>_ (ros2/swarm_msgs/msg/<Type>.msg). Every
 // process of a run must use the same: SWARM_DDS_NAMING, or --ros2-names.
 enum class Naming { kSwarm, kRos2 };

@@ -185,6 +185,8 @@ class SimProcess final : public sim::SimOutbox {
     uplink_ = msg::Uplink{};
     claims_ = msg::Claims{};
     encoder_ = dds::Encoder{};
+    for (auto& bundle : frame_bundles_) bundle = dds::SensorBundler{};
+    for (auto& bundle : downlink_bundles_) bundle = dds::DownlinkBundler{};
     dds::release_free_heap();
   }
 
@@ -241,20 +243,10 @@ class SimProcess final : public sim::SimOutbox {
   }
 
   // Which UAVs travel together: those one process hosts, in one bundle on the
-  // partition of the first of them (which that process reads, hosting it). A
-  // UAV without a host yet travels alone.
+  // partition of the first UAV it said hello for (which it reads, hosting
+  // it), for as long as it lives. A UAV without a host yet travels alone.
   void group_by_host() {
-    hosts_.clear();
-    for (int k = 0; k < scenario_.uav_count; ++k) {
-      const auto& host = protocol_.host(k);
-      int group = k;
-      if (host) {
-        const auto known = std::find_if(hosts_.begin(), hosts_.end(), [&](const auto& h) { return h.first == *host; });
-        if (known == hosts_.end()) hosts_.emplace_back(*host, k);
-        else group = known->second;
-      }
-      group_of_[static_cast<std::size_t>(k)] = group;
-    }
+    for (int k = 0; k < scenario_.uav_count; ++k) group_of_[static_cast<std::size_t>(k)] = protocol_.bundle_uav(k);
   }
 
   // Every bundle gathered this phase, one sample a process.
@@ -428,7 +420,6 @@ class SimProcess final : public sim::SimOutbox {
   // Per UAV, the first UAV of its process (group_by_host), and per group the
   // tick's bundles being gathered.
   std::vector<int> group_of_;
-  std::vector<std::pair<msg::Sender, int>> hosts_;
   std::vector<dds::SensorBundler> frame_bundles_;
   std::vector<dds::DownlinkBundler> downlink_bundles_;
   dds::Reader<swarm_UplinkBundle> uplink_reader_;

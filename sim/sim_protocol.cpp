@@ -35,8 +35,24 @@ std::vector<int> SimProtocol::hosted_uavs(const msg::Hello& h) const {
 void SimProtocol::on_join_hello(const msg::Hello& h, const MaybeSender& sender) {
   if (!sender) return;
   if (h.role == msg::kGroundStationRole) ground_candidates_.insert(*sender);
-  if (h.role == msg::kAgentRole)
-    for (const int k : hosted_uavs(h)) candidates_[static_cast<std::size_t>(k)].insert(*sender);
+  if (h.role != msg::kAgentRole) return;
+  note_first_uav(h, *sender);
+  for (const int k : hosted_uavs(h)) candidates_[static_cast<std::size_t>(k)].insert(*sender);
+}
+
+// The first UAV a process said hello for: its bundles go on that UAV's
+// partition for as long as it lives, whichever of its UAVs are alive, so that
+// a UAV's messages always come on one writer, in order.
+void SimProtocol::note_first_uav(const msg::Hello& h, const msg::Sender& sender) {
+  const auto hosted = hosted_uavs(h);
+  if (!hosted.empty()) first_uav_[sender] = hosted.front();
+}
+
+int SimProtocol::bundle_uav(int uav) const {
+  const auto& host = host_[static_cast<std::size_t>(uav)];
+  if (!host) return uav;
+  const auto first = first_uav_.find(*host);
+  return first == first_uav_.end() ? uav : first->second;
 }
 
 // A hello from a participant that never matches (a foreign one) is a
@@ -87,6 +103,7 @@ void SimProtocol::start_episode(int episode, std::uint64_t seed) {
 void SimProtocol::on_hello(const msg::Hello& h, const MaybeSender& sender) {
   if (h.role == msg::kGroundStationRole && sender && sender != ground_) new_ground_ = sender;
   if (h.role != msg::kAgentRole) return;
+  if (sender) note_first_uav(h, *sender);
   // A hello for a live UAV from another process is kept too: if the host has
   // died (in real time it is declared lost only after the agent timeout), its
   // UAV comes back with this process as soon as it is lost.
@@ -104,7 +121,9 @@ void SimProtocol::heard_from_lost(int k, const MaybeSender& sender) {
 // its lease runs out, and a frame sent before the new reader is matched is lost.
 bool SimProtocol::reaches_rejoiner(int k) const {
   const auto& key = rejoiner_[static_cast<std::size_t>(k)];
-  return key && out_.reaches_agent(k, *key);
+  if (!key || !out_.reaches_agent(k, *key)) return false;
+  const auto first = first_uav_.find(*key);  // where its bundles will go
+  return first == first_uav_.end() || out_.reaches_agent(first->second, *key);
 }
 
 // Whether a message about UAV k may be taken: only from the process that
@@ -167,6 +186,14 @@ void SimProtocol::end_actions(Clock::time_point now) {
 
 void SimProtocol::lose(int k, const std::string& why) {
   alive_[k] = 0;
+  // Another process that said hello for it while the run gathered (a spare)
+  // takes it back as soon as it can hear us; a later hello replaces it.
+  if (!rejoiner_[k])
+    for (const auto& candidate : candidates_[static_cast<std::size_t>(k)])
+      if (candidate != host_[k]) {
+        rejoiner_[k] = candidate;
+        break;
+      }
   note("UAV " + std::to_string(k) + " lost at step " + std::to_string(t_) + ": " + why + " within " +
        std::to_string(agent_timeout_.count()) + " ms; it hovers");
 }

@@ -17,6 +17,7 @@
 #include <chrono>
 #include <cstdint>
 #include <deque>
+#include <map>
 #include <optional>
 #include <set>
 #include <string>
@@ -135,8 +136,9 @@ class SimProtocol {
   const Simulator& simulator() const { return sim_; }
   ViewTracker& view() { return view_; }
   const std::vector<std::uint8_t>& alive() const { return alive_; }
-  // The process whose messages for UAV `uav` are taken (none before joining).
-  const MaybeSender& host(int uav) const { return host_[static_cast<std::size_t>(uav)]; }
+  // The UAV on whose partition UAV `uav`'s bundles go: the first UAV its host
+  // said hello for (which that process reads), or `uav` itself without a host.
+  int bundle_uav(int uav) const;
   const std::vector<std::uint64_t>& acked() const { return acked_; }
   // Per UAV, the records of its uplinks the channel holds (link.latency).
   const std::vector<int>& in_flight();
@@ -154,6 +156,7 @@ class SimProtocol {
  private:
   bool valid_uav(int uav) const { return uav >= 0 && uav < scenario_.uav_count; }
   bool from_host(int uav, const MaybeSender& sender, long long& ignored) const;
+  void note_first_uav(const msg::Hello& hello, const msg::Sender& sender);
   void heard_from_lost(int uav, const MaybeSender& sender);
   bool reaches_rejoiner(int uav) const;
   bool snapshot_due() const;
@@ -183,6 +186,7 @@ class SimProtocol {
   std::vector<MaybeSender> host_;      // the process each UAV's messages come from
   std::vector<std::set<msg::Sender>> candidates_;  // joining: who said hello for each UAV
   std::set<msg::Sender> ground_candidates_;
+  std::map<msg::Sender, int> first_uav_;  // per agent process: the first UAV of its hello
   MaybeSender ground_, new_ground_;  // the ground station, and one started again
   std::vector<std::uint8_t> linked_now_, linked_before_;
   std::vector<std::vector<std::uint8_t>> link_history_;  // per UAV and step of the episode: linked?

@@ -113,7 +113,7 @@ TEST_CASE("ROS 2 names fold the partition into the topic's name and rename the t
   CHECK(wire_topic_name("swarm_view", "", Naming::kSwarm) == "swarm_view");
   CHECK(wire_topic_name("swarm_sensor", "uav/3", Naming::kSwarm) == "swarm_sensor");
   CHECK(wire_topic_name("swarm_view", "", Naming::kRos2) == "rt/swarm/view");
-  CHECK(wire_topic_name("swarm_sensor", "uav/3", Naming::kRos2) == "rt/swarm/uav/3/sensor");
+  CHECK(wire_topic_name("swarm_sensor", "uav/3", Naming::kRos2) == "rt/swarm/uav_3/sensor");
   CHECK(wire_topic_name("swarm_map_delta", "map", Naming::kRos2) == "rt/swarm/map/map_delta");
   CHECK(std::string(swarm::dds::ros2_descriptor(swarm_ViewFrame_desc).m_typename) ==
         "swarm_msgs::msg::dds_::ViewFrame_");

@@ -510,10 +510,10 @@ TEST_CASE("an agent takes a step's map change once for the UAVs it hosts, and on
   CHECK(agent.replica(1).digest() == fresh);  // blocked: nothing applied
   REQUIRE(log.updates.size() == 1);
   CHECK(agent.rejected() == 0);
-  // An entry naming a UAV this process does not host is refused.
-  CHECK(agent.index_of(2, "a downlink", 2) == -1);
-  CHECK(agent.index_of(1, "a downlink", 2) == 1);
-  CHECK(agent.rejected() == 1);
+  // An entry naming a UAV this process does not host is another process's: skipped.
+  CHECK(agent.index_of(2) == -1);
+  CHECK(agent.index_of(1) == 1);
+  CHECK(agent.rejected() == 0);
 }
 
 TEST_CASE("an agent's uplink says up to which step its replica holds the map, and a snapshot starts from there",

@@ -206,8 +206,7 @@ class AgentProcess final : public agents::AgentOutbox {
     report.records_dropped = r.dropped;
     report.records_resent = r.resent;
     report.verified = r.uavs;  // how many UAVs this report covers
-    report.samples_written = dds::samples_written() - samples_reported_;
-    samples_reported_ += report.samples_written;
+    report.samples_written = dds::take_samples_written();
     report_writer_.write(report);
     dds::release_free_heap();
   }
@@ -230,7 +229,6 @@ class AgentProcess final : public agents::AgentOutbox {
   dds::UplinkBundler uplinks_;
   dds::ActionBundler actions_;
   msg::MapDelta delta_;  // the last taken, its storage reused
-  long long samples_reported_ = 0;
   std::vector<UavEnds> uavs_;
   dds::Writer<swarm_UplinkBundle> uplink_writer_;
   dds::Reader<swarm_MapDelta> delta_reader_;

@@ -57,7 +57,7 @@ class AgentProtocol {
 
   void on_start(const msg::EpisodeStart& start);
   // `index` is the hosted UAV's index (0 .. count − 1); the adapter routes a
-  // bundle's entries by the UAV they name, refusing any it does not host.
+  // bundle's entries by the UAV they name (index_of).
   void on_downlink(int index, const msg::Downlink& downlink);
   void on_frame(int index, const msg::SensorFrame& frame);
   // The step's map change and snapshot come once for every hosted UAV; each

@@ -110,17 +110,13 @@ AgentPlacement agent_placement(const std::string& hosts_text, const std::string&
 // The namespaces of --agent-netns, each checked to exist before anything
 // starts (ip netns keeps them in /run/netns).
 std::vector<std::string> network_namespaces(const std::string& list_text) {
-  std::vector<std::string> namespaces;
-  for (std::stringstream list(list_text); list.good();) {
-    std::string name;
-    std::getline(list, name, ',');
-    if (name.empty()) continue;
+  const std::vector<std::string> namespaces = split_list(list_text, ',');
+  for (const auto& name : namespaces) {
     if (name.find('/') != std::string::npos || name == "." || name == "..")
       throw UsageError("--agent-netns: '" + name + "' is not a namespace name");
     if (!std::filesystem::exists("/run/netns/" + name))
       throw UsageError("--agent-netns: no network namespace '" + name + "' (/run/netns/" + name +
                        " is missing; `ip netns list` shows those there are, `ip netns add " + name + "` makes it)");
-    namespaces.push_back(name);
   }
   return namespaces;
 }

@@ -98,8 +98,7 @@ class GroundStationProcess final : public gs::StationOutbox {
     report.duplicates = r.duplicates;
     report.fused = r.fused;
     report.acked = r.acked;
-    report.samples_written = dds::samples_written() - samples_reported_;
-    samples_reported_ += report.samples_written;
+    report.samples_written = dds::take_samples_written();
     std::vector<double> reliability = r.reliability;
     dds::borrow(report.reliability, reliability);
     report.events = const_cast<char*>("");
@@ -119,7 +118,6 @@ class GroundStationProcess final : public gs::StationOutbox {
   dds::Encoder encoder_;
   msg::TickClose close_;  // the last taken, its storage reused
   msg::Uplink foreign_;
-  long long samples_reported_ = 0;
   dds::MapTrace trace_{"gs"};
   dds::Writer<swarm_Claims> claims_writer_;
   dds::Writer<swarm_BeliefSnapshot> snapshot_writer_;

@@ -6,8 +6,7 @@ namespace swarm::gs {
 
 StationProtocol::StationProtocol(const core::Scenario& scenario, int episodes, Journal* journal, StationOutbox& out)
     : scenario_(scenario), episodes_(episodes), journal_(journal), out_(out), ground_(scenario_) {
-  changed_stamp_.assign(static_cast<std::size_t>(scenario_.grid_size) * scenario_.grid_size, 0);
-  changed_tick_.assign(changed_stamp_.size(), 0);
+  changed_tick_.assign(static_cast<std::size_t>(scenario_.grid_size) * scenario_.grid_size, 0);
   fused_upto_.assign(static_cast<std::size_t>(scenario_.uav_count), 0);  // read before the first episode too
   linked_before_.assign(static_cast<std::size_t>(scenario_.uav_count), 1);
   linked_now_.assign(static_cast<std::size_t>(scenario_.uav_count), 0);
@@ -130,7 +129,6 @@ void StationProtocol::screen(const msg::Uplink& u, bool fuse) {
 void StationProtocol::process_tick(const msg::TickClose& c, bool publish) {
   if (publish && journal_) journal_->append(c);
   ++tick_;
-  ++stamp_;
   changed_.clear();
   ground_.begin_step();
   // Canonical order: UAV by UAV, each one's uplinks as they came, records as recorded.
@@ -212,9 +210,9 @@ void StationProtocol::take_snapshot(int since) {
 }
 
 void StationProtocol::mark_changed(int cell) {
-  if (changed_stamp_[static_cast<std::size_t>(cell)] == stamp_) return;
-  changed_stamp_[static_cast<std::size_t>(cell)] = stamp_;
-  changed_tick_[static_cast<std::size_t>(cell)] = tick_;
+  auto& changed_at = changed_tick_[static_cast<std::size_t>(cell)];
+  if (changed_at == tick_) return;  // listed already this tick
+  changed_at = tick_;
   changed_.push_back(cell);
 }
 

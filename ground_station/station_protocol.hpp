@@ -94,8 +94,6 @@ class StationProtocol {
   int finished_episodes_ = 0;
   std::vector<std::uint64_t> fused_upto_;
   std::vector<std::uint8_t> linked_before_, linked_now_;  // per UAV, in the last tick's close and this one's
-  std::vector<std::uint64_t> changed_stamp_;
-  std::uint64_t stamp_ = 0;
   std::vector<int> changed_;
   msg::Claims claims_;              // the last tick's answer, kept to answer again
   std::vector<int> snapshot_uavs_;  // UAVs back in range at the last tick: they get a snapshot

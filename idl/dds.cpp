@@ -56,7 +56,7 @@ namespace {
 std::atomic<long long> written_samples{0};
 }  // namespace
 
-long long samples_written() { return written_samples.load(std::memory_order_relaxed); }
+long long take_samples_written() { return written_samples.exchange(0, std::memory_order_relaxed); }
 void count_written() { written_samples.fetch_add(1, std::memory_order_relaxed); }
 
 bool reaches(dds_entity_t writer, const ParticipantKey& participant) {

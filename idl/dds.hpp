@@ -40,9 +40,10 @@ using ParticipantKey = std::array<std::uint8_t, 16>;
 // seen by the writer only once discovery has run that way too, so a reader
 // that matched the writer on its own side may not be reached yet.
 bool reaches(dds_entity_t writer, const ParticipantKey& participant);
-// How many samples this process has written, on every topic: the traffic
-// figures of `swarm run` (samples per step).
-long long samples_written();
+// How many samples this process has written, on every topic, since the last
+// call: each process's episode report carries them, for `swarm run`'s
+// traffic figures (samples per step).
+long long take_samples_written();
 void count_written();
 // The step processes (simulator, ground station, agents) call this after
 // their participant is made: large samples then reuse heap blocks rather than

@@ -60,7 +60,6 @@ class SimProcess final : public sim::SimOutbox {
     }
     frame_bundles_.resize(static_cast<std::size_t>(scenario.uav_count));
     downlink_bundles_.resize(static_cast<std::size_t>(scenario.uav_count));
-    group_of_.resize(static_cast<std::size_t>(scenario.uav_count));
     delta_writer_ = node_.writer(t.map_delta, dds::kMapPartition, dds::step_qos());
     snapshot_relay_ = node_.writer(t.snapshot, dds::kMapPartition, dds::step_qos());
     uplink_reader_ = node_.reader(t.uplink, dds::kAirPartition, dds::step_qos());
@@ -130,7 +129,6 @@ class SimProcess final : public sim::SimOutbox {
       if (realtime_ && t == 1) tick_start = Clock::now();
       const auto started = realtime_ ? tick_start : Clock::now();
       if (t == 1) first_step = started;
-      group_by_host();
       protocol_.step();
       send_bundles(frame_bundles_, sensor_writers_);
       relay_uplinks(realtime_ ? started + period_ / 2 : Clock::now() + agent_timeout_);
@@ -242,13 +240,6 @@ class SimProcess final : public sim::SimOutbox {
     });
   }
 
-  // Which UAVs travel together: those one process hosts, in one bundle on the
-  // partition of the first UAV it said hello for (which it reads, hosting
-  // it), for as long as it lives. A UAV without a host yet travels alone.
-  void group_by_host() {
-    for (int k = 0; k < scenario_.uav_count; ++k) group_of_[static_cast<std::size_t>(k)] = protocol_.bundle_uav(k);
-  }
-
   // Every bundle gathered this phase, one sample a process.
   template <class Bundler, class Writers>
   void send_bundles(std::vector<Bundler>& bundles, Writers& writers) {
@@ -272,13 +263,13 @@ class SimProcess final : public sim::SimOutbox {
   }
 
   void frame(const msg::SensorFrame& f) override {
-    frame_bundles_[static_cast<std::size_t>(group_of_[static_cast<std::size_t>(f.uav)])].add(f);
+    frame_bundles_[static_cast<std::size_t>(protocol_.bundle_uav(f.uav))].add(f);
   }
 
   void tick_close(const msg::TickClose& c) override { close_writer_.write(encoder_.tick_close(c)); }
 
   void downlink(const msg::Downlink& d) override {
-    downlink_bundles_[static_cast<std::size_t>(group_of_[static_cast<std::size_t>(d.uav)])].add(d);
+    downlink_bundles_[static_cast<std::size_t>(protocol_.bundle_uav(d.uav))].add(d);
   }
 
   void map_delta(const msg::MapDelta& d) override { delta_writer_.write(encoder_.map_delta(d)); }
@@ -355,8 +346,7 @@ class SimProcess final : public sim::SimOutbox {
     report.delay_ms_mean = r.delayed_uplinks > 0 ? r.delay_ms_sum / static_cast<double>(r.delayed_uplinks) : 0.0;
     report.delay_ms_max = r.delay_ms_max;
     report.seconds = stepping_seconds_;
-    report.samples_written = dds::samples_written() - samples_reported_;
-    samples_reported_ += report.samples_written;
+    report.samples_written = dds::take_samples_written();
     std::vector<int32_t> starts(r.target_starts.begin(), r.target_starts.end()), moves;
     moves.reserve(3 * r.target_moves.size());
     for (const auto& move : r.target_moves) moves.insert(moves.end(), {move.t, move.target, move.cell});
@@ -396,7 +386,6 @@ class SimProcess final : public sim::SimOutbox {
   Clock::duration period_;
   std::vector<double> latencies_ms_;
   long long wakeups_reported_ = 0;  // the waits' returns up to the last episode report
-  long long samples_reported_ = 0;  // the samples written up to the last episode report
   double stepping_seconds_ = 0;
   dds::Node node_;
   std::ofstream record_;
@@ -417,9 +406,8 @@ class SimProcess final : public sim::SimOutbox {
   std::vector<dds::Writer<swarm_DownlinkBundle>> downlink_writers_;
   dds::Writer<swarm_MapDelta> delta_writer_;
   dds::Writer<swarm_BeliefSnapshot> snapshot_relay_;
-  // Per UAV, the first UAV of its process (group_by_host), and per group the
-  // tick's bundles being gathered.
-  std::vector<int> group_of_;
+  // The tick's bundles being gathered, by the UAV on whose partition each goes
+  // (SimProtocol::bundle_uav: the first UAV its process said hello for).
   std::vector<dds::SensorBundler> frame_bundles_;
   std::vector<dds::DownlinkBundler> downlink_bundles_;
   dds::Reader<swarm_UplinkBundle> uplink_reader_;

@@ -3,6 +3,7 @@
 #include <ATen/Parallel.h>
 #include <dlfcn.h>
 #include <malloc.h>
+#include <stdlib.h>
 
 #include <cmath>
 #include <stdexcept>
@@ -51,7 +52,13 @@ void orthogonal_init_one(nn::Module& module, double gain) {
 
 }  // namespace
 
+void pin_convolution_kernels() {
+  // overwrite = 0: a DNNL_MAX_CPU_ISA the user set wins.
+  setenv("DNNL_MAX_CPU_ISA", kConvolutionIsa, 0);
+}
+
 void configure_cpu(int threads) {
+  pin_convolution_kernels();
   at::set_num_threads(threads);
   using SetThreads = void (*)(int);
   if (auto* set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) set(threads);

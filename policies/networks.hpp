@@ -147,6 +147,16 @@ Actor load_actor(torch::serialize::InputArchive& archive, const std::string& alg
 // sched_yield between the small products of these networks.
 void configure_cpu(int threads);
 
+// libtorch runs convolutions on oneDNN, which picks its kernels by the CPU's
+// instruction set; AVX2 and AVX-512 kernels sum in different orders, so a CNN
+// encoder trained on one CPU would not give the other's bits (its training
+// diverges from the first update). configure_cpu therefore caps oneDNN at
+// AVX2, which every x86-64 CPU the project targets has, before libtorch's
+// first convolution; the linear layers run on OpenBLAS and are unaffected.
+// A DNNL_MAX_CPU_ISA in the environment is kept.
+inline constexpr const char* kConvolutionIsa = "AVX2";
+void pin_convolution_kernels();
+
 // For training: keeps freed tensors' memory in the heap, where glibc would
 // unmap and fault it back in at every minibatch. Not for agents and other
 // long-lived processes, whose freed memory this would keep resident.

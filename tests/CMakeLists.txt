@@ -370,6 +370,10 @@ if(TARGET swarm_learn)
   set_tests_properties(dds.agent_killed_starting PROPERTIES LABELS "dds;integration;torch" TIMEOUT 120)
   add_test(NAME learning.train_cli
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/train_cli_test.sh ${SWARM} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR} 76)
+  # A CNN encoder's training gives the same bits on AVX2 and AVX-512 CPUs.
+  add_test(NAME learning.cnn_same_bits_any_cpu
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cnn_isa_test.sh ${SWARM} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(learning.cnn_same_bits_any_cpu PROPERTIES LABELS "torch;learning")
   # Random on tiny.yaml (seeds 1000..1099): return 376.1, success 0.43 (w_v =
   # 200). Measured at today's defaults (docs/learning.md): MAPPO 584.3 / 0.94
   # after 49,152 steps, QMIX 525.0 / 0.78 after 196,608 (0.52 after 98,304,

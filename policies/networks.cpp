@@ -50,12 +50,11 @@ void orthogonal_init_one(nn::Module& module, double gain) {
   if (bias.defined()) bias.zero_();
 }
 
-}  // namespace
+// oneDNN reads DNNL_MAX_CPU_ISA once, at its first kernel choice. Every x86-64
+// CPU the project targets has AVX2; overwrite = 0 keeps a value the user set.
+void pin_convolution_kernels() { setenv("DNNL_MAX_CPU_ISA", "AVX2", 0); }
 
-void pin_convolution_kernels() {
-  // overwrite = 0: a DNNL_MAX_CPU_ISA the user set wins.
-  setenv("DNNL_MAX_CPU_ISA", kConvolutionIsa, 0);
-}
+}  // namespace
 
 void configure_cpu(int threads) {
   pin_convolution_kernels();

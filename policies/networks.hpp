@@ -144,18 +144,14 @@ Actor load_actor(torch::serialize::InputArchive& archive, const std::string& alg
 
 // Sets libtorch's intra-op threads and, when libtorch runs on OpenBLAS, its
 // own pool too: OpenBLAS otherwise starts a thread per core that spins in
-// sched_yield between the small products of these networks.
+// sched_yield between the small products of these networks. It also caps
+// oneDNN, which runs libtorch's convolutions, at AVX2 kernels (unless
+// DNNL_MAX_CPU_ISA is set already): oneDNN picks its kernels by the CPU's
+// instruction set, and AVX2 and AVX-512 kernels sum in different orders, so a
+// CNN encoder trained on one CPU would otherwise not give another's bits (its
+// training diverges from the first update). Called before libtorch's first
+// convolution, by training and by loading a policy.
 void configure_cpu(int threads);
-
-// libtorch runs convolutions on oneDNN, which picks its kernels by the CPU's
-// instruction set; AVX2 and AVX-512 kernels sum in different orders, so a CNN
-// encoder trained on one CPU would not give the other's bits (its training
-// diverges from the first update). configure_cpu therefore caps oneDNN at
-// AVX2, which every x86-64 CPU the project targets has, before libtorch's
-// first convolution; the linear layers run on OpenBLAS and are unaffected.
-// A DNNL_MAX_CPU_ISA in the environment is kept.
-inline constexpr const char* kConvolutionIsa = "AVX2";
-void pin_convolution_kernels();
 
 // For training: keeps freed tensors' memory in the heap, where glibc would
 // unmap and fault it back in at every minibatch. Not for agents and other

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # A CNN encoder trains to the same bits whatever the x86 CPU: swarm caps
-# oneDNN, which runs libtorch's convolutions, at AVX2 (policies/networks.hpp,
-# pin_convolution_kernels). A run with DNNL_MAX_CPU_ISA unset must equal one
+# oneDNN, which runs libtorch's convolutions, at AVX2 (configure_cpu, policies/networks.hpp).
+# A run with DNNL_MAX_CPU_ISA unset must equal one
 # with it set to AVX2; on a CPU with AVX-512, a run that asks for AVX-512
 # kernels must differ from both (the user's setting is kept, and the
 # comparison above is not vacuous).

@@ -1,5 +1,6 @@
 #include "cli/compare.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <sstream>
@@ -33,8 +34,30 @@ std::vector<double> values_of(const PolicyEpisodes& policy, const CompareMetric&
   return values;
 }
 
+// The values an episode has: precision and the first false claim's step are
+// NaN in an episode without a claim or without a false one, and left out.
+std::vector<double> present(const std::vector<double>& values) {
+  std::vector<double> kept;
+  kept.reserve(values.size());
+  for (double v : values)
+    if (!std::isnan(v)) kept.push_back(v);
+  return kept;
+}
+
+// NaN, n = 0: no episode has the figure.
+core::Interval no_interval() {
+  const double nan = std::nan("");
+  core::Interval none;
+  none.mean = none.low = none.high = nan;
+  none.n = 0;
+  return none;
+}
+
 core::Interval interval_of(const std::vector<double>& values, const CompareMetric& metric) {
-  if (!metric.rate) return core::mean_interval(values);
+  if (!metric.rate) {
+    const auto kept = present(values);
+    return kept.empty() ? no_interval() : core::mean_interval(kept);
+  }
   std::size_t successes = 0;
   for (double v : values) successes += v > 0.5 ? 1 : 0;
   return core::wilson_interval(successes, values.size());
@@ -57,6 +80,7 @@ void check_paired(const std::vector<PolicyEpisodes>& policies) {
 }
 
 std::string interval_json(const core::Interval& interval) {
+  if (std::isnan(interval.mean)) return "null";  // no episode has the figure
   std::ostringstream out;
   out.precision(17);
   out << "{\"mean\":" << interval.mean << ",\"low\":" << interval.low << ",\"high\":" << interval.high
@@ -98,6 +122,12 @@ const std::vector<CompareMetric>& compare_metrics() {
        }},
       {"blocked_steps", "blocked UAV-steps", 1, false,
        [](const sim::EpisodeMetrics& m, const PolicyEpisodes&) { return double(m.blocked_steps); }},
+      {"precision", "precision", 3, false,
+       [](const sim::EpisodeMetrics& m, const PolicyEpisodes&) { return sim::claim_precision(m); }},
+      {"first_false_claim", "first false claim", 1, false,
+       [](const sim::EpisodeMetrics& m, const PolicyEpisodes&) {
+         return m.first_false_claim > 0 ? double(m.first_false_claim) : std::nan("");
+       }},
   };
   return metrics;
 }
@@ -112,7 +142,11 @@ std::vector<std::vector<MetricResult>> compare(const std::vector<PolicyEpisodes>
       const auto values = values_of(policies[p], metrics[m]);
       results[p][m].value = interval_of(values, metrics[m]);
       if (p == 0) continue;
-      results[p][m].difference = core::paired_difference(baseline, values);
+      // Paired over the seeds on which both policies have the figure.
+      std::vector<double> base, treated;
+      for (std::size_t e = 0; e < values.size(); ++e)
+        if (!std::isnan(baseline[e]) && !std::isnan(values[e])) base.push_back(baseline[e]), treated.push_back(values[e]);
+      results[p][m].difference = base.empty() ? no_interval() : core::paired_difference(base, treated);
       results[p][m].has_difference = true;
     }
   }

@@ -24,6 +24,10 @@ bool EpisodeGatherer::add(const swarm_EpisodeReport& r, Clock::time_point now) {
     g.sim.target_starts = {};
     g.sim.target_moves = {};
     g.sim.reliability = {};
+    g.sim.claim_log = {};
+    g.claims.clear();
+    for (uint32_t i = 0; i + 3 < r.claim_log._length; i += 4)
+      g.claims.push_back({r.claim_log._buffer[i], r.claim_log._buffer[i + 1], r.claim_log._buffer[i + 2], r.claim_log._buffer[i + 3]});
     g.target_starts.assign(r.target_starts._buffer, r.target_starts._buffer + r.target_starts._length);
     g.target_moves.clear();
     for (uint32_t i = 0; i + 2 < r.target_moves._length; i += 3)
@@ -33,6 +37,7 @@ bool EpisodeGatherer::add(const swarm_EpisodeReport& r, Clock::time_point now) {
     g.ground.events = nullptr;
     g.ground.target_starts = {};
     g.ground.target_moves = {};
+    g.ground.claim_log = {};
     g.ground.reliability = {};
     g.reliability.assign(r.reliability._buffer, r.reliability._buffer + r.reliability._length);
     g.ground_at = now;
@@ -82,6 +87,8 @@ policies::EpisodeResult episode_result(const GatheredEpisode& g) {
   m.verified = g.sim.verified;
   m.length = g.sim.length;
   m.false_claims = g.sim.false_claims;
+  m.first_false_claim = g.sim.first_false_claim;
+  m.false_claims_exceeded = g.sim.false_claims_exceeded;
   m.blocked_steps = g.sim.blocked_steps;
   m.outage_steps = g.sim.outage_steps;
   m.records_delayed = g.sim.records_delayed;
@@ -97,6 +104,9 @@ policies::EpisodeResult episode_result(const GatheredEpisode& g) {
   r.digest = digest.value();
   r.target_starts = g.target_starts;
   r.target_moves = g.target_moves;
+  r.claims = g.claims;
+  for (const auto& c : g.claims)
+    if (c.verified()) r.verified_at.push_back(c.t);
   r.reliability = g.reliability;
   return r;
 }

@@ -31,6 +31,7 @@ struct GatheredEpisode {
   std::vector<double> reliability;         // the ground station's (reliability.discount)
   std::vector<int> target_starts;          // the simulator's, moving targets only
   std::vector<sim::TargetMove> target_moves;
+  std::vector<sim::ClaimEvent> claims;     // the simulator's
 };
 
 class EpisodeGatherer {

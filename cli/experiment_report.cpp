@@ -80,7 +80,7 @@ std::string fixed(double value, int digits) {
 }
 
 int digits_of(const std::string& metric) {
-  if (metric == "success") return 3;
+  if (metric == "success" || metric == "precision") return 3;
   return metric == "verified" || metric == "false_claims" ? 2 : 1;
 }
 
@@ -93,6 +93,8 @@ const Names kMetrics[] = {{"return", "return"},
                           {"verified", "targets found"},
                           {"length", "length (steps)"},
                           {"false_claims", "false claims"},
+                          {"precision", "precision"},
+                          {"first_false_claim", "first false claim (step)"},
                           {"task_return", "task return"},
                           {"blocked_steps", "blocked UAV-steps"}};
 

@@ -49,6 +49,10 @@ const MetricRow kMetricRows[] = {
     {"targets verified", [](const sim::EpisodeMetrics& m) { return double(m.verified); }, 2},
     {"length", [](const sim::EpisodeMetrics& m) { return double(m.length); }, 2},
     {"false claims", [](const sim::EpisodeMetrics& m) { return double(m.false_claims); }, 2},
+    // Over the episodes that claimed anything / made a false claim (NaN: left out).
+    {"precision", [](const sim::EpisodeMetrics& m) { return claim_precision(m); }, 3},
+    {"first false claim",
+     [](const sim::EpisodeMetrics& m) { return m.first_false_claim > 0 ? double(m.first_false_claim) : std::nan(""); }, 2},
     {"blocked UAV-steps", [](const sim::EpisodeMetrics& m) { return double(m.blocked_steps); }, 2},
     {"peak AoI (steps)", [](const sim::EpisodeMetrics& m) { return double(m.peak_freshness); }, 2},
     {"mean AoI (steps)", [](const sim::EpisodeMetrics& m) { return m.mean_freshness; }, 3},
@@ -68,7 +72,10 @@ const MetricRow kMetricRows[] = {
 EpisodeSummary::EpisodeSummary() : metrics_(std::size(kMetricRows)) {}
 
 void EpisodeSummary::add(const policies::EpisodeResult& result) {
-  for (std::size_t i = 0; i < metrics_.size(); ++i) metrics_[i].add(kMetricRows[i].metric(result.metrics));
+  for (std::size_t i = 0; i < metrics_.size(); ++i) {
+    const double value = kMetricRows[i].metric(result.metrics);
+    if (!std::isnan(value)) metrics_[i].add(value);  // a figure the episode does not have
+  }
   if (episodes_ == 0) first_digest_ = result.digest;
   combined_.add(result.digest);
   ++episodes_;
@@ -128,20 +135,34 @@ std::string reliability_json(const policies::EpisodeResult& r) {
   return out + "]";
 }
 
+// ,"claims":[[t,cell,observed,target]…]: every claim in the order judged, its
+// observation step and the target it verified (-1: a false claim).
+std::string claims_json(const policies::EpisodeResult& r) {
+  std::string out = ",\"claims\":[";
+  for (std::size_t i = 0; i < r.claims.size(); ++i) {
+    const auto& c = r.claims[i];
+    out += (i ? "," : "") + json_integers({c.t, c.cell, c.observed, c.target});
+  }
+  return out + "]";
+}
+
 std::string episode_json(const policies::EpisodeResult& r, EpisodeJson kind) {
   const auto& m = r.metrics;
   char line[800];
   std::snprintf(line, sizeof line,
                 "\"seed\":%llu,\"return\":%.17g,\"success\":%s,\"verified\":%d,\"length\":%d,\"false_claims\":%d,"
+                "\"first_false_claim\":%d,\"false_claims_exceeded\":%s,"
                 "\"blocked_steps\":%lld,\"peak_aoi\":%d,\"mean_aoi\":%.17g,\"records_buffered\":%lld,"
                 "\"records_synced\":%lld,\"records_dropped\":%lld,\"conflicts\":%lld,\"outage_steps\":%lld,"
                 "\"records_delayed\":%lld,\"delay_steps\":%lld,\"digest\":\"%s\"",
                 static_cast<unsigned long long>(r.seed), m.episode_return, m.success ? "true" : "false", m.verified,
-                m.length, m.false_claims, m.blocked_steps, m.peak_freshness, m.mean_freshness, m.records_buffered,
+                m.length, m.false_claims, m.first_false_claim, m.false_claims_exceeded ? "true" : "false", m.blocked_steps, m.peak_freshness, m.mean_freshness, m.records_buffered,
                 m.records_synced, m.records_dropped, m.conflicts, m.outage_steps, m.records_delayed, m.delay_steps,
                 core::to_hex(r.digest).c_str());
   return std::string("{") + line + reliability_json(r) +
-         (kind == EpisodeJson::kEpisode ? targets_json(r) : ",\"verified_at\":" + json_integers(r.verified_at)) + "}";
+         (kind == EpisodeJson::kEpisode ? targets_json(r) + claims_json(r)
+                                        : ",\"verified_at\":" + json_integers(r.verified_at)) +
+         "}";
 }
 
 std::string csv_field(const std::string& text) {

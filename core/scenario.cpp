@@ -64,6 +64,8 @@ const char* to_string(FaultKind kind) {
 }
 
 const char* to_string(BufferDrop drop) { return drop == BufferDrop::kNewest ? "newest" : "oldest"; }
+const char* to_string(ClaimJudge judge) { return judge == ClaimJudge::kObserved ? "observed" : "now"; }
+const char* to_string(ClaimWhere where) { return where == ClaimWhere::kFused ? "fused" : "covered"; }
 
 const char* to_string(ObservedBelief observed) { return observed == ObservedBelief::kBayes ? "bayes" : "ground"; }
 
@@ -332,6 +334,24 @@ FieldSpec station_field(std::string key, double LinkConfig::*axis) {
           [axis](const Scenario& s) { return std::isnan(s.link.*axis) ? std::string("centre") : format_number(s.link.*axis); }};
 }
 
+// targets.max_false_claims: "none" (the default: false claims never end an
+// episode) or N, an episode failing at the step its false claims exceed N.
+FieldSpec max_false_claims_field() {
+  const std::string allowed = "none (no limit) or an integer in [0, 16777216]: the episode fails once it has more false claims";
+  return {"targets.max_false_claims", allowed,
+          [allowed](Scenario& s, const Leaf& leaf) {
+            if (trimmed(leaf.text) == "none") {
+              s.claims.max_false = -1;
+              return;
+            }
+            long long value = 0;
+            if (!parse_integer(leaf.text, value)) fail(leaf, "'" + leaf.text + "' is not none or an integer", allowed);
+            if (value < 0 || value > (1 << 24)) fail(leaf, "value " + leaf.text + " is out of range", allowed);
+            s.claims.max_false = static_cast<int>(value);
+          },
+          [](const Scenario& s) { return s.claims.max_false < 0 ? std::string("none") : std::to_string(s.claims.max_false); }};
+}
+
 const std::vector<FieldSpec>& schema() {
   static const std::vector<FieldSpec> fields = {
       integer_field("grid.size", [](Scenario& s) -> int& { return s.grid_size; }, 1, 4096),
@@ -365,6 +385,7 @@ const std::vector<FieldSpec>& schema() {
          return s.target_motion.drift_direction < 0 ? std::string("random")
                                                     : format_number(s.target_motion.drift_direction);
        }},
+      max_false_claims_field(),
       integer_field("horizon", [](Scenario& s) -> int& { return s.horizon; }, 1, 100000000),
       integer_field("zones.count", [](Scenario& s) -> int& { return s.zone_count; }, 0, 100000),
       integer_field("zones.radius", [](Scenario& s) -> int& { return s.zone_radius; }, 0, 8192),
@@ -396,6 +417,16 @@ const std::vector<FieldSpec>& schema() {
       integer_field("reliability.min_records", [](Scenario& s) -> int& { return s.reliability.min_records; }, 1, 1000000000),
       real_field("reliability.commitment", [](Scenario& s) -> double& { return s.reliability.commitment; }, 0, 1),
       real_field("reliability.floor", [](Scenario& s) -> double& { return s.reliability.floor; }, 0, 1, true),
+      choice_field<ClaimJudge>(
+          "claims.judge", "a claim judgement", {{"now", ClaimJudge::kNow}, {"observed", ClaimJudge::kObserved}},
+          [](Scenario& s) -> ClaimJudge& { return s.claims.judge; },
+          "now (the paper's: a claim is judged against where the targets are at the claim's step) or observed (against "
+          "where they were at the observation step of the newest record fused into the claimed cell)"),
+      choice_field<ClaimWhere>(
+          "claims.where", "a claim area", {{"covered", ClaimWhere::kCovered}, {"fused", ClaimWhere::kFused}},
+          [](Scenario& s) -> ClaimWhere& { return s.claims.where; },
+          "covered (the paper's: only cells in the coverage zone of a linked UAV are judged) or fused (every cell a "
+          "record was fused into this step, covered or not)"),
       real_field("verify.belief", [](Scenario& s) -> double& { return s.verify_belief; }, 0, 1),
       real_field("verify.undetermined", [](Scenario& s) -> double& { return s.verify_undetermined; }, 0, 1),
       real_field("verify.probability", [](Scenario& s) -> double& { return s.verify_probability; }, 0, 1, true),
@@ -438,6 +469,7 @@ const std::vector<FieldSpec>& schema() {
       real_field("reward.evidence", [](Scenario& s) -> double& { return s.reward.evidence; }, 0, kInf),
       real_field("reward.freshness", [](Scenario& s) -> double& { return s.reward.freshness; }, 0, kInf),
       real_field("reward.step", [](Scenario& s) -> double& { return s.reward.step; }, 0, kInf),
+      real_field("reward.false_claim", [](Scenario& s) -> double& { return s.reward.false_claim; }, 0, kInf),
       // A preset name; the five switches below refine it.
       {"features", std::string("a preset name (") + kFeaturePresets + ") or a map of the switches",
        [](Scenario& s, const Leaf& leaf) {

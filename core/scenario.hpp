@@ -153,6 +153,27 @@ struct RewardConfig {
   double evidence = 0.25;
   double freshness = 1.0;
   double step = 1.0;
+  double false_claim = 0.0;  // w_c: subtracted once per false claim (0: the paper's reward)
+};
+
+// Which target positions a claim is judged against (claims.judge,
+// docs/model.md §3): the targets' positions at the claim's step (the paper's),
+// or at the observation step of the newest record fused into the claimed cell
+// ("target at c, seen at τ": the link delays the report, not the detection).
+enum class ClaimJudge { kNow, kObserved };
+const char* to_string(ClaimJudge judge);  // "now" or "observed"
+
+// Which cells the ground station judges (claims.where, docs/model.md §5.5):
+// those in the coverage zones of the linked UAVs (the paper's), or every cell
+// a record was fused into this step, covered or not.
+enum class ClaimWhere { kCovered, kFused };
+const char* to_string(ClaimWhere where);  // "covered" or "fused"
+
+struct ClaimConfig {
+  ClaimJudge judge = ClaimJudge::kNow;
+  ClaimWhere where = ClaimWhere::kCovered;
+  int max_false = -1;  // targets.max_false_claims: an episode fails once it has more; < 0: no limit
+  bool paper() const { return judge == ClaimJudge::kNow && where == ClaimWhere::kCovered; }
 };
 
 struct Scenario {
@@ -183,6 +204,7 @@ struct Scenario {
   int buffer_limit = 0;  // 0: unlimited
   BufferDrop buffer_drop = BufferDrop::kOldest;
   LinkConfig link;
+  ClaimConfig claims;
   RewardConfig reward;
   Features features;
   int dds_domain = 0;      // DDS domain id of the emulation (swarm run)

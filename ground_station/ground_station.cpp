@@ -1,5 +1,7 @@
 #include "ground_station/ground_station.hpp"
 
+#include <algorithm>
+
 namespace swarm::gs {
 
 GroundStation::GroundStation(const core::Scenario& scenario)
@@ -14,12 +16,17 @@ GroundStation::GroundStation(const core::Scenario& scenario)
       observed_ageing_(evidence::map_ageing(scenario, observed_.model())),
       discounting_(scenario.reliability.discount),
       reliability_(scenario.uav_count, scenario.reliability),
-      judged_in_(grid_.cells(), 0) {}
+      judged_in_(grid_.cells(), 0),
+      claim_where_(scenario.claims.where),
+      observed_step_(grid_.cells(), 0),
+      fused_in_(scenario.claims.where == core::ClaimWhere::kFused ? grid_.cells() : 0, 0) {}
 
 void GroundStation::reset() {
   map_.reset();
   observed_.reset();
   ledger_.clear();
+  fused_cells_.clear();
+  std::fill(observed_step_.begin(), observed_step_.end(), 0);
   reliability_.reset();
   conflicts_ = 0;
   synced_ = 0;

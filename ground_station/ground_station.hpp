@@ -39,6 +39,8 @@ class GroundStation {
   // weights (reliability.discount).
   void begin_step() {
     ledger_.clear();
+    fused_cells_.clear();
+    ++fusion_round_;
     if (discounting_) reliability_.begin_step();
   }
   // Fuses one delivered record of UAV `uav` at step `now`: a record observed
@@ -55,7 +57,11 @@ class GroundStation {
       const double w = reliability_.weight(uav);
       if (w < 1.0) e = evidence::discount(e, w);
     }
-    if (!map_.fuse(record.cell, e, &ledger_)) ++conflicts_;
+    if (!map_.fuse(record.cell, e, &ledger_)) {
+      ++conflicts_;
+    } else {
+      note_fused(record);
+    }
     // Bayes' rule on p cannot meet a total conflict from a valid reading
     // unless p is exactly 0 or 1, and then it leaves p alone: nothing to count.
     if (separate_observed_) observed_.fuse(record.cell, record.evidence);
@@ -63,23 +69,37 @@ class GroundStation {
   // G_t: Σ E(before) − E(after) over the step's fusions.
   double evidence_gain() noexcept { return ledger_.gain(); }
 
-  // §5.5. Judges each cell of the coverage zones around the linked UAVs'
-  // positions once; for every cell that qualifies calls judge(cell) and resets
-  // it to (0, 1, 0). Cells are visited UAV by UAV, each zone in ascending flat
-  // order, so the order of judgements is the same wherever this runs.
+  // §5.5. Judges cells once each; for every cell that qualifies calls
+  // judge(cell, observed), `observed` being the observation step of the
+  // newest record fused into the cell since it was last reset, and resets it
+  // to (0, 1, 0). claims.where covered (the paper's): the cells of the
+  // coverage zones around the linked UAVs' positions, UAV by UAV, each zone
+  // in ascending flat order; fused: every cell a record was fused into this
+  // step, ascending flat order, wherever the UAVs are. Either way the order
+  // of judgements is the same wherever this runs.
   template <class Judge>
   void claim(const core::Cell* linked_positions, std::size_t count, Judge&& judge) {
     ++judging_round_;
+    const auto judge_cell = [&](int cell) {
+      if (judged_in_[cell] == judging_round_) return;
+      judged_in_[cell] = judging_round_;
+      if (!claim_.qualifies(map_.at(cell))) return;
+      judge(cell, observed_step_[cell]);
+      map_.set(cell, evidence::kCleared);
+      observed_step_[cell] = 0;
+      if (separate_observed_) observed_.set(cell, evidence::kCleared);  // p = 0
+    };
+    if (claim_where_ == core::ClaimWhere::kFused) {
+      std::sort(fused_cells_.begin(), fused_cells_.end());
+      for (const int cell : fused_cells_) judge_cell(cell);
+      return;
+    }
     for (std::size_t k = 0; k < count; ++k)
-      core::for_each_in_ball(grid_, linked_positions[k], radius_, [&](int cell, int) {
-        if (judged_in_[cell] == judging_round_) return;
-        judged_in_[cell] = judging_round_;
-        if (!claim_.qualifies(map_.at(cell))) return;
-        judge(cell);
-        map_.set(cell, evidence::kCleared);
-        if (separate_observed_) observed_.set(cell, evidence::kCleared);  // p = 0
-      });
+      core::for_each_in_ball(grid_, linked_positions[k], radius_, [&](int cell, int) { judge_cell(cell); });
   }
+  // The observation step of the newest record fused into `cell` since it was
+  // last reset (0: none): the step a claim on it speaks for.
+  int observed_step(int cell) const { return observed_step_[cell]; }
 
   void age() noexcept {  // §5.6: the paper's decay, or the law of motion (belief.ageing)
     map_.age(map_ageing_);
@@ -98,6 +118,14 @@ class GroundStation {
   long long synced() const { return synced_; }
 
  private:
+  void note_fused(const evidence::EvidenceRecord& record) noexcept {
+    int& step = observed_step_[record.cell];
+    step = std::max(step, record.t_obs);
+    if (claim_where_ != core::ClaimWhere::kFused || fused_in_[record.cell] == fusion_round_) return;
+    fused_in_[record.cell] = fusion_round_;
+    fused_cells_.push_back(record.cell);
+  }
+
   core::Grid grid_;
   int radius_;  // of the coverage zone
   evidence::SyncRule sync_;
@@ -112,6 +140,11 @@ class GroundStation {
   evidence::ReliabilityEstimator reliability_;
   std::vector<std::uint64_t> judged_in_;  // per cell: the judging round that last saw it
   std::uint64_t judging_round_ = 0;
+  core::ClaimWhere claim_where_;
+  std::vector<int> observed_step_;        // per cell: see observed_step()
+  std::vector<std::uint64_t> fused_in_;   // claims.where fused: per cell, the step (round) it was last fused in
+  std::vector<int> fused_cells_;          // claims.where fused: the cells fused this step
+  std::uint64_t fusion_round_ = 0;
   long long conflicts_ = 0;
   long long synced_ = 0;
 };

@@ -139,8 +139,10 @@ void StationProtocol::process_tick(const msg::TickClose& c, bool publish) {
   positions_.clear();
   for (const auto cell : c.linked_cells) positions_.push_back(grid.cell(cell));
   claims_.cells.clear();
-  ground_.claim(positions_.data(), positions_.size(), [&](int cell) {
+  claims_.observed.clear();
+  ground_.claim(positions_.data(), positions_.size(), [&](int cell, int observed) {
     claims_.cells.push_back(cell);
+    claims_.observed.push_back(observed);
     mark_changed(cell);
   });
   claims_.changed.clear();

@@ -99,6 +99,7 @@ void from_dds(const swarm_Claims& c, msg::Claims& out) {
   out.synced = c.synced;
   out.ageing = {c.ageing_t, c.ageing_n};
   assign(out.cells, c.cells);
+  assign(out.observed, c.observed);
   out.acks.resize(c.acks._length);
   for (std::uint32_t i = 0; i < c.acks._length; ++i) out.acks[i] = {c.acks._buffer[i].uav, c.acks._buffer[i].upto};
   assign_cells(out.changed, c.changed);
@@ -137,11 +138,13 @@ const swarm_TickClose& Encoder::tick_close(const msg::TickClose& c) {
 
 const swarm_Claims& Encoder::claims(const msg::Claims& c) {
   claims_cells_ = c.cells;
+  claims_observed_ = c.observed;
   claims_acks_.clear();
   for (const auto& a : c.acks) claims_acks_.push_back({a.uav, a.upto});
   encode_cells(c.changed, claims_changed_);
-  claims_ = {c.episode, c.t, c.evidence_gain, c.conflicts, c.synced, {}, {}, c.ageing.t, c.ageing.n, {}};
+  claims_ = {c.episode, c.t, c.evidence_gain, c.conflicts, c.synced, {}, {}, {}, c.ageing.t, c.ageing.n, {}};
   borrow(claims_.cells, claims_cells_);
+  borrow(claims_.observed, claims_observed_);
   borrow(claims_.acks, claims_acks_);
   borrow(claims_.changed, claims_changed_);
   return claims_;

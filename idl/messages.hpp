@@ -47,6 +47,7 @@ class Encoder {
   std::vector<std::vector<swarm_EvidenceMsg>> close_records_;
   swarm_Claims claims_{};
   std::vector<std::int32_t> claims_cells_;
+  std::vector<std::int32_t> claims_observed_;
   std::vector<swarm_AckEntry> claims_acks_;
   std::vector<swarm_StoredCell> claims_changed_;
   swarm_BeliefSnapshot snapshot_{};

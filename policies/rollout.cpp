@@ -25,7 +25,8 @@ EpisodeResult run_episode(sim::Env& env, std::vector<std::unique_ptr<Policy>>& t
   }
   return {seed, env.metrics(), env.digest(), env.simulator().target_starts(), env.simulator().target_moves(),
           std::move(verified_at),
-          env.scenario().reliability.discount ? env.reliability() : std::vector<double>{}};
+          env.scenario().reliability.discount ? env.reliability() : std::vector<double>{},
+          env.simulator().claims()};
 }
 
 }  // namespace swarm::policies

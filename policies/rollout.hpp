@@ -23,6 +23,8 @@ struct EpisodeResult {
   std::vector<int> verified_at;
   // reliability.discount: each UAV's reliability weight at the end (else empty).
   std::vector<double> reliability;
+  // Every claim of the episode as judged, in order.
+  std::vector<sim::ClaimEvent> claims;
 };
 
 // One policy per UAV, built from the same spec.

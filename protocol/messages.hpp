@@ -89,6 +89,7 @@ struct Claims {
   std::vector<Ack> acks;            // every UAV's
   evidence::AgeStep ageing;         // of the map the UAVs observe, this step
   std::vector<StoredCell> changed;  // the map's change of the step
+  std::vector<std::int32_t> observed;  // per claimed cell: the observation step of the newest record fused into it
 };
 
 // What brings the replicas of the UAVs back in range at step t up to the map

@@ -66,7 +66,7 @@ const StepResult& Env::step(const std::vector<int>& actions) {
     }
   }
   const auto& linked = sim_.linked_positions();  // §5.5
-  ground_.claim(linked.data(), linked.size(), [this](int cell) { sim_.judge(cell); });
+  ground_.claim(linked.data(), linked.size(), [this](int cell, int observed) { sim_.judge(cell, observed); });
   ground_.age();  // §5.6
   for (auto& agent : agents_) agent.end_step();
   const StepResult& result = sim_.finish_step(ground_.evidence_gain());  // §5.7–8

@@ -352,6 +352,12 @@ class SimProcess final : public sim::SimOutbox {
     for (const auto& move : r.target_moves) moves.insert(moves.end(), {move.t, move.target, move.cell});
     dds::borrow(report.target_starts, starts);
     dds::borrow(report.target_moves, moves);
+    report.first_false_claim = m.first_false_claim;
+    report.false_claims_exceeded = m.false_claims_exceeded;
+    std::vector<int32_t> claims;
+    claims.reserve(4 * r.claims.size());
+    for (const auto& c : r.claims) claims.insert(claims.end(), {c.t, c.cell, c.observed, c.target});
+    dds::borrow(report.claim_log, claims);
     report_writer_.write(report);
   }
 

@@ -360,11 +360,14 @@ bool SimProtocol::snapshot_due() const {
 void SimProtocol::on_claims(const msg::Claims& c) {
   if (!closing_ || c.episode != episode_ || c.t != t_ || have_claims_) return;
   const int cells = scenario_.grid_size * scenario_.grid_size;
-  for (const auto cell : c.cells)
-    if (cell >= 0 && cell < cells) {
-      view_.claimed(sim_, cell);
-      sim_.judge(cell);
-    }
+  // Each claim names the observation step it speaks for; one without (an
+  // older ground station's) or outside 1..t is judged now.
+  for (std::size_t i = 0; i < c.cells.size(); ++i) {
+    const int cell = c.cells[i];
+    if (cell < 0 || cell >= cells) continue;
+    const int observed = i < c.observed.size() && c.observed[i] >= 1 && c.observed[i] <= t_ ? c.observed[i] : t_;
+    view_.claimed(sim_, sim_.judge(cell, observed));
+  }
   for (const auto& ack : c.acks)
     if (valid_uav(ack.uav)) acked_[ack.uav] = ack.upto;
   delta_.changed = c.changed;
@@ -468,6 +471,7 @@ SimReport SimProtocol::episode_report() {
   report.rejoins = std::exchange(rejoins_, 0);
   report.target_starts = sim_.target_starts();
   report.target_moves = sim_.target_moves();
+  report.claims = sim_.claims();
   return report;
 }
 

@@ -69,6 +69,7 @@ struct SimReport {
   int rejoins = 0;  // UAVs rejoined with a new agent, and ground stations started again
   std::vector<int> target_starts;  // moving targets: their cells at reset, and every move
   std::vector<TargetMove> target_moves;
+  std::vector<ClaimEvent> claims;  // as judged, in order
 };
 
 class SimProtocol {

@@ -6,11 +6,13 @@
 
 namespace swarm::sim {
 
-double team_reward(const core::Scenario& scenario, int verified, double evidence_gain, double staleness) {
+double team_reward(const core::Scenario& scenario, int verified, double evidence_gain, double staleness,
+                   int false_claims) {
   const auto& w = scenario.reward;
   double reward = w.verify * verified - w.step;
   if (scenario.features.evidence_reward) reward += w.evidence * evidence_gain;
   if (scenario.features.freshness_penalty) reward -= w.freshness * staleness;
+  if (w.false_claim > 0) reward -= w.false_claim * false_claims;  // absent at 0: the paper's reward, bit for bit
   return reward;
 }
 
@@ -25,6 +27,9 @@ Simulator::Simulator(const core::Scenario& scenario)
   freshness_.assign(uavs, 0);
   sensor_rngs_.resize(uavs);
   readings_.resize(uavs);
+  // A cell is claimed at most once a step; this covers the claims of most
+  // episodes without an allocation while they run (docs/model.md §10).
+  claims_.reserve(static_cast<std::size_t>(std::min(scenario_.grid_size * scenario_.grid_size, 1 << 14)));
   for (auto& r : readings_) r.storage.resize(sensor_.coverage().size());
   fault_from_.assign(uavs, scenario_.horizon + 1);
   fault_thresholds_.resize(uavs);
@@ -57,6 +62,8 @@ void Simulator::start_episode(std::uint64_t seed) {
   mover_.reset(seed);
   channel_.reset(seed);
   target_moves_.clear();
+  claims_.clear();
+  cells_then_step_ = cells_then_t_ = -1;
   if (scenario_.target_motion.moves()) target_starts_ = world_.target_cells;
   for (int k = 0; k < uav_count(); ++k) {
     positions_[k] = world_.starts[k];
@@ -130,27 +137,53 @@ const Readings& Simulator::sense(int k) {
   return readings;
 }
 
-void Simulator::judge(int cell) {
-  const int target = world_.active_target_at(cell);
+int Simulator::active_target_at(int cell, int step) {
+  if (step >= t_ || !scenario_.target_motion.moves()) return world_.active_target_at(cell);
+  // Every target's cell at `step`: today's, with the moves made since undone
+  // (newest first). Built once per step and observation step: a step's claims
+  // mostly speak for the same few steps.
+  if (cells_then_step_ != step || cells_then_t_ != t_) {
+    cells_then_ = world_.target_cells;
+    for (auto move = target_moves_.rbegin(); move != target_moves_.rend() && move->t > step; ++move)
+      cells_then_[static_cast<std::size_t>(move->target)] = move->from;
+    cells_then_step_ = step;
+    cells_then_t_ = t_;
+  }
+  // Active targets never shared a cell, so at most one matches.
+  for (std::size_t h = 0; h < cells_then_.size(); ++h)
+    if (cells_then_[h] == cell && world_.target_active[h]) return static_cast<int>(h);
+  return -1;
+}
+
+const ClaimEvent& Simulator::judge(int cell, int observed) {
+  const bool then = scenario_.claims.judge == core::ClaimJudge::kObserved && observed > 0;
+  const int target = then ? active_target_at(cell, observed) : world_.active_target_at(cell);
   if (target >= 0) {
     world_.target_active[target] = 0;
     ++result_.verified;
     trajectory_.add(target);
   } else {
     ++result_.false_claims;
+    if (metrics_.first_false_claim == 0) metrics_.first_false_claim = t_;
   }
+  claims_.push_back({t_, cell, observed, target});
+  return claims_.back();
 }
 
 const StepResult& Simulator::finish_step(double evidence_gain) {
   result_.evidence_gain = evidence_gain;
-  result_.reward = team_reward(scenario_, result_.verified, evidence_gain, result_.staleness);
+  result_.reward = team_reward(scenario_, result_.verified, evidence_gain, result_.staleness, result_.false_claims);
   metrics_.episode_return += result_.reward;
   metrics_.verified += result_.verified;
   metrics_.false_claims += result_.false_claims;
   metrics_.length = t_;
   metrics_.mean_freshness = static_cast<double>(freshness_sum_) / (static_cast<double>(t_) * uav_count());
   result_.success = metrics_.verified >= scenario_.mission;
-  result_.done = result_.success || t_ >= scenario_.horizon;
+  // Success is tested first, as for the horizon: reaching D on the step that
+  // passes the limit of false claims is a success.
+  const int max_false = scenario_.claims.max_false;
+  metrics_.false_claims_exceeded = !result_.success && max_false >= 0 && metrics_.false_claims > max_false;
+  result_.done = result_.success || t_ >= scenario_.horizon || metrics_.false_claims_exceeded;
   metrics_.success = result_.success;
   done_ = result_.done;
   trajectory_.add(t_);

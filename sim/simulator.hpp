@@ -3,6 +3,7 @@
 // kinematics, the link rule, sensor draws, the judging of claims, the reward.
 // The in-process Env and the swarm-sim process both drive this class.
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "core/digest.hpp"
@@ -16,6 +17,21 @@
 
 namespace swarm::sim {
 
+// One claim of the ground station, as the simulator judged it: the step it
+// was made, the cell, the observation step it speaks for (claims.judge
+// observed judges it against the targets' positions then) and the target it
+// verified (-1: a false claim).
+struct ClaimEvent {
+  int t = 0;
+  int cell = 0;
+  int observed = 0;
+  int target = -1;
+  bool verified() const { return target >= 0; }
+  friend bool operator==(const ClaimEvent& a, const ClaimEvent& b) {
+    return a.t == b.t && a.cell == b.cell && a.observed == b.observed && a.target == b.target;
+  }
+};
+
 // What one step produced. The reward is w_v·verified + w_g·evidence_gain
 // − w_f·staleness − c_s, with the terms the features switch off left out.
 struct StepResult {
@@ -28,7 +44,8 @@ struct StepResult {
   bool success = false;
 };
 
-double team_reward(const core::Scenario& scenario, int verified, double evidence_gain, double staleness);
+double team_reward(const core::Scenario& scenario, int verified, double evidence_gain, double staleness,
+                   int false_claims = 0);
 
 // Episode metrics of docs/model.md §5.
 struct EpisodeMetrics {
@@ -37,6 +54,8 @@ struct EpisodeMetrics {
   int verified = 0;
   int length = 0;
   int false_claims = 0;
+  int first_false_claim = 0;      // the step of the episode's first false claim; 0: none
+  bool false_claims_exceeded = false;  // ended, failed, by targets.max_false_claims
   long long blocked_steps = 0;  // UAV-steps spent on blocked cells
   long long outage_steps = 0;   // UAV-steps on accessible cells without a link (range, burst loss)
   int peak_freshness = 0;       // peak Δ over UAVs and steps
@@ -48,6 +67,13 @@ struct EpisodeMetrics {
   long long delay_steps = 0;      // Σ over those records of the steps they took
   long long conflicts = 0;  // total-conflict events on the global map
 };
+
+// True claims over all claims of an episode (docs/model.md §5); NaN when it
+// made none, so that averages leave it out.
+inline double claim_precision(const EpisodeMetrics& m) {
+  const int claims = m.verified + m.false_claims;
+  return claims > 0 ? static_cast<double>(m.verified) / claims : std::numeric_limits<double>::quiet_NaN();
+}
 
 // One UAV's readings of a step, in storage sized once for a whole coverage
 // zone so that sensing writes through a plain pointer.
@@ -74,9 +100,15 @@ class Simulator {
   const Readings& sense(int uav);
   // Whether UAV k's sensor is faulty at this step (sensor.faults).
   bool faulty(int uav) const { return t_ >= fault_from_[uav]; }
-  // §5.5: the ground station claimed `cell`: verifies its active target, or
-  // counts a false claim.
-  void judge(int cell);
+  // §5.5: the ground station claimed `cell`, speaking for its evidence of
+  // step `observed`: verifies the active target there (now, or with
+  // claims.judge observed where one was at step `observed`), or counts a
+  // false claim. Returns the claim as judged.
+  const ClaimEvent& judge(int cell, int observed);
+  // The active target that was on `cell` at step `step` (≤ now), -1 if none.
+  int active_target_at(int cell, int step);
+  // This episode's claims, in the order judged.
+  const std::vector<ClaimEvent>& claims() const { return claims_; }
   // §5.7–8: reward, done, metrics.
   const StepResult& finish_step(double evidence_gain);
 
@@ -127,6 +159,10 @@ class Simulator {
   TargetMover mover_;
   std::vector<int> target_starts_;
   std::vector<TargetMove> target_moves_;
+  std::vector<int> cells_then_;  // every target's cell at step cells_then_step_ (moving targets' claims)
+  int cells_then_step_ = -1;
+  int cells_then_t_ = -1;        // the step at which cells_then_ was rebuilt
+  std::vector<ClaimEvent> claims_;
   int t_ = 0;
   bool done_ = true;
   long long freshness_sum_ = 0;

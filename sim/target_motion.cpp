@@ -100,7 +100,7 @@ void TargetMover::step(int t, World& world, const std::vector<core::Cell>& uavs,
     if (world.target_at[world.target_cells[h]] == static_cast<int>(h)) world.target_at[world.target_cells[h]] = -1;
     world.target_at[cell] = static_cast<int>(h);
     world.target_cells[h] = cell;
-    moves.push_back({t, static_cast<int>(h), cell});
+    moves.push_back({t, static_cast<int>(h), cell, world.grid.flat(from)});
   }
 }
 

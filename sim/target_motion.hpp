@@ -17,6 +17,7 @@ struct TargetMove {
   int t = 0;
   int target = 0;
   int cell = 0;
+  int from = -1;  // the cell it left (-1 where not known: a move read back from a report)
 };
 
 class TargetMover {

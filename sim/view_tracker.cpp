@@ -25,10 +25,15 @@ std::string ViewTracker::where(const Simulator& sim, int cell) const {
   return "(" + std::to_string(c.x) + ", " + std::to_string(c.y) + ")";
 }
 
-void ViewTracker::claimed(const Simulator& sim, int cell) {
-  const bool hit = sim.world().active_target_at(cell) >= 0;
-  note("step " + std::to_string(sim.time()) + ": " + (hit ? "claim at " : "false claim at ") + where(sim, cell) +
-       (hit ? ": target verified" : ": no target"));
+// "step 40: claim at (3, 7), seen at step 38: target verified"; the step
+// seen is left out when the evidence is of the claim's step.
+void ViewTracker::claimed(const Simulator& sim, const ClaimEvent& claim) {
+  const bool hit = claim.verified();
+  const std::string seen = claim.observed > 0 && claim.observed < claim.t
+                               ? ", seen at step " + std::to_string(claim.observed)
+                               : "";
+  note("step " + std::to_string(claim.t) + ": " + (hit ? "claim at " : "false claim at ") + where(sim, claim.cell) +
+       seen + (hit ? ": target verified" : ": no target"));
 }
 
 void ViewTracker::note(const std::string& event) {

@@ -32,7 +32,7 @@ class ViewTracker {
   void changed(int cell, double stored_t, double stored_n) { map_.set_stored(cell, stored_t, stored_n); }
   void age(evidence::AgeStep step) { map_.age(step); }
   // Judging a claim at `cell`; call before Simulator::judge.
-  void claimed(const Simulator& sim, int cell);
+  void claimed(const Simulator& sim, const ClaimEvent& claim);
   void note(const std::string& event);
 
   // The frame of the step `sim` just finished, without its events: `acked`

@@ -13,6 +13,7 @@ add_executable(swarm_tests
   test_scenario.cpp
   test_world.cpp
   test_target_motion.cpp
+  test_claims.cpp
   test_ageing.cpp
   test_channel.cpp
   test_env.cpp
@@ -153,6 +154,31 @@ foreach(variant "ds|belief.ageing=motion,aoi.rule=motion"
             -DOUT=${CMAKE_CURRENT_BINARY_DIR}/${name} -P ${CMAKE_CURRENT_SOURCE_DIR}/dds_equivalence.cmake)
   set_tests_properties(${name} PROPERTIES LABELS "dds;integration")
 endforeach()
+# Claims as deployed (claims.judge, claims.where; docs/model.md §3, §5.5): the
+# ground station sends each claim with the observation step it speaks for,
+# the simulator judges it against the targets' positions then; one test per
+# combination the paper's default does not cover (dds.equivalence.* above),
+# in a moving world with late uplinks, and the shipped field scenario.
+set(domain 115)
+foreach(variant "observed_covered|claims.judge=observed,link.latency.steps=2"
+                "now_fused|claims.where=fused,link.latency.steps=2"
+                "observed_fused|claims.judge=observed,claims.where=fused,link.latency.steps=2,targets.max_false_claims=60")
+  math(EXPR domain "${domain} + 1")
+  string(REPLACE "|" ";" parts "${variant}")
+  list(GET parts 0 rule)
+  list(GET parts 1 sets)
+  set(name dds.equivalence.claims.${rule})
+  add_test(NAME ${name}
+    COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/urban_moving.yaml
+            -DPOLICY=coverage-greedy -DSEED=5 -DEPISODES=2 -DDOMAIN=${domain} -DSETS=${sets}
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/${name} -P ${CMAKE_CURRENT_SOURCE_DIR}/dds_equivalence.cmake)
+  set_tests_properties(${name} PROPERTIES LABELS "dds;integration")
+endforeach()
+add_test(NAME dds.equivalence.field
+  COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/field.yaml
+          -DPOLICY=least-visited -DSEED=8 -DEPISODES=2 -DDOMAIN=119
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/dds.equivalence.field -P ${CMAKE_CURRENT_SOURCE_DIR}/dds_equivalence.cmake)
+set_tests_properties(dds.equivalence.field PROPERTIES LABELS "dds;integration")
 # The moving-world policy over DDS under the law: its UAVs observe aged copies
 # of the map and act on them as in process.
 add_test(NAME dds.equivalence.motion.torch
@@ -424,6 +450,10 @@ set_tests_properties(dds.duplicate_agent PROPERTIES LABELS "dds;integration")
 add_test(NAME dds.ground_station_restart
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gs_restart_test.sh ${SWARM} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/gs_restart 95)
 set_tests_properties(dds.ground_station_restart PROPERTIES LABELS "dds;integration" RESOURCE_LOCK cpu_timing)
+add_test(NAME dds.ground_station_restart.field
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gs_restart_test.sh ${SWARM} ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/gs_restart_field 120 ${PROJECT_SOURCE_DIR}/scenarios/field.yaml)
+set_tests_properties(dds.ground_station_restart.field PROPERTIES LABELS "dds;integration" RESOURCE_LOCK cpu_timing)
 add_test(NAME dds.agent_respawn
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/agent_respawn_test.sh ${SWARM} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/agent_respawn 96)
 set_tests_properties(dds.agent_respawn PROPERTIES LABELS "dds;integration" RESOURCE_LOCK cpu_timing)

@@ -6,10 +6,14 @@
 # lost (records fused = the sum of the highest acknowledged sequence numbers)
 # and none fused twice (0 duplicates), and reports each restart.
 #
-#   gs_restart_test.sh <swarm> <source-dir> <out-dir> <domain>
+# With a scenario (default: scenarios/default.yaml), e.g. field.yaml, whose
+# claims speak for the observation step of their evidence: a recovered ground
+# station rebuilds each cell's step from the journaled records' own.
+#
+#   gs_restart_test.sh <swarm> <source-dir> <out-dir> <domain> [scenario]
 set -euo pipefail
 swarm=$1 source=$2 out=$3 domain=$4
-scenario=$source/scenarios/default.yaml
+scenario=${5:-$source/scenarios/default.yaml}
 rm -rf "$out" && mkdir -p "$out"
 fail() { echo "FAILED: $*" >&2; exit 1; }
 source "$(dirname "$0")/ground_counts.sh"

@@ -138,7 +138,7 @@ TEST_CASE("A Bayesian cell is claimed once p reaches verify.probability", "[baye
     ground.deliver({cell, 0, kHit}, 0);
     REQUIRE(swarm::evidence::bayes_update(expected, kHit));
     CHECK_THAT(ground.map().at(cell).t, WithinRel(expected, 1e-12));
-    ground.claim(&here, 1, [&](int c) {
+    ground.claim(&here, 1, [&](int c, int) {
       CHECK(c == cell);
       ++claims;
     });
@@ -201,7 +201,7 @@ TEST_CASE("MARL-DSC's ground station: DS claims, a Bayesian map fed unweighted b
   CHECK_THAT(ground.observed().at(cell).t, WithinRel(3.0 / 11.0, 1e-12));
   // m_U = 1/9 > τ_U: no claim yet; the gain is the DS map's (Deng entropy removed).
   int claims = 0;
-  ground.claim(&here, 1, [&](int) { ++claims; });
+  ground.claim(&here, 1, [&](int, int) { ++claims; });
   CHECK(claims == 0);
   CHECK_THAT(ground.evidence_gain(), WithinAbs(std::log(3.0) - swarm::evidence::deng_entropy({8.0 / 9.0, 0.0, 1.0 / 9.0}), 1e-12));
   // The same hit, buffered 2 steps: ψ = e^-0.1 discounts it for DS, not for Bayes.
@@ -215,7 +215,7 @@ TEST_CASE("MARL-DSC's ground station: DS claims, a Bayesian map fed unweighted b
   CHECK_THAT(p, WithinRel(27.0 / 35.0, 1e-12));
   CHECK_THAT(ground.observed().at(cell).t, WithinRel(27.0 / 35.0, 1e-12));
   // m_T = 0.9868, m_U = 0.0132: the DS map claims, on whatever p says; both maps are cleared.
-  ground.claim(&here, 1, [&](int c) {
+  ground.claim(&here, 1, [&](int c, int) {
     CHECK(c == cell);
     ++claims;
   });

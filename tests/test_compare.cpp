@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
 
 #include "cli/compare.hpp"
 #include "cli/summary.hpp"
@@ -96,7 +97,7 @@ TEST_CASE("swarm compare: intervals per policy and paired differences against th
   const auto results = swarm::cli::compare(policies);
   REQUIRE(results.size() == 2);
   const auto& metrics = swarm::cli::compare_metrics();
-  REQUIRE(metrics.size() == 7);
+  REQUIRE(metrics.size() == 9);
   CHECK(std::string(metrics[0].key) == "return");
   CHECK(std::string(metrics[1].key) == "success");
   CHECK(std::string(metrics[5].key) == "task_return");
@@ -118,6 +119,43 @@ TEST_CASE("swarm compare: intervals per policy and paired differences against th
   // Length differences {−10, −50, +100, −10}: mean 7.5.
   CHECK(results[1][3].difference.mean == Approx(7.5));
   CHECK(results[1][3].value.mean == Approx(195.0));
+}
+
+TEST_CASE("swarm compare: precision and the first false claim over the episodes that have them",
+          "[cli][compare][claims]") {
+  auto policies = two_policies();
+  const auto& metrics = swarm::cli::compare_metrics();
+  REQUIRE(std::string(metrics[7].key) == "precision");
+  REQUIRE(std::string(metrics[8].key) == "first_false_claim");
+  // First policy: found {12, 9, 12, 12}, false {10, 30, 20, 15} (length / 10).
+  // The second's third episode claims nothing: its precision is left out, and
+  // so is that seed from the paired difference.
+  auto& silent = policies[1].episodes[2].metrics;
+  silent.verified = 0;
+  silent.false_claims = 0;
+  for (auto& p : policies)
+    for (std::size_t e = 0; e < p.episodes.size(); ++e) p.episodes[e].metrics.first_false_claim = e == 1 ? 0 : int(e) + 3;
+  const auto results = swarm::cli::compare(policies);
+  const double a[] = {12.0 / 22, 9.0 / 39, 12.0 / 32, 12.0 / 27};
+  CHECK(results[0][7].value.n == 4);
+  CHECK(results[0][7].value.mean == Approx((a[0] + a[1] + a[2] + a[3]) / 4));
+  // Second: found {12, 12, -, 12}, false {9, 25, -, 14}.
+  const double b[] = {12.0 / 21, 12.0 / 37, 12.0 / 26};
+  CHECK(results[1][7].value.n == 3);
+  CHECK(results[1][7].value.mean == Approx((b[0] + b[1] + b[2]) / 3));
+  CHECK(results[1][7].difference.n == 3);
+  CHECK(results[1][7].difference.mean == Approx((b[0] - a[0] + b[1] - a[1] + b[2] - a[3]) / 3));
+  // The first false claim: steps {3, -, 5, 6} (episode 1 has none).
+  CHECK(results[0][8].value.n == 3);
+  CHECK(results[0][8].value.mean == Approx(14.0 / 3));
+  // No episode with the figure: no interval, written as null.
+  for (auto& p : policies)
+    for (auto& e : p.episodes) e.metrics.first_false_claim = 0;
+  const auto none = swarm::cli::compare(policies);
+  CHECK(none[0][8].value.n == 0);
+  CHECK(std::isnan(none[0][8].value.mean));
+  const auto json = swarm::cli::comparison_json({"s.yaml", {}, 5, 4}, policies, none);
+  CHECK_THAT(json, Catch::Contains("\"first_false_claim\":null"));
 }
 
 TEST_CASE("swarm compare refuses episodes that are not paired", "[cli][compare][errors]") {

@@ -783,7 +783,7 @@ struct SimRig {
     sim.end_relay();
     sim.close_tick();
   }
-  msg::Claims claims(std::vector<msg::Ack> acks) const { return {0, sim.step_now(), 0, 0, 0, {}, std::move(acks), {1.0, 1.0}, {}}; }
+  msg::Claims claims(std::vector<msg::Ack> acks) const { return {0, sim.step_now(), 0, 0, 0, {}, std::move(acks), {1.0, 1.0}, {}, {}}; }
 };
 
 }  // namespace
@@ -1007,7 +1007,7 @@ TEST_CASE("the simulator sends the open tick again to a restarted ground station
   rig.sim.resend_to_new_ground();
   CHECK(rig.log.closes.size() == 2);  // once
   // Claims of another step, or a second answer, change nothing.
-  rig.sim.on_claims({0, 5, 0, 0, 0, {}, {{0, 99}}, {1.0, 1.0}, {}});
+  rig.sim.on_claims({0, 5, 0, 0, 0, {}, {{0, 99}}, {1.0, 1.0}, {}, {}});
   CHECK_FALSE(rig.sim.claims_complete());
   rig.sim.on_claims(rig.claims({{0, 1}, {1, 0}}));
   rig.sim.on_claims(rig.claims({{0, 77}, {1, 0}}));

@@ -100,7 +100,7 @@ TEST_CASE("Each JSON line carries the scenario, the overrides and the policy", "
   CHECK(first.rfind("{\"scenario\":\"scenarios/a \\\"b\\\".yaml\",\"overrides\":[\"grid.size=20\",\"seed=3\"],"
                     "\"policy\":\"torch:x.pt\",\"seed\":7,", 0) == 0);
   CHECK_THAT(first, Catch::EndsWith(",\"mode\":\"lockstep\"}"));
-  CHECK_THAT(second, Catch::EndsWith("\"digest\":\"0000000000000000\"}"));
+  CHECK_THAT(second, Catch::EndsWith("\"digest\":\"0000000000000000\",\"claims\":[]}"));
   std::filesystem::remove(path);
 }
 

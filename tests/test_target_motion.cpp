@@ -194,8 +194,8 @@ TEST_CASE("A claim is judged on where the target is at the claim's step", "[moti
   REQUIRE(sim.target_moves().size() == 2);  // speed 1: both move, to free cells
   const int was = world.target_cells[0], now = sim.world().target_cells[0];
   REQUIRE(was != now);
-  sim.judge(was);  // where it was seen at reset: nothing there now
-  sim.judge(now);
+  sim.judge(was, sim.time());  // where it was seen at reset: nothing there now
+  sim.judge(now, sim.time());
   const auto& step = sim.finish_step(0.0);
   CHECK(step.false_claims == 1);
   CHECK(step.verified == 1);

@@ -5,6 +5,7 @@ float64 evidence_gain
 int64 conflicts
 int64 synced
 int32[] cells
+int32[] observed                 # per claimed cell: the observation step its evidence speaks for
 AckEntry[] acks
 float64 ageing_t                 # the step's ageing of the observed map's T and N planes
 float64 ageing_n

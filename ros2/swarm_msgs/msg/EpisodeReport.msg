@@ -37,3 +37,6 @@ int64 wakeups                    # simulator: how often its waits returned (a sp
 int64 samples_written            # every process: the step topics' samples it wrote this episode
 int32[] target_starts            # simulator, moving targets: each target's cell at reset (static: empty)
 int32[] target_moves             # simulator, moving targets: (step, target, cell) triples, in order
+int32 first_false_claim          # simulator: the step of the first false claim (0: none)
+bool false_claims_exceeded       # simulator: the episode failed past targets.max_false_claims
+int32[] claim_log                # simulator: (step, cell, observation step, target or -1) quadruples, in order

@@ -349,12 +349,13 @@ Manifest load_manifest(const std::string& path) {
     throw ManifestError(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
   }
   const Section top(m, root, "the manifest");
-  top.allow({"name", "description", "out", "analysis", "evaluation_figures", "trainings", "evaluations"});
+  top.allow({"name", "description", "out", "analysis", "evaluation_figures", "pareto", "trainings", "evaluations"});
   m.name = top.text("name", fs::path(path).stem().string());
   m.description = top.text("description");
   m.out = top.text("out", "runs/experiments/" + m.name);
   m.analysis = top.text("analysis");
   m.evaluation_figures = top.flag("evaluation_figures", true);
+  m.pareto = top.flag("pareto", false);
   if (!m.analysis.empty() && !file_exists(m.analysis))
     top.fail(top.node("analysis"), "analysis script '" + m.analysis + "' does not exist (paths are taken from where "
                                    "the command runs)");

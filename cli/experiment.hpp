@@ -59,6 +59,10 @@ struct Manifest {
   // Whether the report draws a figure per evaluation (<evaluation>.png); a
   // manifest of many evaluations whose analysis draws its own says false.
   bool evaluation_figures = true;
+  // Whether the report draws the trade-off of success against false claims:
+  // one point per setting (evaluation, swept value, policy), the Pareto front
+  // marked (pareto.csv, pareto.png).
+  bool pareto = false;
   std::vector<Training> trainings;
   std::vector<Evaluation> evaluations;
 };

@@ -270,6 +270,70 @@ Convergence convergence(const std::vector<Curve>& curves) {
   return c;
 }
 
+std::vector<bool> pareto_front(const std::vector<TradeOff>& settings) {
+  std::vector<bool> front(settings.size(), true);
+  for (std::size_t i = 0; i < settings.size(); ++i)
+    for (std::size_t j = 0; j < settings.size() && front[i]; ++j) {
+      const auto& a = settings[i];
+      const auto& b = settings[j];
+      const bool dominated = b.success >= a.success && b.false_claims <= a.false_claims &&
+                             (b.success > a.success || b.false_claims < a.false_claims);
+      if (dominated) front[i] = false;
+    }
+  return front;
+}
+
+namespace {
+
+// pareto.csv and the README's table of the front: every setting's success and
+// false claims per episode (means, 95% intervals) and precision.
+void write_pareto(const Manifest& m, const std::vector<Job>& jobs, const std::string& dir, std::ostream& readme) {
+  struct Point {
+    std::string evaluation, sweep_value, label;
+    std::map<std::string, std::map<std::string, std::string>> metrics;
+  };
+  std::vector<Point> points;
+  for (const auto& e : m.evaluations)
+    for (const auto& job : jobs) {
+      if (job.kind != Job::Kind::kEvaluate) continue;
+      if (job.id != "eval/" + e.id && job.id.rfind("eval/" + e.id + "/", 0) != 0) continue;
+      const Table table = read_comparison(job);
+      for (const auto& p : job.policies) {
+        const auto found = table.find(p.label);
+        if (found != table.end() && found->second.count("success") && found->second.count("false_claims"))
+          points.push_back({e.id, job.sweep_value, p.label, found->second});
+      }
+    }
+  std::vector<TradeOff> trade_offs;
+  for (const auto& p : points)
+    trade_offs.push_back({number(p.metrics.at("success"), "mean"), number(p.metrics.at("false_claims"), "mean")});
+  const auto front = pareto_front(trade_offs);
+  std::ofstream csv(dir + "/pareto.csv");
+  csv << "evaluation,value,label,success,success_low,success_high,false_claims,false_claims_low,false_claims_high,"
+         "precision,front\n";
+  readme << "## Success against false claims\n\nOne point per setting (evaluation, swept value, policy): the success "
+            "rate against the false claims an episode, 95% intervals; the Pareto front (no other setting has at "
+            "least the success with at most the false claims) in `pareto.csv`, drawn in `pareto.png`. On the "
+            "front:\n\n| evaluation | value | policy | success | false claims / episode | precision |\n|---|---|---|---|---|---|\n";
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const auto& p = points[i];
+    const auto& s = p.metrics.at("success");
+    const auto& f = p.metrics.at("false_claims");
+    const auto precision = p.metrics.find("precision");
+    const std::string prec = precision == p.metrics.end() ? "" : precision->second.at("mean");
+    csv << p.evaluation << "," << csv_field(p.sweep_value) << "," << p.label << "," << s.at("mean") << "," << s.at("low")
+        << "," << s.at("high") << "," << f.at("mean") << "," << f.at("low") << "," << f.at("high") << "," << prec << ","
+        << (front[i] ? 1 : 0) << "\n";
+    if (front[i])
+      readme << "| " << p.evaluation << " | " << p.sweep_value << " | " << p.label << " | " << interval_text(s, "", 3)
+             << " | " << interval_text(f, "", 1) << " | "
+             << (precision == p.metrics.end() ? "" : interval_text(precision->second, "", 3)) << " |\n";
+  }
+  readme << "\n![success against false claims](pareto.png)\n\n";
+}
+
+}  // namespace
+
 int write_report(const Manifest& m, const std::string& dir) {
   const auto jobs = jobs_of(m, 1);
   std::vector<std::string> missing;
@@ -357,6 +421,7 @@ int write_report(const Manifest& m, const std::string& dir) {
       readme << "Against the step budget t (the paper's Figure 3: the return, success rate and targets found an "
                 "episode has reached by step t, 95% bands): ![" << e.id << " per step](" << e.id << "_steps.png)\n\n";
   }
+  if (m.pareto) write_pareto(m, jobs, dir, readme);
   const int figures = draw_figures(dir, m.evaluation_figures);
   const int analysed = m.analysis.empty() ? 0 : run_analysis(m, dir, readme);
   {

@@ -24,6 +24,14 @@ struct Convergence {
 };
 Convergence convergence(const std::vector<Curve>& curves);
 
+// One setting of the trade-off between success and false claims.
+struct TradeOff {
+  double success = 0, false_claims = 0;
+};
+// Which settings are on the Pareto front: no other has at least the success
+// and at most the false claims, and strictly better in one of the two.
+std::vector<bool> pareto_front(const std::vector<TradeOff>& settings);
+
 // Writes the report into `dir` and returns the exit code: 1 when a job's
 // output is missing (naming it) or the figures could not be drawn.
 int write_report(const Manifest& manifest, const std::string& dir);

@@ -6,6 +6,7 @@ description: |
   The smallest experiment: MAPPO (AoI-DS features) trained for 8,192 env steps with two
   seeds on `scenarios/tiny.yaml`, compared with greedy and random on 20 seeds that training
   never saw, and swept over the sensor radius. It checks the machinery, not the science.
+pareto: true  # the trade-off figure of success against false claims
 trainings:
   - id: mappo
     algo: mappo

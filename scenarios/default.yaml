@@ -11,6 +11,7 @@ targets:
   drift:
     speed: 0.1
     direction: random
+  max_false_claims: none
 horizon: 300
 zones:
   count: 2
@@ -25,6 +26,9 @@ belief:
   model: ds
   observed: ground
   decay: 0.995
+claims:
+  judge: now
+  where: covered
 verify:
   belief: 0.8
   undetermined: 0.1
@@ -49,6 +53,7 @@ reward:
   evidence: 0.25
   freshness: 1.0
   step: 1.0
+  false_claim: 0
 features: aoi_ds
 dds:
   domain: 0

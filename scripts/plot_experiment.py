@@ -11,6 +11,8 @@ curves.csv   -> curves.png: mean return, success rate and episode length against
                 sweeps one.
 <eval>_steps.csv -> <eval>_steps.png: return, success rate and targets found
                 reached by each step budget t, 95% bands (the paper's Figure 3).
+pareto.csv   -> pareto.png: success rate against false claims per episode, one
+                point per setting with its 95% intervals, the Pareto front joined.
 Uses Debian's python3-matplotlib and python3-scipy; no network.
 """
 import csv
@@ -153,6 +155,34 @@ def plot_steps(directory, name):
          os.path.join(directory, name + ".png"))
 
 
+def plot_pareto(directory):
+    """pareto.csv (a manifest with pareto: true): the trade-off of success and false claims."""
+    rows = read(os.path.join(directory, "pareto.csv"))
+    if not rows:
+        return
+    fig, ax = plt.subplots(figsize=(8, 6))
+    policies = list(dict.fromkeys(r["label"] for r in rows))
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for i, policy in enumerate(policies):
+        mine = [r for r in rows if r["label"] == policy]
+        x = [number(r["false_claims"]) for r in mine]
+        y = [number(r["success"]) for r in mine]
+        xerr = [[max(0.0, xi - number(r["false_claims_low"])) for xi, r in zip(x, mine)],
+                [max(0.0, number(r["false_claims_high"]) - xi) for xi, r in zip(x, mine)]]
+        yerr = [[max(0.0, yi - number(r["success_low"])) for yi, r in zip(y, mine)],
+                [max(0.0, number(r["success_high"]) - yi) for yi, r in zip(y, mine)]]
+        ax.errorbar(x, y, xerr=xerr, yerr=yerr, fmt="o", ms=4, alpha=0.7, color=colors[i % len(colors)],
+                    elinewidth=0.6, label=policy)
+    front = sorted(((number(r["false_claims"]), number(r["success"])) for r in rows if r["front"] == "1"))
+    if front:
+        ax.plot([p[0] for p in front], [p[1] for p in front], "k--", lw=1, label="Pareto front")
+    ax.set_xlabel("false claims per episode")
+    ax.set_ylabel("success rate")
+    ax.grid(alpha=0.3)
+    save(fig, [ax], "success against false claims: one point per setting, 95% intervals",
+         os.path.join(directory, "pareto.png"))
+
+
 def main():
     arguments = [a for a in sys.argv[1:] if a != "--no-evaluations"]
     if len(arguments) != 1:
@@ -161,7 +191,11 @@ def main():
     evaluations = "--no-evaluations" not in sys.argv  # the manifest's evaluation_figures: false
     if os.path.exists(os.path.join(directory, "curves.csv")):
         plot_curves(directory)
+    if os.path.exists(os.path.join(directory, "pareto.csv")):
+        plot_pareto(directory)
     for file in sorted(os.listdir(directory)):
+        if file == "pareto.csv":
+            continue
         if file.endswith("_steps.csv"):
             plot_steps(directory, file[:-4])
         elif evaluations and file.endswith(".csv") and file not in ("curves.csv", "convergence.csv"):

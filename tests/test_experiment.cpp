@@ -83,6 +83,17 @@ TEST_CASE("Table 5 over seeds: IQR of the final 10%, AUC of the mean curve", "[e
   CHECK(c.auc == Approx(2.35));
 }
 
+TEST_CASE("The Pareto front of success against false claims, by hand", "[experiment][claims]") {
+  using swarm::cli::experiment::pareto_front;
+  // (success, false claims): B dominates A (more success, fewer false claims);
+  // C trades success for precision; D equals B (neither dominates: both kept);
+  // E has C's false claims with less success.
+  const std::vector<bool> front = pareto_front({{0.5, 40}, {0.9, 30}, {0.6, 5}, {0.9, 30}, {0.4, 5}, {1.0, 90}});
+  CHECK(front == std::vector<bool>{false, true, true, true, false, true});
+  CHECK(pareto_front({}).empty());
+  CHECK(pareto_front({{0.0, 0.0}}) == std::vector<bool>{true});
+}
+
 TEST_CASE("A manifest's jobs: one training per seed, evaluations after what they play", "[experiment]") {
   ScratchManifest m(manifest_text((fs::temp_directory_path() / "swarm_experiment_out").string()));
   const auto manifest = ex::load_manifest(m.path);

@@ -13,7 +13,8 @@ Agent::Agent(const core::Scenario& scenario, bool with_observation)
       aoi_max_(scenario.aoi_max),
       horizon_(scenario.horizon),
       has_belief_planes_(with_observation && scenario.features.belief_obs),
-      local_ageing_(evidence::map_ageing(scenario, evidence::observed_model(scenario))) {
+      local_ageing_(evidence::map_ageing(scenario, evidence::observed_model(scenario))),
+      local_prediction_(gated_ ? evidence::Prediction::of(scenario) : evidence::Prediction{}) {
   const int cells = scenario.grid_size * scenario.grid_size;
   // A UAV can buffer at most one coverage zone per step of the horizon.
   const std::size_t coverage = core::manhattan_ball(scenario.sensor.radius).size();
@@ -61,7 +62,10 @@ void Agent::resend(const evidence::EvidenceRecord* records, std::size_t count) {
 
 void Agent::end_step() {
   if (linked_) state_.belief_is_global = true;
-  else if (!state_.belief_is_global) state_.local.age(local_ageing_);
+  else if (!state_.belief_is_global) {
+    state_.local.age(local_ageing_);
+    state_.local.predict(local_prediction_);  // as the ground station carries its map forward
+  }
 }
 
 }  // namespace swarm::agents

@@ -93,6 +93,7 @@ class Agent {
   int horizon_;
   bool has_belief_planes_;
   evidence::AgeStep local_ageing_;  // the observed map's (belief.ageing)
+  evidence::Prediction local_prediction_;  // belief.prediction, for the copy of a gated UAV
   OnboardState state_;
   Observation observation_;
   bool linked_ = true;

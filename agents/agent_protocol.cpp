@@ -45,7 +45,12 @@ std::size_t acknowledged(const Records& records, std::uint64_t acked) {
 }  // namespace
 
 AgentProtocol::AgentProtocol(const core::Scenario& scenario, int episodes, int first, int count, AgentOutbox& out)
-    : scenario_(scenario), episodes_(episodes), first_(first), count_(count), out_(out) {
+    : scenario_(scenario),
+      prediction_(evidence::Prediction::of(scenario_)),
+      episodes_(episodes),
+      first_(first),
+      count_(count),
+      out_(out) {
   if (first < 0 || count < 1 || first + count > scenario.uav_count)
     throw std::invalid_argument("an agent hosts UAVs " + std::to_string(first) + " .. " +
                                 std::to_string(first + count - 1) + ": outside 0 .. " +
@@ -338,6 +343,7 @@ void AgentProtocol::finish_step(Hosted& u, int t, const msg::Downlink& down, con
   if (delta) {
     for (const auto& c : delta->changed) u.replica.set_stored(c.cell, c.t, c.n);
     u.replica.age(delta->ageing);
+    u.replica.predict(prediction_);
     if (u.synced == t - 1) u.synced = t;  // else a change before was missed: still behind
   }
   if (snapshot_applied) u.synced = t;

@@ -106,6 +106,7 @@ class AgentProtocol {
   void publish_report();
 
   core::Scenario scenario_;
+  evidence::Prediction prediction_;  // belief.prediction: the replicas move as the ground station's map
   int episodes_;
   int first_, count_;
   AgentOutbox& out_;

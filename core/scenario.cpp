@@ -64,6 +64,7 @@ const char* to_string(FaultKind kind) {
 }
 
 const char* to_string(BufferDrop drop) { return drop == BufferDrop::kNewest ? "newest" : "oldest"; }
+const char* to_string(BeliefPrediction prediction) { return prediction == BeliefPrediction::kMotion ? "motion" : "none"; }
 const char* to_string(ClaimJudge judge) { return judge == ClaimJudge::kObserved ? "observed" : "now"; }
 const char* to_string(ClaimWhere where) { return where == ClaimWhere::kFused ? "fused" : "covered"; }
 
@@ -412,6 +413,13 @@ const std::vector<FieldSpec>& schema() {
           [](Scenario& s) -> BeliefAgeing& { return s.belief_ageing; },
           "decay (the paper's: every mass is discounted by belief.decay a step) or motion (each cell's weights of "
           "evidence age at the rates the targets' motion implies, docs/model.md §3; static targets: no ageing)"),
+      choice_field<BeliefPrediction>(
+          "belief.prediction", "a belief prediction",
+          {{"none", BeliefPrediction::kNone}, {"motion", BeliefPrediction::kMotion}},
+          [](Scenario& s) -> BeliefPrediction& { return s.belief_prediction; },
+          "none (the paper's: evidence ages in place) or motion (after every step each map is carried forward by the "
+          "targets' motion kernel: every cell becomes the mixture of its neighbours' mass functions the moves give "
+          "it, docs/model.md §3; needs belief.ageing: decay)"),
       bool_field("reliability.discount", [](Scenario& s) -> bool& { return s.reliability.discount; }),
       real_field("reliability.memory", [](Scenario& s) -> double& { return s.reliability.memory; }, 0, 1, true),
       integer_field("reliability.min_records", [](Scenario& s) -> int& { return s.reliability.min_records; }, 1, 1000000000),
@@ -695,6 +703,10 @@ void validate(const Scenario& s) {
     if (fault.uav >= s.uav_count)
       fail_relation("sensor.faults names UAV " + std::to_string(fault.uav) + " but uavs.count = " +
                     std::to_string(s.uav_count) + "; allowed: UAVs 0 .. uavs.count - 1");
+  if (s.belief_prediction == BeliefPrediction::kMotion && s.belief_ageing == BeliefAgeing::kMotion)
+    fail_relation("belief.prediction motion mixes each cell's masses with its neighbours', but belief.ageing motion "
+                  "holds weights of evidence, whose mixture is not the mixture of the masses; allowed: "
+                  "belief.prediction: motion with belief.ageing: decay, or belief.prediction: none");
   if (s.reliability.discount && s.belief_model == BeliefModel::kBayes)
     fail_relation("reliability.discount discounts Dempster-Shafer evidence, but belief.model is bayes; allowed: "
                   "reliability.discount: false with bayes, or belief.model: ds");

@@ -31,6 +31,13 @@ const char* to_string(ObservedBelief observed);  // "ground" or "bayes"
 enum class BeliefAgeing { kDecay, kMotion };
 const char* to_string(BeliefAgeing ageing);  // "decay" or "motion"
 
+// Whether the maps are carried forward by the targets' motion after every step
+// (belief.prediction, docs/model.md §3): not at all (the paper's: evidence only
+// ages in place), or by the motion kernel, each cell becoming the mixture of
+// its neighbours' mass functions that the targets' moves give it.
+enum class BeliefPrediction { kNone, kMotion };
+const char* to_string(BeliefPrediction prediction);  // "none" or "motion"
+
 // How a buffered record is weighted when it is fused late (aoi.rule,
 // docs/model.md §4): the paper's ψ = exp(−η·age), or the law of motion at the
 // record's age, so that it counts as if fused on time and aged since.
@@ -194,6 +201,7 @@ struct Scenario {
   ObservedBelief observed_belief = ObservedBelief::kGround;
   double belief_decay = 0.995;
   BeliefAgeing belief_ageing = BeliefAgeing::kDecay;
+  BeliefPrediction belief_prediction = BeliefPrediction::kNone;
   double verify_belief = 0.8;
   double verify_undetermined = 0.1;
   double verify_probability = 0.95;  // bayes: a cell is claimed at p >= this

@@ -4,6 +4,8 @@
 #include <emmintrin.h>
 #endif
 
+#include <stdexcept>
+
 #include "core/digest.hpp"
 
 namespace swarm::evidence {
@@ -42,6 +44,18 @@ void BeliefMap::age(AgeStep step) noexcept {
   const bool folded_t = age_plane(t_, scale_t_, inverse_scale_t_, step.t);
   const bool folded_n = age_plane(n_, scale_n_, inverse_scale_n_, step.n);
   folds_ += (folded_t || folded_n) ? 1 : 0;
+}
+
+void BeliefMap::predict(const Prediction& prediction) {
+  if (!prediction.active()) return;
+  if (model_.weights) throw std::logic_error("belief.prediction cannot mix a map of weights of evidence (belief.ageing motion)");
+  // A cell certainly without a target: m_T = 0 and m_N = 1; on a Bayesian map p = 0.
+  if (model_.bayes) {
+    prediction.apply(t_, -model_.prior * inverse_scale_t_);  // p − prior, stored; its N plane is unused
+    return;
+  }
+  prediction.apply(t_, 0.0);
+  prediction.apply(n_, inverse_scale_n_);
 }
 
 void BeliefMap::copy_from(const BeliefMap& other) {

@@ -12,6 +12,7 @@
 
 #include "evidence/entropy.hpp"
 #include "evidence/mass.hpp"
+#include "evidence/prediction.hpp"
 
 namespace swarm::evidence {
 
@@ -108,6 +109,13 @@ class BeliefMap {
   // decay); a Bayesian map's p moves toward the prior by the same factor:
   // p ← p0 + w·(p − p0).
   void decay(double w) noexcept { age({w, w}); }
+  // Carries every cell forward by the targets' motion (belief.prediction,
+  // docs/model.md §3): each plane's stored values become the kernel's mixture
+  // of neighbours. The scales are common to a plane and the mixture is linear,
+  // so this is the mixture of the masses (of p − prior on a Bayesian map,
+  // whose mixture weights sum to 1). Not for a map of weights of evidence
+  // (refused by the scenario's validation): throws std::logic_error.
+  void predict(const Prediction& prediction);
 
   void copy_from(const BeliefMap& other);
 

@@ -14,6 +14,7 @@ GroundStation::GroundStation(const core::Scenario& scenario)
       separate_observed_(scenario.observed_belief == core::ObservedBelief::kBayes),
       observed_(separate_observed_ ? grid_.cells() : 0, evidence::observed_model(scenario)),
       observed_ageing_(evidence::map_ageing(scenario, observed_.model())),
+      prediction_(evidence::Prediction::of(scenario)),
       discounting_(scenario.reliability.discount),
       reliability_(scenario.uav_count, scenario.reliability),
       judged_in_(grid_.cells(), 0),

@@ -101,10 +101,18 @@ class GroundStation {
   // last reset (0: none): the step a claim on it speaks for.
   int observed_step(int cell) const { return observed_step_[cell]; }
 
-  void age() noexcept {  // §5.6: the paper's decay, or the law of motion (belief.ageing)
+  // §5.6: the paper's decay, or the law of motion (belief.ageing); then, with
+  // belief.prediction motion, every map carried forward by the targets' motion.
+  void age() {
     map_.age(map_ageing_);
-    if (separate_observed_) observed_.age(observed_ageing_);
+    map_.predict(prediction_);
+    if (separate_observed_) {
+      observed_.age(observed_ageing_);
+      observed_.predict(prediction_);
+    }
   }
+  // Whether the maps move every cell each step (belief.prediction motion).
+  bool predicting() const noexcept { return prediction_.active(); }
   // How the map the UAVs observe ages a step, for their copies of it.
   evidence::AgeStep observed_ageing() const noexcept { return separate_observed_ ? observed_ageing_ : map_ageing_; }
 
@@ -135,6 +143,7 @@ class GroundStation {
   bool separate_observed_;
   evidence::BeliefMap observed_;  // empty unless separate_observed_
   evidence::AgeStep observed_ageing_;
+  evidence::Prediction prediction_;
   evidence::GainLedger ledger_;
   bool discounting_;
   evidence::ReliabilityEstimator reliability_;

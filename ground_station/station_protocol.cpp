@@ -206,8 +206,11 @@ void StationProtocol::take_snapshot(int since) {
   snapshot_.scale = map.scale();
   snapshot_.inverse_scale = map.inverse_scale();
   snapshot_.cells.clear();
+  // A map carried forward by the targets' motion changes every cell every
+  // step: the snapshot is the whole map, onto an empty one.
+  if (ground_.predicting()) snapshot_.since = 0;
   for (int cell = 0; cell < map.cells(); ++cell)
-    if (changed_tick_[static_cast<std::size_t>(cell)] > since)
+    if (ground_.predicting() || changed_tick_[static_cast<std::size_t>(cell)] > since)
       snapshot_.cells.push_back({cell, map.stored_t(cell), map.stored_n(cell)});
 }
 

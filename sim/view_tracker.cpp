@@ -9,6 +9,7 @@ namespace swarm::sim {
 ViewTracker::ViewTracker(const core::Scenario& scenario)
     : scenario_(scenario),
       map_(scenario.grid_size * scenario.grid_size, evidence::observed_model(scenario)),
+      prediction_(evidence::Prediction::of(scenario)),
       drawn_(scenario.uav_count, 0) {}
 
 void ViewTracker::start_episode(int episode, std::uint64_t seed) {

@@ -30,7 +30,10 @@ class ViewTracker {
   void rejoined(int uav, std::uint64_t acked) { drawn_[uav] = static_cast<long long>(acked); }
   // One cell of the claims' delta, in the map's stored form; then the decay.
   void changed(int cell, double stored_t, double stored_n) { map_.set_stored(cell, stored_t, stored_n); }
-  void age(evidence::AgeStep step) { map_.age(step); }
+  void age(evidence::AgeStep step) {
+    map_.age(step);
+    map_.predict(prediction_);  // belief.prediction: as the ground station's map
+  }
   // Judging a claim at `cell`; call before Simulator::judge.
   void claimed(const Simulator& sim, const ClaimEvent& claim);
   void note(const std::string& event);
@@ -55,6 +58,7 @@ class ViewTracker {
 
   core::Scenario scenario_;
   evidence::BeliefMap map_;
+  evidence::Prediction prediction_;
   std::vector<long long> drawn_;
   long long synced_ = 0;
   int episode_ = 0;

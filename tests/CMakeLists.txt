@@ -14,6 +14,7 @@ add_executable(swarm_tests
   test_world.cpp
   test_target_motion.cpp
   test_claims.cpp
+  test_prediction.cpp
   test_ageing.cpp
   test_channel.cpp
   test_env.cpp
@@ -179,6 +180,27 @@ add_test(NAME dds.equivalence.field
           -DPOLICY=least-visited -DSEED=8 -DEPISODES=2 -DDOMAIN=119
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/dds.equivalence.field -P ${CMAKE_CURRENT_SOURCE_DIR}/dds_equivalence.cmake)
 set_tests_properties(dds.equivalence.field PROPERTIES LABELS "dds;integration")
+# A belief that moves with the targets (belief.prediction motion, docs/model.md
+# §3): the ground station carries its maps forward after every step, each
+# agent its replica and its own copy alike, so the UAVs' decisions (coverage
+# greedy reads the map) and the map stay those of the in-process run: the walk,
+# a current of known direction, and MARL-DSC's Bayesian map.
+set(domain 120)
+foreach(variant "walk|coverage-greedy|belief.prediction=motion"
+                "drift|coverage-greedy|belief.prediction=motion,targets.motion=drift,targets.drift.direction=30"
+                "bayes|least-visited|belief.prediction=motion,belief.observed=bayes,features=no_aoi")
+  math(EXPR domain "${domain} + 1")
+  string(REPLACE "|" ";" parts "${variant}")
+  list(GET parts 0 kernel)
+  list(GET parts 1 policy)
+  list(GET parts 2 sets)
+  set(name dds.equivalence.prediction.${kernel})
+  add_test(NAME ${name}
+    COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/urban_moving.yaml
+            -DPOLICY=${policy} -DSEED=3 -DEPISODES=2 -DDOMAIN=${domain} -DSETS=${sets}
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/${name} -P ${CMAKE_CURRENT_SOURCE_DIR}/dds_equivalence.cmake)
+  set_tests_properties(${name} PROPERTIES LABELS "dds;integration")
+endforeach()
 # The moving-world policy over DDS under the law: its UAVs observe aged copies
 # of the map and act on them as in process.
 add_test(NAME dds.equivalence.motion.torch
@@ -468,6 +490,13 @@ add_test(NAME dds.realtime.replicas.marl_dsc
           ${CMAKE_CURRENT_BINARY_DIR}/replicas_marl_dsc 53 --set belief.observed=bayes --set features=no_aoi
           --policy least-visited)
 set_tests_properties(dds.realtime.replicas.marl_dsc PROPERTIES LABELS "dds;integration" RESOURCE_LOCK cpu_timing)
+# Replicas carried forward by the targets' motion (belief.prediction): every
+# cell changes every step, so a UAV back in range is sent the whole map.
+add_test(NAME dds.realtime.replicas.prediction
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/replica_test.sh ${SWARM} ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/replicas_prediction 124 --set targets.motion=random_walk
+          --set belief.prediction=motion)
+set_tests_properties(dds.realtime.replicas.prediction PROPERTIES LABELS "dds;integration" RESOURCE_LOCK cpu_timing)
 
 # The Python module (python/, docs/python.md): ctest -L python. Debian's
 # pytest, numpy and torch are /usr/bin/python3's. No bytecode or pytest cache

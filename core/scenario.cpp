@@ -43,7 +43,9 @@ const char* to_string(BeliefModel model) { return model == BeliefModel::kBayes ?
 
 const char* to_string(BeliefAgeing ageing) { return ageing == BeliefAgeing::kMotion ? "motion" : "decay"; }
 
-const char* to_string(FreshnessRule rule) { return rule == FreshnessRule::kMotion ? "motion" : "exponential"; }
+const char* to_string(FreshnessRule rule) {
+  return rule == FreshnessRule::kMotion ? "motion" : rule == FreshnessRule::kPropagate ? "propagate" : "exponential";
+}
 
 const char* to_string(RangeModel model) {
   switch (model) {
@@ -442,10 +444,13 @@ const std::vector<FieldSpec>& schema() {
       real_field("aoi.max", [](Scenario& s) -> double& { return s.aoi_max; }, 0, kInf, true),
       choice_field<FreshnessRule>(
           "aoi.rule", "a freshness rule",
-          {{"exponential", FreshnessRule::kExponential}, {"motion", FreshnessRule::kMotion}},
+          {{"exponential", FreshnessRule::kExponential}, {"motion", FreshnessRule::kMotion},
+           {"propagate", FreshnessRule::kPropagate}},
           [](Scenario& s) -> FreshnessRule& { return s.aoi_rule; },
-          "exponential (the paper's: a buffered record is discounted by exp(-aoi.rate * age)) or motion (it is aged "
-          "by the law of belief.ageing motion at its age, docs/model.md §4)"),
+          "exponential (the paper's: a buffered record is discounted by exp(-aoi.rate * age)), motion (it is aged "
+          "by the law of belief.ageing motion at its age) or propagate (a hit is fused into every cell its target "
+          "could have reached, each discounted by its transition probability; a miss discounted by the chance of "
+          "being there again), docs/model.md §4"),
       choice_field<Downlink>("comms.downlink", "a downlink mode",
                              {{"gated", Downlink::kGated}, {"ideal", Downlink::kIdeal}},
                              [](Scenario& s) -> Downlink& { return s.downlink; }),

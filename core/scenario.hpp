@@ -41,8 +41,10 @@ const char* to_string(BeliefPrediction prediction);  // "none" or "motion"
 // How a buffered record is weighted when it is fused late (aoi.rule,
 // docs/model.md §4): the paper's ψ = exp(−η·age), or the law of motion at the
 // record's age, so that it counts as if fused on time and aged since.
-enum class FreshnessRule { kExponential, kMotion };
-const char* to_string(FreshnessRule rule);  // "exponential" or "motion"
+// propagate (ours, issue 38): the record is fused where the motion model says
+// its target could be now, each cell discounted by its transition probability.
+enum class FreshnessRule { kExponential, kMotion, kPropagate };
+const char* to_string(FreshnessRule rule);  // "exponential", "motion" or "propagate"
 
 // How the active targets move (targets.motion, docs/model.md §1): not at all
 // (the paper's world), a random walk, a common drift plus a walk, or away from

@@ -4,6 +4,7 @@ add_library(swarm_evidence STATIC
   belief_map.cpp
   entropy.cpp
   prediction.cpp
+  propagation.cpp
   reliability.cpp)
 target_include_directories(swarm_evidence PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(swarm_evidence PUBLIC swarm_core Eigen3::Eigen PRIVATE swarm_warnings)

@@ -15,12 +15,47 @@ GroundStation::GroundStation(const core::Scenario& scenario)
       observed_(separate_observed_ ? grid_.cells() : 0, evidence::observed_model(scenario)),
       observed_ageing_(evidence::map_ageing(scenario, observed_.model())),
       prediction_(evidence::Prediction::of(scenario)),
+      propagating_(scenario.aoi_rule == core::FreshnessRule::kPropagate && scenario.features.aoi_weighting),
+      propagation_(evidence::Propagation::of(scenario)),
       discounting_(scenario.reliability.discount),
       reliability_(scenario.uav_count, scenario.reliability),
       judged_in_(grid_.cells(), 0),
       claim_where_(scenario.claims.where),
       observed_step_(grid_.cells(), 0),
-      fused_in_(scenario.claims.where == core::ClaimWhere::kFused ? grid_.cells() : 0, 0) {}
+      fused_in_(scenario.claims.where == core::ClaimWhere::kFused ? grid_.cells() : 0, 0) {
+  touched_.reserve(256);  // a record touches one cell, a propagated hit a few hundred: no allocation in a step
+}
+
+// aoi.rule propagate (docs/model.md §4): a hit of age a is fused into every cell
+// c + d its target could have reached, discounted by P_a(d), in ascending
+// offset order (row by row); a miss into its cell, discounted by P_a(0).
+// Offsets beyond the grid are dropped. Reliability discounting, MARL-DSC's
+// Bayesian map and the counts see the record once, as for any record.
+void GroundStation::deliver_propagated(const evidence::EvidenceRecord& record, int now, int uav) {
+  ++synced_;
+  double reliability = 1.0;
+  if (discounting_) {
+    reliability_.observe(uav, map_.at(record.cell), record.evidence);
+    reliability = reliability_.weight(uav);
+  }
+  const auto weighted = [&](double p) {
+    const evidence::Mass e = evidence::discount(record.evidence, p);
+    return reliability < 1.0 ? evidence::discount(e, reliability) : e;
+  };
+  const evidence::Stencil& stencil = propagation_.after(now - record.t_obs);
+  if (record.evidence.t > 0.0) {
+    const core::Cell at = grid_.cell(record.cell);
+    for (int dy = -stencil.radius; dy <= stencil.radius; ++dy)
+      for (int dx = -stencil.radius; dx <= stencil.radius; ++dx) {
+        const double p = stencil.at(dx, dy);
+        const core::Cell to{at.x + dx, at.y + dy};
+        if (p > 0.0 && grid_.contains(to)) fuse_into(grid_.flat(to), weighted(p), record.t_obs);
+      }
+  } else {
+    fuse_into(record.cell, weighted(stencil.at(0, 0)), record.t_obs);
+  }
+  if (separate_observed_) observed_.fuse(record.cell, record.evidence);
+}
 
 void GroundStation::reset() {
   map_.reset();

@@ -18,6 +18,7 @@
 #include "evidence/belief_map.hpp"
 #include "evidence/entropy.hpp"
 #include "evidence/evidence.hpp"
+#include "evidence/propagation.hpp"
 #include "evidence/reliability.hpp"
 
 namespace swarm::gs {
@@ -48,8 +49,12 @@ class GroundStation {
   // first (the sync rule: ψ, or the law of motion under aoi.rule motion); with
   // reliability.discount it is discounted by its UAV's reliability too, after
   // its conflict with the map has been taken into the estimate.
-  void deliver(const evidence::EvidenceRecord& record, int now, int uav = 0) noexcept {
+  // With aoi.rule propagate a late record is fused where its target could be
+  // now (deliver_propagated). touched() lists the cells a delivery changed.
+  void deliver(const evidence::EvidenceRecord& record, int now, int uav = 0) {
     const bool buffered = record.t_obs < now;
+    touched_.clear();
+    if (buffered && propagating_) return deliver_propagated(record, now, uav);
     synced_ += buffered ? 1 : 0;
     evidence::Mass e = buffered ? sync_.weighted(record, now) : record.evidence;
     if (discounting_) {
@@ -57,15 +62,13 @@ class GroundStation {
       const double w = reliability_.weight(uav);
       if (w < 1.0) e = evidence::discount(e, w);
     }
-    if (!map_.fuse(record.cell, e, &ledger_)) {
-      ++conflicts_;
-    } else {
-      note_fused(record);
-    }
+    fuse_into(record.cell, e, record.t_obs);
     // Bayes' rule on p cannot meet a total conflict from a valid reading
     // unless p is exactly 0 or 1, and then it leaves p alone: nothing to count.
     if (separate_observed_) observed_.fuse(record.cell, record.evidence);
   }
+  // The cells the last deliver() fused into (a propagated hit: several).
+  const std::vector<int>& touched() const noexcept { return touched_; }
   // G_t: Σ E(before) − E(after) over the step's fusions.
   double evidence_gain() noexcept { return ledger_.gain(); }
 
@@ -126,12 +129,19 @@ class GroundStation {
   long long synced() const { return synced_; }
 
  private:
-  void note_fused(const evidence::EvidenceRecord& record) noexcept {
-    int& step = observed_step_[record.cell];
-    step = std::max(step, record.t_obs);
-    if (claim_where_ != core::ClaimWhere::kFused || fused_in_[record.cell] == fusion_round_) return;
-    fused_in_[record.cell] = fusion_round_;
-    fused_cells_.push_back(record.cell);
+  void deliver_propagated(const evidence::EvidenceRecord& record, int now, int uav);
+  // Fuses `e`, read at step t_obs, into `cell`: counted, dated, listed.
+  void fuse_into(int cell, const evidence::Mass& e, int t_obs) {
+    if (!map_.fuse(cell, e, &ledger_)) {
+      ++conflicts_;
+      return;
+    }
+    touched_.push_back(cell);
+    int& step = observed_step_[cell];
+    step = std::max(step, t_obs);
+    if (claim_where_ != core::ClaimWhere::kFused || fused_in_[cell] == fusion_round_) return;
+    fused_in_[cell] = fusion_round_;
+    fused_cells_.push_back(cell);
   }
 
   core::Grid grid_;
@@ -144,6 +154,9 @@ class GroundStation {
   evidence::BeliefMap observed_;  // empty unless separate_observed_
   evidence::AgeStep observed_ageing_;
   evidence::Prediction prediction_;
+  bool propagating_;                     // aoi.rule propagate, with aoi weighting on
+  evidence::Propagation propagation_;
+  std::vector<int> touched_;
   evidence::GainLedger ledger_;
   bool discounting_;
   evidence::ReliabilityEstimator reliability_;

@@ -119,7 +119,8 @@ void StationProtocol::screen(const msg::Uplink& u, bool fuse) {
       ground_.deliver(r, tick_, u.uav);
       upto = r.seq;
       ++fused_;
-      mark_changed(r.cell);
+      mark_changed(r.cell);  // its own cell: MARL-DSC's map changes there even when the DS map cannot
+      for (const int cell : ground_.touched()) mark_changed(cell);  // a propagated hit's too
     }
   }
 }

@@ -188,7 +188,9 @@ set_tests_properties(dds.equivalence.field PROPERTIES LABELS "dds;integration")
 set(domain 120)
 foreach(variant "walk|coverage-greedy|belief.prediction=motion"
                 "drift|coverage-greedy|belief.prediction=motion,targets.motion=drift,targets.drift.direction=30"
-                "bayes|least-visited|belief.prediction=motion,belief.observed=bayes,features=no_aoi")
+                "bayes|least-visited|belief.prediction=motion,belief.observed=bayes,features=no_aoi"
+                "propagate|coverage-greedy|aoi.rule=propagate,link.latency.steps=2,link.latency.jitter=2"
+                "propagate_drift|coverage-greedy|aoi.rule=propagate,belief.prediction=motion,targets.motion=drift")
   math(EXPR domain "${domain} + 1")
   string(REPLACE "|" ";" parts "${variant}")
   list(GET parts 0 kernel)
@@ -494,7 +496,7 @@ set_tests_properties(dds.realtime.replicas.marl_dsc PROPERTIES LABELS "dds;integ
 # cell changes every step, so a UAV back in range is sent the whole map.
 add_test(NAME dds.realtime.replicas.prediction
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/replica_test.sh ${SWARM} ${PROJECT_SOURCE_DIR}
-          ${CMAKE_CURRENT_BINARY_DIR}/replicas_prediction 124 --set targets.motion=random_walk
+          ${CMAKE_CURRENT_BINARY_DIR}/replicas_prediction 127 --set targets.motion=random_walk
           --set belief.prediction=motion)
 set_tests_properties(dds.realtime.replicas.prediction PROPERTIES LABELS "dds;integration" RESOURCE_LOCK cpu_timing)
 

@@ -12,6 +12,8 @@
 #include "evidence/ageing.hpp"
 #include "evidence/belief_map.hpp"
 #include "evidence/prediction.hpp"
+#include "evidence/propagation.hpp"
+#include "ground_station/ground_station.hpp"
 
 using swarm::evidence::AxisStep;
 using swarm::evidence::BeliefMap;
@@ -160,4 +162,64 @@ TEST_CASE("Prediction is off by default, for static targets, and refused with th
                     Catch::Contains("none or motion"));
   BeliefMap weights(4, {false, 0.0, true});
   CHECK_THROWS_AS(weights.predict(Prediction(2, 0.5, {}, {})), std::logic_error);
+}
+
+TEST_CASE("aoi.rule propagate: a-step stencils by hand", "[propagation]") {
+  swarm::evidence::Propagation walk(0.4, {}, {});
+  const auto& one = walk.after(1);
+  CHECK(one.at(0, 0) == Approx(0.6));
+  CHECK(one.at(1, 0) == Approx(0.1));
+  CHECK(one.at(0, -1) == Approx(0.1));
+  CHECK(one.at(1, 1) == 0.0);
+  const auto& two = walk.after(2);
+  CHECK(two.at(0, 0) == Approx(0.6 * 0.6 + 4 * 0.1 * 0.1));
+  CHECK(two.at(1, 0) == Approx(2 * 0.6 * 0.1));
+  CHECK(two.at(2, 0) == Approx(0.01));
+  CHECK(two.at(1, 1) == Approx(2 * 0.1 * 0.1));
+  double sum = 0;
+  for (double p : walk.after(7).p) sum += p;
+  CHECK(sum == Approx(1.0).epsilon(1e-12));
+  // A current east at 0.5, no walk: after two steps the target is 0, 1 or 2 cells east.
+  swarm::evidence::Propagation east(0.0, {0.5, 0.0}, {});
+  CHECK(east.after(2).at(0, 0) == Approx(0.25));
+  CHECK(east.after(2).at(1, 0) == Approx(0.5));
+  CHECK(east.after(2).at(2, 0) == Approx(0.25));
+  CHECK(east.after(2).at(-1, 0) == 0.0);
+}
+
+TEST_CASE("aoi.rule propagate: a late hit spreads over where its target could be, a miss weakens", "[propagation]") {
+  swarm::core::Scenario s;
+  s.target_motion.model = swarm::core::TargetMotion::kRandomWalk;
+  s.target_motion.speed = 0.4;
+  s.aoi_rule = swarm::core::FreshnessRule::kPropagate;
+  swarm::gs::GroundStation ground(s);
+  const int L = s.grid_size, c = 10 * L + 10;
+  const Mass hit{8.0 / 9.0, 0.0, 1.0 / 9.0}, miss{0.0, 0.8, 0.2};
+  ground.begin_step();
+  ground.deliver({c, 4, hit}, 5);  // age 1
+  // Its cell and four neighbours, in ascending offset order: north, west, itself, east, south.
+  CHECK(ground.touched() == std::vector<int>{c - L, c - 1, c, c + 1, c + L});
+  CHECK(ground.map().at(c).t == Approx(0.6 * 8.0 / 9.0));
+  CHECK(ground.map().at(c + 1).t == Approx(0.1 * 8.0 / 9.0));
+  CHECK(ground.map().at(c + 2).u == 1.0);
+  CHECK(ground.synced() == 1);
+  // A miss two steps old: discounted by the chance of being there again, 0.40.
+  const int d = 30 * L + 30;
+  ground.deliver({d, 3, miss}, 5);
+  CHECK(ground.touched() == std::vector<int>{d});
+  CHECK(ground.map().at(d).n == Approx(0.40 * 0.8));
+  // On time, a record is fused as read, wherever it is.
+  ground.deliver({d + 5, 5, hit}, 5);
+  CHECK(ground.map().at(d + 5).t == Approx(8.0 / 9.0));
+  // At the grid's corner the offsets beyond it are dropped.
+  ground.deliver({0, 4, hit}, 5);
+  CHECK(ground.touched() == std::vector<int>{0, 1, L});
+  // Static targets: nothing moves, a late record is fused undiscounted.
+  swarm::core::Scenario still = s;
+  still.target_motion.model = swarm::core::TargetMotion::kStatic;
+  swarm::gs::GroundStation fixed(still);
+  fixed.begin_step();
+  fixed.deliver({c, 1, hit}, 9);
+  CHECK(fixed.map().at(c).t == Approx(8.0 / 9.0));
+  CHECK(fixed.touched() == std::vector<int>{c});
 }

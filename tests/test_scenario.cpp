@@ -117,7 +117,7 @@ TEST_CASE("Bad input names the file, the key, the value and what is allowed", "[
   CHECK_THAT(error_of("belief: {ageing: fast}\n"),
              Contains("key 'belief.ageing': 'fast' is not a belief ageing; allowed: decay or motion"));
   CHECK_THAT(error_of("aoi: {rule: linear}\n"),
-             Contains("key 'aoi.rule': 'linear' is not a freshness rule; allowed: exponential or motion"));
+             Contains("key 'aoi.rule': 'linear' is not a freshness rule; allowed: exponential, motion or propagate"));
   CHECK_THAT(error_of("features: full\n"), Contains("allowed: aoi_ds, no_aoi, no_belief, vanilla"));
   CHECK_THAT(error_of("aoi: {max: 0}\n"), Contains("allowed: a number in (0, inf)"));
   CHECK_THAT(error_of("horizon: [1, 2]\n"), Contains("key 'horizon': a list was given"));

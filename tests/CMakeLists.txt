@@ -393,6 +393,13 @@ if(TARGET swarm_learn)
     COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSOURCE=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/channel_tiny
             -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_channel.cmake)
   add_test(NAME analysis.freshness_report COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_freshness_report.py)
+  # The deployed-rules study's shape (issue 38, item 5) with its analysis and
+  # the corrections for many comparisons it applies.
+  add_test(NAME experiment.deployed_tiny
+    COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSOURCE=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/deployed_tiny
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_deployed.cmake)
+  add_test(NAME analysis.multiple_comparisons
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_multiple_comparisons.py)
   # Stopped by a signal to it alone, a run stops its training too (checkpoint
   # saved, nothing orphaned), and the same command resumes it.
   add_test(NAME experiment.interrupt

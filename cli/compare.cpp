@@ -176,9 +176,13 @@ std::string comparison_table(const ComparisonSetting& setting, const std::vector
       const auto& r = results[p][m];
       const int d = metrics[m].decimals;
       std::string difference;
-      if (r.has_difference) difference = fixed(r.difference.mean, d, true) + " " + bracket(r.difference, d, true);
-      std::snprintf(line, sizeof line, "  %-14s %12s  %-26s %s", policy_letter(p).c_str(), fixed(r.value.mean, d).c_str(),
-                    bracket(r.value, d).c_str(), difference.c_str());
+      // A figure no episode (or no pair of episodes) has: a dash.
+      if (r.has_difference)
+        difference = std::isnan(r.difference.mean) ? "—" : fixed(r.difference.mean, d, true) + " " + bracket(r.difference, d, true);
+      const bool none = std::isnan(r.value.mean);
+      std::snprintf(line, sizeof line, "  %-14s %12s  %-26s %s", policy_letter(p).c_str(),
+                    none ? "—" : fixed(r.value.mean, d).c_str(), none ? "" : bracket(r.value, d).c_str(),
+                    difference.c_str());
       std::string text = line;
       text.erase(text.find_last_not_of(' ') + 1);
       out << text << "\n";

@@ -334,6 +334,64 @@ void write_pareto(const Manifest& m, const std::vector<Job>& jobs, const std::st
 
 }  // namespace
 
+// The learner and training seed of a policy labelled id@seed or
+// id@seed/STEPS (learner id, or id/STEPS); false for any other label.
+bool learner_of(const std::string& label, std::string& learner, std::string& seed) {
+  const auto at = label.rfind('@');
+  if (at == std::string::npos || at == 0) return false;
+  const auto slash = label.find('/', at);
+  seed = label.substr(at + 1, slash == std::string::npos ? std::string::npos : slash - at - 1);
+  if (seed.empty() || seed.find_first_not_of("0123456789") != std::string::npos) return false;
+  learner = label.substr(0, at) + (slash == std::string::npos ? "" : label.substr(slash));
+  return true;
+}
+
+namespace {
+
+// seeds_index.csv, then scripts/seed_report.py when a learner of an
+// evaluation has two or more training seeds: the report over training runs.
+int report_seeds(const Manifest& m, const std::vector<Job>& jobs, const std::string& dir, std::ostream& readme) {
+  std::ofstream index(dir + "/seeds_index.csv");
+  index << "evaluation,value,label,learner,seed,letter,json\n";
+  bool several = false;
+  for (const auto& e : m.evaluations) {
+    for (const auto& job : jobs) {
+      if (job.kind != Job::Kind::kEvaluate) continue;
+      if (job.id != "eval/" + e.id && job.id.rfind("eval/" + e.id + "/", 0) != 0) continue;
+      std::map<std::string, int> runs;
+      for (std::size_t p = 0; p < job.policies.size(); ++p) {
+        std::string learner, seed;
+        if (!learner_of(job.policies[p].label, learner, seed)) continue;
+        several |= ++runs[learner] >= 2;
+        index << e.id << "," << csv_field(job.sweep_value) << "," << csv_field(job.policies[p].label) << ","
+              << csv_field(learner) << "," << seed << "," << policy_letter(p) << ","
+              << csv_field(job.out + ".json") << "\n";  // from where the report runs, as every path
+      }
+    }
+  }
+  index.close();
+  if (!several) {
+    fs::remove(dir + "/seeds_index.csv");
+    return 0;
+  }
+  std::string script = std::string(SWARM_SOURCE_DIR) + "/scripts/seed_report.py";
+  if (!fs::exists(script)) script = "scripts/seed_report.py";
+  const std::string command = "/usr/bin/python3 '" + script + "' '" + dir + "'";
+  std::FILE* pipe = ::popen(command.c_str(), "r");
+  if (!pipe) return 1;
+  std::string text;
+  char buffer[4096];
+  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) text.append(buffer, n);
+  if (::pclose(pipe) != 0) {
+    std::fprintf(stderr, "swarm experiment report: %s failed\n", command.c_str());
+    return 1;
+  }
+  readme << text;
+  return 0;
+}
+
+}  // namespace
+
 int write_report(const Manifest& m, const std::string& dir) {
   const auto jobs = jobs_of(m, 1);
   std::vector<std::string> missing;
@@ -422,15 +480,17 @@ int write_report(const Manifest& m, const std::string& dir) {
                 "episode has reached by step t, 95% bands): ![" << e.id << " per step](" << e.id << "_steps.png)\n\n";
   }
   if (m.pareto) write_pareto(m, jobs, dir, readme);
+  const int over_seeds = report_seeds(m, jobs, dir, readme);
   const int figures = draw_figures(dir, m.evaluation_figures);
   const int analysed = m.analysis.empty() ? 0 : run_analysis(m, dir, readme);
   {
     std::ofstream out(dir + "/README.md");
     out << readme.str();
   }
-  std::printf("%s: report in %s (README.md, CSVs%s%s)\n", m.name.c_str(), dir.c_str(),
-              figures == 0 ? ", figures" : "; figures NOT drawn", analysed == 0 ? "" : "; analysis FAILED");
-  return figures != 0 ? figures : analysed;
+  std::printf("%s: report in %s (README.md, CSVs%s%s%s)\n", m.name.c_str(), dir.c_str(),
+              figures == 0 ? ", figures" : "; figures NOT drawn", analysed == 0 ? "" : "; analysis FAILED",
+              over_seeds == 0 ? "" : "; the report over training seeds FAILED");
+  return figures != 0 ? figures : analysed != 0 ? analysed : over_seeds;
 }
 
 }  // namespace swarm::cli::experiment

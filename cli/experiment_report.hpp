@@ -24,6 +24,10 @@ struct Convergence {
 };
 Convergence convergence(const std::vector<Curve>& curves);
 
+// The learner and training seed of a policy labelled id@seed (learner "id")
+// or id@seed/STEPS (learner "id/STEPS"); false for any other label.
+bool learner_of(const std::string& label, std::string& learner, std::string& seed);
+
 // One setting of the trade-off between success and false claims.
 struct TradeOff {
   double success = 0, false_claims = 0;

@@ -398,6 +398,7 @@ if(TARGET swarm_learn)
   add_test(NAME experiment.deployed_tiny
     COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSOURCE=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/deployed_tiny
             -P ${CMAKE_CURRENT_SOURCE_DIR}/cli_deployed.cmake)
+  add_test(NAME analysis.seed_report COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_seed_report.py)
   add_test(NAME analysis.multiple_comparisons
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_multiple_comparisons.py)
   # Stopped by a signal to it alone, a run stops its training too (checkpoint

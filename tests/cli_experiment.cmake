@@ -42,14 +42,16 @@ if(NOT rc EQUAL 0)
   message(FATAL_ERROR "swarm experiment report failed (${rc}): ${out}${err}")
 endif()
 foreach(file README.md curves.csv convergence.csv main.csv radius.csv main_steps.csv curves.png main.png radius.png
-             main_steps.png main_greedy.png main_random.png main_mappo@0.png main_mappo@1.png pareto.csv pareto.png)
+             main_steps.png main_greedy.png main_random.png main_mappo@0.png main_mappo@1.png pareto.csv pareto.png
+             main_seeds.csv main_improvement.csv main_profile.png)
   if(NOT EXISTS ${OUT}/results/tiny/${file})
     message(FATAL_ERROR "the report lacks ${file}")
   endif()
 endforeach()
 file(READ ${OUT}/results/tiny/README.md readme)
 foreach(word "| mappo@1 |" "| greedy |" "| mappo@0/4096 |" "### sensor.radius = 2" "IQR, final 10%" "](main_mappo@1.png)"
-             "## Success against false claims" "| precision |" "](pareto.png)")
+             "## Success against false claims" "| precision |" "](pareto.png)"
+             "## Over training seeds" "| mappo | 2 |" "](main_profile.png)")
   string(FIND "${readme}" "${word}" at)
   if(at EQUAL -1)
     message(FATAL_ERROR "the report's README lacks '${word}':\n${readme}")

@@ -83,6 +83,17 @@ TEST_CASE("Table 5 over seeds: IQR of the final 10%, AUC of the mean curve", "[e
   CHECK(c.auc == Approx(2.35));
 }
 
+TEST_CASE("A policy's learner and training seed from its label", "[experiment][seeds]") {
+  std::string learner, seed;
+  REQUIRE(swarm::cli::experiment::learner_of("aoi_ds_mappo@3", learner, seed));
+  CHECK((learner == "aoi_ds_mappo" && seed == "3"));
+  REQUIRE(swarm::cli::experiment::learner_of("mappo@0/4096", learner, seed));
+  CHECK((learner == "mappo/4096" && seed == "0"));
+  CHECK_FALSE(swarm::cli::experiment::learner_of("least-visited", learner, seed));
+  CHECK_FALSE(swarm::cli::experiment::learner_of("torch:policies/trained/a@b.pt", learner, seed));
+  CHECK_FALSE(swarm::cli::experiment::learner_of("@1", learner, seed));
+}
+
 TEST_CASE("The Pareto front of success against false claims, by hand", "[experiment][claims]") {
   using swarm::cli::experiment::pareto_front;
   // (success, false claims): B dominates A (more success, fewer false claims);

@@ -123,7 +123,44 @@ std::string interval_text(const std::map<std::string, std::string>& row, const s
   return fixed(mean, digits) + " [" + fixed(number(row, low), digits) + ", " + fixed(number(row, high), digits) + "]";
 }
 
-std::string markdown_table(const Job& job, const Table& table) {
+// An evaluation's paired comparisons (success and length of every policy
+// against the first, at every swept value) as one family: each one's marks,
+// "H" where it survives Holm–Bonferroni at 0.05, "B" where it survives
+// Benjamini–Hochberg at 0.05.
+class Family {
+ public:
+  void add(const std::string& job, const std::string& label, const std::string& metric,
+           const std::map<std::string, std::string>& row) {
+    core::Interval d;
+    d.mean = number(row, "difference");
+    d.low = number(row, "difference_low");
+    d.high = number(row, "difference_high");
+    const double n = number(row, "n");
+    d.n = std::isnan(n) ? 0 : static_cast<std::size_t>(n);
+    index_[job + "\n" + label + "\n" + metric] = p_.size();
+    p_.push_back(core::paired_p_value(d));
+  }
+  void adjust() {
+    holm_ = core::holm_adjusted(p_);
+    bh_ = core::benjamini_hochberg_adjusted(p_);
+  }
+  std::size_t size() const {
+    return static_cast<std::size_t>(std::count_if(p_.begin(), p_.end(), [](double p) { return !std::isnan(p); }));
+  }
+  std::string marks(const std::string& job, const std::string& label, const std::string& metric) const {
+    const auto found = index_.find(job + "\n" + label + "\n" + metric);
+    if (found == index_.end()) return "";
+    const std::size_t i = found->second;
+    const std::string marks = std::string(holm_[i] < 0.05 ? "H" : "") + (bh_[i] < 0.05 ? "B" : "");
+    return marks.empty() ? "" : " " + marks;
+  }
+
+ private:
+  std::map<std::string, std::size_t> index_;
+  std::vector<double> p_, holm_, bh_;
+};
+
+std::string markdown_table(const Job& job, const Table& table, const Family& family) {
   std::ostringstream out;
   out << "| policy |";
   for (const auto& m : kMetrics) out << " " << m.title << " |";
@@ -141,7 +178,8 @@ std::string markdown_table(const Job& job, const Table& table) {
     }
     for (const char* key : {"success", "length"}) {
       const auto row = metrics.find(key);
-      out << " " << (row == metrics.end() ? "" : interval_text(row->second, "difference", digits_of(key))) << " |";
+      const std::string text = row == metrics.end() ? "" : interval_text(row->second, "difference", digits_of(key));
+      out << " " << text << (text.empty() ? "" : family.marks(job.id, p.label, key)) << " |";
     }
     out << "\n";
   }
@@ -455,9 +493,28 @@ int write_report(const Manifest& m, const std::string& dir) {
     readme << "## " << e.id << "\n\n" << e.scenario;
     for (const auto& o : e.overrides) readme << " --set " << o;
     readme << ", " << e.episodes << " episodes on seeds " << e.seed << ".." << e.seed + e.episodes - 1 << "\n\n";
+    const auto of_evaluation = [&](const Job& job) {
+      return job.kind == Job::Kind::kEvaluate && (job.id == "eval/" + e.id || job.id.rfind("eval/" + e.id + "/", 0) == 0);
+    };
+    Family family;
     for (const auto& job : jobs) {
-      if (job.kind != Job::Kind::kEvaluate) continue;
-      if (job.id != "eval/" + e.id && job.id.rfind("eval/" + e.id + "/", 0) != 0) continue;
+      if (!of_evaluation(job)) continue;
+      const Table table = read_comparison(job);
+      for (std::size_t p = 1; p < job.policies.size(); ++p) {
+        const auto found = table.find(job.policies[p].label);
+        if (found == table.end()) continue;
+        for (const char* key : {"success", "length"})
+          if (found->second.count(key)) family.add(job.id, job.policies[p].label, key, found->second.at(key));
+      }
+    }
+    family.adjust();
+    if (family.size() > 1)
+      readme << family.size() << " paired comparisons below (success and length against " << e.policies.front()
+             << ", every row" << (e.sweep_key.empty() ? "" : " and swept value")
+             << "), one family: H marks a difference that survives Holm–Bonferroni at 0.05 (is there any effect), "
+                "B one that survives Benjamini–Hochberg at 0.05 (a 5% rate of false discoveries).\n\n";
+    for (const auto& job : jobs) {
+      if (!of_evaluation(job)) continue;
       const Table table = read_comparison(job);
       for (const auto& p : job.policies) {
         const auto found = table.find(p.label);
@@ -469,7 +526,7 @@ int write_report(const Manifest& m, const std::string& dir) {
               << row.at("difference_low") << "," << row.at("difference_high") << "\n";
       }
       if (!job.sweep_value.empty()) readme << "### " << e.sweep_key << " = " << job.sweep_value << "\n\n";
-      readme << markdown_table(job, table) << "\n";
+      readme << markdown_table(job, table, family) << "\n";
       copy_figures(job, e.seed, dir, e.id + (job.sweep_value.empty() ? "" : "_" + job.sweep_value), readme);
       if (job.per_step) write_step_curves(job, dir + "/" + e.id + (job.sweep_value.empty() ? "" : "_" + job.sweep_value) +
                                                     "_steps.csv");

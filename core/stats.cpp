@@ -98,6 +98,50 @@ Interval paired_difference(const std::vector<double>& baseline, const std::vecto
   return mean_interval(differences);
 }
 
+double paired_p_value(const Interval& d) {
+  if (d.n < 2 || std::isnan(d.mean)) return std::nan("");
+  const double half = d.high - d.mean;
+  if (!(half > 0.0)) return d.mean == 0.0 ? 1.0 : 0.0;
+  const double t = std::fabs(d.mean) / (half / student_t95(d.n - 1));
+  const std::size_t df = d.n - 1;
+  if (df > 1000) return std::erfc(t / std::sqrt(2.0));
+  return std::clamp(1.0 - t_central_probability(t, df), 0.0, 1.0);
+}
+
+namespace {
+// The indices of the p-values that are numbers, ascending by p (ties by index).
+std::vector<std::size_t> ranked(const std::vector<double>& p) {
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (!std::isnan(p[i])) order.push_back(i);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return p[a] < p[b]; });
+  return order;
+}
+}  // namespace
+
+std::vector<double> holm_adjusted(const std::vector<double>& p) {
+  const auto order = ranked(p);
+  std::vector<double> adjusted(p.size(), std::nan(""));
+  double running = 0.0;
+  for (std::size_t rank = 0; rank < order.size(); ++rank) {
+    running = std::max(running, std::min(1.0, static_cast<double>(order.size() - rank) * p[order[rank]]));
+    adjusted[order[rank]] = running;
+  }
+  return adjusted;
+}
+
+std::vector<double> benjamini_hochberg_adjusted(const std::vector<double>& p) {
+  const auto order = ranked(p);
+  std::vector<double> adjusted(p.size(), std::nan(""));
+  double running = 1.0;
+  const double m = static_cast<double>(order.size());
+  for (std::size_t rank = order.size(); rank-- > 0;) {
+    running = std::min(running, p[order[rank]] * m / static_cast<double>(rank + 1));
+    adjusted[order[rank]] = running;
+  }
+  return adjusted;
+}
+
 double quantile(std::vector<double> values, double q) {
   if (values.empty()) throw std::invalid_argument("quantile of no values");
   if (!(q >= 0.0 && q <= 1.0)) throw std::invalid_argument("quantile: q must be in [0, 1]");

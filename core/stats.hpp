@@ -29,6 +29,19 @@ Interval wilson_interval(std::size_t successes, std::size_t n);
 // of the differences. Throws unless both have the same, non-zero length.
 Interval paired_difference(const std::vector<double>& baseline, const std::vector<double>& treatment);
 
+// The two-sided p-value of the paired t-test behind a paired_difference
+// interval (mean, its 95% bounds, n pairs): t = mean / se with se recovered
+// from the interval's half-width. 1 for a difference of exactly 0 with no
+// spread, 0 for a non-zero one with none; NaN for fewer than two pairs.
+double paired_p_value(const Interval& difference);
+
+// Multiple comparisons (NaN p-values are not of the family and stay NaN):
+// Holm–Bonferroni's step-down adjusted p-values (reject where < α: the
+// family-wise error rate at α) and Benjamini–Hochberg's step-up ones
+// (q-values: the expected share of false discoveries among the rejections at α).
+std::vector<double> holm_adjusted(const std::vector<double>& p);
+std::vector<double> benjamini_hochberg_adjusted(const std::vector<double>& p);
+
 // The q-quantile (0 ≤ q ≤ 1) with linear interpolation between order
 // statistics: x[(n−1)q] (numpy's default). Throws when empty or q is outside.
 double quantile(std::vector<double> values, double q);

@@ -36,6 +36,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 from freshness_report import episode_values, fmt, interval_text, paired, policy_label, signed, summary  # noqa: E402
+from multiple_comparisons import Family  # noqa: E402
 
 METRICS = ["success", "verified", "length", "false_claims"]
 AXIS_TEXT = {"burst": "burst loss: link.burst.enter (leave 0.2)", "latency": "latency: link.latency.steps",
@@ -122,7 +123,11 @@ def channel_csv(path, data):
                              [f"{x:.6g}" for x in summary(episodes, metric) + tuple(d)])
 
 
-def channel_tables(data, policies):
+def values_of(episodes, metric):
+    return {seed: v[metric] for seed, v in episodes.items()}
+
+
+def channel_tables(data, policies, family):
     worlds = sorted({k[0] for k in data}, key=lambda w: w != "static")
     axes = [a for a in ("burst", "latency", "budget") if any(k[1] == a for k in data)]
     rules = sorted({k[2] for k in data if k[2] != "none"}, key=lambda r: float(r[3:]))
@@ -150,8 +155,10 @@ def channel_tables(data, policies):
                             lengths.append("—")
                             continue
                         d = paired(episodes, base, "success")
-                        cells.append(difference_row(d))
-                        lengths.append(difference_row(paired(episodes, base, "length")))
+                        cells.append(difference_row(d) + family.add(values_of(episodes, "success"),
+                                                                    values_of(base, "success")))
+                        lengths.append(difference_row(paired(episodes, base, "length")) +
+                                       family.add(values_of(episodes, "length"), values_of(base, "length")))
                         key = (world, axis, value != values[0])
                         tally.setdefault(key, []).append(verdict(d))
                     cells.append(fmt(summary(base, "length")[0], 1))
@@ -161,8 +168,9 @@ def channel_tables(data, policies):
     return lines, tally
 
 
-def channel_answer(data, tally):
-    lines = ["### The answer: does delay from the channel make freshness weighting pay?\n"]
+def channel_answer(data, tally, family):
+    lines = ["### The answer: does delay from the channel make freshness weighting pay?\n",
+             "The tables below: " + family.statement() + " The counts here are of the raw intervals.\n"]
     for (world, axis, channel_on), verdicts in sorted(tally.items()):
         if not channel_on:
             continue
@@ -213,12 +221,13 @@ def channel_plot(path, data, policies):
 def channel_report(results, data, policies):
     channel_csv(os.path.join(results, "channel.csv"), data)
     channel_plot(os.path.join(results, "channel.png"), data, policies)
-    tables, tally = channel_tables(data, policies)
+    family = Family()
+    tables, tally = channel_tables(data, policies, family)
     lines = ["## The channel study\n",
              "Drawn by scripts/channel_report.py from the comparisons' episodes: every η is paired by seed with "
              "no weighting (ψ = 1, `aoi.rate: 0`) at the same world, channel setting and policy. All rows, with "
              "targets found and false claims too: channel.csv.\n", "![success against the channel](channel.png)\n"]
-    return lines + channel_answer(data, tally) + tables
+    return [family.marked(line) for line in lines + channel_answer(data, tally, family) + tables]
 
 
 # ---------------------------------------------------------------- faults
@@ -249,7 +258,7 @@ def fault_order(data):
     return sorted({(k[0], k[1]) for k in data}, key=lambda f: (f[0] != "none", f[0], f[1]))
 
 
-def faults_tables(data, policies, metric, title):
+def faults_tables(data, policies, metric, title, family):
     fusions = [f for f in ("ds", "discount", "bayes") if any(k[2] == f for k in data)]
     lines = [f"#### {title}\n",
              "Each fusion's figure, then (for a fault) its paired difference from the same fusion without "
@@ -271,9 +280,11 @@ def faults_tables(data, policies, metric, title):
                     continue
                 cells.append(fmt(summary(episodes, metric)[0], digits))
                 cells.append("—" if kind == "none" or clean is None else
-                             interval_text(*paired(episodes, clean, metric), digits=digits, sign=True))
+                             interval_text(*paired(episodes, clean, metric), digits=digits, sign=True) +
+                             family.add(values_of(episodes, metric), values_of(clean, metric)))
             plain, discounted = data.get((kind, count, "ds", label)), data.get((kind, count, "discount", label))
-            cells.append(interval_text(*paired(discounted, plain, metric), digits=digits, sign=True)
+            cells.append(interval_text(*paired(discounted, plain, metric), digits=digits, sign=True) +
+                         family.add(values_of(discounted, metric), values_of(plain, metric))
                          if plain and discounted else "—")
             lines.append("| " + " | ".join(cells) + " |")
     lines.append("")
@@ -339,10 +350,12 @@ def faults_report(results, data, policies):
     lines = ["## The faults study\n",
              "Drawn by scripts/channel_report.py from the comparisons' episodes, every difference paired by seed. "
              "All rows, with targets found and length too: faults.csv.\n", "![success per fault](faults.png)\n"]
+    family = Family()
+    tables = faults_tables(data, policies, "success", "Success", family)
+    tables += faults_tables(data, policies, "false_claims", "False claims per episode", family)
     lines += faults_answer(data, policies)
-    lines += faults_tables(data, policies, "success", "Success")
-    lines += faults_tables(data, policies, "false_claims", "False claims per episode")
-    return lines
+    lines += ["The tables below: " + family.statement() + "\n"] + tables
+    return [family.marked(line) for line in lines]
 
 
 def main():

@@ -32,6 +32,9 @@ from collections import defaultdict
 
 import matplotlib
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from multiple_comparisons import Family  # noqa: E402
+
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
@@ -185,7 +188,11 @@ def speed_text(speed):
     return "0 (static)" if speed == 0 else fmt(speed, 2)
 
 
-def gain_tables(data, policies, blockages, rules, speeds):
+def seed_values(episodes, metric):
+    return {seed: v[metric] for seed, v in episodes.items()}
+
+
+def gain_tables(data, policies, blockages, rules, speeds, family):
     """Per blockage and policy, success on the test seeds under each rule and its difference from none."""
     lines = []
     law_rules = [r for r in LAW_RULES if r in rules]
@@ -206,7 +213,8 @@ def gain_tables(data, policies, blockages, rules, speeds):
                 chosen_test = data.get(("test", blockage, chosen, speed, label)) if chosen else None
                 if chosen_test is not None:
                     row += [fmt(eta_of(chosen), 3), interval_text(*summary(chosen_test, "success")),
-                            interval_text(*paired(chosen_test, base, "success"), sign=True)]
+                            interval_text(*paired(chosen_test, base, "success"), sign=True) +
+                            family.add(seed_values(chosen_test, "success"), seed_values(base, "success"))]
                 else:
                     row += ["—", "—", "—"]
                 for rule in law_rules:
@@ -215,7 +223,8 @@ def gain_tables(data, policies, blockages, rules, speeds):
                         row += ["—", "—"]
                         continue
                     row += [interval_text(*summary(episodes, "success")),
-                            interval_text(*paired(episodes, base, "success"), sign=True)]
+                            interval_text(*paired(episodes, base, "success"), sign=True) +
+                            family.add(seed_values(episodes, "success"), seed_values(base, "success"))]
                 lines.append("| " + " | ".join(row) + " |")
             lines.append("")
     return lines
@@ -364,10 +373,12 @@ def main():
              "not biased upward by the choice. All rows: freshness.csv (also targets found by steps 100 and "
              "200, length and false claims).\n",
              "![best η against speed](best_eta.png)\n", "![success against η](success_vs_eta.png)\n"]
+    family = Family()
+    tables = gain_tables(data, policies, blockages, rules, speeds, family)
     lines += answers(data, policies, blockages, rules, speeds)
-    lines.append("### Success per rule\n")
-    lines += gain_tables(data, policies, blockages, rules, speeds)
-    print("\n".join(lines))
+    lines += ["### Success per rule\n", family.statement() + " Question 1 above counts the raw intervals.\n"]
+    lines += tables
+    print("\n".join(family.marked(line) for line in lines))
 
 
 if __name__ == "__main__":

@@ -55,3 +55,43 @@ def paired_test(a, b):
     half = stats.t.ppf(0.975, n - 1) * sd / math.sqrt(n)
     t = mean / (sd / math.sqrt(n))
     return mean, mean - half, mean + half, float(2 * stats.t.sf(abs(t), n - 1))
+
+
+class Family:
+    """One table's (or study's) paired comparisons, adjusted together.
+
+    add(a, b) tests a − b (two {seed: value} maps, paired by seed) and returns a token
+    to put where the comparison is shown; once every comparison is added, marked(text)
+    replaces each token by its marks: " H" where it survives Holm–Bonferroni at 0.05,
+    " B" where it survives Benjamini–Hochberg at 0.05 (both: " HB"), nothing otherwise.
+    """
+
+    def __init__(self, alpha=0.05):
+        self.alpha = alpha
+        self.p = []
+
+    def add(self, a, b):
+        seeds = sorted(set(a) & set(b))
+        self.p.append(paired_test([a[s] for s in seeds], [b[s] for s in seeds])[3])
+        return f"⟦{len(self.p) - 1}⟧"
+
+    def size(self):
+        return sum(1 for p in self.p if not math.isnan(p))
+
+    def survivors(self):
+        """(surviving Holm, surviving Benjamini–Hochberg)."""
+        holm_p, bh_p = holm(self.p), benjamini_hochberg(self.p)
+        return sum(1 for p in holm_p if p < self.alpha), sum(1 for p in bh_p if p < self.alpha)
+
+    def marked(self, text):
+        holm_p, bh_p = holm(self.p), benjamini_hochberg(self.p)
+        for i in range(len(self.p)):
+            marks = ("H" if holm_p[i] < self.alpha else "") + ("B" if bh_p[i] < self.alpha else "")
+            text = text.replace(f"⟦{i}⟧", f" {marks}" if marks else "")
+        return text
+
+    def statement(self):
+        holm_n, bh_n = self.survivors()
+        return (f"{self.size()} paired comparisons, one family: **{holm_n} survive Holm–Bonferroni** at 0.05 "
+                f"(marked H: is there any effect), {bh_n} survive Benjamini–Hochberg at 0.05 (marked B: a 5% "
+                f"rate of false discoveries).")

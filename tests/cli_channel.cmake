@@ -12,7 +12,8 @@ endforeach()
 file(READ ${results}/README.md readme)
 if(NOT readme MATCHES "### The answer: does delay from the channel make freshness weighting pay"
    OR NOT readme MATCHES "### The answers: what a fault costs"
-   OR NOT readme MATCHES "\\| stuck, 1 UAV \\| least-visited \\|")
+   OR NOT readme MATCHES "\\| stuck, 1 UAV \\| least-visited \\|"
+   OR NOT readme MATCHES "The tables below: [0-9]+ paired comparisons, one family: \\*\\*[0-9]+ survive Holm")
   message(FATAL_ERROR "the README lacks the analysis:\n${readme}")
 endif()
 # channel: 2 rules × 2 latencies × 2 policies × 4 metrics; faults: (2 policies ×

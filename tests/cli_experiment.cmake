@@ -51,7 +51,7 @@ endforeach()
 file(READ ${OUT}/results/tiny/README.md readme)
 foreach(word "| mappo@1 |" "| greedy |" "| mappo@0/4096 |" "### sensor.radius = 2" "IQR, final 10%" "](main_mappo@1.png)"
              "## Success against false claims" "| precision |" "](pareto.png)"
-             "## Over training seeds" "| mappo | 2 |" "](main_profile.png)")
+             "## Over training seeds" "| mappo | 2 |" "](main_profile.png)" "paired comparisons below")
   string(FIND "${readme}" "${word}" at)
   if(at EQUAL -1)
     message(FATAL_ERROR "the report's README lacks '${word}':\n${readme}")

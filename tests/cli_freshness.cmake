@@ -12,7 +12,8 @@ foreach(file README.md freshness.csv best_eta.png success_vs_eta.png)
 endforeach()
 file(READ ${results}/README.md readme)
 if(NOT readme MATCHES "## The freshness study" OR NOT readme MATCHES "\\*\\*1\\. Where a freshness rule"
-   OR NOT readme MATCHES "\\| tiny \\| coverage-greedy \\| 0\\.30 \\|")
+   OR NOT readme MATCHES "\\| tiny \\| coverage-greedy \\| 0\\.30 \\|"
+   OR NOT readme MATCHES "[0-9]+ paired comparisons, one family: \\*\\*[0-9]+ survive Holm")
   message(FATAL_ERROR "the README lacks the analysis:\n${readme}")
 endif()
 file(STRINGS ${results}/freshness.csv rows)

@@ -3,6 +3,7 @@
 // IQR and AUC on hand-computed curves.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -81,6 +82,33 @@ TEST_CASE("Table 5 over seeds: IQR of the final 10%, AUC of the mean curve", "[e
   CHECK(c.iqr == Approx(3.0));
   // Mean curve: 1 up to step 80, 10 at 90, 12 at 100: area 70·1 + (1+10)/2·10 + (10+12)/2·10 = 235, over 100.
   CHECK(c.auc == Approx(2.35));
+}
+
+TEST_CASE("Paired p-values and the corrections for many comparisons, by hand", "[experiment][stats]") {
+  // Differences {2, −1, 5}: mean 2, s = 3, se = √3, t = 1.1547 on 2 df:
+  // P(|T| < t) = t / √(t² + 2) = 0.632456, so p = 0.367544.
+  const auto d = swarm::core::paired_difference({10, 20, 30}, {12, 19, 35});
+  CHECK(swarm::core::paired_p_value(d) == Approx(0.367544).epsilon(1e-5));
+  // 200 pairs (df 199): d = 0.1 ± 0.05 half-width, t = 0.1 / (0.05 / t95(199)) = 3.9439.
+  swarm::core::Interval wide{0.1, 0.05, 0.15, 200};
+  CHECK(swarm::core::paired_p_value(wide) == Approx(1.11035e-4).epsilon(1e-4));  // scipy: 1.110353e-4
+  CHECK(swarm::core::paired_p_value({0.0, 0.0, 0.0, 10}) == 1.0);
+  CHECK(swarm::core::paired_p_value({0.5, 0.5, 0.5, 10}) == 0.0);
+  CHECK(std::isnan(swarm::core::paired_p_value({1.0, 1.0, 1.0, 1})));
+  // Sorted 0.01, 0.02, 0.03, 0.04: Holm 4·0.01, then max(·, 3·0.02), 2·0.03 → 0.06, 0.06; BH 0.04 each.
+  const std::vector<double> p = {0.03, 0.01, 0.04, 0.02};
+  const auto holm = swarm::core::holm_adjusted(p), bh = swarm::core::benjamini_hochberg_adjusted(p);
+  const double holm_expected[] = {0.06, 0.04, 0.06, 0.06};
+  for (int i = 0; i < 4; ++i) {
+    CHECK(holm[i] == Approx(holm_expected[i]));
+    CHECK(bh[i] == Approx(0.04));
+  }
+  const auto with_gap = swarm::core::holm_adjusted({0.01, std::nan(""), 0.02});
+  CHECK(with_gap[0] == Approx(0.02));
+  CHECK(std::isnan(with_gap[1]));
+  const auto step_up = swarm::core::benjamini_hochberg_adjusted({0.001, 0.2, 0.21});
+  CHECK(step_up[0] == Approx(0.003));
+  CHECK(step_up[1] == Approx(0.21));
 }
 
 TEST_CASE("A policy's learner and training seed from its label", "[experiment][seeds]") {

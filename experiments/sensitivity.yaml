@@ -11,8 +11,11 @@ description: |
   - **fleet size K ∈ {2, 3, 4}** (Figure 4): MAPPO's shared actor plays any K and is
     **evaluated as trained** on K = 3. PPO (an actor per UAV) and QMIX (utilities that take
     the UAV's id) cannot, so for K = 2 and K = 4 they are **retrained** here for 3,000,000 env
-    steps on that fleet (seed 0, the rate annealed over the budget); at K = 3 they are the
-    shipped models.
+    steps on that fleet (training seeds 0, 1 and 2 since issue 39: the report's "Over training
+    seeds" gives their mean, IQM and intervals over the three runs; the rate annealed over the
+    budget); at K = 3 they are the shipped models.
+  - Every `torch:policies/trained/...` row is **one trained file: one training seed**. Where
+    it sits among its recipe's seeds is in policies/trained/README.md.
   - **blocked zones ∈ {1, 2, 3}** (Figure 5) and **sensor radius ∈ {2, 3, 4, 5, 6}**
     (Figure 6): every policy **evaluated as trained** on the default (2 zones, radius 4).
 
@@ -21,13 +24,13 @@ description: |
   paper: policies trained once on the default rather than per setting (except as stated),
   and the model (docs/model.md).
 trainings:
-  - {id: ppo_k2, algo: ppo, scenario: scenarios/default.yaml, features: aoi_ds, set: [uavs.count=2],
+  - {id: ppo_k2, algo: ppo, scenario: scenarios/default.yaml, features: aoi_ds, set: [uavs.count=2], seeds: [0, 1, 2],
      steps: 3000000, options: {lr-anneal: 3000000, checkpoint-every: 1000000}}
-  - {id: qmix_k2, algo: qmix, scenario: scenarios/default.yaml, features: aoi_ds, set: [uavs.count=2],
+  - {id: qmix_k2, algo: qmix, scenario: scenarios/default.yaml, features: aoi_ds, set: [uavs.count=2], seeds: [0, 1, 2],
      steps: 3000000, options: {lr-anneal: 3000000, checkpoint-every: 1000000}}
-  - {id: ppo_k4, algo: ppo, scenario: scenarios/default.yaml, features: aoi_ds, set: [uavs.count=4],
+  - {id: ppo_k4, algo: ppo, scenario: scenarios/default.yaml, features: aoi_ds, set: [uavs.count=4], seeds: [0, 1, 2],
      steps: 3000000, options: {lr-anneal: 3000000, checkpoint-every: 1000000}}
-  - {id: qmix_k4, algo: qmix, scenario: scenarios/default.yaml, features: aoi_ds, set: [uavs.count=4],
+  - {id: qmix_k4, algo: qmix, scenario: scenarios/default.yaml, features: aoi_ds, set: [uavs.count=4], seeds: [0, 1, 2],
      steps: 3000000, options: {lr-anneal: 3000000, checkpoint-every: 1000000}}
 evaluations:
   - id: fleet_mappo

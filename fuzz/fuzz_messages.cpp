@@ -273,9 +273,12 @@ void fuzz_sim(FuzzedDataProvider& in) {
       sim.close_tick();
       while (in.ConsumeIntegralInRange(0, 3) != 0) {
         msg::Claims c{in.ConsumeBool() ? episode : field(in, -1, 3), in.ConsumeBool() ? t : field(in, -1, 90),
-                      real(in), 0, 0, {}, {}, {real(in), real(in)}, stored_cells(in)};
+                      real(in), 0, 0, {}, {}, {real(in), real(in)}, stored_cells(in), {}};
         c.cells.resize(in.ConsumeIntegralInRange<std::size_t>(0, 6));
         for (auto& cell : c.cells) cell = field(in, -1, 144);
+        // Each claim's observation step (claims.judge observed): missing, in range or not.
+        c.observed.resize(in.ConsumeIntegralInRange<std::size_t>(0, c.cells.size()));
+        for (auto& step : c.observed) step = field(in, -2, 95);
         c.acks.resize(in.ConsumeIntegralInRange<std::size_t>(0, 3));
         for (auto& a : c.acks) a = {field(in, -1, 2), in.ConsumeIntegral<std::uint64_t>()};
         sim.on_claims(c);
@@ -285,7 +288,7 @@ void fuzz_sim(FuzzedDataProvider& in) {
       }
       // The adapter would time out without an answer; the ground station's is supplied.
       if (!sim.claims_complete()) {
-        sim.on_claims({episode, t, 0, 0, 0, {}, {}, {1.0, 1.0}, {}});
+        sim.on_claims({episode, t, 0, 0, 0, {}, {}, {1.0, 1.0}, {}, {}});
         sim.on_snapshot(episode, t);
       }
       check(sim.claims_complete());

@@ -150,16 +150,21 @@ def rules_table(data, metric, rows, csv_rows):
             continue
         row = [point, fmt(mean_of(base, metric))]
         chosen = best_eta(data, with_rule(point, "none"))
+        tested = {}  # rule -> its comparison's index: the chosen η may be neutral's, tested once
         for column in rule_columns:
             rule = chosen if column == "best η" else column
             episodes = data.get(with_rule(point, rule)) if rule else None
+            if rule == "none":  # no weighting chosen: nothing to compare
+                row.append(("none", rule))
+                continue
             if episodes is None:
                 row.append(None)
                 continue
-            test = difference(episodes, base, metric)
-            index = family.add(test)
-            row.append((index, rule))
-            csv_rows.append([metric, "rule", "none", rule, *point, *test, index, family])
+            if rule not in tested:
+                test = difference(episodes, base, metric)
+                tested[rule] = family.add(test)
+                csv_rows.append([metric, "rule", "none", rule, *point, *test, tested[rule], family])
+            row.append((tested[rule], rule))
         cells.append(row)
     family.adjust()
     lines = [f"{family.count} comparisons, one family (H: survives Holm–Bonferroni at 0.05; B: survives "
@@ -173,6 +178,9 @@ def rules_table(data, metric, rows, csv_rows):
                 texts.append("—")
                 continue
             index, rule = column
+            if index == "none":
+                texts.append("none (ψ = 1) chosen")
+                continue
             texts.append((f"{RULE_TEXT.get(rule, rule)}: " if position == 0 else "") + family.text(index))
         lines.append(f"| {point[1]} | {point[2]} | {point[3]} | {point[4]:g} | {point[5]} | {base_text} | " +
                      " | ".join(texts) + " |")
@@ -202,7 +210,8 @@ def choices_table(data, metric, rows, csv_rows):
              "|---" * 8 + "|"]
     for factor, point, index, before, after in lines_rows:
         fixed = f"{point[1]} / {point[2]}"
-        lines.append(f"| {CHOICES[[c[0] for c in CHOICES].index(factor)][2]} | {fixed} | {point[3]} | {point[4]:g} | "
+        choice = next(c for c in CHOICES if c[0] == factor)
+        lines.append(f"| {choice[2]} − {choice[1]} | {fixed} | {point[3]} | {point[4]:g} | "
                      f"{point[5]} | {fmt(before)} | {fmt(after)} | {family.text(index)} |")
     return lines + [""], family
 

@@ -34,3 +34,12 @@ evaluations:
     seed: 10000
     policies: [least-visited, coverage-greedy, torch:policies/trained/aoi_ds_mappo_moving.pt, field/3000000,
                field/6000000, field]
+  # The choice (validation above, 2026-12-25: the 6M checkpoint, success 0.630 against the
+  # final 9M's 0.625, 3M's 0.350, today's moving-world model's 0.535 and coverage-greedy's
+  # 0.520), played once on seeds 0..199; shipped as policies/trained/aoi_ds_mappo_field.pt.
+  - id: test
+    scenario: scenarios/field.yaml
+    set: [aoi.rate=0]
+    episodes: 200
+    seed: 0
+    policies: [least-visited, coverage-greedy, torch:policies/trained/aoi_ds_mappo_moving.pt, field/6000000]

@@ -98,6 +98,19 @@ void Prediction::axis_pass(const Eigen::ArrayXd& from, Eigen::ArrayXd& to, AxisS
   }
 }
 
+namespace {
+
+// One row's interior, x = 1 .. L − 2, of the walk's step: wider vectors where
+// the CPU has them (the same operations in the same order on every lane and
+// -ffp-contract=off: the same bits on every path, as entropy.cpp's sums).
+__attribute__((target_clones("arch=x86-64-v4", "avx2", "default"))) void walk_row(const double* row, double* out, int L,
+                                                                                double stay, double quarter) noexcept {
+  for (int x = 1; x < L - 1; ++x)
+    out[x] = stay * row[x] + quarter * (((row[x - L] + row[x + L]) + row[x - 1]) + row[x + 1]);
+}
+
+}  // namespace
+
 // The walk: a 4-neighbour move with probability v, a quarter to each side; a
 // move off the grid is not made. Every column of this kernel sums to 1.
 void Prediction::walk_pass(const Eigen::ArrayXd& from, Eigen::ArrayXd& to) const {
@@ -121,11 +134,8 @@ void Prediction::walk_pass(const Eigen::ArrayXd& from, Eigen::ArrayXd& to) const
     edge_cell(0, y);
     // The interior of a row without a branch (the same operations, in the
     // same order, as edge_cell's: the same bits).
-    const double* row = from.data() + static_cast<Eigen::Index>(y) * L;
-    double* out = to.data() + static_cast<Eigen::Index>(y) * L;
-    const double s = stay[0];
-    for (int x = 1; x < L - 1; ++x)
-      out[x] = s * row[x] + quarter * (((row[x - L] + row[x + L]) + row[x - 1]) + row[x + 1]);
+    walk_row(from.data() + static_cast<Eigen::Index>(y) * L, to.data() + static_cast<Eigen::Index>(y) * L, L, stay[0],
+             quarter);
     if (L > 1) edge_cell(L - 1, y);
   }
 }

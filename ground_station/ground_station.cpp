@@ -33,6 +33,7 @@ GroundStation::GroundStation(const core::Scenario& scenario)
 // Bayesian map and the counts see the record once, as for any record.
 void GroundStation::deliver_propagated(const evidence::EvidenceRecord& record, int now, int uav) {
   ++synced_;
+  touched_.clear();  // as deliver() does: the cells of this delivery alone
   double reliability = 1.0;
   if (discounting_) {
     reliability_.observe(uav, map_.at(record.cell), record.evidence);
@@ -49,10 +50,11 @@ void GroundStation::deliver_propagated(const evidence::EvidenceRecord& record, i
       for (int dx = -stencil.radius; dx <= stencil.radius; ++dx) {
         const double p = stencil.at(dx, dy);
         const core::Cell to{at.x + dx, at.y + dy};
-        if (p > 0.0 && grid_.contains(to)) fuse_into(grid_.flat(to), weighted(p), record.t_obs);
+        if (p > 0.0 && grid_.contains(to) && fuse_into(grid_.flat(to), weighted(p), record.t_obs))
+          touched_.push_back(grid_.flat(to));
       }
-  } else {
-    fuse_into(record.cell, weighted(stencil.at(0, 0)), record.t_obs);
+  } else if (fuse_into(record.cell, weighted(stencil.at(0, 0)), record.t_obs)) {
+    touched_.push_back(record.cell);
   }
   if (separate_observed_) observed_.fuse(record.cell, record.evidence);
 }

@@ -50,11 +50,13 @@ class GroundStation {
   // reliability.discount it is discounted by its UAV's reliability too, after
   // its conflict with the map has been taken into the estimate.
   // With aoi.rule propagate a late record is fused where its target could be
-  // now (deliver_propagated). touched() lists the cells a delivery changed.
+  // now (deliver_propagated), and propagated_cells() lists the cells it changed.
   void deliver(const evidence::EvidenceRecord& record, int now, int uav = 0) {
     const bool buffered = record.t_obs < now;
-    touched_.clear();
-    if (buffered && propagating_) return deliver_propagated(record, now, uav);
+    if (propagating_) {
+      if (buffered) return deliver_propagated(record, now, uav);
+      touched_.clear();  // a record on time changes its own cell alone
+    }
     synced_ += buffered ? 1 : 0;
     evidence::Mass e = buffered ? sync_.weighted(record, now) : record.evidence;
     if (discounting_) {
@@ -67,8 +69,10 @@ class GroundStation {
     // unless p is exactly 0 or 1, and then it leaves p alone: nothing to count.
     if (separate_observed_) observed_.fuse(record.cell, record.evidence);
   }
-  // The cells the last deliver() fused into (a propagated hit: several).
-  const std::vector<int>& touched() const noexcept { return touched_; }
+  // aoi.rule propagate: whether a late record may change other cells than its
+  // own, and the cells the last such delivery fused into.
+  bool propagating() const noexcept { return propagating_; }
+  const std::vector<int>& propagated_cells() const noexcept { return touched_; }
   // G_t: Σ E(before) − E(after) over the step's fusions.
   double evidence_gain() noexcept { return ledger_.gain(); }
 
@@ -130,18 +134,19 @@ class GroundStation {
 
  private:
   void deliver_propagated(const evidence::EvidenceRecord& record, int now, int uav);
-  // Fuses `e`, read at step t_obs, into `cell`: counted, dated, listed.
-  void fuse_into(int cell, const evidence::Mass& e, int t_obs) {
+  // Fuses `e`, read at step t_obs, into `cell`: counted and dated (and, under
+  // claims.where fused, listed for the step's claims). Returns whether it fused.
+  bool fuse_into(int cell, const evidence::Mass& e, int t_obs) noexcept {
     if (!map_.fuse(cell, e, &ledger_)) {
       ++conflicts_;
-      return;
+      return false;
     }
-    touched_.push_back(cell);
     int& step = observed_step_[cell];
     step = std::max(step, t_obs);
-    if (claim_where_ != core::ClaimWhere::kFused || fused_in_[cell] == fusion_round_) return;
+    if (claim_where_ != core::ClaimWhere::kFused || fused_in_[cell] == fusion_round_) return true;
     fused_in_[cell] = fusion_round_;
     fused_cells_.push_back(cell);
+    return true;
   }
 
   core::Grid grid_;

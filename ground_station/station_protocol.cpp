@@ -120,7 +120,8 @@ void StationProtocol::screen(const msg::Uplink& u, bool fuse) {
       upto = r.seq;
       ++fused_;
       mark_changed(r.cell);  // its own cell: MARL-DSC's map changes there even when the DS map cannot
-      for (const int cell : ground_.touched()) mark_changed(cell);  // a propagated hit's too
+      if (ground_.propagating())
+        for (const int cell : ground_.propagated_cells()) mark_changed(cell);  // a propagated hit's too
     }
   }
 }

@@ -198,7 +198,7 @@ TEST_CASE("aoi.rule propagate: a late hit spreads over where its target could be
   ground.begin_step();
   ground.deliver({c, 4, hit}, 5);  // age 1
   // Its cell and four neighbours, in ascending offset order: north, west, itself, east, south.
-  CHECK(ground.touched() == std::vector<int>{c - L, c - 1, c, c + 1, c + L});
+  CHECK(ground.propagated_cells() == std::vector<int>{c - L, c - 1, c, c + 1, c + L});
   CHECK(ground.map().at(c).t == Approx(0.6 * 8.0 / 9.0));
   CHECK(ground.map().at(c + 1).t == Approx(0.1 * 8.0 / 9.0));
   CHECK(ground.map().at(c + 2).u == 1.0);
@@ -206,14 +206,14 @@ TEST_CASE("aoi.rule propagate: a late hit spreads over where its target could be
   // A miss two steps old: discounted by the chance of being there again, 0.40.
   const int d = 30 * L + 30;
   ground.deliver({d, 3, miss}, 5);
-  CHECK(ground.touched() == std::vector<int>{d});
+  CHECK(ground.propagated_cells() == std::vector<int>{d});
   CHECK(ground.map().at(d).n == Approx(0.40 * 0.8));
   // On time, a record is fused as read, wherever it is.
   ground.deliver({d + 5, 5, hit}, 5);
   CHECK(ground.map().at(d + 5).t == Approx(8.0 / 9.0));
   // At the grid's corner the offsets beyond it are dropped.
   ground.deliver({0, 4, hit}, 5);
-  CHECK(ground.touched() == std::vector<int>{0, 1, L});
+  CHECK(ground.propagated_cells() == std::vector<int>{0, 1, L});
   // Static targets: nothing moves, a late record is fused undiscounted.
   swarm::core::Scenario still = s;
   still.target_motion.model = swarm::core::TargetMotion::kStatic;
@@ -221,5 +221,5 @@ TEST_CASE("aoi.rule propagate: a late hit spreads over where its target could be
   fixed.begin_step();
   fixed.deliver({c, 1, hit}, 9);
   CHECK(fixed.map().at(c).t == Approx(8.0 / 9.0));
-  CHECK(fixed.touched() == std::vector<int>{c});
+  CHECK(fixed.propagated_cells() == std::vector<int>{c});
 }

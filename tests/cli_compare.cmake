@@ -45,8 +45,8 @@ if(NOT spec STREQUAL "random" OR difference GREATER_EQUAL 0)
 endif()
 file(STRINGS ${OUT}/one.csv rows)
 list(LENGTH rows count)
-if(NOT count EQUAL 15)
-  message(FATAL_ERROR "expected a header and 14 CSV rows (2 policies, 7 metrics), got ${count}")
+if(NOT count EQUAL 19)
+  message(FATAL_ERROR "expected a header and 18 CSV rows (2 policies, 9 metrics), got ${count}")
 endif()
 # A bad policy fails at once, naming it and what is allowed.
 execute_process(COMMAND ${SWARM} compare ${SOURCE}/scenarios/default.yaml --policy greedy --policy greedyy

@@ -125,9 +125,7 @@ const std::vector<CompareMetric>& compare_metrics() {
       {"precision", "precision", 3, false,
        [](const sim::EpisodeMetrics& m, const PolicyEpisodes&) { return sim::claim_precision(m); }},
       {"first_false_claim", "first false claim", 1, false,
-       [](const sim::EpisodeMetrics& m, const PolicyEpisodes&) {
-         return m.first_false_claim > 0 ? double(m.first_false_claim) : std::nan("");
-       }},
+       [](const sim::EpisodeMetrics& m, const PolicyEpisodes&) { return sim::first_false_claim_step(m); }},
   };
   return metrics;
 }

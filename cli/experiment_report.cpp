@@ -101,6 +101,11 @@ const Names kMetrics[] = {{"return", "return"},
 // An evaluation's rows for one swept value (or the only one): label → metric → row.
 using Table = std::map<std::string, std::map<std::string, std::map<std::string, std::string>>>;
 
+// Whether `job` is evaluation `e`'s comparison (or one of its swept values').
+bool of_evaluation(const Job& job, const Evaluation& e) {
+  return job.kind == Job::Kind::kEvaluate && (job.id == "eval/" + e.id || job.id.rfind("eval/" + e.id + "/", 0) == 0);
+}
+
 Table read_comparison(const Job& job) {
   Table table;
   // What swarm compare was given for each policy (a numbered checkpoint's file
@@ -223,10 +228,9 @@ void write_step_curves(const Job& job, const std::string& path) {
   }
 }
 
-// The manifest's analysis script, run on the results and the jobs' outputs;
-// what it prints closes the README.
-int run_analysis(const Manifest& m, const std::string& dir, std::ostringstream& readme) {
-  const std::string command = "/usr/bin/python3 '" + m.analysis + "' '" + dir + "' '" + m.out + "'";
+// Runs `command`; what it prints (Markdown) goes into the README. A command
+// that cannot start or fails is named on stderr, and returns 1.
+int run_into_readme(const std::string& command, std::ostream& readme) {
   std::FILE* pipe = ::popen(command.c_str(), "r");
   if (!pipe) {
     std::fprintf(stderr, "swarm experiment report: cannot run %s\n", command.c_str());
@@ -244,9 +248,21 @@ int run_analysis(const Manifest& m, const std::string& dir, std::ostringstream& 
   return 0;
 }
 
+// The manifest's analysis script, run on the results and the jobs' outputs;
+// what it prints closes the README.
+int run_analysis(const Manifest& m, const std::string& dir, std::ostringstream& readme) {
+  return run_into_readme("/usr/bin/python3 '" + m.analysis + "' '" + dir + "' '" + m.out + "'", readme);
+}
+
+// A script of the project's scripts/: beside the sources swarm was built
+// from, else from where the command runs.
+std::string project_script(const std::string& name) {
+  const std::string beside_sources = std::string(SWARM_SOURCE_DIR) + "/scripts/" + name;
+  return fs::exists(beside_sources) ? beside_sources : "scripts/" + name;
+}
+
 int draw_figures(const std::string& dir, bool evaluation_figures) {
-  std::string script = std::string(SWARM_SOURCE_DIR) + "/scripts/plot_experiment.py";
-  if (!fs::exists(script)) script = "scripts/plot_experiment.py";
+  const std::string script = project_script("plot_experiment.py");
   if (!fs::exists(script)) {
     std::fprintf(stderr, "swarm experiment report: no scripts/plot_experiment.py here or in %s; figures not drawn\n",
                  SWARM_SOURCE_DIR);
@@ -333,8 +349,7 @@ void write_pareto(const Manifest& m, const std::vector<Job>& jobs, const std::st
   std::vector<Point> points;
   for (const auto& e : m.evaluations)
     for (const auto& job : jobs) {
-      if (job.kind != Job::Kind::kEvaluate) continue;
-      if (job.id != "eval/" + e.id && job.id.rfind("eval/" + e.id + "/", 0) != 0) continue;
+      if (!of_evaluation(job, e)) continue;
       const Table table = read_comparison(job);
       for (const auto& p : job.policies) {
         const auto found = table.find(p.label);
@@ -394,8 +409,7 @@ int report_seeds(const Manifest& m, const std::vector<Job>& jobs, const std::str
   bool several = false;
   for (const auto& e : m.evaluations) {
     for (const auto& job : jobs) {
-      if (job.kind != Job::Kind::kEvaluate) continue;
-      if (job.id != "eval/" + e.id && job.id.rfind("eval/" + e.id + "/", 0) != 0) continue;
+      if (!of_evaluation(job, e)) continue;
       std::map<std::string, int> runs;
       for (std::size_t p = 0; p < job.policies.size(); ++p) {
         std::string learner, seed;
@@ -412,20 +426,7 @@ int report_seeds(const Manifest& m, const std::vector<Job>& jobs, const std::str
     fs::remove(dir + "/seeds_index.csv");
     return 0;
   }
-  std::string script = std::string(SWARM_SOURCE_DIR) + "/scripts/seed_report.py";
-  if (!fs::exists(script)) script = "scripts/seed_report.py";
-  const std::string command = "/usr/bin/python3 '" + script + "' '" + dir + "'";
-  std::FILE* pipe = ::popen(command.c_str(), "r");
-  if (!pipe) return 1;
-  std::string text;
-  char buffer[4096];
-  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) text.append(buffer, n);
-  if (::pclose(pipe) != 0) {
-    std::fprintf(stderr, "swarm experiment report: %s failed\n", command.c_str());
-    return 1;
-  }
-  readme << text;
-  return 0;
+  return run_into_readme("/usr/bin/python3 '" + project_script("seed_report.py") + "' '" + dir + "'", readme);
 }
 
 }  // namespace
@@ -493,13 +494,14 @@ int write_report(const Manifest& m, const std::string& dir) {
     readme << "## " << e.id << "\n\n" << e.scenario;
     for (const auto& o : e.overrides) readme << " --set " << o;
     readme << ", " << e.episodes << " episodes on seeds " << e.seed << ".." << e.seed + e.episodes - 1 << "\n\n";
-    const auto of_evaluation = [&](const Job& job) {
-      return job.kind == Job::Kind::kEvaluate && (job.id == "eval/" + e.id || job.id.rfind("eval/" + e.id + "/", 0) == 0);
-    };
+    // Each comparison read once: its differences form the evaluation's family
+    // before its tables are written with their marks.
+    std::vector<std::pair<const Job*, Table>> comparisons;
+    for (const auto& job : jobs)
+      if (of_evaluation(job, e)) comparisons.emplace_back(&job, read_comparison(job));
     Family family;
-    for (const auto& job : jobs) {
-      if (!of_evaluation(job)) continue;
-      const Table table = read_comparison(job);
+    for (const auto& [job_ptr, table] : comparisons) {
+      const Job& job = *job_ptr;
       for (std::size_t p = 1; p < job.policies.size(); ++p) {
         const auto found = table.find(job.policies[p].label);
         if (found == table.end()) continue;
@@ -513,9 +515,8 @@ int write_report(const Manifest& m, const std::string& dir) {
              << ", every row" << (e.sweep_key.empty() ? "" : " and swept value")
              << "), one family: H marks a difference that survives Holm–Bonferroni at 0.05 (is there any effect), "
                 "B one that survives Benjamini–Hochberg at 0.05 (a 5% rate of false discoveries).\n\n";
-    for (const auto& job : jobs) {
-      if (!of_evaluation(job)) continue;
-      const Table table = read_comparison(job);
+    for (const auto& [job_ptr, table] : comparisons) {
+      const Job& job = *job_ptr;
       for (const auto& p : job.policies) {
         const auto found = table.find(p.label);
         if (found == table.end()) continue;

@@ -51,8 +51,7 @@ const MetricRow kMetricRows[] = {
     {"false claims", [](const sim::EpisodeMetrics& m) { return double(m.false_claims); }, 2},
     // Over the episodes that claimed anything / made a false claim (NaN: left out).
     {"precision", [](const sim::EpisodeMetrics& m) { return claim_precision(m); }, 3},
-    {"first false claim",
-     [](const sim::EpisodeMetrics& m) { return m.first_false_claim > 0 ? double(m.first_false_claim) : std::nan(""); }, 2},
+    {"first false claim", [](const sim::EpisodeMetrics& m) { return first_false_claim_step(m); }, 2},
     {"blocked UAV-steps", [](const sim::EpisodeMetrics& m) { return double(m.blocked_steps); }, 2},
     {"peak AoI (steps)", [](const sim::EpisodeMetrics& m) { return double(m.peak_freshness); }, 2},
     {"mean AoI (steps)", [](const sim::EpisodeMetrics& m) { return m.mean_freshness; }, 3},

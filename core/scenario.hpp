@@ -182,7 +182,6 @@ struct ClaimConfig {
   ClaimJudge judge = ClaimJudge::kNow;
   ClaimWhere where = ClaimWhere::kCovered;
   int max_false = -1;  // targets.max_false_claims: an episode fails once it has more; < 0: no limit
-  bool paper() const { return judge == ClaimJudge::kNow && where == ClaimWhere::kCovered; }
 };
 
 struct Scenario {

@@ -33,28 +33,30 @@ AxisWeights axis_weights(AxisStep step, int i, int side) {
 
 }  // namespace
 
-Prediction Prediction::of(const core::Scenario& s) {
-  const auto& m = s.target_motion;
-  if (s.belief_prediction != core::BeliefPrediction::kMotion || !m.moves()) return {};
-  AxisStep x, y;
-  if (m.model == core::TargetMotion::kDrift) {
-    if (m.drift_direction < 0) {
-      // A direction drawn per episode is not known to the map: its mean over
-      // θ, a ±1 step along each axis with probability u·E[max(cos θ, 0)] = u/π
-      // (the axes taken apart: the kernel keeps each axis's marginal, not
-      // their correlation).
-      x = y = {m.drift_speed / kPi, m.drift_speed / kPi};
-    } else {
-      const double theta = m.drift_direction * kPi / 180.0;
-      const double ux = m.drift_speed * std::cos(theta), uy = -m.drift_speed * std::sin(theta);  // north is −y
-      x = {ux > 0 ? ux : 0.0, ux < 0 ? -ux : 0.0};
-      y = {uy > 0 ? uy : 0.0, uy < 0 ? -uy : 0.0};
-    }
+MotionKernel motion_kernel(const core::TargetMotionConfig& m) {
+  MotionKernel kernel;
+  if (!m.moves()) return kernel;
+  kernel.walk = m.speed;  // the walk (random_walk, drift's walk), and evasive's flight taken as one
+  if (m.model != core::TargetMotion::kDrift) return kernel;
+  if (m.drift_direction < 0) {
+    // A direction drawn per episode is not known to the map: its mean over
+    // θ, a ±1 step along each axis with probability u·E[max(cos θ, 0)] = u/π
+    // (the axes taken apart: the kernel keeps each axis's marginal, not
+    // their correlation).
+    kernel.drift_x = kernel.drift_y = {m.drift_speed / kPi, m.drift_speed / kPi};
+    return kernel;
   }
-  // The walk (random_walk, drift's walk) and evasive's flight, which the kernel
-  // takes as a walk at the same speed: the flight's direction depends on the
-  // UAVs, which it does not follow.
-  return Prediction(s.grid_size, m.speed, x, y);
+  const double theta = m.drift_direction * kPi / 180.0;
+  const double ux = m.drift_speed * std::cos(theta), uy = -m.drift_speed * std::sin(theta);  // north is −y
+  kernel.drift_x = {ux > 0 ? ux : 0.0, ux < 0 ? -ux : 0.0};
+  kernel.drift_y = {uy > 0 ? uy : 0.0, uy < 0 ? -uy : 0.0};
+  return kernel;
+}
+
+Prediction Prediction::of(const core::Scenario& s) {
+  if (s.belief_prediction != core::BeliefPrediction::kMotion || !s.target_motion.moves()) return {};
+  const MotionKernel k = motion_kernel(s.target_motion);
+  return Prediction(s.grid_size, k.walk, k.drift_x, k.drift_y);
 }
 
 Prediction::Prediction(int side, double walk, AxisStep drift_x, AxisStep drift_y)

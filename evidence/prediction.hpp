@@ -34,6 +34,19 @@ struct AxisStep {
   bool moves() const noexcept { return plus > 0.0 || minus > 0.0; }
 };
 
+// One step of the targets' motion model as the maps take it: a walk of speed
+// `walk` (a 4-neighbour move with probability walk) after a current's steps
+// along x and y. Static targets: nothing moves.
+struct MotionKernel {
+  double walk = 0.0;
+  AxisStep drift_x, drift_y;
+};
+// The scenario's: random_walk and drift's walk at targets.speed; evasive's
+// flight taken as a walk at that speed (its direction depends on the UAVs,
+// which the maps do not follow); a drift's current in its direction, or, drawn
+// per episode, its per-axis mean over the direction (u/π each way).
+MotionKernel motion_kernel(const core::TargetMotionConfig& motion);
+
 class Prediction {
  public:
   Prediction() = default;  // none: the identity

@@ -1,36 +1,15 @@
 #include "evidence/propagation.hpp"
 
-#include <cmath>
 #include <stdexcept>
 
 namespace swarm::evidence {
 
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-}
-
+// Inactive unless aoi.rule is propagate with freshness weighting on
+// (features.aoi_weighting off fuses every record as read, as it does ψ).
 Propagation Propagation::of(const core::Scenario& s) {
-  if (s.aoi_rule != core::FreshnessRule::kPropagate) return {};
-  const auto& m = s.target_motion;
-  AxisStep x, y;
-  double walk = 0.0;
-  switch (m.model) {
-    case core::TargetMotion::kStatic: break;  // nothing moves: P_a is 1 at the cell itself
-    case core::TargetMotion::kRandomWalk:
-    case core::TargetMotion::kEvasive: walk = m.speed; break;  // evasive as the walk, as the prediction takes it
-    case core::TargetMotion::kDrift:
-      walk = m.speed;
-      if (m.drift_direction < 0) {
-        x = y = {m.drift_speed / kPi, m.drift_speed / kPi};  // the drawn current's mean, as the prediction's
-      } else {
-        const double theta = m.drift_direction * kPi / 180.0;
-        const double ux = m.drift_speed * std::cos(theta), uy = -m.drift_speed * std::sin(theta);
-        x = {ux > 0 ? ux : 0.0, ux < 0 ? -ux : 0.0};
-        y = {uy > 0 ? uy : 0.0, uy < 0 ? -uy : 0.0};
-      }
-      break;
-  }
-  return Propagation(walk, x, y);
+  if (s.aoi_rule != core::FreshnessRule::kPropagate || !s.features.aoi_weighting) return {};
+  const MotionKernel k = motion_kernel(s.target_motion);  // static targets: P_a is 1 at the cell itself
+  return Propagation(k.walk, k.drift_x, k.drift_y);
 }
 
 Propagation::Propagation(double walk, AxisStep drift_x, AxisStep drift_y)

@@ -31,7 +31,8 @@ struct Stencil {
 class Propagation {
  public:
   Propagation() = default;  // inactive
-  // The scenario's: active when aoi.rule is propagate (whether or not the targets move).
+  // The scenario's: active when aoi.rule is propagate and freshness weighting
+  // is on (whether or not the targets move).
   static Propagation of(const core::Scenario& scenario);
   // A walk of speed `walk` after a current's steps along x and y (as Prediction's).
   Propagation(double walk, AxisStep drift_x, AxisStep drift_y);

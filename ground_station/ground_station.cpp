@@ -15,7 +15,6 @@ GroundStation::GroundStation(const core::Scenario& scenario)
       observed_(separate_observed_ ? grid_.cells() : 0, evidence::observed_model(scenario)),
       observed_ageing_(evidence::map_ageing(scenario, observed_.model())),
       prediction_(evidence::Prediction::of(scenario)),
-      propagating_(scenario.aoi_rule == core::FreshnessRule::kPropagate && scenario.features.aoi_weighting),
       propagation_(evidence::Propagation::of(scenario)),
       discounting_(scenario.reliability.discount),
       reliability_(scenario.uav_count, scenario.reliability),

@@ -53,7 +53,7 @@ class GroundStation {
   // now (deliver_propagated), and propagated_cells() lists the cells it changed.
   void deliver(const evidence::EvidenceRecord& record, int now, int uav = 0) {
     const bool buffered = record.t_obs < now;
-    if (propagating_) {
+    if (propagation_.active()) {
       if (buffered) return deliver_propagated(record, now, uav);
       touched_.clear();  // a record on time changes its own cell alone
     }
@@ -71,7 +71,7 @@ class GroundStation {
   }
   // aoi.rule propagate: whether a late record may change other cells than its
   // own, and the cells the last such delivery fused into.
-  bool propagating() const noexcept { return propagating_; }
+  bool propagating() const noexcept { return propagation_.active(); }
   const std::vector<int>& propagated_cells() const noexcept { return touched_; }
   // G_t: Σ E(before) − E(after) over the step's fusions.
   double evidence_gain() noexcept { return ledger_.gain(); }
@@ -159,7 +159,6 @@ class GroundStation {
   evidence::BeliefMap observed_;  // empty unless separate_observed_
   evidence::AgeStep observed_ageing_;
   evidence::Prediction prediction_;
-  bool propagating_;                     // aoi.rule propagate, with aoi weighting on
   evidence::Propagation propagation_;
   std::vector<int> touched_;
   evidence::GainLedger ledger_;

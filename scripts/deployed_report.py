@@ -27,14 +27,15 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from multiple_comparisons import benjamini_hochberg, holm, paired_test  # noqa: E402
+from freshness_report import policy_label  # noqa: E402
+from multiple_comparisons import Family, paired_test  # noqa: E402
 
 METRICS = ["success", "verified", "false_claims", "precision"]
 RULE_ORDER = ["none", "neutral", "eta0.05", "eta0.2", "eta0.5", "law", "propagate"]
 RULE_TEXT = {"none": "none (ψ = 1)", "neutral": "neutral η", "law": "the law", "propagate": "propagate"}
-CHOICES = [  # (factor index in the key, the paper's value, the deployed value, what it is)
-    (1, "paper", "field", "claims judged where the targets were, on any fused cell (field − paper)"),
-    (2, "none", "motion", "a belief that moves with the targets (motion − none)"),
+CHOICES = [  # (factor index in the key, the paper's value, the deployed value): claims, the belief's prediction
+    (1, "paper", "field"),
+    (2, "none", "motion"),
 ]
 
 
@@ -43,10 +44,6 @@ def episode_values(e):
     return {"success": 1.0 if e["success"] else 0.0, "verified": float(e["verified"]),
             "false_claims": float(e["false_claims"]),
             "precision": e["verified"] / claims if claims > 0 else math.nan}
-
-
-def policy_label(spec):
-    return os.path.basename(spec[len("torch:"):]) if spec.startswith("torch:") else spec
 
 
 def load(out_dir):
@@ -106,29 +103,6 @@ def fmt(x, digits=3, sign=False):
     return f"{x:+.{digits}f}" if sign else f"{x:.{digits}f}"
 
 
-class Family:
-    """A table's comparisons: their p-values, adjusted together when the table is written."""
-
-    def __init__(self):
-        self.tests = []
-
-    def add(self, test):
-        self.tests.append(test)
-        return len(self.tests) - 1
-
-    def adjust(self):
-        p = [t[3] for t in self.tests]
-        self.holm, self.bh = holm(p), benjamini_hochberg(p)
-        self.count = sum(1 for x in p if not math.isnan(x))
-
-    def text(self, index):
-        mean, low, high, _ = self.tests[index]
-        if math.isnan(mean):
-            return "—"
-        marks = ("H" if self.holm[index] < 0.05 else "") + ("B" if self.bh[index] < 0.05 else "")
-        return f"{fmt(mean, sign=True)} [{fmt(low, sign=True)}, {fmt(high, sign=True)}]" + (f" {marks}" if marks else "")
-
-
 def points(data, split="test"):
     """The test points without their rule: (split, claims, prediction, delay, speed, policy), in order."""
     keys = sorted({(k[0], k[1], k[2], k[3], k[5], k[6]) for k in data if k[0] == split})
@@ -162,12 +136,12 @@ def rules_table(data, metric, rows, csv_rows):
                 continue
             if rule not in tested:
                 test = difference(episodes, base, metric)
-                tested[rule] = family.add(test)
+                tested[rule] = family.add_test(test)
                 csv_rows.append([metric, "rule", "none", rule, *point, *test, tested[rule], family])
             row.append((tested[rule], rule))
         cells.append(row)
-    family.adjust()
-    lines = [f"{family.count} comparisons, one family (H: survives Holm–Bonferroni at 0.05; B: survives "
+    adjusted = family.adjusted()
+    lines = [f"{family.size()} comparisons, one family (H: survives Holm–Bonferroni at 0.05; B: survives "
              "Benjamini–Hochberg at 0.05).\n",
              f"| claims | prediction | delay | speed | policy | none | best η (validation) − none | neutral − none | "
              "the law − none | propagate − none |", "|---" * 10 + "|"]
@@ -181,7 +155,7 @@ def rules_table(data, metric, rows, csv_rows):
             if index == "none":
                 texts.append("none (ψ = 1) chosen")
                 continue
-            texts.append((f"{RULE_TEXT.get(rule, rule)}: " if position == 0 else "") + family.text(index))
+            texts.append((f"{RULE_TEXT.get(rule, rule)}: " if position == 0 else "") + family.text(index, adjusted))
         lines.append(f"| {point[1]} | {point[2]} | {point[3]} | {point[4]:g} | {point[5]} | {base_text} | " +
                      " | ".join(texts) + " |")
     return lines + [""], family
@@ -191,7 +165,7 @@ def choices_table(data, metric, rows, csv_rows):
     """Each modelling choice (the deployed value − the paper's), every other factor fixed, rule none."""
     family = Family()
     lines_rows = []
-    for factor, paper, deployed, _ in CHOICES:
+    for factor, paper, deployed in CHOICES:
         for point in rows:
             if point[factor] != paper:
                 continue
@@ -201,18 +175,18 @@ def choices_table(data, metric, rows, csv_rows):
             if a is None or b is None:
                 continue
             test = difference(a, b, metric)
-            index = family.add(test)
+            index = family.add_test(test)
             csv_rows.append([metric, "choice", paper, deployed, *point, *test, index, family])
             lines_rows.append((factor, point, index, mean_of(b, metric), mean_of(a, metric)))
-    family.adjust()
-    lines = [f"{family.count} comparisons, one family (H: Holm–Bonferroni, B: Benjamini–Hochberg, both at 0.05).\n",
+    adjusted = family.adjusted()
+    lines = [f"{family.size()} comparisons, one family (H: Holm–Bonferroni, B: Benjamini–Hochberg, both at 0.05).\n",
              "| choice | fixed: claims / prediction | delay | speed | policy | the paper's | deployed | deployed − the paper's |",
              "|---" * 8 + "|"]
     for factor, point, index, before, after in lines_rows:
         fixed = f"{point[1]} / {point[2]}"
         choice = next(c for c in CHOICES if c[0] == factor)
         lines.append(f"| {choice[2]} − {choice[1]} | {fixed} | {point[3]} | {point[4]:g} | "
-                     f"{point[5]} | {fmt(before)} | {fmt(after)} | {family.text(index)} |")
+                     f"{point[5]} | {fmt(before)} | {fmt(after)} | {family.text(index, adjusted)} |")
     return lines + [""], family
 
 
@@ -221,11 +195,14 @@ def write_csv(path, csv_rows, data):
         out = csv.writer(f)
         out.writerow(["metric", "comparison", "from", "to", "split", "claims", "prediction", "delay", "speed", "policy",
                       "difference", "low", "high", "p", "p_holm", "p_bh", "family_size"])
+        adjusted = {}  # per family, computed once
         for metric, kind, before, after, split, claims, prediction, delay, speed, policy, mean, low, high, p, index, family \
                 in csv_rows:
+            if id(family) not in adjusted:
+                adjusted[id(family)] = family.adjusted()
+            holm_p, bh_p = adjusted[id(family)]
             out.writerow([metric, kind, before, after, split, claims, prediction, delay, f"{speed:g}", policy] +
-                         [f"{x:.6g}" for x in (mean, low, high, p, family.holm[index], family.bh[index])] +
-                         [family.count])
+                         [f"{x:.6g}" for x in (mean, low, high, p, holm_p[index], bh_p[index])] + [family.size()])
         out.writerow([])
         out.writerow(["metric", "mean", "split", "claims", "prediction", "delay", "rule", "speed", "policy", "episodes"])
         for key, episodes in sorted(data.items()):

@@ -60,34 +60,58 @@ def paired_test(a, b):
 class Family:
     """One table's (or study's) paired comparisons, adjusted together.
 
-    add(a, b) tests a − b (two {seed: value} maps, paired by seed) and returns a token
-    to put where the comparison is shown; once every comparison is added, marked(text)
-    replaces each token by its marks: " H" where it survives Holm–Bonferroni at 0.05,
-    " B" where it survives Benjamini–Hochberg at 0.05 (both: " HB"), nothing otherwise.
+    add_test(test) takes a (mean, low, high, p) of paired_test and returns its index;
+    text(index) is then its interval with its marks. add(a, b) tests a − b (two
+    {seed: value} maps, paired by seed) and returns a token to put where the comparison
+    is shown; once every comparison is added, marked(text) replaces each token by its
+    marks. A mark is " H" where the comparison survives Holm–Bonferroni at 0.05, " B"
+    where it survives Benjamini–Hochberg at 0.05 (both: " HB"), nothing otherwise.
     """
 
     def __init__(self, alpha=0.05):
         self.alpha = alpha
-        self.p = []
+        self.tests = []
+
+    def add_test(self, test):
+        self.tests.append(tuple(test))
+        return len(self.tests) - 1
 
     def add(self, a, b):
         seeds = sorted(set(a) & set(b))
-        self.p.append(paired_test([a[s] for s in seeds], [b[s] for s in seeds])[3])
-        return f"⟦{len(self.p) - 1}⟧"
+        return f"⟦{self.add_test(paired_test([a[s] for s in seeds], [b[s] for s in seeds]))}⟧"
+
+    def p_values(self):
+        return [t[3] for t in self.tests]
+
+    def adjusted(self):
+        """(Holm's adjusted p-values, Benjamini–Hochberg's), in the order added."""
+        p = self.p_values()
+        return holm(p), benjamini_hochberg(p)
 
     def size(self):
-        return sum(1 for p in self.p if not math.isnan(p))
+        return sum(1 for p in self.p_values() if not math.isnan(p))
 
     def survivors(self):
         """(surviving Holm, surviving Benjamini–Hochberg)."""
-        holm_p, bh_p = holm(self.p), benjamini_hochberg(self.p)
+        holm_p, bh_p = self.adjusted()
         return sum(1 for p in holm_p if p < self.alpha), sum(1 for p in bh_p if p < self.alpha)
 
+    def marks(self, index, adjusted=None):
+        holm_p, bh_p = adjusted or self.adjusted()
+        marks = ("H" if holm_p[index] < self.alpha else "") + ("B" if bh_p[index] < self.alpha else "")
+        return f" {marks}" if marks else ""
+
+    def text(self, index, adjusted=None):
+        """The comparison's mean and 95% interval, signed, with its marks; a dash without data."""
+        mean, low, high, _ = self.tests[index]
+        if math.isnan(mean):
+            return "—"
+        return f"{mean:+.3f} [{low:+.3f}, {high:+.3f}]" + self.marks(index, adjusted)
+
     def marked(self, text):
-        holm_p, bh_p = holm(self.p), benjamini_hochberg(self.p)
-        for i in range(len(self.p)):
-            marks = ("H" if holm_p[i] < self.alpha else "") + ("B" if bh_p[i] < self.alpha else "")
-            text = text.replace(f"⟦{i}⟧", f" {marks}" if marks else "")
+        adjusted = self.adjusted()
+        for i in range(len(self.tests)):
+            text = text.replace(f"⟦{i}⟧", self.marks(i, adjusted))
         return text
 
     def statement(self):

@@ -75,6 +75,12 @@ inline double claim_precision(const EpisodeMetrics& m) {
   return claims > 0 ? static_cast<double>(m.verified) / claims : std::numeric_limits<double>::quiet_NaN();
 }
 
+// The step of an episode's first false claim; NaN when it made none, so that
+// averages leave it out.
+inline double first_false_claim_step(const EpisodeMetrics& m) {
+  return m.first_false_claim > 0 ? static_cast<double>(m.first_false_claim) : std::numeric_limits<double>::quiet_NaN();
+}
+
 // One UAV's readings of a step, in storage sized once for a whole coverage
 // zone so that sensing writes through a plain pointer.
 struct Readings {

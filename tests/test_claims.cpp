@@ -178,7 +178,8 @@ TEST_CASE("The claim keys parse, print and refuse bad values", "[claims][scenari
   CHECK(s.reward.false_claim == 2.5);
   CHECK(swarm::core::parse_scenario(swarm::core::to_yaml(s), "back.yaml").claims.max_false == 40);
   const Scenario defaults;
-  CHECK(defaults.claims.paper());
+  CHECK(defaults.claims.judge == ClaimJudge::kNow);
+  CHECK(defaults.claims.where == ClaimWhere::kCovered);
   CHECK(defaults.claims.max_false == -1);
   CHECK_THAT(swarm::core::to_yaml(defaults), Catch::Contains("max_false_claims: none") &&
                                                   Catch::Contains("judge: now") && Catch::Contains("where: covered"));

@@ -28,6 +28,7 @@ Agent::Agent(const core::Scenario& scenario, bool with_observation)
 void Agent::reset(int start_cell, const std::vector<std::uint8_t>& blocked) {
   state_.freshness = 0;
   state_.buffer.clear();
+  given_up_.clear();
   state_.belief_is_global = true;
   linked_ = !blocked[start_cell];
   buffered_ = dropped_ = resent_ = 0;
@@ -50,12 +51,18 @@ void Agent::keep(const evidence::EvidenceRecord* readings, std::size_t count) {
 }
 
 void Agent::hold(const evidence::EvidenceRecord* readings, std::size_t count) {
-  for (std::size_t i = 0; i < count; ++i) dropped_ += state_.buffer.push(readings[i]) ? 1 : 0;
+  for (std::size_t i = 0; i < count; ++i) give_up(state_.buffer.push(readings[i]));
   buffered_ += static_cast<long long>(count);
 }
 
+void Agent::give_up(const std::optional<evidence::EvidenceRecord>& record) {
+  if (!record) return;
+  ++dropped_;
+  if (record->seq != 0) given_up_.add(record->seq);  // numbered: the ground station must not wait for it
+}
+
 void Agent::resend(const evidence::EvidenceRecord* records, std::size_t count) {
-  for (std::size_t i = count; i-- > 0;) dropped_ += state_.buffer.push_front(records[i]) ? 1 : 0;
+  for (std::size_t i = count; i-- > 0;) give_up(state_.buffer.push_front(records[i]));
   buffered_ += static_cast<long long>(count);
   resent_ += static_cast<long long>(count);
 }

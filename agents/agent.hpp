@@ -5,8 +5,10 @@
 // this class.
 #include <algorithm>
 #include <cstring>
+#include <optional>
 #include <vector>
 
+#include "agents/given_up.hpp"
 #include "agents/observation.hpp"
 #include "agents/onboard.hpp"
 #include "core/scenario.hpp"
@@ -57,6 +59,10 @@ class Agent {
   // The records waiting for the uplink, oldest first.
   const EvidenceBuffer& pending() const { return state_.buffer; }
   void delivered(std::size_t oldest) { state_.buffer.drop_oldest(oldest); }
+  // The numbered records given up on board and not yet acknowledged past
+  // (GivenUp), and an acknowledgement up to `acked`.
+  const GivenUp& given_up() const { return given_up_; }
+  void acknowledged_through(std::uint64_t acked) { given_up_.forget_through(acked); }
 
   // §5.6: while blocked the own copy ages like the map it copies.
   void end_step();
@@ -87,6 +93,8 @@ class Agent {
   long long records_resent() const { return resent_; }
 
  private:
+  void give_up(const std::optional<evidence::EvidenceRecord>& record);
+
   bool gated_;
   std::size_t budget_;  // link.uplink_budget; 0: no limit
   double aoi_max_;
@@ -100,6 +108,7 @@ class Agent {
   long long buffered_ = 0;
   long long dropped_ = 0;
   long long resent_ = 0;
+  GivenUp given_up_;
 };
 
 }  // namespace swarm::agents

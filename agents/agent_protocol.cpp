@@ -315,7 +315,8 @@ void AgentProtocol::resend_overdue(Hosted& u, int t) {
 
 // This step's uplink: buffered records first, then this step's, each with
 // its seq, as many as the uplink budget allows (Agent::uplink); what is sent
-// is in flight until acknowledged.
+// is in flight until acknowledged. It names the seqs given up on board since
+// the last acknowledgement, which the ground station is not to wait for.
 void AgentProtocol::send_uplink(Hosted& u, int t) {
   msg::Uplink uplink{u.id, t, {}, episode_, u.synced};
   uplink.records.reserve(u.agent.pending().size() + fresh_.size());
@@ -324,6 +325,7 @@ void AgentProtocol::send_uplink(Hosted& u, int t) {
     u.in_flight.push_back(r);
     u.sent_at.push_back(t);
   });
+  uplink.given_up = u.agent.given_up().pairs();
   out_.uplink(uplink);
 }
 
@@ -335,6 +337,7 @@ void AgentProtocol::finish_step(Hosted& u, int t, const msg::Downlink& down, con
                                 bool snapshot_applied) {
   if (down.has_ack) {
     u.agent.delivered(acknowledged(u.agent.pending(), down.acked));
+    u.agent.acknowledged_through(down.acked);
     const auto covered = static_cast<std::ptrdiff_t>(acknowledged(u.in_flight, down.acked));
     u.in_flight.erase(u.in_flight.begin(), u.in_flight.begin() + covered);
     u.sent_at.erase(u.sent_at.begin(), u.sent_at.begin() + covered);

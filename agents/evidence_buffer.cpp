@@ -12,13 +12,13 @@ void EvidenceBuffer::configure(std::size_t limit, std::size_t expected_peak, boo
   clear();
 }
 
-bool EvidenceBuffer::push(const evidence::EvidenceRecord& record) {
-  bool dropped = false;
+std::optional<evidence::EvidenceRecord> EvidenceBuffer::push(const evidence::EvidenceRecord& record) {
+  std::optional<evidence::EvidenceRecord> dropped;
   if (limit_ != 0 && count_ == limit_) {
-    if (drop_newest_) return true;
+    if (drop_newest_) return record;
+    dropped = ring_[head_];
     head_ = (head_ + 1) % ring_.size();
     --count_;
-    dropped = true;
   } else if (count_ == ring_.size()) {
     grow();
   }
@@ -27,12 +27,12 @@ bool EvidenceBuffer::push(const evidence::EvidenceRecord& record) {
   return dropped;
 }
 
-bool EvidenceBuffer::push_front(const evidence::EvidenceRecord& record) {
-  bool dropped = false;
+std::optional<evidence::EvidenceRecord> EvidenceBuffer::push_front(const evidence::EvidenceRecord& record) {
+  std::optional<evidence::EvidenceRecord> dropped;
   if (limit_ != 0 && count_ == limit_) {
-    if (!drop_newest_) return true;  // it is the oldest
-    --count_;                        // the newest makes room
-    dropped = true;
+    if (!drop_newest_) return record;  // it is the oldest
+    dropped = (*this)[count_ - 1];     // the newest makes room
+    --count_;
   } else if (count_ == ring_.size()) {
     grow();
   }

@@ -3,6 +3,7 @@
 // that keeps records in the order they were recorded and, when a limit is set
 // and reached, drops the oldest (or, by comms.buffer_drop, refuses the newest).
 #include <cstddef>
+#include <optional>
 #include <vector>
 
 #include "evidence/evidence.hpp"
@@ -17,14 +18,14 @@ class EvidenceBuffer {
   // up its oldest.
   void configure(std::size_t limit, std::size_t expected_peak, bool drop_newest = false);
 
-  // Appends a record; returns true when a record was dropped for it (the
+  // Appends a record; returns the record dropped for it, if one was (the
   // oldest, or this one when the buffer drops the newest).
-  bool push(const evidence::EvidenceRecord& record);
+  std::optional<evidence::EvidenceRecord> push(const evidence::EvidenceRecord& record);
   // Puts a record older than every one held back in front (one sent and not
-  // acknowledged in time, to be sent again); returns true when a record was
-  // dropped for it (this one, the oldest, or the newest held when the buffer
+  // acknowledged in time, to be sent again); returns the record dropped for
+  // it, if one was (this one, the oldest, or the newest held when the buffer
   // drops the newest).
-  bool push_front(const evidence::EvidenceRecord& record);
+  std::optional<evidence::EvidenceRecord> push_front(const evidence::EvidenceRecord& record);
 
   template <class Visit>
   void for_each(Visit&& visit) const {

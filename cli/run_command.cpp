@@ -42,16 +42,17 @@ struct RunOptions {
 
 // swarm run's own fields of an episode's JSON line: timing and faults.
 std::string run_json(const std::string& mode, const GatheredEpisode& g) {
-  char text[768];
+  char text[896];
   std::snprintf(text, sizeof text,
                 "\"mode\":\"%s\",\"seconds\":%.17g,\"latency_p50_ms\":%.17g,\"latency_p99_ms\":%.17g,"
                 "\"deadline_misses\":%lld,\"late_uplinks\":%lld,\"rejected\":%lld,\"duplicates\":%lld,"
-                "\"fused\":%lld,\"acked\":%lld,\"sim_wakeups\":%lld,\"delayed_uplinks\":%lld,"
+                "\"fused\":%lld,\"given_up\":%lld,\"out_of_sequence\":%lld,\"acked\":%lld,\"sim_wakeups\":%lld,\"delayed_uplinks\":%lld,"
                 "\"delay_ms_mean\":%.17g,\"delay_ms_max\":%.17g,\"records_resent\":%lld,\"samples_written\":%lld,\"events\":",
                 mode.c_str(), g.sim.seconds, g.sim.latency_p50_ms, g.sim.latency_p99_ms,
                 static_cast<long long>(g.sim.deadline_misses), static_cast<long long>(g.sim.late_uplinks),
                 static_cast<long long>(g.ground.rejected), static_cast<long long>(g.ground.duplicates),
-                static_cast<long long>(g.ground.fused), static_cast<long long>(g.ground.acked),
+                static_cast<long long>(g.ground.fused), static_cast<long long>(g.ground.given_up),
+                static_cast<long long>(g.ground.out_of_sequence), static_cast<long long>(g.ground.acked),
                 static_cast<long long>(g.sim.wakeups), static_cast<long long>(g.sim.delayed_uplinks),
                 g.sim.delay_ms_mean, g.sim.delay_ms_max, g.resent, g.samples);
   return text + json_string(g.events);
@@ -339,7 +340,8 @@ int run_command(const std::vector<std::string>& args) {
   std::optional<std::chrono::steady_clock::time_point> both_gone_at;
   EpisodeSummary summary;  // running sums: a run of any length holds a few numbers a metric
   const auto summed = [&] { return static_cast<int>(summary.episodes()); };
-  long long ticks = 0, rejected = 0, duplicates = 0, fused = 0, acked = 0, misses = 0, late = 0;
+  long long ticks = 0, rejected = 0, duplicates = 0, fused = 0, given_up = 0, out_of_sequence = 0, acked = 0;
+  long long misses = 0, late = 0;
   long long held = 0, held_records = 0, held_steps = 0, outages = 0, resent = 0, samples = 0;
   double p50_sum = 0, p99_max = 0, seconds = 0, held_ms_sum = 0, held_ms_max = 0;
   std::vector<std::string> lost_agents, policy_swaps, restarts;
@@ -361,6 +363,8 @@ int run_command(const std::vector<std::string>& args) {
     rejected += g.ground.rejected;
     duplicates += g.ground.duplicates;
     fused += g.ground.fused;
+    given_up += g.ground.given_up;
+    out_of_sequence += g.ground.out_of_sequence;
     acked += g.ground.acked;
     held += g.sim.delayed_uplinks;
     held_records += g.sim.records_delayed;
@@ -447,7 +451,12 @@ int run_command(const std::vector<std::string>& args) {
       << (secure.empty() ? "" : ", secured with " + secure) << ")\n\n"
       << summary.table() << "\n"
       << "ground station: " << counted(rejected, "record") << " rejected, " << counted(duplicates, "duplicate")
-      << " ignored, " << counted(fused, "record") << " fused, acknowledged sequence numbers sum to " << acked << "\n";
+      << " ignored, " << counted(fused, "record") << " fused, acknowledged sequence numbers sum to " << acked;
+  // The sum is fused + given up: nothing acknowledged was lost on the way.
+  if (given_up > 0) out << " (" << given_up << " of them given up on board)";
+  if (out_of_sequence > 0)
+    out << "; " << counted(out_of_sequence, "record") << " refused out of sequence (after an uplink lost on the way; sent again)";
+  out << "\n";
   if (!events.empty() || !lost_agents.empty() || !restarts.empty() || gatherer.late_reports() > 0) {
     out << "faults:\n" << events;
     for (const auto& label : lost_agents) out << "  process lost: " << label << "\n";

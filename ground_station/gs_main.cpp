@@ -97,6 +97,8 @@ class GroundStationProcess final : public gs::StationOutbox {
     report.rejected = r.rejected;
     report.duplicates = r.duplicates;
     report.fused = r.fused;
+    report.given_up = r.given_up;
+    report.out_of_sequence = r.out_of_sequence;
     report.acked = r.acked;
     report.samples_written = dds::take_samples_written();
     std::vector<double> reliability = r.reliability;

@@ -14,7 +14,10 @@ namespace swarm::gs {
 
 namespace {
 
-constexpr char kEpisodeStart = 'S', kTick = 'T', kEpisodeOver = 'O';
+constexpr char kVersion = 'V', kEpisodeStart = 'S', kTick = 'T', kEpisodeOver = 'O';
+// The journal's format, in its first entry. 1: before versions were written
+// (no such entry); 2: each uplink carries its given-up seqs.
+constexpr std::uint32_t kFormat = 2;
 // A bound on one entry: a corrupt length must not make recovery allocate
 // gigabytes (a tick of 4096 UAVs' uplinks is far below it).
 constexpr std::uint32_t kMaxEntry = 256u << 20;
@@ -73,6 +76,20 @@ std::string marker(char kind, int episode) {
   return w.out;
 }
 
+// The first entry of a journal must say this build's format: one written by
+// another build is refused whole, not read as a tail cut off after its first
+// entry (a tick of another layout fails to decode).
+void check_format(const std::string& path, const std::string& first_payload) {
+  std::uint32_t format = 1;  // an entry of any other kind first: written before versions were
+  if (first_payload.size() == 5 && first_payload[0] == kVersion) std::memcpy(&format, first_payload.data() + 1, 4);
+  if (format != kFormat)
+    throw std::runtime_error("journal " + path + " was written in journal format " + std::to_string(format) +
+                             (format == 1 ? " (by a build before journal formats were numbered)" : "") +
+                             "; this build reads format " + std::to_string(kFormat) +
+                             ": remove the file or name another --journal (a journal holds one episode, so "
+                             "nothing of a finished run is lost)");
+}
+
 }  // namespace
 
 std::uint32_t crc32(const std::string& bytes) {
@@ -111,6 +128,7 @@ std::string encode(const JournalTick& tick) {
       w.put(r.evidence.n);
       w.put(r.evidence.u);
     }
+    w.put_all(u.given_up);
   }
   return w.out;
 }
@@ -134,6 +152,7 @@ bool decode(const std::string& payload, JournalTick& tick) {
       if (!r.get(rec.seq) || !r.get(rec.cell) || !r.get(rec.t_obs) || !r.get(rec.evidence.t) || !r.get(rec.evidence.n) ||
           !r.get(rec.evidence.u))
         return false;
+    if (!r.get_all(u.given_up)) return false;
   }
   return r.done();
 }
@@ -160,8 +179,11 @@ Journal::Journal(const std::string& path) : path_(path) {
       if (crc32(payload) != crc) why = "fails its CRC";
     }
     JournalTick tick;
+    if (why.empty() && entries == 0) check_format(path, payload);
     if (why.empty()) {
-      if (payload[0] == kTick) {
+      if (payload[0] == kVersion && entries == 0) {
+        // checked above
+      } else if (payload[0] == kTick) {
         if (!decode(payload, tick) || tick.episode != recovered_.episode) why = "is not a tick of the episode";
         else recovered_.ticks.push_back(std::move(tick));
       } else if ((payload[0] == kEpisodeStart || payload[0] == kEpisodeOver) && payload.size() == 5) {
@@ -209,6 +231,10 @@ void Journal::write_entry(const std::string& payload) {
 
 void Journal::start_episode(int episode) {
   if (::ftruncate(fd_, 0) != 0) throw std::runtime_error("journal " + path_ + ": cannot empty it: " + std::strerror(errno));
+  Writer version;
+  version.put(kVersion);
+  version.put(kFormat);
+  write_entry(version.out);
   write_entry(marker(kEpisodeStart, episode));
 }
 

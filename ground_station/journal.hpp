@@ -8,7 +8,9 @@
 // The map resets at every episode start, so that is the journal's snapshot:
 // the file is emptied there and holds at most one episode's ticks (replayed
 // in well under a second). Each entry is [length u32][CRC-32 u32][payload],
-// little-endian; a restarted ground station reads entries up to the first
+// little-endian; the first says the journal's format ('V', u32), and a
+// journal of another format (another build's) is refused whole, naming its
+// format. A restarted ground station reads entries up to the first
 // that is cut off or fails its CRC, truncates the file there and says so.
 //
 // Durability: entries are written with write(2), not fsync'd. They survive

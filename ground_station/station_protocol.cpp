@@ -69,7 +69,7 @@ void StationProtocol::reset_episode(int episode) {
   snapshot_uavs_.clear();
   std::fill(changed_tick_.begin(), changed_tick_.end(), 0);
   folded_tick_ = 0;
-  rejected_ = duplicates_ = fused_ = 0;
+  rejected_ = duplicates_ = fused_ = given_up_ = out_of_sequence_ = 0;
 }
 
 void StationProtocol::end_episode() {
@@ -103,25 +103,60 @@ bool StationProtocol::valid_record(const evidence::EvidenceRecord& r, int t, int
          r.seq >= 1 && r.seq <= most && evidence::is_valid_mass(r.evidence);
 }
 
-// Checks every record of an uplink; fuses the new valid ones when `fuse`.
+// An uplink's given-up seqs: [first, last] pairs, ascending, each within
+// what the UAV can have recorded by `step` (as a record's seq).
+bool StationProtocol::valid_given_up(const std::vector<std::uint64_t>& pairs, int step) const {
+  const auto side = static_cast<std::uint64_t>(2 * scenario_.sensor.radius + 1);
+  const std::uint64_t most = static_cast<std::uint64_t>(std::max(step, 0)) * side * side;
+  if (pairs.size() % 2 != 0) return false;
+  for (std::size_t i = 0; i < pairs.size(); i += 2)
+    if (pairs[i] < 1 || pairs[i] > pairs[i + 1] || pairs[i + 1] > most || (i > 0 && pairs[i] <= pairs[i - 1] + 1))
+      return false;
+  return true;
+}
+
+// Checks every record of an uplink; fuses the new valid ones when `fuse`,
+// each UAV's in seq order without a hole (docs/dds.md, "Exactly once"): the
+// acknowledgement says "every record up to here", so a record after a
+// missing seq waits (it is refused and comes again, as the agent sends again
+// what is not acknowledged in time), unless the uplink says that seq was
+// given up on board. An uplink lost on the way (in real time a writer's
+// bounded history can overwrite it under datagram loss) so never costs a
+// record that the acknowledgement covers.
 void StationProtocol::screen(const msg::Uplink& u, bool fuse) {
-  if (u.uav < 0 || u.uav >= scenario_.uav_count) {
+  const int step = fuse ? tick_ : tick_ + 1;
+  if (u.uav < 0 || u.uav >= scenario_.uav_count || !valid_given_up(u.given_up, step)) {
     rejected_ += static_cast<long long>(u.records.size());
+    if (u.uav >= 0 && u.uav < scenario_.uav_count) out_.refused("an uplink with malformed given-up seqs", u.t);
     return;
   }
   auto& upto = fused_upto_[static_cast<std::size_t>(u.uav)];
+  std::size_t range = 0;
+  const auto step_over_given_up = [&] {
+    for (; range < u.given_up.size() && u.given_up[range] <= upto + 1; range += 2)
+      if (u.given_up[range + 1] > upto) {
+        given_up_ += static_cast<long long>(u.given_up[range + 1] - upto);
+        upto = u.given_up[range + 1];
+      }
+  };
+  if (fuse) step_over_given_up();
   for (const auto& r : u.records) {
-    if (!valid_record(r, std::max(tick_, u.t), fuse ? tick_ : tick_ + 1)) {
+    if (!valid_record(r, std::max(tick_, u.t), step)) {
       ++rejected_;
     } else if (r.seq <= upto) {
       ++duplicates_;  // the same record delivered twice
-    } else if (fuse) {
+    } else if (!fuse) {
+      // foreign: checked and counted, never fused
+    } else if (r.seq != upto + 1) {
+      ++out_of_sequence_;  // a seq before it is missing: it waits to come again
+    } else {
       ground_.deliver(r, tick_, u.uav);
       upto = r.seq;
       ++fused_;
       mark_changed(r.cell);  // its own cell: MARL-DSC's map changes there even when the DS map cannot
       if (ground_.propagating())
         for (const int cell : ground_.propagated_cells()) mark_changed(cell);  // a propagated hit's too
+      step_over_given_up();
     }
   }
 }
@@ -232,6 +267,8 @@ void StationProtocol::publish_report() {
   report.rejected = rejected_;
   report.duplicates = duplicates_;
   report.fused = fused_;
+  report.given_up = given_up_;
+  report.out_of_sequence = out_of_sequence_;
   for (const auto upto : fused_upto_) report.acked += static_cast<long long>(upto);  // each ≤ horizon × coverage
   if (scenario_.reliability.discount) report.reliability = ground_.reliability();
   out_.report(report);

@@ -26,7 +26,9 @@ struct StationReport {
   std::uint64_t digest = 0;  // of the map
   long long synced = 0, conflicts = 0;
   long long rejected = 0, duplicates = 0, fused = 0;
-  long long acked = 0;  // Σ over UAVs of the highest seq fused
+  long long given_up = 0;         // seqs stepped over: given up on board (Uplink::given_up)
+  long long out_of_sequence = 0;  // records refused for a missing seq before them (they come again)
+  long long acked = 0;  // Σ over UAVs of the acknowledged seq: fused + given_up
   std::vector<double> reliability;  // reliability.discount: each UAV's weight at the end (else empty)
 };
 
@@ -76,6 +78,7 @@ class StationProtocol {
   void end_episode();
   bool valid_close(const msg::TickClose& c);
   bool valid_record(const evidence::EvidenceRecord& r, int t, int step) const;
+  bool valid_given_up(const std::vector<std::uint64_t>& pairs, int step) const;
   void screen(const msg::Uplink& u, bool fuse);
   void process_tick(const msg::TickClose& c, bool publish);
   void answer_again();
@@ -101,7 +104,7 @@ class StationProtocol {
   std::vector<int> changed_tick_;   // per cell: the tick of its last change this episode (0: none)
   int folded_tick_ = 0;             // the last tick the map folded a plane's scale into its cells
   std::vector<core::Cell> positions_;
-  long long rejected_ = 0, duplicates_ = 0, fused_ = 0;
+  long long rejected_ = 0, duplicates_ = 0, fused_ = 0, given_up_ = 0, out_of_sequence_ = 0;
 };
 
 }  // namespace swarm::gs

@@ -77,6 +77,7 @@ void from_dds(const swarm_Uplink& u, msg::Uplink& out) {
   out.t = u.t;
   out.episode = u.episode;
   out.synced = u.synced;
+  assign(out.given_up, u.given_up);
   assign_records(out.records, u.records);
 }
 
@@ -123,11 +124,14 @@ const swarm_TickClose& Encoder::tick_close(const msg::TickClose& c) {
   close_uavs_ = c.linked_uavs;
   close_cells_ = c.linked_cells;
   close_records_.resize(c.uplinks.size());
+  close_given_up_.resize(c.uplinks.size());
   close_uplinks_.assign(c.uplinks.size(), swarm_Uplink{});
   for (std::size_t i = 0; i < c.uplinks.size(); ++i) {
     encode_records(c.uplinks[i].records, close_records_[i]);
-    close_uplinks_[i] = {c.episode, c.uplinks[i].uav, c.uplinks[i].t, {}, c.uplinks[i].synced};
+    close_given_up_[i] = c.uplinks[i].given_up;
+    close_uplinks_[i] = {c.episode, c.uplinks[i].uav, c.uplinks[i].t, {}, c.uplinks[i].synced, {}};
     borrow(close_uplinks_[i].records, close_records_[i]);
+    borrow(close_uplinks_[i].given_up, close_given_up_[i]);
   }
   close_ = {c.episode, c.t, {}, {}, {}, c.episode_over, c.snapshot_since};
   borrow(close_.linked_uavs, close_uavs_);
@@ -197,14 +201,18 @@ const swarm_SensorBundle& SensorBundler::sample() {
 void UplinkBundler::clear() { size_ = 0; }
 
 void UplinkBundler::add(const msg::Uplink& u) {
-  if (size_ == uplinks_.size()) uplinks_.emplace_back(), records_.emplace_back();
+  if (size_ == uplinks_.size()) uplinks_.emplace_back(), records_.emplace_back(), given_up_.emplace_back();
   encode_records(u.records, records_[size_]);
-  uplinks_[size_] = {u.episode, u.uav, u.t, {}, u.synced};
+  given_up_[size_] = u.given_up;
+  uplinks_[size_] = {u.episode, u.uav, u.t, {}, u.synced, {}};
   ++size_;
 }
 
 const swarm_UplinkBundle& UplinkBundler::sample() {
-  for (std::size_t i = 0; i < size_; ++i) borrow(uplinks_[i].records, records_[i]);
+  for (std::size_t i = 0; i < size_; ++i) {
+    borrow(uplinks_[i].records, records_[i]);
+    borrow(uplinks_[i].given_up, given_up_[i]);
+  }
   bundle_ = {};
   bundle_.uplinks._buffer = uplinks_.data();
   bundle_.uplinks._length = bundle_.uplinks._maximum = static_cast<std::uint32_t>(size_);

@@ -45,6 +45,7 @@ class Encoder {
   std::vector<std::int32_t> close_uavs_, close_cells_;
   std::vector<swarm_Uplink> close_uplinks_;
   std::vector<std::vector<swarm_EvidenceMsg>> close_records_;
+  std::vector<std::vector<std::uint64_t>> close_given_up_;
   swarm_Claims claims_{};
   std::vector<std::int32_t> claims_cells_;
   std::vector<std::int32_t> claims_observed_;
@@ -87,6 +88,7 @@ class UplinkBundler {
   std::size_t size_ = 0;
   std::vector<swarm_Uplink> uplinks_;
   std::vector<std::vector<swarm_EvidenceMsg>> records_;
+  std::vector<std::vector<std::uint64_t>> given_up_;
   swarm_UplinkBundle bundle_{};
 };
 

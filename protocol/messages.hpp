@@ -56,6 +56,11 @@ struct Uplink {
   std::vector<evidence::EvidenceRecord> records;
   std::int32_t episode = 0;
   std::int32_t synced = 0;  // the replica holds every change of the map up to this step
+  // The seqs its UAV gave up on board (comms.buffer_limit) that no
+  // acknowledgement has covered yet, as [first, last] pairs in ascending
+  // order: the ground station steps over them, and over nothing else
+  // (docs/dds.md, "Exactly once").
+  std::vector<std::uint64_t> given_up{};
 };
 
 // The simulator's close of step t for the ground station: the linked UAVs,

@@ -282,6 +282,7 @@ void SimProtocol::relay(const msg::Uplink& u) {
   slot.uav = u.uav;
   slot.t = u.t;
   slot.episode = episode_;
+  slot.given_up.assign(u.given_up.begin(), u.given_up.end());
   slot.records.assign(u.records.begin(), u.records.end());
 }
 

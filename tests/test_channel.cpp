@@ -6,6 +6,7 @@
 
 #include "agents/agent.hpp"
 #include "agents/evidence_buffer.hpp"
+#include "agents/given_up.hpp"
 #include "core/scenario.hpp"
 #include "env_fixtures.hpp"
 #include "sim/channel.hpp"
@@ -238,19 +239,27 @@ TEST_CASE("A full buffer drops the oldest or refuses the newest; a resent record
   swarm::agents::EvidenceBuffer oldest;
   oldest.configure(3, 3);
   for (int i = 1; i <= 3; ++i) CHECK_FALSE(oldest.push(record(i, i)));
-  CHECK(oldest.push(record(4, 4)));
+  const auto given_up = oldest.push(record(4, 4));
+  REQUIRE(given_up);
+  CHECK(given_up->cell == 1);  // the oldest, handed back: a numbered one is named to the ground station
   CHECK(oldest[0].cell == 2);
   CHECK(oldest[2].cell == 4);
-  CHECK(oldest.push_front(record(0, 0)));  // full: the record put in front is the oldest, so it goes
+  const auto front = oldest.push_front(record(0, 0));  // full: the record put in front is the oldest, so it goes
+  REQUIRE(front);
+  CHECK(front->cell == 0);
   CHECK(oldest[0].cell == 2);
 
   swarm::agents::EvidenceBuffer newest;
   newest.configure(3, 3, true);
   for (int i = 1; i <= 3; ++i) CHECK_FALSE(newest.push(record(i, i)));
-  CHECK(newest.push(record(4, 4)));  // refused
+  const auto refused = newest.push(record(4, 4));
+  REQUIRE(refused);
+  CHECK(refused->cell == 4);
   CHECK(newest.size() == 3);
   CHECK(newest[2].cell == 3);
-  CHECK(newest.push_front(record(0, 0)));  // the newest (3) makes room
+  const auto made_room = newest.push_front(record(0, 0));  // the newest (3) makes room
+  REQUIRE(made_room);
+  CHECK(made_room->cell == 3);
   CHECK(newest[0].cell == 0);
   CHECK(newest[2].cell == 2);
 
@@ -262,6 +271,22 @@ TEST_CASE("A full buffer drops the oldest or refuses the newest; a resent record
   CHECK(unlimited.size() == 3);
   CHECK(unlimited[0].cell == 3);
   CHECK(unlimited[2].cell == 5);
+}
+
+TEST_CASE("Given-up seqs are kept as merged ascending ranges until an acknowledgement passes them",
+          "[channel][buffer]") {
+  swarm::agents::GivenUp g;
+  for (const std::uint64_t seq : {7, 3, 5, 4, 9, 8, 12, 4}) g.add(seq);  // 4 twice
+  CHECK(g.pairs() == std::vector<std::uint64_t>{3, 5, 7, 9, 12, 12});
+  g.add(6);  // joins 3..5 and 7..9
+  g.add(2);
+  CHECK(g.pairs() == std::vector<std::uint64_t>{2, 9, 12, 12});
+  g.forget_through(4);
+  CHECK(g.pairs() == std::vector<std::uint64_t>{5, 9, 12, 12});
+  g.forget_through(9);
+  CHECK(g.pairs() == std::vector<std::uint64_t>{12, 12});
+  g.forget_through(20);
+  CHECK(g.pairs().empty());
 }
 
 TEST_CASE("Out of range: no link, the freshness index grows, evidence waits on board", "[channel][env]") {

@@ -19,6 +19,7 @@ JournalTick tick(int episode, int t) {
   k.linked_uavs = {0, 2};
   k.linked_cells = {17, 2499};
   k.uplinks = {{0, t, {{17, t, {0.5, 0.25, 0.25}, 5}, {18, t, {0.1, 0.2, 0.7}, 6}}}, {2, t, {}}};
+  k.uplinks[1].given_up = {3, 4, 9, 9};
   return k;
 }
 
@@ -28,7 +29,7 @@ bool same(const JournalTick& a, const JournalTick& b) {
     return false;
   for (std::size_t i = 0; i < a.uplinks.size(); ++i) {
     const auto &x = a.uplinks[i], &y = b.uplinks[i];
-    if (x.uav != y.uav || x.t != y.t || x.records.size() != y.records.size()) return false;
+    if (x.uav != y.uav || x.t != y.t || x.records.size() != y.records.size() || x.given_up != y.given_up) return false;
     for (std::size_t j = 0; j < x.records.size(); ++j) {
       const auto &r = x.records[j], &s = y.records[j];
       if (r.seq != s.seq || r.cell != s.cell || r.t_obs != s.t_obs || r.evidence.t != s.evidence.t ||
@@ -100,9 +101,9 @@ TEST_CASE("a cut-off or corrupt tail is dropped and said, and appending goes on 
   {
     Journal j(path);
     REQUIRE(j.recovered().ticks.size() == 1);
-    CHECK(j.recovered().note.find("entry 3 at byte") == 0);
+    CHECK(j.recovered().note.find("entry 4 at byte") == 0);  // after the format, the start and a tick
     CHECK(j.recovered().note.find("cut off") != std::string::npos);
-    CHECK(j.recovered().note.find("recovering from the 2 entries before it") != std::string::npos);
+    CHECK(j.recovered().note.find("recovering from the 3 entries before it") != std::string::npos);
     j.append(tick(4, 2));  // written again, after the good part
   }
   CHECK(Journal(path).recovered().ticks.size() == 2);
@@ -115,5 +116,31 @@ TEST_CASE("a cut-off or corrupt tail is dropped and said, and appending goes on 
   Journal corrupt(path);
   CHECK(corrupt.recovered().ticks.size() == 1);
   CHECK(corrupt.recovered().note.find("fails its CRC") != std::string::npos);
+  std::filesystem::remove_all(std::filesystem::path(path).parent_path());
+}
+
+TEST_CASE("a journal of another format is refused whole, naming its format", "[journal]") {
+  const std::string path = fresh_path("old.journal");
+  const auto write_entries = [&](const std::vector<std::string>& payloads) {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    for (const auto& p : payloads) {
+      const std::uint32_t length = static_cast<std::uint32_t>(p.size()), crc = swarm::gs::crc32(p);
+      out.write(reinterpret_cast<const char*>(&length), 4);
+      out.write(reinterpret_cast<const char*>(&crc), 4);
+      out << p;
+    }
+  };
+  const std::string start_of_episode_2("S\x02\0\0\0", 5);  // how a build before formats began a journal
+  write_entries({start_of_episode_2});
+  try {
+    Journal j(path);
+    FAIL("an unversioned journal was read");
+  } catch (const std::runtime_error& e) {
+    CHECK(std::string(e.what()).find("journal format 1 (by a build before journal formats were numbered); this build "
+                                     "reads format 2") != std::string::npos);
+  }
+  write_entries({std::string("V\x07\0\0\0", 5), start_of_episode_2});
+  CHECK_THROWS_WITH(Journal(path), Catch::Contains("journal format 7; this build reads format 2"));
+  CHECK(std::filesystem::file_size(path) == 2 * 8 + 10);  // refused, not truncated
   std::filesystem::remove_all(std::filesystem::path(path).parent_path());
 }

@@ -230,13 +230,95 @@ TEST_CASE("the ground station refuses a record whose seq its UAV cannot have rea
   station.on_tick_close(close(0, 1, {0}, {5}, {{0, 1, {record(5, 1, 4928611496285437962ULL), record(6, 1, 0)}}}));
   CHECK(station.rejected() == 2);
   CHECK(station.fused_upto(0) == 0);
-  station.on_tick_close(close(0, 2, {0}, {5}, {{0, 2, {record(5, 2, 50), record(6, 2, 51)}}}));  // 2 × 25 = 50
+  msg::Uplink up_to_the_bound{0, 2, {record(5, 2, 50), record(6, 2, 51)}};  // 2 × 25 = 50
+  up_to_the_bound.given_up = {1, 49};
+  station.on_tick_close(close(0, 2, {0}, {5}, {up_to_the_bound}));
   CHECK(station.fused() == 1);
   CHECK(station.fused_upto(0) == 50);
   CHECK(station.rejected() == 3);
-  station.on_tick_close(episode_over(0, 3));
+  msg::Uplink beyond{0, 3, {record(5, 3, 51)}};
+  beyond.given_up = {52, 76};  // a given-up seq is held to the same bound: 3 × 25 = 75
+  station.on_tick_close(close(0, 3, {0}, {5}, {beyond}));
+  CHECK(station.rejected() == 4);
+  CHECK(log.refusals == 1);
+  CHECK(station.fused_upto(0) == 50);
+  station.on_tick_close(episode_over(0, 4));
   REQUIRE(log.reports.size() == 1);
   CHECK(log.reports[0].acked == 50);
+  CHECK(log.reports[0].given_up == 49);
+  CHECK(log.reports[0].fused + log.reports[0].given_up == log.reports[0].acked);
+}
+
+TEST_CASE("the ground station fuses a UAV's records without a hole: one after a missing seq waits to come again",
+          "[protocol][station]") {
+  // Issue 40: in real time under datagram loss an uplink can be lost on the
+  // way (overwritten in its writer's bounded history). The ground station
+  // fused the next one, acknowledged past the lost records, and they were
+  // never fused: 67,896 fused against an acknowledged sum of 68,060.
+  const auto scenario = tiny();
+  StationLog log;
+  gs::StationProtocol station(scenario, 1, nullptr, log);
+  station.on_tick_close(close(0, 1, {0}, {5}, {{0, 1, {record(5, 1, 1), record(6, 1, 2)}}}));
+  station.on_tick_close(close(0, 2, {0}, {5}));  // step 2's uplink (seqs 3, 4) is lost; step 3's comes
+  station.on_tick_close(close(0, 3, {0}, {5}, {{0, 3, {record(7, 3, 5), record(8, 3, 6)}}}));
+  CHECK(station.fused() == 2);
+  CHECK(station.fused_upto(0) == 2);
+  CHECK(ack_of(log.claims_sent.back(), 0) == 2);  // not past the hole
+  // The agent sends again what is not acknowledged: 3..6.
+  station.on_tick_close(
+      close(0, 4, {0}, {5}, {{0, 4, {record(9, 2, 3), record(10, 2, 4), record(7, 3, 5), record(8, 3, 6)}}}));
+  CHECK(station.fused() == 6);
+  CHECK(station.fused_upto(0) == 6);
+  station.on_tick_close(episode_over(0, 5));
+  REQUIRE(log.reports.size() == 1);
+  const auto& r = log.reports[0];
+  CHECK(r.out_of_sequence == 2);
+  CHECK(r.duplicates == 0);
+  CHECK(r.given_up == 0);
+  CHECK(r.acked == r.fused);
+}
+
+TEST_CASE("the ground station steps over the seqs an uplink says were given up on board, and over nothing else",
+          "[protocol][station]") {
+  const auto scenario = tiny();
+  StationLog log;
+  gs::StationProtocol station(scenario, 1, nullptr, log);
+  // Seqs 2 and 3 were dropped from a full buffer; 5 is missing on the way.
+  msg::Uplink u{0, 2, {record(5, 1, 1), record(6, 2, 4), record(7, 2, 6)}};
+  u.given_up = {2, 3};
+  station.on_tick_close(close(0, 1, {0}, {5}));
+  station.on_tick_close(close(0, 2, {0}, {5}, {u}));
+  CHECK(station.fused() == 2);
+  CHECK(station.fused_upto(0) == 4);
+  // Given-up seqs ahead of the acknowledgement wait for it too: 5 comes, then 6, 7 (given up), 8.
+  msg::Uplink later{0, 3, {record(8, 3, 5), record(7, 2, 6), record(9, 3, 8)}};
+  later.given_up = {7, 7};
+  station.on_tick_close(close(0, 3, {0}, {5}, {later}));
+  CHECK(station.fused_upto(0) == 8);
+  station.on_tick_close(episode_over(0, 4));
+  REQUIRE(log.reports.size() == 1);
+  const auto& r = log.reports[0];
+  CHECK(r.fused == 5);  // 1, 4, 5, 6, 8
+  CHECK(r.given_up == 3);  // 2, 3, 7
+  CHECK(r.out_of_sequence == 1);  // 6, the first time
+  CHECK(r.acked == r.fused + r.given_up);
+}
+
+TEST_CASE("the ground station refuses an uplink whose given-up seqs are not ascending [first, last] pairs",
+          "[protocol][station]") {
+  const auto scenario = tiny();
+  for (const std::vector<std::uint64_t>& bad :
+       {std::vector<std::uint64_t>{2}, {3, 2}, {0, 1}, {2, 3, 4, 5}, {5, 6, 2, 3}}) {
+    StationLog log;
+    gs::StationProtocol station(scenario, 1, nullptr, log);
+    msg::Uplink u{0, 1, {record(5, 1, 1)}};
+    u.given_up = bad;
+    station.on_tick_close(close(0, 1, {0}, {5}, {u}));
+    INFO("given up: " << bad.size() << " numbers, first " << bad[0]);
+    CHECK(station.rejected() == 1);
+    CHECK(station.fused() == 0);
+    CHECK(log.refusals == 1);
+  }
 }
 
 TEST_CASE("the ground station reports each episode once, also one that ended without its end",

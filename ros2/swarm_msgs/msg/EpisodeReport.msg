@@ -18,7 +18,9 @@ int64 conflicts
 int64 rejected                   # ground station: messages refused
 int64 duplicates                 # ground station: records seen before
 int64 fused                      # ground station: records fused
-int64 acked                      # ground station: sum over UAVs of the highest seq acked
+int64 given_up                   # ground station: seqs stepped over, given up on board (comms.buffer_limit)
+int64 out_of_sequence            # ground station: records refused for a missing seq before them (sent again)
+int64 acked                      # ground station: sum over UAVs of the seq acknowledged (= fused + given_up)
 string events                    # simulator: agents lost and rejoined, one per line
 float64 latency_p50_ms           # simulator, real-time mode: tick start to step report
 float64 latency_p99_ms

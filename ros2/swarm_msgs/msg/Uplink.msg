@@ -4,3 +4,4 @@ int32 uav
 int32 t
 EvidenceMsg[] records
 int32 synced                     # the UAV's replica holds every change of the map up to this step
+uint64[] given_up                # seqs given up on board, not yet acknowledged: [first, last] pairs, ascending

@@ -263,7 +263,7 @@ int main(int argc, char** argv) {
     if (!args.empty() && args[0] == "--help") {
       std::puts("usage: swarm-agent --uav K|A-B [--policy least-visited|coverage-greedy|lawnmower|random|torch:PATH|torch-argmax:PATH] [--domain D] "
                 "[--decision-delay-ms T] [--decision-jitter-ms J] [--secure DIR] "
-                "[--interface NAME --peers A,B,... [--participants N]]");
+                "[--interface NAME --peers A,B,... [--participants N]] [--wire-loss PERMILLE]");
       return 0;
     }
     const std::string uav = swarm::dds::option(args, "--uav", "");

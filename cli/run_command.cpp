@@ -35,7 +35,7 @@ extern "C" void on_signal(int signal) { interrupted = signal; }
 struct RunOptions {
   std::string scenario_path, policy = "coverage-greedy", episodes = "1", seed, mode = "lockstep", domain, json,
               per_agent = "1", agent_timeout = "2000", agent_netns, decision_delay = "0", decision_jitter = "0",
-              record, secure, interface, peers, agent_hosts, agent_launch;
+              record, secure, interface, peers, agent_hosts, agent_launch, wire_loss;
   std::vector<std::string> overrides;
   bool quiet = false, respawn = false, ros2_names = false;
 };
@@ -227,6 +227,11 @@ int run_command(const std::vector<std::string>& args) {
                 "the command that starts a program on host {host}, the agent's command line appended to it,\n"
                 "      e.g. 'ssh {host}', 'srun -N1 -n1 -w {host}', 'ip netns exec {host}' (split at spaces)",
                 &o.agent_launch);
+  parser.option("--wire-loss", "PERMILLE",
+                "every process's DDS participant drops this many per mille of the datagrams it sends (data,\n"
+                "      heartbeats, acknowledgements and discovery alike; no delay, no reordering; docs/dds.md,\n"
+                "      \"Loss on the wire\"). Default 0",
+                &o.wire_loss);
   parser.flag("--ros2-names",
               "name topics and types as ROS 2 does (rt/swarm/..., swarm_msgs::msg::dds_::X_; ros2/swarm_msgs),\n"
               "      so that ROS 2 tools over rmw_cyclonedds can read the run (docs/dds.md, \"ROS 2 names\")",
@@ -269,10 +274,15 @@ int run_command(const std::vector<std::string>& args) {
   // configuration of its own.
   const int participants = std::max(dds::kLocalParticipants, agent_processes + 8);
   std::vector<std::string> network_args;  // what every process is started with
+  if (!o.wire_loss.empty()) {
+    dds::use_wire_loss(o.wire_loss);  // this process and its children here
+    network_args = {"--wire-loss", o.wire_loss};  // and those started elsewhere (ssh does not pass the environment)
+  }
   if (!o.interface.empty() || !o.peers.empty()) {
     if (o.interface.empty()) throw UsageError("--peers goes with --interface NAME (the interface every process uses)");
     dds::use_network(dds::parse_network(o.interface, o.peers), participants);
-    network_args = {"--interface", o.interface, "--peers", o.peers, "--participants", std::to_string(participants)};
+    network_args = concat(network_args, {"--interface", o.interface, "--peers", o.peers, "--participants",
+                                         std::to_string(participants)});
   }
   const std::string config = dds::ensure_local_config(participants);
   if (o.ros2_names) {

@@ -136,7 +136,8 @@ int main(int argc, char** argv) {
   return swarm::dds::guarded_main("swarm-gs", [&] {
     const std::vector<std::string> args(argv + 1, argv + argc);
     if (!args.empty() && args[0] == "--help") {
-      std::puts("usage: swarm-gs [--domain D] [--journal FILE] [--secure DIR] [--interface NAME --peers A,B,... [--participants N]]");
+      std::puts("usage: swarm-gs [--domain D] [--journal FILE] [--secure DIR] [--interface NAME --peers A,B,... [--participants N]] "
+                "[--wire-loss PERMILLE]");
       return 0;
     }
     const std::string journal = swarm::dds::option(args, "--journal", "");

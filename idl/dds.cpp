@@ -171,15 +171,89 @@ std::string loopback_config(int participants) {
   return config("<NetworkInterface name=\"lo\"/>", {"127.0.0.1"}, participants);
 }
 
+namespace {
+constexpr const char* kWireLossVariable = "SWARM_DDS_WIRE_LOSS";
+
+int parse_wire_loss(const std::string& text, const std::string& what) {
+  std::size_t used = 0;
+  int permille = -1;
+  try {
+    permille = std::stoi(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (text.empty() || used != text.size() || permille < 0 || permille > 1000)
+    throw std::invalid_argument(what + " '" + text +
+                                "': expected datagrams lost per mille, an integer in [0, 1000] (50: 5%)");
+  return permille;
+}
+
+std::string internal_fragment(const std::string& elements) {
+  return ",<CycloneDDS><Domain id=\"any\"><Internal>" + elements + "</Internal></Domain></CycloneDDS>";
+}
+
+// `config` with the wire loss and the recovery timing in force, each unless
+// it has its own (a configuration a caller brought, or one made already).
+std::string with_wire_loss(std::string config) {
+  const int permille = wire_loss_permille();
+  if (permille > 0 && config.find("XmitLossiness") == std::string::npos)
+    config += internal_fragment("<Test><XmitLossiness>" + std::to_string(permille) + "</XmitLossiness></Test>");
+  if (recovery() == Recovery::kFast && config.find("HeartbeatInterval") == std::string::npos)
+    config += internal_fragment(
+        // A writer with samples not acknowledged by every reader sends a
+        // heartbeat asking for acknowledgements 1 ms after it wrote (and
+        // with the sample itself when it writes again after 0.8 ms or more),
+        // not after 100 ms: a reader learns of a lost datagram within ~1 ms
+        // and asks for it again.
+        "<HeartbeatInterval min=\"500us\" minsched=\"500us\">1ms</HeartbeatInterval>"
+        // A reader asks again for a sample still missing at each heartbeat
+        // (every ~1 ms while it is missing), not 100 ms after it last asked:
+        // the answer to its first request may have been lost too.
+        "<NackDelay>0ms</NackDelay>"
+        // Without heartbeats (a writer that stopped sending them) it asks
+        // again after 5 ms, not 3 s.
+        "<AutoReschedNackDelay>5ms</AutoReschedNackDelay>");
+  return config;
+}
+}  // namespace
+
+Recovery recovery() {
+  const char* chosen = std::getenv("SWARM_DDS_RECOVERY");
+  if (chosen && *chosen) {
+    const std::string value = chosen;
+    if (value == "fast") return Recovery::kFast;
+    if (value == "lazy") return Recovery::kLazy;
+    throw std::invalid_argument("SWARM_DDS_RECOVERY '" + value + "': allowed: fast or lazy");
+  }
+  const char* interface = std::getenv("SWARM_DDS_INTERFACE");
+  return wire_loss_permille() > 0 || (interface && *interface) ? Recovery::kFast : Recovery::kLazy;
+}
+
+int wire_loss_permille() {
+  const char* value = std::getenv(kWireLossVariable);
+  return value && *value ? parse_wire_loss(value, kWireLossVariable) : 0;
+}
+
+void use_wire_loss(const std::string& text) {
+  const int permille = parse_wire_loss(text, "--wire-loss");
+  setenv(kWireLossVariable, std::to_string(permille).c_str(), 1);
+  const char* given = std::getenv("CYCLONEDDS_URI");
+  if (given && *given) setenv("CYCLONEDDS_URI", with_wire_loss(given).c_str(), 1);
+}
+
 std::string ensure_local_config(int participants) {
   const char* given = std::getenv("CYCLONEDDS_URI");
-  if (given && *given) return given;
+  if (given && *given) {
+    const std::string config = with_wire_loss(given);
+    setenv("CYCLONEDDS_URI", config.c_str(), 1);
+    return config;
+  }
   const char* interface = std::getenv("SWARM_DDS_INTERFACE");
   const char* peers = std::getenv("SWARM_DDS_PEERS");
-  const std::string config =
+  const std::string config = with_wire_loss(
       interface && *interface
           ? interface_config(interface, parse_network(interface, peers ? peers : "").peers, participants)
-          : loopback_config(participants);
+          : loopback_config(participants));
   setenv("CYCLONEDDS_URI", config.c_str(), 1);
   return config;
 }
@@ -224,7 +298,7 @@ void use_network(const Network& network, int participants) {
   for (const auto& peer : network.peers) peers += (peers.empty() ? "" : ",") + peer;
   setenv("SWARM_DDS_INTERFACE", network.interface.c_str(), 1);
   setenv("SWARM_DDS_PEERS", peers.c_str(), 1);
-  setenv("CYCLONEDDS_URI", interface_config(network.interface, network.peers, participants).c_str(), 1);
+  setenv("CYCLONEDDS_URI", with_wire_loss(interface_config(network.interface, network.peers, participants)).c_str(), 1);
 }
 
 }  // namespace swarm::dds

@@ -290,4 +290,29 @@ Network parse_network(const std::string& interface, const std::string& peers);
 // `participants` participants on each host.
 void use_network(const Network& network, int participants = kLocalParticipants);
 
+// Datagram loss on the wire (docs/dds.md, "Loss on the wire"): Cyclone drops
+// this many per mille of every datagram its participants send (discovery,
+// data, heartbeats and acknowledgements alike: Internal/Test/XmitLossiness).
+// It neither delays nor reorders. `text` is checked (an integer in
+// [0, 1000]; throws std::invalid_argument naming what is allowed); this
+// process and its children then run with it: SWARM_DDS_WIRE_LOSS is set, and
+// the configuration in CYCLONEDDS_URI gets the loss, now or when
+// ensure_local_config or use_network makes it. A configuration the caller
+// brought gets it appended as another fragment (Cyclone merges them).
+void use_wire_loss(const std::string& text);
+// The loss in force, per mille (SWARM_DDS_WIRE_LOSS; 0 when unset).
+int wire_loss_permille();
+
+// How a reliable writer's lost datagram is found and sent again (docs/dds.md,
+// "Loss on the wire"). kLazy is Cyclone's default timing, made for
+// throughput: a writer asks its readers for acknowledgements 100 ms after it
+// wrote, so a lost datagram costs ~100 ms, and a lockstep chain of hops stalls
+// that long. kFast asks after 1 ms (and a reader answers a heartbeat's news of
+// a loss at once): a lost datagram costs ~1 ms, for an acknowledgement per
+// sample and reader. SWARM_DDS_RECOVERY=fast|lazy chooses; unset, it is kFast
+// where datagrams can be lost (a wire loss, or a named network interface) and
+// kLazy on the loopback, which loses none.
+enum class Recovery { kLazy, kFast };
+Recovery recovery();
+
 }  // namespace swarm::dds

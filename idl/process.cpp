@@ -83,6 +83,8 @@ long long integer_option(const std::vector<std::string>& args, const std::string
 
 void network_if_asked(const std::vector<std::string>& args) {
   if (std::find(args.begin(), args.end(), "--ros2-names") != args.end()) setenv("SWARM_DDS_NAMING", "ros2", 1);
+  const std::string loss = option(args, "--wire-loss", "");
+  if (!loss.empty()) use_wire_loss(loss);
   const std::string interface = option(args, "--interface", "");
   const std::string peers = option(args, "--peers", "");
   if (interface.empty() && peers.empty()) return;

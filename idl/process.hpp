@@ -68,7 +68,8 @@ void secure_if_asked(const std::vector<std::string>& args, const std::string& id
 
 // `--interface NAME --peers A,B,... [--participants N]` from argv: this
 // process uses that network (dds::use_network); loopback without them. And
-// `--ros2-names`: topics and types named as ROS 2 names them (topics.hpp).
+// `--ros2-names`: topics and types named as ROS 2 names them (topics.hpp);
+// `--wire-loss PERMILLE`: datagrams dropped on sending (dds::use_wire_loss).
 // Before the first Node.
 void network_if_asked(const std::vector<std::string>& args);
 

@@ -433,7 +433,7 @@ int main(int argc, char** argv) {
     if (args.empty() || args[0] == "--help") {
       std::puts("usage: swarm-sim <scenario.yaml> [--set key=value ...] [--seed S] [--episodes N] [--domain D] "
                 "[--agent-timeout-ms T] [--mode lockstep|realtime] [--record FILE] [--secure DIR] "
-                "[--interface NAME --peers A,B,... [--participants N]]");
+                "[--interface NAME --peers A,B,... [--participants N]] [--wire-loss PERMILLE]");
       return args.empty() ? 2 : 0;
     }
     std::vector<std::string> overrides;

@@ -323,6 +323,38 @@ add_test(NAME dds.realtime.channel
   COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/default.yaml -DDOMAIN=226
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/realtime_channel -P ${CMAKE_CURRENT_SOURCE_DIR}/dds_realtime_channel.cmake)
 set_tests_properties(dds.realtime.on_time dds.realtime.slow_agents dds.realtime.channel PROPERTIES LABELS "dds;integration")
+set(wire_index 0)
+# Loss on the wire (issue 40): 5% of every datagram dropped on sending, in
+# lockstep (the in-process run, metric for metric) and in real time, with and
+# without a bounded on-board buffer; nothing acknowledged may be lost.
+foreach(variant "lockstep|lockstep|default.yaml|3|31000|"
+                "lockstep.limited_buffer|lockstep|urban.yaml|2|5|comms.buffer_limit=10"
+                "realtime|realtime|default.yaml|2|31000|dds.tick_hz=20,horizon=80"
+                "realtime.limited_buffer|realtime|urban.yaml|2|5|comms.buffer_limit=10,dds.tick_hz=20,horizon=80"
+                # Cyclone's lazy timing at 50 Hz: uplinks overwritten in their
+                # writer's history, resent, refused out of sequence until the
+                # hole is filled (the failure of issue 40 before the fix).
+                "realtime.lazy|realtime|default.yaml|2|31000|horizon=80|lazy")
+  string(REPLACE "|" ";" parts "${variant}")
+  list(GET parts 0 name)
+  list(GET parts 1 mode)
+  list(GET parts 2 scenario)
+  list(GET parts 3 episodes)
+  list(GET parts 4 seed)
+  list(GET parts 5 sets)
+  set(recovery "")
+  list(LENGTH parts fields)
+  if(fields GREATER 6)
+    list(GET parts 6 recovery)
+  endif()
+  math(EXPR wire_domain "130 + ${wire_index}")
+  math(EXPR wire_index "${wire_index} + 1")
+  add_test(NAME dds.wire_loss.${name}
+    COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/${scenario} -DMODE=${mode}
+            -DLOSS=50 -DEPISODES=${episodes} -DSEED=${seed} -DDOMAIN=${wire_domain} -DSETS=${sets} -DRECOVERY=${recovery}
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/wire_loss_${name} -P ${CMAKE_CURRENT_SOURCE_DIR}/dds_wire_loss.cmake)
+  set_tests_properties(dds.wire_loss.${name} PROPERTIES LABELS "dds;integration")
+endforeach()
 add_test(NAME dds.ground_station_fault
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gs_fault_test.sh ${SWARM} ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 69
           ${CMAKE_CURRENT_BINARY_DIR})

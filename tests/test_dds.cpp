@@ -107,6 +107,37 @@ TEST_CASE("A network of several hosts is checked and named to every process", "[
   CHECK(config.find("<MaxAutoParticipantIndex>12<") != std::string::npos);
 }
 
+TEST_CASE("Wire loss and fast recovery go into the configuration once, and a bad loss is refused", "[dds][loss]") {
+  const auto count = [](const std::string& text, const std::string& what) {
+    std::size_t n = 0;
+    for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+    return n;
+  };
+  unsetenv("SWARM_DDS_RECOVERY");
+  unsetenv("SWARM_DDS_WIRE_LOSS");
+  CHECK(swarm::dds::recovery() == swarm::dds::Recovery::kLazy);  // the loopback loses nothing
+  setenv("CYCLONEDDS_URI", loopback_config(8).c_str(), 1);
+  CHECK(swarm::dds::ensure_local_config(8).find("HeartbeatInterval") == std::string::npos);
+  swarm::dds::use_wire_loss("50");
+  CHECK(swarm::dds::wire_loss_permille() == 50);
+  CHECK(swarm::dds::recovery() == swarm::dds::Recovery::kFast);
+  const std::string lossy = swarm::dds::ensure_local_config(8);  // as a child started with it would
+  CHECK(count(lossy, "<XmitLossiness>50</XmitLossiness>") == 1);
+  CHECK(count(lossy, "<HeartbeatInterval min=\"500us\" minsched=\"500us\">1ms</HeartbeatInterval>") == 1);
+  CHECK(count(lossy, "<NackDelay>0ms</NackDelay>") == 1);
+  CHECK(lossy.rfind(loopback_config(8), 0) == 0);  // the caller's configuration, then the fragments
+  CHECK_THROWS_WITH(swarm::dds::use_wire_loss("5%"), Catch::Contains("an integer in [0, 1000]"));
+  CHECK_THROWS_WITH(swarm::dds::use_wire_loss("1001"), Catch::Contains("'1001'"));
+  CHECK_THROWS_WITH(swarm::dds::use_wire_loss(""), Catch::Contains("--wire-loss ''"));
+  setenv("SWARM_DDS_RECOVERY", "lazy", 1);
+  CHECK(swarm::dds::recovery() == swarm::dds::Recovery::kLazy);  // chosen over the loss
+  setenv("SWARM_DDS_RECOVERY", "quick", 1);
+  CHECK_THROWS_WITH(swarm::dds::recovery(), Catch::Contains("allowed: fast or lazy"));
+  unsetenv("SWARM_DDS_RECOVERY");
+  unsetenv("SWARM_DDS_WIRE_LOSS");
+  loopback_only();
+}
+
 TEST_CASE("ROS 2 names fold the partition into the topic's name and rename the types", "[dds][ros2]") {
   using swarm::dds::Naming;
   using swarm::dds::wire_topic_name;

@@ -75,6 +75,17 @@ bool reaches(dds_entity_t writer, const ParticipantKey& participant) {
   return false;
 }
 
+bool hears(dds_entity_t reader, const ParticipantKey& participant) {
+  const dds_return_t count = check(dds_get_matched_publications(reader, nullptr, 0), "dds_get_matched_publications");
+  std::vector<dds_instance_handle_t> writers(static_cast<std::size_t>(count));
+  const dds_return_t filled =
+      check(dds_get_matched_publications(reader, writers.data(), writers.size()), "dds_get_matched_publications");
+  writers.resize(std::min(writers.size(), static_cast<std::size_t>(filled)));
+  for (const dds_instance_handle_t writer : writers)
+    if (participant_of(reader, writer) == participant) return true;
+  return false;
+}
+
 std::optional<ParticipantKey> participant_of(dds_entity_t reader, dds_instance_handle_t publication) {
   dds_builtintopic_endpoint_t* endpoint = dds_get_matched_publication_data(reader, publication);
   if (endpoint == nullptr) return std::nullopt;

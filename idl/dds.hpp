@@ -40,6 +40,10 @@ using ParticipantKey = std::array<std::uint8_t, 16>;
 // seen by the writer only once discovery has run that way too, so a reader
 // that matched the writer on its own side may not be reached yet.
 bool reaches(dds_entity_t writer, const ParticipantKey& participant);
+// Whether `reader` has matched a writer of `participant`: only then does what
+// that writer writes reach the reader (a volatile reader that matches late
+// never gets what was written before).
+bool hears(dds_entity_t reader, const ParticipantKey& participant);
 // How many samples this process has written, on every topic, since the last
 // call: each process's episode report carries them, for `swarm run`'s
 // traffic figures (samples per step).
@@ -221,6 +225,7 @@ class Reader : public Entity {
     check(dds_get_subscription_matched_status(get(), &status), "dds_get_subscription_matched_status");
     return static_cast<int>(status.current_count);
   }
+  bool hears(const ParticipantKey& participant) const { return dds::hears(get(), participant); }
   // Writers of this topic whose liveliness has been lost so far.
   int not_alive_writers() const {
     dds_liveliness_changed_status_t status;

@@ -280,7 +280,13 @@ class SimProcess final : public sim::SimOutbox {
            delta_writer_.reaches(process) && snapshot_relay_.reaches(process);
   }
 
-  bool reaches_ground(const msg::Sender& process) const override { return close_writer_.reaches(process); }
+  // Both ways: the close must reach the ground station, and its answer (the
+  // claims, a snapshot) must reach us. A restarted station's answer written
+  // before our readers had matched its writers was lost, and the simulator
+  // waited 30 s for claims that never came (dds.ground_station_restart, once).
+  bool reaches_ground(const msg::Sender& process) const override {
+    return close_writer_.reaches(process) && claims_reader_.hears(process) && snapshot_reader_.hears(process);
+  }
 
   void note(const std::string& event) override { std::fprintf(stderr, "swarm-sim: %s\n", event.c_str()); }
 

@@ -46,7 +46,9 @@ class SimOutbox {
   // Whether our frame, downlink and snapshot writers for UAV `uav` reach
   // `process`'s readers (all matched): a frame sent before would be lost.
   virtual bool reaches_agent(int uav, const msg::Sender& process) const = 0;
-  // Whether our tick-close writer reaches `process`'s reader.
+  // Whether `process` (a ground station) and we hear each other: our
+  // tick-close writer reaches its reader, and our claims and snapshot readers
+  // have matched its writers (an answer written before would be lost).
   virtual bool reaches_ground(const msg::Sender& process) const = 0;
   // An event of the run (a UAV lost or rejoined, the ground station back).
   virtual void note(const std::string& /*event*/) {}

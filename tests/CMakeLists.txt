@@ -458,6 +458,11 @@ if(TARGET swarm_learn)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/startup_kill_test.sh ${SWARM} ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 88
             ${CMAKE_CURRENT_BINARY_DIR}/startup_kill torch:${PROJECT_SOURCE_DIR}/policies/trained/aoi_ds_mappo.pt)
   set_tests_properties(dds.agent_killed_starting PROPERTIES LABELS "dds;integration;torch" TIMEOUT 120)
+  add_test(NAME dds.wire_loss.agent_killed_starting
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/startup_kill_test.sh ${SWARM} ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 138
+            ${CMAKE_CURRENT_BINARY_DIR}/startup_kill_lossy torch:${PROJECT_SOURCE_DIR}/policies/trained/aoi_ds_mappo.pt)
+  set_tests_properties(dds.wire_loss.agent_killed_starting PROPERTIES LABELS "dds;integration;torch" TIMEOUT 120
+    ENVIRONMENT SWARM_DDS_WIRE_LOSS=50)
   add_test(NAME learning.train_cli
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/train_cli_test.sh ${SWARM} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR} 76)
   # A CNN encoder's training gives the same bits on AVX2 and AVX-512 CPUs.
@@ -521,6 +526,19 @@ set_tests_properties(dds.ground_station_restart.field PROPERTIES LABELS "dds;int
 add_test(NAME dds.agent_respawn
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/agent_respawn_test.sh ${SWARM} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/agent_respawn 96)
 set_tests_properties(dds.agent_respawn PROPERTIES LABELS "dds;integration" RESOURCE_LOCK cpu_timing)
+# The kill tests again with 5% of every datagram lost on the wire (issue 40,
+# item 4): an agent killed (its UAV hovers, lockstep goes on), the ground
+# station killed 20 times under --respawn and an agent under --respawn, with
+# the uninterrupted digests and every acknowledged record fused.
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/agent_fault_lossy)
+add_test(NAME dds.wire_loss.agent_fault
+  COMMAND swarm_agent_fault_test ${SWARM} ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 136 ${CMAKE_CURRENT_BINARY_DIR}/agent_fault_lossy)
+add_test(NAME dds.wire_loss.ground_station_restart
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/gs_restart_test.sh ${SWARM} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/gs_restart_lossy 137)
+add_test(NAME dds.wire_loss.agent_respawn
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/agent_respawn_test.sh ${SWARM} ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/agent_respawn_lossy 139)
+set_tests_properties(dds.wire_loss.agent_fault dds.wire_loss.ground_station_restart dds.wire_loss.agent_respawn
+  PROPERTIES LABELS "dds;integration" RESOURCE_LOCK cpu_timing ENVIRONMENT SWARM_DDS_WIRE_LOSS=50)
 add_test(NAME dds.realtime.no_spin COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/no_spin_test.sh ${SWARM} ${PROJECT_SOURCE_DIR} 98)
 set_tests_properties(dds.realtime.no_spin PROPERTIES LABELS "dds;integration" RESOURCE_LOCK cpu_timing)
 add_test(NAME dds.realtime.replicas COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/replica_test.sh ${SWARM} ${PROJECT_SOURCE_DIR}

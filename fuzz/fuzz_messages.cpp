@@ -78,10 +78,22 @@ std::vector<evidence::EvidenceRecord> records(FuzzedDataProvider& in, int t) {
   return out;
 }
 
+// The seqs an uplink says were given up on board: mostly ascending [first,
+// last] pairs near the records' seqs, sometimes odd, overlapping, reversed or huge.
+std::vector<std::uint64_t> given_up(FuzzedDataProvider& in) {
+  std::vector<std::uint64_t> out(in.ConsumeIntegralInRange<std::size_t>(0, 3) * 2 + (in.ConsumeIntegralInRange(0, 7) == 0));
+  std::uint64_t at = in.ConsumeIntegralInRange<std::uint64_t>(0, 8);
+  for (auto& seq : out) {
+    at += in.ConsumeIntegralInRange<std::uint64_t>(0, 6);
+    seq = in.ConsumeIntegralInRange(0, 9) == 0 ? in.ConsumeIntegral<std::uint64_t>() : at;
+  }
+  return out;
+}
+
 msg::Uplink uplink(FuzzedDataProvider& in, int episode, int t) {
   t = std::clamp(t, 0, 1000);  // the centre of the values drawn; extremes come from field()
   return {field(in, -1, 2), field(in, t - 2, t + 1), records(in, t), in.ConsumeBool() ? episode : field(in, -1, 3),
-          field(in, -1, t + 1)};
+          field(in, -1, t + 1), given_up(in)};
 }
 
 std::vector<msg::StoredCell> stored_cells(FuzzedDataProvider& in) {
@@ -108,7 +120,10 @@ struct NullStation final : gs::StationOutbox {
     for (const int k : s.recipients) check(k >= 0 && k < 2);
     for (const auto& c : s.cells) check(c.cell >= 0 && c.cell < 144);
   }
-  void report(const gs::StationReport&) override {}
+  void report(const gs::StationReport& r) override {
+    // Nothing acknowledged is lost: the sum is exactly what was fused or given up.
+    check(r.fused >= 0 && r.given_up >= 0 && r.out_of_sequence >= 0 && r.acked == r.fused + r.given_up);
+  }
 };
 
 void fuzz_station(FuzzedDataProvider& in) {

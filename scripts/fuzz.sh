@@ -74,28 +74,33 @@ build_policy_file() {  # each source into build-fuzz/policy_file/ when stale, th
   done
   clang++-14 "${flags[@]}" "${objects[@]}" "${torch_libs[@]}" -o "$out/fuzz_policy_file"
 }
-# messages: the three protocol classes and what they call. entropy.cpp is
-# compiled by g++ without instrumentation: clang rejects its target_clones
-# functions with 8-lane vector arguments (an ABI error without AVX-512).
+# messages: the three protocol classes and what they call. entropy.cpp and
+# prediction.cpp are compiled by g++ without instrumentation: clang rejects
+# their target_clones functions with 8-lane vector arguments (an ABI error
+# without AVX-512).
 build_messages() {
   local src  # build() looks only at the harness's own file: any newer project source makes it stale
   for src in sim/* agents/* ground_station/* core/* view/* evidence/* protocol/*; do
     [ "$src" -nt "$out/fuzz_messages" ] && rm -f "$out/fuzz_messages" && break
   done
-  [ "$out/entropy.o" -nt evidence/entropy.cpp ] || g++ -std=c++17 -O2 -g -Wno-psabi -I. -I/usr/include/eigen3 \
-    -c evidence/entropy.cpp -o "$out/entropy.o"
+  local plain
+  for plain in entropy prediction; do
+    [ "$out/$plain.o" -nt "evidence/$plain.cpp" ] || g++ -std=c++17 -O2 -g -Wno-psabi -I. -I/usr/include/eigen3 \
+      -c "evidence/$plain.cpp" -o "$out/$plain.o"
+  done
   build messages -I/usr/include/eigen3 -DSWARM_SOURCE_DIR="\"$PWD\"" \
     sim/sim_protocol.cpp sim/simulator.cpp sim/sensor.cpp sim/world.cpp sim/view_tracker.cpp sim/channel.cpp \
     sim/target_motion.cpp evidence/reliability.cpp \
     agents/agent.cpp agents/agent_protocol.cpp agents/compact_input.cpp agents/evidence_buffer.cpp agents/observation.cpp \
-    evidence/belief_map.cpp ground_station/ground_station.cpp "$out/entropy.o" ground_station/journal.cpp \
+    evidence/belief_map.cpp evidence/propagation.cpp ground_station/ground_station.cpp "$out/entropy.o" \
+    "$out/prediction.o" ground_station/journal.cpp \
     ground_station/station_protocol.cpp core/scenario.cpp core/json.cpp core/digest.cpp core/stats.cpp \
     view/frame.cpp view/feed.cpp -lyaml-cpp
 }
 for name in "${names[@]}"; do
   case $name in
     scenario) build scenario core/scenario.cpp core/json.cpp core/digest.cpp core/stats.cpp -lyaml-cpp ;;
-    journal) build journal ground_station/journal.cpp ;;
+    journal) build journal -I/usr/include/eigen3 ground_station/journal.cpp ;;
     policy_file) build_policy_file ;;
     messages) build_messages ;;
     *) echo "fuzz.sh: unknown harness '$name'; allowed: scenario journal policy_file messages" >&2; exit 2 ;;

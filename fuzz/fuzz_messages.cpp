@@ -8,7 +8,10 @@
 // corrupt its state or make it allocate or loop without bound.
 //
 // The first byte picks the process; the rest is a script of messages drawn
-// with FuzzedDataProvider. Invariants checked after each message trap.
+// with FuzzedDataProvider, in the bundles the processes send them in (an
+// agent's actions and uplinks, the simulator's frames and downlinks for the
+// UAVs of an agent that hosts one or two), routed as the process adapters
+// route them. Invariants checked after each message trap.
 #include <fuzzer/FuzzedDataProvider.h>
 
 #include <algorithm>
@@ -157,19 +160,47 @@ void fuzz_station(FuzzedDataProvider& in) {
 
 // ---- an agent ----------------------------------------------------------------
 
+// Hosts UAVs first .. first + count − 1 (UAV 1 alone, or both).
 struct NullAgent final : agents::AgentOutbox {
+  NullAgent(int first, int count) : first(first), count(count) {}
+  bool hosted(int uav) const { return uav >= first && uav < first + count; }
   void uplink(const msg::Uplink& u) override {
-    check(u.uav == 1);
+    check(hosted(u.uav));
     for (const auto& r : u.records) check(r.cell >= 0 && r.cell < 144 && evidence::is_valid_mass(r.evidence));
+    // The seqs given up: ascending, disjoint [first, last] pairs (the station refuses anything else).
+    check(u.given_up.size() % 2 == 0);
+    for (std::size_t i = 0; i < u.given_up.size(); i += 2)
+      check(u.given_up[i] >= 1 && u.given_up[i] <= u.given_up[i + 1] && (i == 0 || u.given_up[i] > u.given_up[i - 1] + 1));
   }
-  void episode_started(int uav, std::uint64_t) override { check(uav == 1); }
-  void act(int uav, int t, const agents::ObservationView&) override { check(uav == 1 && t >= 1); }
-  void report(const agents::AgentReport& r) override { check(r.uavs == 1 && r.buffered >= 0 && r.dropped >= 0); }
+  void episode_started(int uav, std::uint64_t) override { check(hosted(uav)); }
+  void act(int uav, int t, const agents::ObservationView&) override { check(hosted(uav) && t >= 1); }
+  void report(const agents::AgentReport& r) override { check(r.uavs == count && r.buffered >= 0 && r.dropped >= 0); }
+  int first, count;
 };
 
+msg::SensorFrame frame(FuzzedDataProvider& in, int episode, int t, int uav) {
+  return {in.ConsumeBool() ? episode : field(in, -1, 3), uav, in.ConsumeBool() ? t : field(in, -1, 90),
+          field(in, -1, 144), in.ConsumeBool(), in.ConsumeBool() ? 0 : in.ConsumeIntegral<std::uint64_t>(), records(in, t)};
+}
+
+msg::Downlink downlink(FuzzedDataProvider& in, int episode, int t, int uav) {
+  msg::Downlink d;
+  d.episode = episode;
+  d.t = t;
+  d.uav = uav;
+  d.reward = real(in);
+  d.done = in.ConsumeIntegralInRange(0, 15) == 0;
+  d.has_ack = in.ConsumeBool();
+  d.acked = in.ConsumeIntegral<std::uint64_t>() % 128;
+  d.has_delta = in.ConsumeBool();
+  d.snapshot = in.ConsumeIntegralInRange(0, 7) == 0;
+  return d;
+}
+
 void fuzz_agent(FuzzedDataProvider& in) {
-  NullAgent out;
-  agents::AgentProtocol agent(scenario(), 3, 1, 1, out);  // hosts UAV 1
+  const bool both = in.ConsumeBool();
+  NullAgent out(both ? 0 : 1, both ? 2 : 1);
+  agents::AgentProtocol agent(scenario(), 3, out.first, out.count, out);
   int t = 1;
   while (in.remaining_bytes() > 0) {
     const int episode = std::max(0, agent.episode()) + (in.ConsumeIntegralInRange(0, 15) == 0 ? 1 : 0);
@@ -183,26 +214,24 @@ void fuzz_agent(FuzzedDataProvider& in) {
         agent.on_start(s);
         break;
       }
-      case 1: {
-        msg::SensorFrame f{in.ConsumeBool() ? episode : field(in, -1, 3), 1, in.ConsumeBool() ? t : field(in, -1, 90),
-                           field(in, -1, 144), in.ConsumeBool(),
-                           in.ConsumeBool() ? 0 : in.ConsumeIntegral<std::uint64_t>(), records(in, t)};
-        agent.on_frame(0, f);
+      case 1: {  // a sensor bundle: frames for the UAVs of a partition, routed as swarm-agent does
+        const auto frames = in.ConsumeIntegralInRange<std::size_t>(1, 3);
+        for (std::size_t j = 0; j < frames; ++j) {
+          const msg::SensorFrame f = frame(in, episode, t, in.ConsumeBool() ? out.first : field(in, -1, 2));
+          const int i = agent.index_of(f.uav);
+          if (i >= 0) agent.on_frame(i, f);
+        }
         if (in.ConsumeBool()) ++t;
         break;
       }
-      case 2: {
-        msg::Downlink d;
-        d.episode = in.ConsumeBool() ? episode : field(in, -1, 3);
-        d.t = in.ConsumeBool() ? t : field(in, -1, 90);
-        d.uav = field(in, -1, 2);
-        d.reward = real(in);
-        d.done = in.ConsumeIntegralInRange(0, 15) == 0;
-        d.has_ack = in.ConsumeBool();
-        d.acked = in.ConsumeIntegral<std::uint64_t>() % 128;
-        d.has_delta = in.ConsumeBool();
-        d.snapshot = in.ConsumeIntegralInRange(0, 7) == 0;
-        agent.on_downlink(0, d);
+      case 2: {  // a downlink bundle: one step's (the bundle's episode and t) for several UAVs
+        const int e = in.ConsumeBool() ? episode : field(in, -1, 3), step = in.ConsumeBool() ? t : field(in, -1, 90);
+        const auto downlinks = in.ConsumeIntegralInRange<std::size_t>(1, 3);
+        for (std::size_t j = 0; j < downlinks; ++j) {
+          const msg::Downlink d = downlink(in, e, step, in.ConsumeBool() ? out.first : field(in, -1, 2));
+          const int i = agent.index_of(d.uav);
+          if (i >= 0) agent.on_downlink(i, d);
+        }
         break;
       }
       case 3: agent.on_snapshot(snapshot(in, episode, t)); break;
@@ -219,7 +248,7 @@ void fuzz_agent(FuzzedDataProvider& in) {
       }
       default: break;
     }
-    agent.advance(0);
+    for (int i = 0; i < out.count; ++i) agent.advance(i);
     agent.settle();
     if (agent.episode() >= 0 && agent.episode() != episode) t = 1;
   }
@@ -274,16 +303,24 @@ void fuzz_sim(FuzzedDataProvider& in) {
       sim.begin_actions(now);
       const int t = sim.step_now();
       while (in.ConsumeIntegralInRange(0, 3) != 0) {
-        if (in.ConsumeBool()) sim.on_hello(hello(in), sender(in));
-        else sim.on_action({in.ConsumeBool() ? episode : field(in, -1, 3), field(in, -1, 2),
-                            in.ConsumeBool() ? t : field(in, -1, 90), field(in, -1, 5)},
-                           sender(in), now);
+        if (in.ConsumeBool()) {
+          sim.on_hello(hello(in), sender(in));
+        } else {  // an action bundle: one process's actions for the UAVs it hosts
+          const auto from = sender(in);
+          for (auto n = in.ConsumeIntegralInRange(1, 3); n > 0; --n)
+            sim.on_action({in.ConsumeBool() ? episode : field(in, -1, 3), field(in, -1, 2),
+                           in.ConsumeBool() ? t : field(in, -1, 90), field(in, -1, 5)},
+                          from, now);
+        }
         if (in.ConsumeBool()) sim.on_snapshot(field(in, -1, 2), field(in, -1, 90));  // (episode, t)
       }
       now += std::chrono::milliseconds(in.ConsumeIntegralInRange(0, 3000));
       sim.end_actions(now);
       sim.step();
-      while (in.ConsumeIntegralInRange(0, 3) != 0) sim.on_uplink(uplink(in, episode, t), sender(in));
+      while (in.ConsumeIntegralInRange(0, 3) != 0) {  // an uplink bundle: one process's uplinks
+        const auto from = sender(in);
+        for (auto n = in.ConsumeIntegralInRange(1, 3); n > 0; --n) sim.on_uplink(uplink(in, episode, t), from, now);
+      }
       sim.end_relay();
       sim.close_tick();
       while (in.ConsumeIntegralInRange(0, 3) != 0) {

@@ -18,7 +18,7 @@
 # newest), in lockstep (the digest of `swarm episode`, no resend, no
 # duplicate) and in real time; in every episode every record the ground
 # station acknowledged was fused exactly once or dropped by the full buffer,
-# nothing else: fused <= acknowledged <= fused + dropped.
+# nothing else: acknowledged = fused + given up on board (Uplink.given_up).
 # Usage: scripts/soak.sh [build-dir] [realtime-seconds] [lockstep-episodes] [lossy-episodes]   (~25 minutes with the defaults)
 #   lockstep-episodes 0 runs the real-time phase alone; SOAK_DOMAIN picks the
 #   DDS domain (97), so that two soaks can run side by side; SOAK_KEEP=1 keeps
@@ -167,17 +167,20 @@ echo "$fused records fused = acknowledged; $duplicates deliveries ignored as dup
 grep '^real time' "$out/realtime.txt"
 report_memory "$out/rt_all" || fail "real time: resident memory moved by more than 5%"
 
-# Every episode of a --json file: fused <= acked <= fused + dropped (and, in
-# lockstep, no duplicate and nothing resent).
+# Every episode of a --json file: acked = fused + given up on board, exactly
+# (the ground station acknowledges only what it fused or was told was given
+# up; docs/dds.md, "Exactly once"), given up <= dropped; in lockstep no
+# duplicate and nothing resent.
 exactly_once_or_dropped() {
   /usr/bin/python3 - "$1" "$2" <<'PY'
 import json, sys
 lines = [json.loads(line) for line in open(sys.argv[1])]
 lockstep = sys.argv[2] == "lockstep"
 for e in lines:
-    fused, acked, dropped = e["fused"], e["acked"], e["records_dropped"]
-    if not fused <= acked <= fused + dropped:
-        sys.exit(f"seed {e['seed']}: fused {fused}, acknowledged {acked}, dropped {dropped}: a record was lost")
+    fused, acked, dropped, given_up = e["fused"], e["acked"], e["records_dropped"], e["given_up"]
+    if acked != fused + given_up or given_up > dropped:
+        sys.exit(f"seed {e['seed']}: fused {fused} + given up {given_up} against acknowledged {acked} "
+                 f"({dropped} dropped on board): a record was lost")
     if lockstep and (e["duplicates"] or e["records_resent"]):
         sys.exit(f"seed {e['seed']}: lockstep sent {e['records_resent']} records again, {e['duplicates']} duplicates")
 print(f"{len(lines)} episodes: {sum(e['fused'] for e in lines)} records fused, "

@@ -205,7 +205,7 @@ std::string internal_fragment(const std::string& elements) {
 
 // `config` with the wire loss and the recovery timing in force, each unless
 // it has its own (a configuration a caller brought, or one made already).
-std::string with_wire_loss(std::string config) {
+std::string with_loss_settings(std::string config) {
   const int permille = wire_loss_permille();
   if (permille > 0 && config.find("XmitLossiness") == std::string::npos)
     config += internal_fragment("<Test><XmitLossiness>" + std::to_string(permille) + "</XmitLossiness></Test>");
@@ -249,19 +249,19 @@ void use_wire_loss(const std::string& text) {
   const int permille = parse_wire_loss(text, "--wire-loss");
   setenv(kWireLossVariable, std::to_string(permille).c_str(), 1);
   const char* given = std::getenv("CYCLONEDDS_URI");
-  if (given && *given) setenv("CYCLONEDDS_URI", with_wire_loss(given).c_str(), 1);
+  if (given && *given) setenv("CYCLONEDDS_URI", with_loss_settings(given).c_str(), 1);
 }
 
 std::string ensure_local_config(int participants) {
   const char* given = std::getenv("CYCLONEDDS_URI");
   if (given && *given) {
-    const std::string config = with_wire_loss(given);
+    const std::string config = with_loss_settings(given);
     setenv("CYCLONEDDS_URI", config.c_str(), 1);
     return config;
   }
   const char* interface = std::getenv("SWARM_DDS_INTERFACE");
   const char* peers = std::getenv("SWARM_DDS_PEERS");
-  const std::string config = with_wire_loss(
+  const std::string config = with_loss_settings(
       interface && *interface
           ? interface_config(interface, parse_network(interface, peers ? peers : "").peers, participants)
           : loopback_config(participants));
@@ -309,7 +309,7 @@ void use_network(const Network& network, int participants) {
   for (const auto& peer : network.peers) peers += (peers.empty() ? "" : ",") + peer;
   setenv("SWARM_DDS_INTERFACE", network.interface.c_str(), 1);
   setenv("SWARM_DDS_PEERS", peers.c_str(), 1);
-  setenv("CYCLONEDDS_URI", with_wire_loss(interface_config(network.interface, network.peers, participants)).c_str(), 1);
+  setenv("CYCLONEDDS_URI", with_loss_settings(interface_config(network.interface, network.peers, participants)).c_str(), 1);
 }
 
 }  // namespace swarm::dds

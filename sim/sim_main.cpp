@@ -159,7 +159,9 @@ class SimProcess final : public sim::SimOutbox {
         ending_,
         [&] {
           ground_reports_.take_each([&](const swarm_EpisodeReport& r) {
-            if (r.role == dds::kGroundStationRole) protocol_.on_ground_report(r.episode);
+            if (r.role != dds::kGroundStationRole) return;
+            protocol_.on_ground_report(r.episode);
+            relay_ground_report(r);
           });
           take_hellos();
           protocol_.resend_to_new_ground();
@@ -224,6 +226,21 @@ class SimProcess final : public sim::SimOutbox {
         },
         [&] { return protocol_.uplinks_complete(); }, deadline);
     protocol_.end_relay();
+  }
+
+  // The ground station's report of an episode, written again by us, once:
+  // `swarm run` sums an episode from its reports, and a ground station killed
+  // (under --respawn) after reporting takes its durable report with it. Under
+  // wire loss `swarm run` could have missed it, and then waited for it in
+  // vain (scripts/gs_restart_loop.sh at 5% loss, once in 56 runs); we live
+  // for the whole run. swarm run takes whichever copy comes first and
+  // ignores the other; the copy counts no samples (they were counted once).
+  void relay_ground_report(const swarm_EpisodeReport& r) {
+    if (r.episode <= relayed_ground_report_) return;  // our own copy comes back to us too
+    relayed_ground_report_ = r.episode;
+    swarm_EpisodeReport copy = r;
+    copy.samples_written = 0;
+    report_writer_.write(copy);
   }
 
   void take_hellos() {
@@ -393,6 +410,7 @@ class SimProcess final : public sim::SimOutbox {
   core::Scenario scenario_;
   std::uint64_t seed_;
   int episodes_;
+  int relayed_ground_report_ = -1;
   milliseconds agent_timeout_;
   bool realtime_;
   Clock::duration period_;

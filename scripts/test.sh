@@ -22,8 +22,12 @@ if [[ "${1:-}" == "--sanitize" ]]; then
     exit 1
   fi
   # The browser test drives chromium, whose start-up is not ours to sanitize.
-  # (It is excluded by name: it has no "browser" label.)
-  exec ctest --test-dir "$SWARM_BUILD_DIR" --output-on-failure --parallel "$(nproc)" -E '^view\.browser$'
+  # (It is excluded by name: it has no "browser" label.) This build has no
+  # libtorch, so the tests that fly a shipped torch policy cannot run, and
+  # the Python tests would load an instrumented extension into an
+  # uninstrumented interpreter (ASan must come first): both excluded by label.
+  exec ctest --test-dir "$SWARM_BUILD_DIR" --output-on-failure --parallel "$(nproc)" -E '^view\.browser$' \
+    -LE 'torch|python'
 fi
 scripts/setup.sh
 ctest --test-dir "${SWARM_BUILD_DIR:-build}" --output-on-failure --parallel "$(nproc)"

@@ -604,6 +604,13 @@ if(FASTDDSGEN AND fastrtps_FOUND AND fastcdr_FOUND)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fastdds_reader_test.sh ${SWARM} $<TARGET_FILE:swarm_fastdds_view_reader>
             ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 193 ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(dds.fastdds_reader PROPERTIES LABELS "dds;integration")
+  if(SWARM_SANITIZE)
+    # Fast DDS 2.9 itself deletes a StatisticsReaderImpl through a base of
+    # another size (new-delete-type-mismatch inside libfastrtps, at the
+    # reader's teardown): not ours, so that one check is off for this test.
+    set_tests_properties(dds.fastdds_reader PROPERTIES ENVIRONMENT
+      "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1:new_delete_type_mismatch=0")
+  endif()
 else()
   message(STATUS "Fast DDS reader test: off (needs fastddsgen and libfastrtps-dev; scripts/setup.sh installs them)")
 endif()

@@ -232,7 +232,7 @@ class SimProcess final : public sim::SimOutbox {
   // `swarm run` sums an episode from its reports, and a ground station killed
   // (under --respawn) after reporting takes its durable report with it. Under
   // wire loss `swarm run` could have missed it, and then waited for it in
-  // vain (scripts/gs_restart_loop.sh at 5% loss, once in 56 runs); we live
+  // vain (scripts/gs_restart_loop.sh at 5% loss, the 54th run); we live
   // for the whole run. swarm run takes whichever copy comes first and
   // ignores the other; the copy counts no samples (they were counted once).
   void relay_ground_report(const swarm_EpisodeReport& r) {

@@ -97,17 +97,21 @@ bool StationProtocol::valid_close(const msg::TickClose& c) {
 // A higher one (forged, or a broken agent's) would make every genuine record
 // after it look like a duplicate, and overflow the acknowledged sum.
 bool StationProtocol::valid_record(const evidence::EvidenceRecord& r, int t, int step) const {
-  const auto side = static_cast<std::uint64_t>(2 * scenario_.sensor.radius + 1);
-  const std::uint64_t most = static_cast<std::uint64_t>(std::max(step, 0)) * side * side;
   return r.cell >= 0 && r.cell < scenario_.grid_size * scenario_.grid_size && r.t_obs >= 1 && r.t_obs <= t &&
-         r.seq >= 1 && r.seq <= most && evidence::is_valid_mass(r.evidence);
+         r.seq >= 1 && r.seq <= most_seq(step) && evidence::is_valid_mass(r.evidence);
+}
+
+// The highest seq a UAV can have reached by `step`: `step` times the most
+// cells its sensor covers.
+std::uint64_t StationProtocol::most_seq(int step) const {
+  const auto side = static_cast<std::uint64_t>(2 * scenario_.sensor.radius + 1);
+  return static_cast<std::uint64_t>(std::max(step, 0)) * side * side;
 }
 
 // An uplink's given-up seqs: [first, last] pairs, ascending, each within
 // what the UAV can have recorded by `step` (as a record's seq).
 bool StationProtocol::valid_given_up(const std::vector<std::uint64_t>& pairs, int step) const {
-  const auto side = static_cast<std::uint64_t>(2 * scenario_.sensor.radius + 1);
-  const std::uint64_t most = static_cast<std::uint64_t>(std::max(step, 0)) * side * side;
+  const std::uint64_t most = most_seq(step);
   if (pairs.size() % 2 != 0) return false;
   for (std::size_t i = 0; i < pairs.size(); i += 2)
     if (pairs[i] < 1 || pairs[i] > pairs[i + 1] || pairs[i + 1] > most || (i > 0 && pairs[i] <= pairs[i - 1] + 1))
@@ -125,10 +129,13 @@ bool StationProtocol::valid_given_up(const std::vector<std::uint64_t>& pairs, in
 // record that the acknowledgement covers.
 void StationProtocol::screen(const msg::Uplink& u, bool fuse) {
   const int step = fuse ? tick_ : tick_ + 1;
-  if (u.uav < 0 || u.uav >= scenario_.uav_count || !valid_given_up(u.given_up, step)) {
+  if (u.uav < 0 || u.uav >= scenario_.uav_count) {
     rejected_ += static_cast<long long>(u.records.size());
-    if (u.uav >= 0 && u.uav < scenario_.uav_count) out_.refused("an uplink with malformed given-up seqs", u.t);
     return;
+  }
+  if (!valid_given_up(u.given_up, step)) {
+    rejected_ += static_cast<long long>(u.records.size());
+    return out_.refused("an uplink with malformed given-up seqs", u.t);
   }
   auto& upto = fused_upto_[static_cast<std::size_t>(u.uav)];
   std::size_t range = 0;

@@ -79,6 +79,7 @@ class StationProtocol {
   bool valid_close(const msg::TickClose& c);
   bool valid_record(const evidence::EvidenceRecord& r, int t, int step) const;
   bool valid_given_up(const std::vector<std::uint64_t>& pairs, int step) const;
+  std::uint64_t most_seq(int step) const;
   void screen(const msg::Uplink& u, bool fuse);
   void process_tick(const msg::TickClose& c, bool publish);
   void answer_again();

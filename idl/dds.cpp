@@ -59,13 +59,21 @@ std::atomic<long long> written_samples{0};
 long long take_samples_written() { return written_samples.exchange(0, std::memory_order_relaxed); }
 void count_written() { written_samples.fetch_add(1, std::memory_order_relaxed); }
 
+namespace {
+// The endpoints matched with `entity`, by `get_matched` (Cyclone's
+// dds_get_matched_subscriptions or _publications, named `call`).
+template <class GetMatched>
+std::vector<dds_instance_handle_t> matched(dds_entity_t entity, GetMatched get_matched, const char* call) {
+  const dds_return_t count = check(get_matched(entity, nullptr, 0), call);
+  std::vector<dds_instance_handle_t> handles(static_cast<std::size_t>(count));
+  const dds_return_t filled = check(get_matched(entity, handles.data(), handles.size()), call);
+  handles.resize(std::min(handles.size(), static_cast<std::size_t>(filled)));  // some may have gone meanwhile
+  return handles;
+}
+}  // namespace
+
 bool reaches(dds_entity_t writer, const ParticipantKey& participant) {
-  const dds_return_t count = check(dds_get_matched_subscriptions(writer, nullptr, 0), "dds_get_matched_subscriptions");
-  std::vector<dds_instance_handle_t> readers(static_cast<std::size_t>(count));
-  const dds_return_t filled =
-      check(dds_get_matched_subscriptions(writer, readers.data(), readers.size()), "dds_get_matched_subscriptions");
-  readers.resize(std::min(readers.size(), static_cast<std::size_t>(filled)));  // some may have gone meanwhile
-  for (const dds_instance_handle_t reader : readers) {
+  for (const dds_instance_handle_t reader : matched(writer, dds_get_matched_subscriptions, "dds_get_matched_subscriptions")) {
     dds_builtintopic_endpoint_t* endpoint = dds_get_matched_subscription_data(writer, reader);
     if (endpoint == nullptr) continue;
     const bool same = key_of(endpoint->participant_key) == participant;
@@ -76,12 +84,7 @@ bool reaches(dds_entity_t writer, const ParticipantKey& participant) {
 }
 
 bool hears(dds_entity_t reader, const ParticipantKey& participant) {
-  const dds_return_t count = check(dds_get_matched_publications(reader, nullptr, 0), "dds_get_matched_publications");
-  std::vector<dds_instance_handle_t> writers(static_cast<std::size_t>(count));
-  const dds_return_t filled =
-      check(dds_get_matched_publications(reader, writers.data(), writers.size()), "dds_get_matched_publications");
-  writers.resize(std::min(writers.size(), static_cast<std::size_t>(filled)));
-  for (const dds_instance_handle_t writer : writers)
+  for (const dds_instance_handle_t writer : matched(reader, dds_get_matched_publications, "dds_get_matched_publications"))
     if (participant_of(reader, writer) == participant) return true;
   return false;
 }

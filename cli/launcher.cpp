@@ -70,13 +70,18 @@ void Launcher::start(const std::string& program, const std::vector<std::string>&
   const std::string path = directory_ + "/" + program;
   if (access(path.c_str(), X_OK) != 0)
     throw std::runtime_error("cannot run " + path + ": " + std::strerror(errno) + " (build the project first)");
+  // A child started here ends when this process does (SWARM_LAUNCHER_PID,
+  // idl/process.cpp); one started through a prefix (ssh, srun) has another
+  // parent, and is not told to follow this one.
+  auto environment = environment_;
+  environment.emplace_back("SWARM_LAUNCHER_PID", prefix.empty() ? std::to_string(getpid()) : "");
   std::vector<std::string> env_strings;
   for (char** e = environ; *e; ++e) {
     bool replaced = false;
-    for (const auto& [key, value] : environment_) replaced = replaced || std::strncmp(*e, (key + "=").c_str(), key.size() + 1) == 0;
+    for (const auto& [key, value] : environment) replaced = replaced || std::strncmp(*e, (key + "=").c_str(), key.size() + 1) == 0;
     if (!replaced) env_strings.emplace_back(*e);
   }
-  for (const auto& [key, value] : environment_) env_strings.push_back(key + "=" + value);
+  for (const auto& [key, value] : environment) env_strings.push_back(key + "=" + value);
   std::vector<char*> envp, argv;
   for (auto& s : env_strings) envp.push_back(s.data());
   envp.push_back(nullptr);

@@ -2,8 +2,12 @@
 
 #include "idl/security.hpp"
 
+#include <sys/prctl.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -11,8 +15,34 @@
 
 namespace swarm::dds {
 
+namespace {
+
+// A process `swarm run` started (it names itself in SWARM_LAUNCHER_PID) ends
+// with it: SIGKILLed, the launcher cannot stop its children, and a simulator
+// left behind would step its episodes to the end for no one (docs/dds.md,
+// "Faults"). The kernel sends SIGTERM when the parent dies; a launcher that
+// died before this line ran is seen as a changed parent.
+void end_with_launcher(const char* name) {
+  const char* launcher = std::getenv("SWARM_LAUNCHER_PID");
+  if (!launcher || !*launcher) return;
+  char* end = nullptr;
+  const long pid = std::strtol(launcher, &end, 10);
+  if (*end != '\0' || pid <= 1) {
+    std::fprintf(stderr, "%s: SWARM_LAUNCHER_PID='%s' is not a process id; not following a launcher\n", name, launcher);
+    return;
+  }
+  prctl(PR_SET_PDEATHSIG, SIGTERM);
+  if (getppid() != static_cast<pid_t>(pid)) {
+    std::fprintf(stderr, "%s: its launcher (pid %ld) has ended; stopping\n", name, pid);
+    std::exit(1);
+  }
+}
+
+}  // namespace
+
 int guarded_main(const char* name, const std::function<int()>& body) {
   try {
+    end_with_launcher(name);
     ensure_local_config();
     return body();
   } catch (const std::exception& e) {

@@ -624,3 +624,8 @@ set_tests_properties(dds.equivalence.ros2_names PROPERTIES LABELS "dds;integrati
 if(EXISTS /usr/bin/python3)
   add_test(NAME ros2.msgs COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/ros2_msgs.py --check)
 endif()
+# swarm run SIGKILLed: its children end by themselves.
+add_test(NAME dds.launcher_killed
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/launcher_kill_test.sh ${SWARM} ${PROJECT_SOURCE_DIR}/scenarios/default.yaml 140
+          ${CMAKE_CURRENT_BINARY_DIR}/launcher_kill)
+set_tests_properties(dds.launcher_killed PROPERTIES LABELS "dds;integration" TIMEOUT 60)

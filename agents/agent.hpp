@@ -78,9 +78,17 @@ class Agent {
     if (!has_belief_planes_) return;
     const auto& layout = *observation_.view().layout;
     float* planes = observation_.belief_planes();
-    if (state_.belief_is_global) std::memcpy(planes, global_planes(), layout.belief_channels * layout.plane() * sizeof(float));
+    if (state_.belief_is_global && share_global_planes_) observation_.share_belief(global_planes());
+    else if (state_.belief_is_global) std::memcpy(planes, global_planes(), layout.belief_channels * layout.plane() * sizeof(float));
     else state_.local.write_planes(planes);
   }
+
+  // From now on an observation of the global map reads the planes
+  // global_planes() returns where they lie instead of copying them
+  // (ObservationView::belief): for an agent process, whose planes stay put
+  // until the policy has acted. The in-process environment keeps the copy:
+  // its views are read later, and whole (Python's arrays).
+  void share_global_planes() { share_global_planes_ = true; }
 
   const OnboardState& state() const { return state_; }
   bool linked() const { return linked_; }
@@ -96,6 +104,7 @@ class Agent {
   void give_up(const std::optional<evidence::EvidenceRecord>& record);
 
   bool gated_;
+  bool share_global_planes_ = false;
   std::size_t budget_;  // link.uplink_budget; 0: no limit
   double aoi_max_;
   int horizon_;

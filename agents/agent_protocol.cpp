@@ -7,13 +7,29 @@
 
 namespace swarm::agents {
 
+// A replica of the ground station's map, held by one hosted UAV or shared by
+// several. A replica that holds every change up to the step its UAV has
+// applied is the ground station's map of that step, bit for bit, so all such
+// replicas of one step are the same map: the process keeps one, applies each
+// step's change to it once, and writes its belief planes once (at K = 64 on
+// large.yaml, 32 UAVs a process, applying the change to every UAV's own
+// replica was most of an agent's time). A shared replica is never changed:
+// a UAV that must change it (a change or snapshot the others do not take)
+// copies it first.
+struct AgentProtocol::Replica {
+  evidence::BeliefMap map;
+  int whole_at = -1;  // the ground station's map of this step; −1: not known to be one
+  long long revision = 0;                // counts the changes, for the planes
+  std::vector<float> planes{};           // written for revision planes_revision
+  long long planes_revision = -1;
+};
+
 // One hosted UAV: its logic, its replica of the global map as last received,
 // and what it holds between messages.
 struct AgentProtocol::Hosted {
   int id;
   Agent agent;
-  evidence::BeliefMap replica;
-  std::vector<float> planes;
+  std::shared_ptr<Replica> replica;
   int cell = 0;
   int waiting_for = 0;  // the step whose downlink is awaited, 0 when acting
   int last_frame = 0;   // the step of the last frame taken
@@ -55,16 +71,58 @@ AgentProtocol::AgentProtocol(const core::Scenario& scenario, int episodes, int f
     throw std::invalid_argument("an agent hosts UAVs " + std::to_string(first) + " .. " +
                                 std::to_string(first + count - 1) + ": outside 0 .. " +
                                 std::to_string(scenario.uav_count - 1));
-  const int cells = scenario_.grid_size * scenario_.grid_size;
-  for (int k = first; k < first + count; ++k)
-    uavs_.push_back(std::unique_ptr<Hosted>(new Hosted{k, Agent(scenario_, true),
-                                                       evidence::BeliefMap(cells, evidence::observed_model(scenario_)),
-                                                       std::vector<float>(3 * static_cast<std::size_t>(cells))}));
+  const auto empty = spare();
+  empty->whole_at = 0;
+  for (int k = first; k < first + count; ++k) {
+    uavs_.push_back(std::unique_ptr<Hosted>(new Hosted{k, Agent(scenario_, true), empty}));
+    uavs_.back()->agent.share_global_planes();  // a replica's planes stay put until the next change
+  }
 }
 
 AgentProtocol::~AgentProtocol() = default;
 
-const evidence::BeliefMap& AgentProtocol::replica(int index) const { return uavs_.at(static_cast<std::size_t>(index))->replica; }
+const evidence::BeliefMap& AgentProtocol::replica(int index) const {
+  return uavs_.at(static_cast<std::size_t>(index))->replica->map;
+}
+
+int AgentProtocol::distinct_replicas() const {
+  std::vector<const Replica*> held;
+  for (const auto& u : uavs_) held.push_back(u->replica.get());
+  std::sort(held.begin(), held.end());
+  return static_cast<int>(std::unique(held.begin(), held.end()) - held.begin());
+}
+
+// A replica no UAV holds (the pool's own reference is its only one), or a new one.
+std::shared_ptr<AgentProtocol::Replica> AgentProtocol::spare() {
+  for (const auto& r : pool_)
+    if (r.use_count() == 1) return r;
+  const int cells = scenario_.grid_size * scenario_.grid_size;
+  pool_.push_back(std::make_shared<Replica>(Replica{evidence::BeliefMap(cells, evidence::observed_model(scenario_))}));
+  return pool_.back();
+}
+
+// U's replica, its own to change: a copy if other UAVs hold it too.
+evidence::BeliefMap& AgentProtocol::writable(Hosted& u) {
+  if (u.replica.use_count() > 2) {  // the pool's, u's and another's
+    const auto copy = spare();
+    copy->map.copy_from(u.replica->map);
+    u.replica = copy;
+  }
+  ++u.replica->revision;
+  u.replica->whole_at = -1;  // until the caller says what it became
+  return u.replica->map;
+}
+
+// Points u at a replica another hosted UAV holds that is the ground
+// station's map of step t, if there is one.
+bool AgentProtocol::share_whole(Hosted& u, int t) {
+  for (const auto& r : pool_)
+    if (r != u.replica && r->whole_at == t && r.use_count() > 1) {
+      u.replica = r;
+      return true;
+    }
+  return false;
+}
 const Agent& AgentProtocol::agent(int index) const { return uavs_.at(static_cast<std::size_t>(index))->agent; }
 
 void AgentProtocol::on_start(const msg::EpisodeStart& s) {
@@ -185,11 +243,16 @@ void AgentProtocol::start_episode(const msg::EpisodeStart& s) {
   reported_ = false;
   deltas_.clear();
   snapshots_.clear();
-  planes_owner_ = nullptr;
+  for (auto& u : uavs_) u->replica.reset();  // every replica free again: the new episode's map is empty
+  for (auto& r : pool_) r->whole_at = -1;
+  const auto empty = spare();
+  empty->map.reset();
+  ++empty->revision;
+  empty->whole_at = 0;
   for (auto& u : uavs_) {
     u->cell = s.start_cells.at(static_cast<std::size_t>(u->id));
     u->agent.reset(u->cell, s.blocked);
-    u->replica.reset();
+    u->replica = empty;
     out_.episode_started(u->id, s.seed);
     u->next_seq = 1;
     u->linked = true;
@@ -254,9 +317,10 @@ void AgentProtocol::apply_downlinks(Hosted& u) {
 // (what its uplink said); one that does not cannot take it.
 bool AgentProtocol::apply_snapshot(Hosted& u, const msg::Snapshot& s) {
   if (s.since > u.synced) return false;
-  if (s.since == 0) u.replica.reset();
-  for (const auto& c : s.cells) u.replica.set_stored(c.cell, c.t, c.n);
-  u.replica.set_scales(s.scale, s.inverse_scale);
+  evidence::BeliefMap& map = writable(u);
+  if (s.since == 0) map.reset();
+  for (const auto& c : s.cells) map.set_stored(c.cell, c.t, c.n);
+  map.set_scales(s.scale, s.inverse_scale);
   return true;
 }
 
@@ -281,7 +345,7 @@ void AgentProtocol::take_frame(Hosted& u, const msg::SensorFrame& f) {
   if (f.acked >= u.next_seq) u.next_seq = f.acked + 1;
   u.cell = f.cell;
   u.linked = f.linked;
-  u.agent.update_link(f.linked, u.replica);
+  u.agent.update_link(f.linked, u.replica->map);
   fresh_.clear();
   for (const auto& r : f.readings) {
     fresh_.push_back(r);
@@ -344,13 +408,22 @@ void AgentProtocol::finish_step(Hosted& u, int t, const msg::Downlink& down, con
     resend_overdue(u, t);
   }
   if (delta) {
-    for (const auto& c : delta->changed) u.replica.set_stored(c.cell, c.t, c.n);
-    u.replica.age(delta->ageing);
-    u.replica.predict(prediction_);
-    if (u.synced == t - 1) u.synced = t;  // else a change before was missed: still behind
+    const bool whole = u.synced == t - 1;  // else a change before was missed: still behind
+    if (!whole || !share_whole(u, t)) {
+      evidence::BeliefMap& map = writable(u);
+      for (const auto& c : delta->changed) map.set_stored(c.cell, c.t, c.n);
+      map.age(delta->ageing);
+      map.predict(prediction_);
+      if (whole) u.replica->whole_at = t;
+    }
+    if (whole) u.synced = t;
   }
-  if (snapshot_applied) u.synced = t;
-  if (delta || snapshot_applied) out_.replica_updated(episode_, t, u.id, u.replica);
+  if (snapshot_applied) {
+    u.synced = t;
+    u.replica->whole_at = t;
+    share_whole(u, t);  // another UAV's map of step t is this one: one copy is enough
+  }
+  if (delta || snapshot_applied) out_.replica_updated(episode_, t, u.id, u.replica->map);
   if (down.done) u.done = true;
 }
 
@@ -360,22 +433,17 @@ void AgentProtocol::act(Hosted& u, int t) {
   out_.act(u.id, t, u.agent.observation().view());
 }
 
-// The replica's belief planes. A replica that holds every change up to the
-// step it has applied is the ground station's map of that step, bit for bit,
-// so all such replicas of one step are the same: their planes are written
-// once a step for the process, not once a UAV (at K = 64 on large.yaml, 32
-// UAVs a process, writing them was a third of an agent's time).
+// The replica's belief planes, written once for each change of it: UAVs
+// that share a replica share its planes (at K = 64 on large.yaml, 32 UAVs a
+// process, writing them for every UAV was a third of an agent's time).
 const float* AgentProtocol::belief_planes(Hosted& u) {
-  const bool whole = u.synced == u.applied;
-  if (whole && planes_owner_ && planes_owner_ != &u && planes_step_ == u.applied) return planes_owner_->planes.data();
-  u.replica.write_planes(u.planes.data());
-  if (whole) {
-    planes_owner_ = &u;
-    planes_step_ = u.applied;
-  } else if (planes_owner_ == &u) {
-    planes_owner_ = nullptr;  // its planes are no longer those of a whole replica
+  Replica& r = *u.replica;
+  if (r.planes_revision != r.revision) {
+    r.planes.resize(static_cast<std::size_t>(r.map.planes()) * static_cast<std::size_t>(r.map.cells()));
+    r.map.write_planes(r.planes.data());
+    r.planes_revision = r.revision;
   }
-  return u.planes.data();
+  return r.planes.data();
 }
 
 bool AgentProtocol::all_done() const {

@@ -83,12 +83,19 @@ class AgentProtocol {
   int count() const { return count_; }
   int first() const { return first_; }
   const evidence::BeliefMap& replica(int index) const;
+  // How many distinct replicas the hosted UAVs hold (those whose replicas
+  // are whole at one step share one).
+  int distinct_replicas() const;
   const Agent& agent(int index) const;
   std::uint64_t episode_seed() const { return episode_seed_; }
   long long rejected() const { return rejected_; }
 
  private:
+  struct Replica;
   struct Hosted;
+  std::shared_ptr<Replica> spare();
+  evidence::BeliefMap& writable(Hosted& u);
+  bool share_whole(Hosted& u, int t);
   void start_episode(const msg::EpisodeStart& s);
   void apply_downlinks(Hosted& u);
   bool valid_frame(const msg::SensorFrame& f) const;
@@ -117,9 +124,8 @@ class AgentProtocol {
   // snapshots, each received once for all the UAVs hosted here.
   std::map<int, msg::MapDelta> deltas_;
   std::map<int, msg::Snapshot> snapshots_;
-  // Whose planes hold the map of step planes_step_ (belief_planes), if anyone's.
-  const Hosted* planes_owner_ = nullptr;
-  int planes_step_ = 0;
+  // Every replica allocated: one a UAV at most, reused once no UAV holds it.
+  std::vector<std::shared_ptr<Replica>> pool_;
   int episode_ = -1;
   std::uint64_t episode_seed_ = 0;
   bool reported_ = false;

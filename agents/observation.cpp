@@ -24,6 +24,18 @@ ObservationLayout ObservationLayout::make(int size, const core::Features& featur
   return layout;
 }
 
+void ObservationView::copy_to(float* out) const {
+  const std::size_t plane = layout->plane();
+  for (int c = 0; c < layout->channels; ++c) std::copy(channel(c), channel(c) + plane, out + plane * static_cast<std::size_t>(c));
+}
+
+const float* ObservationView::contiguous(std::vector<float>& scratch) const {
+  if (!belief) return data;
+  scratch.resize(layout->floats());
+  copy_to(scratch.data());
+  return scratch.data();
+}
+
 int ObservationView::own_cell() const {
   if (cell >= 0) return cell;
   const float* plane = channel(layout->position);

@@ -39,7 +39,19 @@ struct ObservationView {
   float time_left = 1.0f;
   // The UAV's own cell when the view's maker knows it (an Observation does), else −1.
   int cell = -1;
-  const float* channel(int c) const { return data + layout->plane() * c; }
+  // The belief channels where they lie, when they are not in `data` (an
+  // agent process's UAVs that hold one map read its planes, not a copy
+  // each); null when `data` holds every channel.
+  const float* belief = nullptr;
+  const float* channel(int c) const {
+    if (belief && c >= layout->belief && c < layout->belief + layout->belief_channels)
+      return belief + layout->plane() * static_cast<std::size_t>(c - layout->belief);
+    return data + layout->plane() * static_cast<std::size_t>(c);
+  }
+  // Every channel in order into `out` (layout->floats() floats).
+  void copy_to(float* out) const;
+  // The channels in one block: `data` when it holds them all, else `scratch`, filled.
+  const float* contiguous(std::vector<float>& scratch) const;
   // The UAV's own cell: `cell`, or read off the one-hot plane.
   int own_cell() const;
 };
@@ -53,8 +65,15 @@ class Observation {
   void set_position(int cell);
   void set_freshness(float value);
   void set_time_left(float value) { time_left_ = value; }
-  float* belief_planes() { return data_.data() + layout_.plane() * layout_.belief; }
-  ObservationView view() const { return {data_.data(), &layout_, time_left_, position_}; }
+  // Where the belief planes are written; the view reads them there again.
+  float* belief_planes() {
+    shared_belief_ = nullptr;
+    return data_.data() + layout_.plane() * layout_.belief;
+  }
+  // The view reads the belief planes at `planes` instead, without a copy: they
+  // must stay as they are while the view is read (Agent::observe).
+  void share_belief(const float* planes) { shared_belief_ = planes; }
+  ObservationView view() const { return {data_.data(), &layout_, time_left_, position_, shared_belief_}; }
   const std::vector<float>& data() const { return data_; }
 
  private:
@@ -62,6 +81,7 @@ class Observation {
   std::vector<float> data_;
   int position_ = -1;
   float freshness_ = -1.0f;
+  const float* shared_belief_ = nullptr;
   float time_left_ = 1.0f;
 };
 

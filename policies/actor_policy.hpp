@@ -30,11 +30,13 @@ inline int sample_action(const torch::Tensor& logits, core::Rng& rng) {
   return inverse_cdf(probabilities.data_ptr<double>(), rng.uniform());
 }
 
+// The observation as a batch of one; `scratch` holds it when its channels
+// are not in one block (ObservationView::belief).
 inline torch::Tensor as_batch(const agents::ObservationView& observation, const agents::ObservationLayout& layout,
-                       const std::string& name) {
+                              const std::string& name, std::vector<float>& scratch) {
   if (!observation.data) throw std::invalid_argument("policy " + name + " needs observations, but none are built");
-  return torch::from_blob(const_cast<float*>(observation.data), {1, layout.channels, layout.size, layout.size},
-                          torch::kFloat32);
+  return torch::from_blob(const_cast<float*>(observation.contiguous(scratch)),
+                          {1, layout.channels, layout.size, layout.size}, torch::kFloat32);
 }
 
 // A batch of one network input, written into `buffer`.

@@ -34,7 +34,7 @@ void InputSpec::write(const agents::ObservationView& view, float* out) const {
     return;
   }
   if (!view.data) throw std::invalid_argument("the network input needs observations, but none are built");
-  std::copy(view.data, view.data + planes.floats(), out);
+  view.copy_to(out);
 }
 
 InputSpec make_input_spec(EncoderKind kind, const agents::ObservationLayout& planes, int window_radius, int pooled,

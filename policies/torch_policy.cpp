@@ -49,7 +49,7 @@ class TorchScriptPolicy final : public Policy {
 
   int act(const agents::ObservationView& observation) override {
     torch::NoGradGuard no_grad;
-    const auto logits = module_.forward({as_batch(observation, layout_, name())}).toTensor();
+    const auto logits = module_.forward({as_batch(observation, layout_, name(), scratch_)}).toTensor();
     return argmax_ ? argmax_action(logits) : sample_action(logits, rng_);
   }
 
@@ -58,6 +58,7 @@ class TorchScriptPolicy final : public Policy {
   std::string path_;
   agents::ObservationLayout layout_;
   bool argmax_;
+  std::vector<float> scratch_;
   core::Rng rng_;
 };
 

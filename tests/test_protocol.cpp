@@ -558,6 +558,73 @@ TEST_CASE("an agent applies a duplicated downlink once and skips a lost one, cou
   CHECK(rig.log.reports[0].lost_downlinks == 1);
 }
 
+TEST_CASE("hosted UAVs whose replicas are whole share one; one left behind gets its own until its snapshot", "[protocol][agent]") {
+  // Issue 40, item 6: a step's change is applied once a process, not once a
+  // UAV; a UAV that does not take it (blocked) keeps the map it had, and a
+  // snapshot that brings it back makes it share again, every replica still
+  // the map it must be, bit for bit.
+  auto scenario = tiny();
+  scenario.uav_count = 3;
+  AgentLog log;
+  agents::AgentProtocol agent(scenario, 2, 0, 3, log);
+  agent.on_start(start(scenario, 0));
+  agent.settle();
+  CHECK(agent.distinct_replicas() == 1);
+  const auto step = [&](int t, const Down& d, const std::vector<bool>& linked) {
+    for (int i = 0; i < 3; ++i) {
+      auto f = frame(t, linked[static_cast<std::size_t>(i)]);
+      f.uav = i;
+      agent.on_frame(i, f);
+      msg::Downlink down = d.downlink;
+      down.uav = i;
+      if (!linked[static_cast<std::size_t>(i)]) down.has_delta = false;
+      agent.on_downlink(i, down);
+    }
+    agent.on_map_delta(d.delta);
+    for (int i = 0; i < 3; ++i) agent.advance(i);
+    agent.settle();
+  };
+  auto map = evidence::BeliefMap(scenario.grid_size * scenario.grid_size, evidence::observed_model(scenario));
+  step(1, downlink(1, {{3, 0.5, 0.25}}), {true, true, true});
+  map.set_stored(3, 0.5, 0.25);
+  map.decay(0.99);
+  const auto after_1 = map.digest();
+  CHECK(agent.distinct_replicas() == 1);
+  for (int i = 0; i < 3; ++i) CHECK(agent.replica(i).digest() == after_1);
+
+  step(2, downlink(2, {{4, 0.125, 0.5}}), {true, true, false});  // UAV 2 in a blocked zone
+  map.set_stored(4, 0.125, 0.5);
+  map.decay(0.99);
+  CHECK(agent.distinct_replicas() == 2);
+  CHECK(agent.replica(0).digest() == map.digest());
+  CHECK(agent.replica(1).digest() == map.digest());
+  CHECK(agent.replica(2).digest() == after_1);
+
+  // Step 3: UAV 2 is back and takes a snapshot of what changed after step 1;
+  // the others take step 3's change.
+  Down d3 = downlink(3, {{5, 0.25, 0.25}});
+  map.set_stored(5, 0.25, 0.25);
+  map.decay(0.99);
+  msg::Snapshot snapshot{0, 3, {2}, 1, map.scale(), map.inverse_scale(),
+                         {{4, map.stored_t(4), map.stored_n(4)}, {5, map.stored_t(5), map.stored_n(5)}}};
+  agent.on_snapshot(snapshot);
+  for (int i = 0; i < 3; ++i) {
+    auto f = frame(3, true);
+    f.uav = i;
+    agent.on_frame(i, f);
+    msg::Downlink down = d3.downlink;
+    down.uav = i;
+    if (i == 2) down.snapshot = true, down.has_delta = false;
+    agent.on_downlink(i, down);
+  }
+  agent.on_map_delta(d3.delta);
+  for (int i = 0; i < 3; ++i) agent.advance(i);
+  agent.settle();
+  for (int i = 0; i < 3; ++i) CHECK(agent.replica(i).digest() == map.digest());
+  CHECK(agent.distinct_replicas() == 1);
+  CHECK(agent.rejected() == 0);
+}
+
 TEST_CASE("an agent takes a step's map change once for the UAVs it hosts, and only those its downlink says", "[protocol][agent]") {
   // Issue 28: the delta comes once for every UAV the channel reaches, not in
   // each UAV's downlink; the simulator still decides who hears it.

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -27,6 +28,48 @@ using sim::Clock;
 constexpr milliseconds kStepTimeout{30000};
 // Viewers get at most ~30 frames a second; a recording gets every step.
 constexpr milliseconds kViewPeriod{33};
+
+// Where a tick's time goes, from the simulator's side, phase by phase (a
+// diagnostic: SWARM_SIM_PHASES=1 prints each episode's means on stderr).
+enum Phase { kActions, kStep, kUplinks, kClaims, kFinish, kPhases };
+
+class PhaseTimes {
+ public:
+  PhaseTimes() : shown_(std::getenv("SWARM_SIM_PHASES") != nullptr) {}
+  bool shown() const { return shown_; }
+  void begin() {
+    if (shown_) mark_ = Clock::now();
+  }
+  void end_of(Phase phase) {
+    if (!shown_) return;
+    const auto now = Clock::now();
+    seconds_[phase] += std::chrono::duration<double>(now - mark_).count();
+    mark_ = now;
+    if (phase == kFinish) ++ticks_;
+  }
+  // The episode's means in ms a tick, then a fresh count.
+  void print(int episode) {
+    static const char* const names[kPhases] = {"actions", "step and frames", "uplinks", "close and claims",
+                                               "downlinks and report"};
+    std::string line = "swarm-sim: phases of episode " + std::to_string(episode) + " (" + std::to_string(ticks_) +
+                       " ticks, ms a tick):";
+    for (int p = 0; p < kPhases; ++p) {
+      char figure[64];
+      std::snprintf(figure, sizeof figure, " %s %.3f%s", names[p], ticks_ ? 1e3 * seconds_[p] / static_cast<double>(ticks_) : 0.0,
+                    p + 1 < kPhases ? "," : "");
+      line += figure;
+      seconds_[p] = 0;
+    }
+    ticks_ = 0;
+    std::fprintf(stderr, "%s\n", line.c_str());
+  }
+
+ private:
+  bool shown_;
+  Clock::time_point mark_{};
+  double seconds_[kPhases] = {};
+  long long ticks_ = 0;
+};
 
 // The adapter between sim::SimProtocol and the topics: it runs each step's
 // phases with their deadlines, each phase waiting on its own waitset.
@@ -125,13 +168,17 @@ class SimProcess final : public sim::SimOutbox {
       // process hosting a hundred UAVs needs more than a tick to set up an
       // episode; the clock then runs from there.
       const bool clocked = realtime_ && t > 1;
+      phases_.begin();
       collect_actions(clocked ? tick_start : Clock::now() + agent_timeout_, clocked);
+      phases_.end_of(kActions);
       if (realtime_ && t == 1) tick_start = Clock::now();
       const auto started = realtime_ ? tick_start : Clock::now();
       if (t == 1) first_step = started;
       protocol_.step();
       send_bundles(frame_bundles_, sensor_writers_);
+      phases_.end_of(kStep);
       relay_uplinks(realtime_ ? started + period_ / 2 : Clock::now() + agent_timeout_);
+      phases_.end_of(kUplinks);
       protocol_.close_tick();
       dds::wait_for(
           closing_,
@@ -146,10 +193,12 @@ class SimProcess final : public sim::SimOutbox {
           },
           [&] { return protocol_.claims_complete(); }, kStepTimeout,
           "the ground station's claims and downlink of step " + std::to_string(t));
+      phases_.end_of(kClaims);
       const msg::StepReport report = protocol_.finish_step();
       send_bundles(downlink_bundles_, downlink_writers_);
       step_writer_.write(dds::to_dds(report));
       publish_view(report.done);
+      phases_.end_of(kFinish);
       latencies_ms_.push_back(std::chrono::duration<double, std::milli>(Clock::now() - started).count());
       tick_start += period_;
     }
@@ -170,6 +219,7 @@ class SimProcess final : public sim::SimOutbox {
         "the ground station's report of episode " + std::to_string(episode));
     const sim::SimReport report = protocol_.episode_report();
     publish_report(report);
+    if (phases_.shown()) phases_.print(episode);
     if (record_.is_open()) record_.flush();
     release_storage();
   }
@@ -415,6 +465,7 @@ class SimProcess final : public sim::SimOutbox {
   bool realtime_;
   Clock::duration period_;
   std::vector<double> latencies_ms_;
+  PhaseTimes phases_;
   long long wakeups_reported_ = 0;  // the waits' returns up to the last episode report
   double stepping_seconds_ = 0;
   dds::Node node_;

@@ -2,6 +2,7 @@
 add_library(swarm_core STATIC
   digest.cpp
   json.cpp
+  field.cpp
   scenario.cpp
   stats.cpp)
 target_include_directories(swarm_core PUBLIC ${PROJECT_SOURCE_DIR})

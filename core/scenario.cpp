@@ -1,5 +1,6 @@
 #include "core/scenario.hpp"
 
+#include "core/field.hpp"
 #include "core/json.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -337,6 +338,49 @@ FieldSpec station_field(std::string key, double LinkConfig::*axis) {
           [axis](const Scenario& s) { return std::isnan(s.link.*axis) ? std::string("centre") : format_number(s.link.*axis); }};
 }
 
+// zones.map, zones.terrain: "none" or a file, resolved against the folder of
+// the scenario file that names it (a --set path: against the working folder).
+FieldSpec zone_file_field(std::string key, std::string ZoneFiles::*path, std::string what) {
+  const std::string allowed = "none, or " + what + ": a PGM image (P2 or P5) or a CSV table of grid.size x grid.size "
+                              "values, its path relative to the scenario file";
+  return {key, allowed,
+          [path](Scenario& s, const Leaf& leaf) {
+            const std::string text = trimmed(leaf.text);
+            if (text == "none" || text.empty()) {
+              s.zone_files.*path = "";
+              return;
+            }
+            std::filesystem::path file(text);
+            if (file.is_relative() && leaf.where != "--set") {
+              const std::filesystem::path folder = std::filesystem::path(s.source).parent_path();
+              file = folder / file;
+            }
+            s.zone_files.*path = file.lexically_normal().string();
+          },
+          [path](const Scenario& s) {
+            return s.zone_files.*path == "" ? std::string("none") : json_string(s.zone_files.*path);
+          }};
+}
+
+// zones.field: the blocked cells of the files inline, as swarm-sim publishes
+// the scenario to the other processes of a run (which may run where the
+// files are not); given, the files are not read again.
+FieldSpec zone_field_field() {
+  const std::string allowed = "none, or SIZExSIZE: and a hex digit for every 4 cells (written by swarm-sim; give "
+                              "zones.map or zones.terrain instead)";
+  return {"zones.field", allowed,
+          [allowed](Scenario& s, const Leaf& leaf) {
+            const std::string text = trimmed(leaf.text);
+            if (text == "none") {
+              s.field.clear();
+              return;
+            }
+            s.field = decode_field(text, s.grid_size, leaf.where);
+            s.field_inline = true;
+          },
+          [](const Scenario& s) { return s.field.empty() ? std::string("none") : encode_field(s.field, s.grid_size); }};
+}
+
 // targets.max_false_claims: "none" (the default: false claims never end an
 // episode) or N, an episode failing at the step its false claims exceed N.
 FieldSpec max_false_claims_field() {
@@ -392,6 +436,15 @@ const std::vector<FieldSpec>& schema() {
       integer_field("horizon", [](Scenario& s) -> int& { return s.horizon; }, 1, 100000000),
       integer_field("zones.count", [](Scenario& s) -> int& { return s.zone_count; }, 0, 100000),
       integer_field("zones.radius", [](Scenario& s) -> int& { return s.zone_radius; }, 0, 8192),
+      zone_file_field("zones.map", &ZoneFiles::map, "a map of blocked cells (a table: 1 blocked, 0 open; an image: "
+                                                    "dark pixels blocked)"),
+      zone_file_field("zones.terrain", &ZoneFiles::terrain,
+                      "a heightmap (metres; an image's grey levels times zones.terrain_scale): cells hidden from "
+                      "the station (link.station.x/y) by the terrain are blocked"),
+      real_field("zones.terrain_scale", [](Scenario& s) -> double& { return s.zone_files.terrain_scale; }, 0, 1e6, true),
+      real_field("zones.antenna", [](Scenario& s) -> double& { return s.zone_files.antenna; }, 0, 1e6),
+      real_field("zones.altitude", [](Scenario& s) -> double& { return s.zone_files.altitude; }, 0, 1e6),
+      zone_field_field(),
       seed_field(),
       integer_field("sensor.radius", [](Scenario& s) -> int& { return s.sensor.radius; }, 0, 512),
       real_field("sensor.p_hit", [](Scenario& s) -> double& { return s.sensor.p_hit; }, 0, 1),
@@ -635,6 +688,27 @@ void apply_override(const std::string& text, LeafMap& leaves) {
   leaves[key] = Leaf{key, value, "--set"};
 }
 
+// The cells zones.map and zones.terrain block, into scenario.field.
+void load_zone_files(Scenario& s) {
+  s.field.clear();
+  const ZoneFiles& files = s.zone_files;
+  if (files.map.empty() && files.terrain.empty()) return;
+  s.field.assign(static_cast<std::size_t>(s.grid_size) * static_cast<std::size_t>(s.grid_size), 0);
+  if (!files.map.empty()) {
+    const auto blocked = blocked_from_map(read_field_file(files.map, s.grid_size, "zones.map"), s.grid_size, files.map);
+    for (std::size_t i = 0; i < blocked.size(); ++i) s.field[i] |= blocked[i];
+  }
+  if (!files.terrain.empty()) {
+    const auto heights = heights_from_terrain(read_field_file(files.terrain, s.grid_size, "zones.terrain"),
+                                              files.terrain_scale);
+    const double centre = (s.grid_size - 1) / 2.0;
+    const double x = std::isnan(s.link.station_x) ? centre : s.link.station_x;
+    const double y = std::isnan(s.link.station_y) ? centre : s.link.station_y;
+    const auto shadow = terrain_shadow(heights, s.grid_size, x, y, files.antenna, files.altitude);
+    for (std::size_t i = 0; i < shadow.size(); ++i) s.field[i] |= shadow[i];
+  }
+}
+
 Scenario build(const LeafMap& leaves, const std::string& source) {
   Scenario scenario;
   scenario.source = source;
@@ -643,6 +717,7 @@ Scenario build(const LeafMap& leaves, const std::string& source) {
     const auto it = leaves.find(field.key);
     if (it != leaves.end()) field.apply(scenario, it->second);
   }
+  if (!scenario.field_inline) load_zone_files(scenario);
   validate(scenario);
   return scenario;
 }

@@ -184,6 +184,18 @@ struct ClaimConfig {
   int max_false = -1;  // targets.max_false_claims: an episode fails once it has more; < 0: no limit
 };
 
+// Blocked fields from files (docs/model.md §4): a map of blocked cells, and
+// the radio shadow of a heightmap seen from the station (link.station.x/y).
+// Their cells are blocked on top of the zones.count random discs of each
+// episode. Paths as resolved (against the scenario file's folder).
+struct ZoneFiles {
+  std::string map;      // "": none
+  std::string terrain;  // "": none
+  double terrain_scale = 1.0;  // metres a grey level of a PGM heightmap
+  double antenna = 10.0;       // metres above the ground under the station
+  double altitude = 30.0;      // the UAVs' flight altitude, metres above the ground under them
+};
+
 struct Scenario {
   std::string source = "<defaults>";  // where it was loaded from, for messages
   int grid_size = 50;
@@ -194,6 +206,9 @@ struct Scenario {
   int horizon = 300;
   int zone_count = 2;
   int zone_radius = 4;
+  ZoneFiles zone_files;               // zones.map, zones.terrain and their settings
+  std::vector<std::uint8_t> field;    // cells blocked by those files (B, one per cell); empty: none
+  bool field_inline = false;          // zones.field gave it (the files are not read)
   std::uint64_t seed = 0;
   SensorConfig sensor;
   std::vector<SensorFault> faults;  // at most one per UAV, in UAV order

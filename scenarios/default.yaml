@@ -16,6 +16,12 @@ horizon: 300
 zones:
   count: 2
   radius: 4
+  map: none            # or a file of blocked cells (docs/model.md §1)
+  terrain: none        # or a heightmap whose radio shadow is blocked
+  terrain_scale: 1
+  antenna: 10
+  altitude: 30
+  field: none          # the files' cells inline: what swarm-sim publishes
 seed: 0
 sensor:
   radius: 4

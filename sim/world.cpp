@@ -9,8 +9,11 @@ namespace swarm::sim {
 
 namespace {
 
+// The field of the scenario's files (zones.map, zones.terrain), then the
+// episode's discs on top.
 void paint_zones(const core::Scenario& scenario, World& world) {
-  world.blocked.assign(world.grid.cells(), 0);
+  if (scenario.field.size() == static_cast<std::size_t>(world.grid.cells())) world.blocked = scenario.field;
+  else world.blocked.assign(world.grid.cells(), 0);
   for (const core::Cell centre : world.zone_centres)
     core::for_each_in_ball(world.grid, centre, scenario.zone_radius, [&](int cell, int) { world.blocked[cell] = 1; });
 }
@@ -52,7 +55,8 @@ void generate_world(const core::Scenario& scenario, std::uint64_t seed, World& w
     if (!world.blocked[cell]) accessible.push_back(cell);
   if (accessible.empty())
     throw std::runtime_error("seed " + std::to_string(seed) + ": the " + std::to_string(scenario.zone_count) +
-                             " blocked zones cover the whole grid; no accessible cell to start a UAV on");
+                             " blocked zones" + (scenario.field.empty() ? "" : " and the field of zones.map/terrain") +
+                             " cover the whole grid; no accessible cell to start a UAV on");
   world.starts.resize(scenario.uav_count);
   for (auto& start : world.starts) start = world.grid.cell(accessible[rng.below(accessible.size())]);
 }

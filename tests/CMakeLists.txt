@@ -12,6 +12,7 @@ add_executable(swarm_tests
   test_sensor.cpp
   test_scenario.cpp
   test_world.cpp
+  test_fields.cpp
   test_target_motion.cpp
   test_claims.cpp
   test_prediction.cpp
@@ -180,6 +181,20 @@ add_test(NAME dds.equivalence.field
           -DPOLICY=least-visited -DSEED=8 -DEPISODES=2 -DDOMAIN=119
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/dds.equivalence.field -P ${CMAKE_CURRENT_SOURCE_DIR}/dds_equivalence.cmake)
 set_tests_properties(dds.equivalence.field PROPERTIES LABELS "dds;integration")
+# Fields from files (zones.terrain): swarm-sim reads the heightmap, the other
+# processes take its cells inline from the published scenario.
+set(domain 144)
+foreach(scenario city valley)
+  math(EXPR domain "${domain} + 1")
+  set(name dds.equivalence.terrain.${scenario})
+  add_test(NAME ${name}
+    COMMAND ${CMAKE_COMMAND} -DSWARM=${SWARM} -DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/${scenario}.yaml
+            -DPOLICY=greedy -DSEED=41 -DEPISODES=2 -DDOMAIN=${domain}
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/${name} -P ${CMAKE_CURRENT_SOURCE_DIR}/dds_equivalence.cmake)
+  set_tests_properties(${name} PROPERTIES LABELS "dds;integration")
+endforeach()
+# The shipped fields are what the script makes.
+add_test(NAME fields.shipped_are_made COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/make_fields.py --check)
 # A belief that moves with the targets (belief.prediction motion, docs/model.md
 # §3): the ground station carries its maps forward after every step, each
 # agent its replica and its own copy alike, so the UAVs' decisions (coverage

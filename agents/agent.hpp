@@ -76,11 +76,12 @@ class Agent {
     observation_.set_time_left(static_cast<float>(horizon_ - t) / static_cast<float>(horizon_));
     observation_.set_freshness(static_cast<float>(state_.staleness(aoi_max_)));
     if (!has_belief_planes_) return;
-    const auto& layout = *observation_.view().layout;
+    if (state_.belief_is_global && share_global_planes_) return observation_.share_belief(global_planes());
+    // Written into the observation's own planes (which ends any sharing).
     float* planes = observation_.belief_planes();
-    if (state_.belief_is_global && share_global_planes_) observation_.share_belief(global_planes());
-    else if (state_.belief_is_global) std::memcpy(planes, global_planes(), layout.belief_channels * layout.plane() * sizeof(float));
-    else state_.local.write_planes(planes);
+    if (!state_.belief_is_global) return state_.local.write_planes(planes);
+    const auto& layout = *observation_.view().layout;
+    std::memcpy(planes, global_planes(), layout.belief_channels * layout.plane() * sizeof(float));
   }
 
   // From now on an observation of the global map reads the planes

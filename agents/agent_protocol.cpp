@@ -71,8 +71,7 @@ AgentProtocol::AgentProtocol(const core::Scenario& scenario, int episodes, int f
     throw std::invalid_argument("an agent hosts UAVs " + std::to_string(first) + " .. " +
                                 std::to_string(first + count - 1) + ": outside 0 .. " +
                                 std::to_string(scenario.uav_count - 1));
-  const auto empty = spare();
-  empty->whole_at = 0;
+  const auto empty = empty_replica();
   for (int k = first; k < first + count; ++k) {
     uavs_.push_back(std::unique_ptr<Hosted>(new Hosted{k, Agent(scenario_, true), empty}));
     uavs_.back()->agent.share_global_planes();  // a replica's planes stay put until the next change
@@ -99,6 +98,16 @@ std::shared_ptr<AgentProtocol::Replica> AgentProtocol::spare() {
   const int cells = scenario_.grid_size * scenario_.grid_size;
   pool_.push_back(std::make_shared<Replica>(Replica{evidence::BeliefMap(cells, evidence::observed_model(scenario_))}));
   return pool_.back();
+}
+
+// A spare replica emptied: the ground station's map at step 0 (every UAV's
+// at an episode's start).
+std::shared_ptr<AgentProtocol::Replica> AgentProtocol::empty_replica() {
+  const auto empty = spare();
+  empty->map.reset();
+  ++empty->revision;  // its planes, if any, were another map's
+  empty->whole_at = 0;
+  return empty;
 }
 
 // U's replica, its own to change: a copy if other UAVs hold it too.
@@ -245,10 +254,7 @@ void AgentProtocol::start_episode(const msg::EpisodeStart& s) {
   snapshots_.clear();
   for (auto& u : uavs_) u->replica.reset();  // every replica free again: the new episode's map is empty
   for (auto& r : pool_) r->whole_at = -1;
-  const auto empty = spare();
-  empty->map.reset();
-  ++empty->revision;
-  empty->whole_at = 0;
+  const auto empty = empty_replica();
   for (auto& u : uavs_) {
     u->cell = s.start_cells.at(static_cast<std::size_t>(u->id));
     u->agent.reset(u->cell, s.blocked);

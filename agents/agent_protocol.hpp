@@ -94,6 +94,7 @@ class AgentProtocol {
   struct Replica;
   struct Hosted;
   std::shared_ptr<Replica> spare();
+  std::shared_ptr<Replica> empty_replica();
   evidence::BeliefMap& writable(Hosted& u);
   bool share_whole(Hosted& u, int t);
   void start_episode(const msg::EpisodeStart& s);

@@ -20,12 +20,6 @@
 # minutes 1-10 against over its last 10, and its CPU a tick (lockstep: CPU
 # seconds over the ticks its run stepped meanwhile; real time, at a fixed
 # rate, CPU seconds a second) over the same windows; each must be within 5%.
-# This VM's speed drifts (the same binary's CPU a tick swings by several per
-# cent within minutes, every process together): once a minute a fixed
-# in-process workload (`swarm episode` on large.yaml, 24 episodes, seed 5) is
-# timed, and each process's CPU a tick is also given against it (the
-# "reference"), to tell a process's own drift from the machine's; the 5%
-# bound applies to the raw change.
 # The lockstep runs are niced (5) so that the real-time one keeps its clock.
 # Usage: scripts/soak.sh [build-dir] [minutes]   (60 by default; SOAK_DOMAIN
 #   picks the first of four DDS domains, 97 by default; SOAK_KEEP=1 keeps the
@@ -81,12 +75,6 @@ sample() {
       [ -n "$rss" ] && [ -n "$label" ] && echo "$t $pid $d $rss $cpu $label" >>"$out/samples"
     done
   done
-  if [ $((t / 60)) -gt "${probed:--1}" ]; then
-    probed=$((t / 60))
-    local cpu
-    cpu=$( { TIMEFORMAT='%U %S'; time nice -n 5 "$swarm" episode scenarios/large.yaml --episodes 24 --seed 5 >/dev/null; } 2>&1 | awk '{print $1 + $2}')
-    echo "$t $cpu" >>"$out/probe"
-  fi
   for name in A B C; do
     awk -v t="$t" -v name=$name '{n++; if (match($0, /"length":[0-9]+/)) ticks += substr($0, RSTART + 9, RLENGTH - 9)}
       END {print t, name, n + 0, ticks + 0}' "$out/$name.jsonl" 2>/dev/null >>"$out/progress" || true

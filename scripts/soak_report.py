@@ -64,13 +64,6 @@ def slope_per_hour(blocks, rates):
     return fit.slope * 3600 / mean * 100, half * 3600 / mean * 100
 
 
-def probe_median(probes, window):
-    """The reference workload's median CPU seconds over a window of samples."""
-    start, end = window[0][0], window[-1][0]
-    inside = [cpu for t, cpu in probes if start <= t <= end]
-    return statistics.median(inside) if inside else None
-
-
 def main(folder):
     runs = {}
     for name, pid, domain, *args in read_lines(os.path.join(folder, "runs")):
@@ -83,7 +76,6 @@ def main(folder):
     progress = collections.defaultdict(dict)  # run name -> t -> ticks
     for t, name, _, ticks in read_lines(os.path.join(folder, "progress")):
         progress[name][int(t)] = int(ticks)
-    probes = [(int(t), float(cpu)) for t, cpu in read_lines(os.path.join(folder, "probe"))]
     hz = os.sysconf("SC_CLK_TCK")
     failures = []
 
@@ -124,7 +116,7 @@ def main(folder):
 
     print("\n== every process that lived 20 minutes or more: minutes 1-10 of its life against its last 10")
     print(f"{'run':<4} {'process':<18} {'lived':>7} {'RSS early kB':>13} {'late kB':>9} {'change':>8}   "
-          f"{'CPU early':>11} {'late':>11} {'change':>8} {'vs ref':>9}")
+          f"{'CPU early':>11} {'late':>11} {'change':>8}")
     shorter = 0
     trends = []
     for pid, points in sorted(samples.items(), key=lambda p: (labels[p[0]], int(p[0]))):
@@ -156,20 +148,12 @@ def main(folder):
         cpu_early, unit = cpu_rate(early)
         cpu_late, _ = cpu_rate(late)
         d_rss, d_cpu = percent(rss_early, rss_late), percent(cpu_early, cpu_late)
-        # Against the machine: the reference workload's CPU over the same windows.
-        ref_early, ref_late = probe_median(probes, early), probe_median(probes, late)
-        d_ref = percent(cpu_early / ref_early, cpu_late / ref_late) if ref_early and ref_late else float("nan")
         print(f"{run['name']:<4} {label:<18} {last - first:>6}s {rss_early:>13.0f} {rss_late:>9.0f} {d_rss:>+7.1f}%   "
-              f"{cpu_early:>7.3f} {unit:<7} {cpu_late:>7.3f} {d_cpu:>+7.1f}% {d_ref:>+9.1f}%")
+              f"{cpu_early:>7.3f} {unit:<7} {cpu_late:>7.3f} {d_cpu:>+7.1f}%")
         for what, d in (("resident size", d_rss), ("CPU a tick", d_cpu)):
             if not abs(d) <= BOUND:
                 failures.append(f"{run['name']} {label} (pid {pid}): {what} moved by {d:+.1f}%")
     print(f"({shorter} processes lived under 20 minutes: restarted after a kill, or the short runs' own)")
-    if probes:
-        costs = [cpu for _, cpu in probes]
-        print(f"reference workload (swarm episode, large.yaml, 24 episodes): {len(costs)} timings, CPU "
-              f"{min(costs):.3f}-{max(costs):.3f} s, median {statistics.median(costs):.3f} s; 'vs ref': the change of "
-              "CPU a tick over the reference's CPU in the same windows (a diagnostic: the 5% bound applies to the raw change)")
     print("\n== CPU a tick in 5-minute blocks, against the first (and the least-squares trend, % an hour, 95% interval)")
     for name, label, relative, (slope, half) in trends:
         print(f"{name:<4} {label:<18} {' '.join(f'{r:.2f}' for r in relative)}   trend {slope:+.1f} ± {half:.1f} %/h")

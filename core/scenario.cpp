@@ -688,6 +688,8 @@ void apply_override(const std::string& text, LeafMap& leaves) {
   leaves[key] = Leaf{key, value, "--set"};
 }
 
+constexpr int kMostTerrainGrid = 1024;
+
 // The cells zones.map and zones.terrain block, into scenario.field.
 void load_zone_files(Scenario& s) {
   s.field.clear();
@@ -699,6 +701,12 @@ void load_zone_files(Scenario& s) {
     for (std::size_t i = 0; i < blocked.size(); ++i) s.field[i] |= blocked[i];
   }
   if (!files.terrain.empty()) {
+    // The line of sight to every cell is O(grid.size³): 0.2 s at 256, 11 s at 1,024 (BENCHMARKS.md).
+    if (s.grid_size > kMostTerrainGrid)
+      throw ScenarioError(s.source + ": zones.terrain on a grid of " + std::to_string(s.grid_size) +
+                          " cells a side: tracing the line of sight to every cell would take minutes; allowed: "
+                          "grid.size <= " + std::to_string(kMostTerrainGrid) +
+                          ", or a viewshed computed elsewhere (a GIS tool) given as zones.map");
     const auto heights = heights_from_terrain(read_field_file(files.terrain, s.grid_size, "zones.terrain"),
                                               files.terrain_scale);
     const double centre = (s.grid_size - 1) / 2.0;

@@ -160,6 +160,10 @@ TEST_CASE("zones.map is read against the scenario's folder and published inline"
   // Without a file: no field, and the defaults' world unchanged.
   CHECK(swarm::core::Scenario{}.field.empty());
   CHECK_THAT(swarm::core::to_yaml(swarm::core::Scenario{}), Contains("  map: none\n") && Contains("  field: none\n"));
+  // A heightmap on a grid too large to trace is refused before it is read.
+  folder.write("huge.yaml", "grid: {size: 2000}\nuavs: {count: 1}\nzones: {terrain: h.csv}\n");
+  CHECK_THROWS_WITH(swarm::core::load_scenario_file((folder.path / "huge.yaml").string()),
+                    Contains("zones.terrain on a grid of 2000 cells a side") && Contains("grid.size <= 1024"));
   // A missing file names the key and the path.
   folder.write("missing.yaml", "grid: {size: 4}\nzones: {map: nowhere.csv}\n");
   CHECK_THROWS_WITH(swarm::core::load_scenario_file((folder.path / "missing.yaml").string()),

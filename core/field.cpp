@@ -138,7 +138,10 @@ int cell_index(double v, int size) {
 }  // namespace
 
 FieldFile read_field_file(const std::string& path, int size, const std::string& key) {
-  const std::string bytes = read_all(path, key);
+  return parse_field_file(read_all(path, key), size, path, key);
+}
+
+FieldFile parse_field_file(const std::string& bytes, int size, const std::string& path, const std::string& key) {
   if (bytes.size() >= 2 && bytes[0] == 'P' && (bytes[1] == '2' || bytes[1] == '5')) return read_pgm(bytes, size, path, key);
   if (bytes.size() >= 2 && bytes[0] == 'P' && std::isdigit(static_cast<unsigned char>(bytes[1])))
     refuse(key, path, std::string("a P") + bytes[1] + " image (only grey PGM, P2 or P5, is read; save it as PGM)");

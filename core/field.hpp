@@ -21,6 +21,8 @@ struct FieldFile {
   bool image = false;
 };
 FieldFile read_field_file(const std::string& path, int size, const std::string& key);
+// The same on a file's bytes (`path` only names it in errors).
+FieldFile parse_field_file(const std::string& bytes, int size, const std::string& path, const std::string& key);
 
 // zones.map: blocked where a table says 1 (0: open; nothing else allowed) or
 // where an image is dark (a grey level below half its maxval).

@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # libFuzzer (Debian's clang 14) with ASan and UBSan on the project's parsers of
 # untrusted input: the scenario loader, the ground station's journal, the
-# policy-file loader an agent runs on a hot-swapped torch:PATH, and every
+# policy-file loader an agent runs on a hot-swapped torch:PATH, the readers of
+# blocked fields from files (zones.map, zones.terrain), and every
 # received message type through the processes' protocol classes (fuzz/*.cpp).
 # Each runs for SECONDS (default 600) from its committed seed corpus
 # (fuzz/corpus/<name>/); what it adds goes to build-fuzz/corpus/<name>/, and a
 # crash is written to build-fuzz/crash-<name>-* (make it a regression test,
 # tagged [fuzz]; policy_file's are in tests/test_policy_file.cpp).
 # Not part of CI.
-# Usage: scripts/fuzz.sh [SECONDS] [name ...]      (names: scenario journal policy_file messages)
+# Usage: scripts/fuzz.sh [SECONDS] [name ...]      (names: scenario field journal policy_file messages)
 #
 # policy_file: the loader (policies/torch_policy.cpp, torch_archive.cpp,
 # checkpoint.cpp, networks.cpp, network_input.cpp, qmix.cpp and what they call
@@ -33,7 +34,7 @@ cd "$(dirname "$0")/.."
 seconds=${1:-600}
 shift || true
 names=("$@")
-[ ${#names[@]} -gt 0 ] || names=(scenario journal policy_file messages)
+[ ${#names[@]} -gt 0 ] || names=(scenario field journal policy_file messages)
 if ! ls /usr/lib/llvm-14/lib/clang/*/lib/linux/libclang_rt.fuzzer-x86_64.a >/dev/null 2>&1; then
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends clang-14 libfuzzer-14-dev
 fi
@@ -59,7 +60,7 @@ build_policy_file() {  # each source into build-fuzz/policy_file/ when stale, th
   mkdir -p "$out/policy_file"
   for src in fuzz/fuzz_policy_file.cpp policies/torch_policy.cpp policies/torch_archive.cpp policies/checkpoint.cpp \
              policies/networks.cpp policies/network_input.cpp policies/qmix.cpp agents/observation.cpp \
-             agents/compact_input.cpp core/scenario.cpp core/json.cpp core/digest.cpp core/stats.cpp; do
+             agents/compact_input.cpp core/scenario.cpp core/field.cpp core/json.cpp core/digest.cpp core/stats.cpp; do
     obj="$out/policy_file/$(basename "$src" .cpp).o"
     objects+=("$obj")
     stale "$obj" || continue
@@ -94,16 +95,17 @@ build_messages() {
     agents/agent.cpp agents/agent_protocol.cpp agents/compact_input.cpp agents/evidence_buffer.cpp agents/observation.cpp \
     evidence/belief_map.cpp evidence/propagation.cpp ground_station/ground_station.cpp "$out/entropy.o" \
     "$out/prediction.o" ground_station/journal.cpp \
-    ground_station/station_protocol.cpp core/scenario.cpp core/json.cpp core/digest.cpp core/stats.cpp \
+    ground_station/station_protocol.cpp core/scenario.cpp core/field.cpp core/json.cpp core/digest.cpp core/stats.cpp \
     view/frame.cpp view/feed.cpp -lyaml-cpp
 }
 for name in "${names[@]}"; do
   case $name in
-    scenario) build scenario core/scenario.cpp core/json.cpp core/digest.cpp core/stats.cpp -lyaml-cpp ;;
+    scenario) build scenario core/scenario.cpp core/field.cpp core/json.cpp core/digest.cpp core/stats.cpp -lyaml-cpp ;;
+    field) build field core/field.cpp core/scenario.cpp core/json.cpp core/digest.cpp core/stats.cpp -lyaml-cpp ;;
     journal) build journal -I/usr/include/eigen3 ground_station/journal.cpp ;;
     policy_file) build_policy_file ;;
     messages) build_messages ;;
-    *) echo "fuzz.sh: unknown harness '$name'; allowed: scenario journal policy_file messages" >&2; exit 2 ;;
+    *) echo "fuzz.sh: unknown harness '$name'; allowed: scenario field journal policy_file messages" >&2; exit 2 ;;
   esac
   mkdir -p "$out/corpus/$name"
   max_len=65536 more=()

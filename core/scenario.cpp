@@ -376,7 +376,6 @@ FieldSpec zone_field_field() {
               return;
             }
             s.field = decode_field(text, s.grid_size, leaf.where);
-            s.field_inline = true;
           },
           [](const Scenario& s) { return s.field.empty() ? std::string("none") : encode_field(s.field, s.grid_size); }};
 }
@@ -692,7 +691,6 @@ constexpr int kMostTerrainGrid = 1024;
 
 // The cells zones.map and zones.terrain block, into scenario.field.
 void load_zone_files(Scenario& s) {
-  s.field.clear();
   const ZoneFiles& files = s.zone_files;
   if (files.map.empty() && files.terrain.empty()) return;
   s.field.assign(static_cast<std::size_t>(s.grid_size) * static_cast<std::size_t>(s.grid_size), 0);
@@ -725,7 +723,7 @@ Scenario build(const LeafMap& leaves, const std::string& source) {
     const auto it = leaves.find(field.key);
     if (it != leaves.end()) field.apply(scenario, it->second);
   }
-  if (!scenario.field_inline) load_zone_files(scenario);
+  if (scenario.field.empty()) load_zone_files(scenario);  // unless zones.field gave the cells
   validate(scenario);
   return scenario;
 }

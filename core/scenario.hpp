@@ -208,7 +208,7 @@ struct Scenario {
   int zone_radius = 4;
   ZoneFiles zone_files;               // zones.map, zones.terrain and their settings
   std::vector<std::uint8_t> field;    // cells blocked by those files (B, one per cell); empty: none
-  bool field_inline = false;          // zones.field gave it (the files are not read)
+                                      // (given inline, zones.field, the files are not read)
   std::uint64_t seed = 0;
   SensorConfig sensor;
   std::vector<SensorFault> faults;  // at most one per UAV, in UAV order

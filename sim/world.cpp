@@ -12,8 +12,14 @@ namespace {
 // The field of the scenario's files (zones.map, zones.terrain), then the
 // episode's discs on top.
 void paint_zones(const core::Scenario& scenario, World& world) {
-  if (scenario.field.size() == static_cast<std::size_t>(world.grid.cells())) world.blocked = scenario.field;
-  else world.blocked.assign(world.grid.cells(), 0);
+  if (scenario.field.empty()) {
+    world.blocked.assign(world.grid.cells(), 0);
+  } else {
+    if (scenario.field.size() != static_cast<std::size_t>(world.grid.cells()))
+      throw std::invalid_argument("the scenario's field has " + std::to_string(scenario.field.size()) +
+                                  " cells, but the grid has " + std::to_string(world.grid.cells()));
+    world.blocked = scenario.field;
+  }
   for (const core::Cell centre : world.zone_centres)
     core::for_each_in_ball(world.grid, centre, scenario.zone_radius, [&](int cell, int) { world.blocked[cell] = 1; });
 }

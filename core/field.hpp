@@ -1,5 +1,5 @@
 #pragma once
-// Blocked fields from files (zones.map, zones.terrain; docs/model.md §4):
+// Blocked fields from files (zones.map, zones.terrain; docs/model.md §1):
 // a map of blocked cells drawn by hand, or the radio shadow of a heightmap
 // on the line of sight from the ground station. Read once, when a scenario
 // is loaded; the cells go to every process of a run inline (zones.field), so

@@ -707,10 +707,8 @@ void load_zone_files(Scenario& s) {
                           ", or a viewshed computed elsewhere (a GIS tool) given as zones.map");
     const auto heights = heights_from_terrain(read_field_file(files.terrain, s.grid_size, "zones.terrain"),
                                               files.terrain_scale);
-    const double centre = (s.grid_size - 1) / 2.0;
-    const double x = std::isnan(s.link.station_x) ? centre : s.link.station_x;
-    const double y = std::isnan(s.link.station_y) ? centre : s.link.station_y;
-    const auto shadow = terrain_shadow(heights, s.grid_size, x, y, files.antenna, files.altitude);
+    const auto shadow = terrain_shadow(heights, s.grid_size, s.link.station_x_on(s.grid_size),
+                                       s.link.station_y_on(s.grid_size), files.antenna, files.altitude);
     for (std::size_t i = 0; i < shadow.size(); ++i) s.field[i] |= shadow[i];
   }
 }

@@ -1,6 +1,7 @@
 #pragma once
 // The scenario: every parameter of docs/model.md as a plain struct with docs/model.md's
 // defaults. One loader (scenario.cpp) fills it from YAML and validates it.
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <stdexcept>
@@ -122,6 +123,12 @@ struct LinkConfig {
   int jitter = 0;         // plus a uniform draw in 0 .. jitter
   int uplink_budget = 0;  // records an uplink carries at most a step; 0: no limit
 
+  // The station's coordinate on an axis of a grid `grid_size` cells a side
+  // (NaN, the default: the grid's centre).
+  static double resolved(double axis, int grid_size) { return std::isnan(axis) ? (grid_size - 1) / 2.0 : axis; }
+  double station_x_on(int grid_size) const { return resolved(station_x, grid_size); }
+  double station_y_on(int grid_size) const { return resolved(station_y, grid_size); }
+
   bool bursty() const { return burst_enter > 0.0 || loss_good > 0.0; }
   bool delays() const { return latency > 0 || jitter > 0; }
   // Whether anything decides a link beyond the blockage map.
@@ -184,7 +191,7 @@ struct ClaimConfig {
   int max_false = -1;  // targets.max_false_claims: an episode fails once it has more; < 0: no limit
 };
 
-// Blocked fields from files (docs/model.md §4): a map of blocked cells, and
+// Blocked fields from files (docs/model.md §1): a map of blocked cells, and
 // the radio shadow of a heightmap seen from the station (link.station.x/y).
 // Their cells are blocked on top of the zones.count random discs of each
 // episode. Paths as resolved (against the scenario file's folder).

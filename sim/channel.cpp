@@ -17,8 +17,8 @@ double delivery_probability(const core::LinkConfig& link, double distance) {
 Channel::Channel(const core::Scenario& scenario)
     : config_(scenario.link),
       burst_{scenario.link.burst_enter, scenario.link.burst_leave, scenario.link.loss_good, scenario.link.loss_bad},
-      station_x_(std::isnan(scenario.link.station_x) ? (scenario.grid_size - 1) / 2.0 : scenario.link.station_x),
-      station_y_(std::isnan(scenario.link.station_y) ? (scenario.grid_size - 1) / 2.0 : scenario.link.station_y),
+      station_x_(scenario.link.station_x_on(scenario.grid_size)),
+      station_y_(scenario.link.station_y_on(scenario.grid_size)),
       grid_size_(scenario.grid_size),
       links_(static_cast<std::size_t>(scenario.uav_count)) {
   if (config_.range == core::RangeModel::kNone) return;

@@ -1,4 +1,4 @@
-// Blocked fields from files (zones.map, zones.terrain; docs/model.md §4).
+// Blocked fields from files (zones.map, zones.terrain; docs/model.md §1).
 #include <catch2/catch.hpp>
 
 #include <unistd.h>
